@@ -1,0 +1,26 @@
+# apps: the input layer (deal.II ParameterHandler structs, one per subsection) and the `fdem`
+# command line.
+add_library(fdem_input
+  input/parameter_file.cc
+  input/material_parameters.cc
+  input/scene_parameters.cc
+)
+target_include_directories(fdem_input PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fdem_input PUBLIC fdem_common)
+target_compile_options(fdem_input PRIVATE ${FDEM_WARNINGS})
+fdem_use_deal_ii(fdem_input)
+
+add_library(fdem_commands
+  commands/command_line.cc
+  commands/calibrate_command.cc
+  commands/template_command.cc
+)
+target_include_directories(fdem_commands PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fdem_commands PUBLIC fdem_input fdem_coupling fdem_dem fdem_common)
+target_compile_options(fdem_commands PRIVATE ${FDEM_WARNINGS})
+fdem_use_deal_ii(fdem_commands)
+
+add_executable(fdem fdem.cc)
+target_link_libraries(fdem PRIVATE fdem_commands)
+target_compile_options(fdem PRIVATE ${FDEM_WARNINGS})
+fdem_use_deal_ii(fdem)

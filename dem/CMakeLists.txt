@@ -1,0 +1,9 @@
+# dem: the bonded-particle engine. Eigen and the standard library only: no deal.II header may be
+# included from here (checked by the test `dem_has_no_deal_ii_headers`).
+add_library(fdem_dem
+  lattice.cc
+  contact_stiffness.cc
+)
+target_include_directories(fdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fdem_dem PUBLIC fdem_common Threads::Threads)
+target_compile_options(fdem_dem PRIVATE ${FDEM_WARNINGS})

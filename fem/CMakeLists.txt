@@ -1,0 +1,8 @@
+# fem: the deal.II continuum model of the far field.
+add_library(fdem_fem
+  orthotropic_elasticity.cc
+)
+target_include_directories(fdem_fem PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fdem_fem PUBLIC fdem_common)
+target_compile_options(fdem_fem PRIVATE ${FDEM_WARNINGS})
+fdem_use_deal_ii(fdem_fem)

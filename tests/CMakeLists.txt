@@ -1,0 +1,57 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per label; every test in it carries the label, so `ctest -L unit` etc. select.
+function(fdem_test_executable name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest GTest::gtest_main)
+  target_compile_options(${name} PRIVATE ${FDEM_WARNINGS})
+  target_compile_definitions(${name} PRIVATE FDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+fdem_test_executable(fdem_unit_tests unit
+  unit/test_elastic_constants.cc
+  unit/test_lattice.cc
+  unit/test_results_writer.cc
+  unit/test_bridging_weight.cc
+)
+target_link_libraries(fdem_unit_tests PRIVATE fdem_dem fdem_coupling fdem_common)
+fdem_use_deal_ii(fdem_unit_tests)
+
+fdem_test_executable(fdem_input_tests unit
+  unit/test_parameter_files.cc
+  unit/test_elasticity_tensor.cc
+)
+target_link_libraries(fdem_input_tests PRIVATE fdem_input fdem_fem)
+fdem_use_deal_ii(fdem_input_tests)
+
+fdem_test_executable(fdem_verification_tests verification
+  verification/test_contact_stiffness_equations.cc
+)
+target_link_libraries(fdem_verification_tests PRIVATE fdem_dem)
+
+fdem_test_executable(fdem_validation_tests validation
+  validation/test_table2.cc
+)
+target_link_libraries(fdem_validation_tests PRIVATE fdem_dem)
+
+# The command line, end to end: bad input exits non-zero with a message naming the entry, and
+# writes nothing. Each case is one ctest entry driven by cli/expect.cmake.
+function(fdem_cli_test name label expect_rc regex)
+  add_test(NAME cli.${name}
+           COMMAND ${CMAKE_COMMAND}
+                   -DFDEM=$<TARGET_FILE:fdem> -DEXPECT_RC=${expect_rc} -DREGEX=${regex}
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/cli_work/${name}
+                   "-DARGS=${ARGN}"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
+  set_tests_properties(cli.${name} PROPERTIES LABELS ${label})
+endfunction()
+include(cli/cli_tests.cmake)
+
+# Layering: no deal.II header anywhere in dem/ (DESIGN.md: dem uses Eigen and the standard
+# library only) and no include of fem/ from dem/ or of dem/ from fem/.
+add_test(NAME layering.dem_has_no_deal_ii_headers
+         COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_layering.cmake)
+set_tests_properties(layering.dem_has_no_deal_ii_headers PROPERTIES LABELS unit)

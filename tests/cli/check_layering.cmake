@@ -1,0 +1,17 @@
+# The arrows of DESIGN.md: apps -> coupling -> {fem, dem} -> common. dem/ and common/ include no
+# deal.II header; fem/ and dem/ never include each other; nothing below apps/ includes apps/.
+function(forbid dir regex why)
+  file(GLOB_RECURSE files "${ROOT}/${dir}/*.h" "${ROOT}/${dir}/*.cc")
+  foreach(f ${files})
+    file(STRINGS "${f}" hits REGEX "${regex}")
+    if(hits)
+      message(SEND_ERROR "${f}: ${why}: ${hits}")
+    endif()
+  endforeach()
+endfunction()
+forbid(dem "#include +<deal\\.II/" "dem/ must not include deal.II")
+forbid(common "#include +<deal\\.II/" "common/ must not include deal.II")
+forbid(dem "#include +\"(fem|coupling|apps)/" "dem/ may include only common/ and dem/")
+forbid(fem "#include +\"(dem|coupling|apps)/" "fem/ may include only common/ and fem/")
+forbid(common "#include +\"(dem|fem|coupling|apps)/" "common/ includes only common/")
+forbid(coupling "#include +\"apps/" "coupling/ must not include apps/")

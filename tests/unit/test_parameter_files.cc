@@ -1,0 +1,121 @@
+#include "apps/input/parameter_file.h"
+#include "apps/input/scene_parameters.h"
+#include "common/errors.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <unistd.h>
+
+using namespace fdem;
+using namespace fdem::input;
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path source_dir = FDEM_SOURCE_DIR;
+const fs::path extren = source_dir / "apps/scenes/materials/extren500.prm";
+
+fs::path write_temp(const std::string& name, const std::string& text) {
+  const fs::path dir = fs::temp_directory_path() / ("fdem_prm_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const fs::path p = dir / name;
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+std::vector<ParameterOverride> sets(std::initializer_list<const char*> texts) {
+  std::vector<ParameterOverride> v;
+  for (auto t : texts)
+    v.push_back(ParameterOverride::parse(t));
+  return v;
+}
+} // namespace
+
+TEST(ParameterFiles, ReadsThePapersMaterial) {
+  const auto m = MaterialFile::read(extren, {}).material;
+  EXPECT_DOUBLE_EQ(m.elastic.E1, 17.46e9);
+  EXPECT_DOUBLE_EQ(m.elastic.E3, 5.52e9);
+  EXPECT_DOUBLE_EQ(m.elastic.G23, 2.93e9);
+  EXPECT_DOUBLE_EQ(m.elastic.nu12, 0.303);
+  EXPECT_DOUBLE_EQ(m.elastic.nu13, 0.0);
+}
+
+TEST(ParameterFiles, OverridesApplyAfterTheFile) {
+  const auto m =
+      MaterialFile::read(extren, sets({"Material/E1=23.13e9", "Material/name=x"})).material;
+  EXPECT_DOUBLE_EQ(m.elastic.E1, 23.13e9);
+  EXPECT_EQ(m.name, "x");
+}
+
+TEST(ParameterFiles, RefusesBadInputNamingEntryAndValue) {
+  const auto unknown =
+      write_temp("unknown.prm", "subsection Material\n  set Youngs modulus = 1\nend\n");
+  EXPECT_NE(error_of([&] { MaterialFile::read(unknown, {}); }).find("Youngs modulus"),
+            std::string::npos);
+
+  auto msg = error_of([&] { MaterialFile::read(extren, sets({"Material/nu12=1.5"})); });
+  EXPECT_NE(msg.find("nu12"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("1.5"), std::string::npos) << msg;
+
+  msg = error_of([&] { MaterialFile::read(extren, sets({"Material/E1=-3"})); });
+  EXPECT_NE(msg.find("E1"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("-3"), std::string::npos) << msg;
+
+  msg = error_of([&] { MaterialFile::read(extren, sets({"Material/E9=3"})); });
+  EXPECT_NE(msg.find("E9"), std::string::npos) << msg;
+
+  msg = error_of([&] { MaterialFile::read(source_dir / "nowhere.prm", {}); });
+  EXPECT_NE(msg.find("nowhere.prm' does not exist"), std::string::npos) << msg;
+
+  const auto bad_value = write_temp("bad_value.prm", "subsection Material\n  set E1 = soft\nend\n");
+  msg = error_of([&] { MaterialFile::read(bad_value, {}); });
+  EXPECT_NE(msg.find("soft"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("E1"), std::string::npos) << msg;
+
+  EXPECT_NE(error_of([] { ParameterOverride::parse("Material/E1"); }).find("expected"),
+            std::string::npos);
+  EXPECT_NE(error_of([] { ParameterOverride::parse("E1=3"); }).find("inside a section"),
+            std::string::npos);
+}
+
+TEST(ParameterFiles, MandatoryEntriesMustBeSet) {
+  const auto partial = write_temp("partial.prm", "subsection Material\n  set E2 = 5e9\n"
+                                                 "  set G12 = 2e9\n  set nu12 = 0.3\nend\n");
+  const auto msg = error_of([&] { MaterialFile::read(partial, {}); });
+  EXPECT_NE(msg.find("E1"), std::string::npos) << msg;
+}
+
+TEST(ParameterFiles, SceneIncludesMaterialRelativeToItself) {
+  const fs::path scene = source_dir / "tests/data/scene_minimal.prm";
+  const auto p = SceneParameters::read(scene, {});
+  EXPECT_EQ(p.scene.name, "minimal");
+  EXPECT_DOUBLE_EQ(p.material.elastic.E1, 17.46e9);
+  EXPECT_DOUBLE_EQ(p.ball_radius(), 0.0064 / 20.0);
+  const auto sections = top_level_subsections(scene);
+  EXPECT_NE(std::find(sections.begin(), sections.end(), "Scene"), sections.end());
+  EXPECT_NE(std::find(sections.begin(), sections.end(), "Material"), sections.end());
+  EXPECT_EQ(top_level_subsections(extren), std::vector<std::string>{"Material"});
+}
+
+TEST(ParameterFiles, TransverselyIsotropicShorthandDerivesTheRest) {
+  const auto m =
+      MaterialFile::read(extren,
+                         sets({"Material/symmetry=transversely isotropic", "Material/nu23=0.4"}))
+          .material.elastic;
+  EXPECT_DOUBLE_EQ(m.E3, m.E2);
+  EXPECT_DOUBLE_EQ(m.G13, m.G12);
+  EXPECT_DOUBLE_EQ(m.nu13, m.nu12);
+  EXPECT_DOUBLE_EQ(m.G23, 5.52e9 / 2.8);
+}
