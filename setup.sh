@@ -32,6 +32,7 @@ packages=(
   libgtest-dev libgmock-dev
   libbenchmark-dev
   gmsh
+  python3 python3-numpy python3-matplotlib   # the PNG plots of a run (apps/scripts/plot_run.py)
 )
 missing=()
 for p in "${packages[@]}"; do

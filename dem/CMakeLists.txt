@@ -3,7 +3,12 @@
 add_library(fdem_dem
   lattice.cc
   contact_stiffness.cc
+  parallel_bond.cc
+  plate_lattice.cc
+  stable_time_step.cc
+  bonded_particle_simulation.cc
 )
 target_include_directories(fdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fdem_dem PUBLIC fdem_common Threads::Threads)
+find_package(OpenMP REQUIRED)
+target_link_libraries(fdem_dem PUBLIC fdem_common Threads::Threads OpenMP::OpenMP_CXX)
 target_compile_options(fdem_dem PRIVATE ${FDEM_WARNINGS})

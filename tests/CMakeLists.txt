@@ -28,6 +28,7 @@ fdem_use_deal_ii(fdem_input_tests)
 
 fdem_test_executable(fdem_verification_tests verification
   verification/test_contact_stiffness_equations.cc
+  verification/test_parallel_bond.cc
 )
 target_link_libraries(fdem_verification_tests PRIVATE fdem_dem)
 
@@ -48,6 +49,9 @@ function(fdem_cli_test name label expect_rc regex)
   set_tests_properties(cli.${name} PROPERTIES LABELS ${label})
 endfunction()
 include(cli/cli_tests.cmake)
+
+# Particle snapshots (HDF5 + XDMF) and the result plots.
+include(snapshot_tests.cmake OPTIONAL)
 
 # Layering: no deal.II header anywhere in dem/ (DESIGN.md: dem uses Eigen and the standard
 # library only) and no include of fem/ from dem/ or of dem/ from fem/.

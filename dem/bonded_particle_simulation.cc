@@ -1,0 +1,370 @@
+#include "dem/bonded_particle_simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <omp.h>
+#include <sstream>
+#include <stdexcept>
+
+namespace fdem::dem {
+
+namespace {
+inline double sign(double v) {
+  return (v > 0.0) - (v < 0.0);
+}
+} // namespace
+
+BondedParticleSimulation::BondedParticleSimulation(Particles particles,
+                                                   Bonds bonds,
+                                                   std::vector<BondType> types,
+                                                   const SimulationSettings& settings)
+    : p_(std::move(particles))
+    , b_(std::move(bonds))
+    , types_(std::move(types))
+    , settings_(settings)
+    , bond_model_(settings.beta) {
+  if (settings_.contact)
+    contact_model_.emplace(*settings_.contact);
+  const std::size_t N = p_.size(), M = b_.size();
+  prescribed_.assign(N, 0);
+  group_of_.assign(N, -1);
+
+  // CSR of bonds per particle, in bond order: the gather sums in this fixed order.
+  bond_offsets_.assign(N + 1, 0);
+  for (std::size_t k = 0; k < M; ++k) {
+    ++bond_offsets_[b_.i[k] + 1];
+    ++bond_offsets_[b_.j[k] + 1];
+  }
+  for (std::size_t q = 0; q < N; ++q)
+    bond_offsets_[q + 1] += bond_offsets_[q];
+  bond_entries_.assign(bond_offsets_[N], 0);
+  std::vector<std::uint32_t> fill(bond_offsets_.begin(), bond_offsets_.end() - 1);
+  for (std::size_t k = 0; k < M; ++k) {
+    bond_entries_[fill[b_.i[k]]++] = static_cast<std::uint32_t>(2 * k);
+    bond_entries_[fill[b_.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
+  }
+  bond_out_.assign(9 * M, 0.0);
+  for (std::size_t k = 0; k < M; ++k)
+    if (b_.state[k] != BondState::intact)
+      ++n_broken_;
+  if (contact_model_)
+    rebuild_contact_candidates();
+}
+
+std::size_t BondedParticleSimulation::add_boundary_group(BoundaryGroup g) {
+  const std::size_t k = groups_.size();
+  for (auto q : g.particles) {
+    prescribed_[q] = g.dofs;
+    group_of_[q] = static_cast<std::int32_t>(k);
+  }
+  groups_.push_back(std::move(g));
+  return k;
+}
+
+void BondedParticleSimulation::step() {
+  compute_bond_forces();
+  gather_forces();
+  if (contact_model_)
+    compute_contact_forces();
+  integrate();
+  ++step_;
+}
+
+void BondedParticleSimulation::compute_bond_forces() {
+  const std::size_t M = b_.size();
+  const double dt = settings_.time_step;
+  const int T = std::max(1, settings_.threads);
+  std::vector<std::vector<BondBreak>> broken(T);
+  const double* x = p_.x.data();
+  const double* v = p_.v.data();
+  const double* w = p_.w.data();
+  const double* R = p_.radius.data();
+  double* out = bond_out_.data();
+#pragma omp parallel num_threads(T)
+  {
+    auto& mine = broken[omp_get_thread_num()];
+#pragma omp for schedule(static)
+    for (std::size_t k = 0; k < M; ++k) {
+      if (b_.state[k] != BondState::intact)
+        continue;
+      const std::uint32_t i = b_.i[k], j = b_.j[k];
+      Vec3 fs = Vec3::load(&b_.fs[3 * k]);
+      Vec3 mb = Vec3::load(&b_.mb[3 * k]);
+      double mt = b_.mt[k];
+      const BondUpdate u = bond_model_.update(
+          types_[b_.type[k]], b_.length0[k], Vec3::load(x + 3 * i), Vec3::load(x + 3 * j), R[i],
+          R[j], Vec3::load(v + 3 * i), Vec3::load(v + 3 * j), Vec3::load(w + 3 * i),
+          Vec3::load(w + 3 * j), dt, fs, mt, mb);
+      fs.store(&b_.fs[3 * k]);
+      mb.store(&b_.mb[3 * k]);
+      b_.mt[k] = mt;
+      u.force_i.store(out + 9 * k);
+      u.torque_i.store(out + 9 * k + 3);
+      u.torque_j.store(out + 9 * k + 6);
+      if (u.state != BondState::intact) {
+        b_.state[k] = u.state;
+        b_.break_step[k] = step_ + 1;
+        mine.push_back({k, step_ + 1, u.state});
+      }
+    }
+  }
+  new_breaks_.clear();
+  for (auto& list : broken) // threads own contiguous, increasing ranges: this is bond order
+    new_breaks_.insert(new_breaks_.end(), list.begin(), list.end());
+  n_broken_ += new_breaks_.size();
+  if (contact_model_ && !new_breaks_.empty()) {
+    // A broken pair may touch again: it becomes a contact candidate at once.
+    for (const auto& br : new_breaks_) {
+      contacts_i_.push_back(b_.i[br.bond]);
+      contacts_j_.push_back(b_.j[br.bond]);
+      for (int c = 0; c < 3; ++c)
+        contacts_fs_.push_back(0.0);
+    }
+  }
+}
+
+void BondedParticleSimulation::gather_forces() {
+  const std::size_t N = p_.size();
+  const int T = std::max(1, settings_.threads);
+  const double* out = bond_out_.data();
+#pragma omp parallel for schedule(static) num_threads(T)
+  for (std::size_t q = 0; q < N; ++q) {
+    Vec3 f, t;
+    for (std::uint32_t e = bond_offsets_[q]; e < bond_offsets_[q + 1]; ++e) {
+      const std::uint32_t entry = bond_entries_[e];
+      const double* o = out + 9 * (entry >> 1);
+      if (entry & 1u) {
+        f -= Vec3::load(o);
+        t += Vec3::load(o + 6);
+      } else {
+        f += Vec3::load(o);
+        t += Vec3::load(o + 3);
+      }
+    }
+    f.store(&p_.f[3 * q]);
+    t.store(&p_.t[3 * q]);
+  }
+}
+
+void BondedParticleSimulation::compute_contact_forces() {
+  const double dt = settings_.time_step;
+  n_touching_ = 0;
+  for (std::size_t c = 0; c < contacts_i_.size(); ++c) {
+    const std::uint32_t i = contacts_i_[c], j = contacts_j_[c];
+    Vec3 fs = Vec3::load(&contacts_fs_[3 * c]);
+    const ContactUpdate u =
+        contact_model_->update(Vec3::load(&p_.x[3 * i]), Vec3::load(&p_.x[3 * j]), p_.radius[i],
+                               p_.radius[j], Vec3::load(&p_.v[3 * i]), Vec3::load(&p_.v[3 * j]),
+                               Vec3::load(&p_.w[3 * i]), Vec3::load(&p_.w[3 * j]), dt, fs);
+    fs.store(&contacts_fs_[3 * c]);
+    if (!u.touching)
+      continue;
+    ++n_touching_;
+    u.force_i.add_to(&p_.f[3 * i]);
+    (-u.force_i).add_to(&p_.f[3 * j]);
+    u.torque_i.add_to(&p_.t[3 * i]);
+    u.torque_j.add_to(&p_.t[3 * j]);
+  }
+}
+
+void BondedParticleSimulation::integrate() {
+  const std::size_t N = p_.size();
+  const double dt = settings_.time_step;
+  const double alpha = settings_.local_damping;
+  const int T = std::max(1, settings_.threads);
+  if (settings_.track_energy) {
+    v_prev_ = p_.v;
+    w_prev_ = p_.w;
+  }
+  // Prescribed velocities per particle (zero angular velocity where rotation is prescribed).
+  std::vector<const BoundaryGroup*> group_ptr(groups_.size());
+  for (std::size_t g = 0; g < groups_.size(); ++g)
+    group_ptr[g] = &groups_[g];
+  bool finite = true;
+  double max_move2 = 0.0;
+  const bool track_moves = contact_model_.has_value();
+#pragma omp parallel for schedule(static) num_threads(T) reduction(&& : finite) \
+    reduction(max : max_move2)
+  for (std::size_t q = 0; q < N; ++q) {
+    const double inv_m = 1.0 / p_.mass[q], inv_I = 1.0 / p_.inertia[q];
+    const std::uint8_t mask = prescribed_[q];
+    for (int d = 0; d < 3; ++d) {
+      const std::size_t k = 3 * q + d;
+      double& vk = p_.v[k];
+      if (mask & (1u << d)) {
+        const Vec3& gv = group_ptr[group_of_[q]]->velocity;
+        vk = d == 0 ? gv.x : (d == 1 ? gv.y : gv.z);
+      } else {
+        const double F = p_.f[k];
+        vk += dt * (F - alpha * std::abs(F) * sign(vk)) * inv_m;
+      }
+      p_.x[k] += dt * vk;
+      double& wk = p_.w[k];
+      if (mask & prescribe_rotation) {
+        const Vec3& gw = group_ptr[group_of_[q]]->angular_velocity;
+        wk = d == 0 ? gw.x : (d == 1 ? gw.y : gw.z);
+      } else {
+        const double M = p_.t[k];
+        wk += dt * (M - alpha * std::abs(M) * sign(wk)) * inv_I;
+      }
+      finite = finite && std::isfinite(p_.x[k]) && std::isfinite(vk) && std::isfinite(wk);
+    }
+    if (track_moves) {
+      const double dx = p_.x[3 * q] - x_at_rebuild_[3 * q];
+      const double dy = p_.x[3 * q + 1] - x_at_rebuild_[3 * q + 1];
+      const double dz = p_.x[3 * q + 2] - x_at_rebuild_[3 * q + 2];
+      max_move2 = std::max(max_move2, dx * dx + dy * dy + dz * dz);
+    }
+  }
+  if (!finite) {
+    for (std::size_t q = 0; q < N; ++q)
+      for (int d = 0; d < 3; ++d)
+        if (!std::isfinite(p_.x[3 * q + d]) || !std::isfinite(p_.v[3 * q + d]) ||
+            !std::isfinite(p_.w[3 * q + d])) {
+          std::ostringstream msg;
+          msg << "non-finite state at step " << step_ + 1 << ": particle " << q << " at ("
+              << p_.x0[3 * q] << ", " << p_.x0[3 * q + 1] << ", " << p_.x0[3 * q + 2]
+              << ") m has position " << p_.x[3 * q + d] << ", velocity " << p_.v[3 * q + d]
+              << ", force " << p_.f[3 * q + d] << " (time step " << settings_.time_step << " s)";
+          throw std::runtime_error(msg.str());
+        }
+  }
+  if (track_moves && 4.0 * max_move2 > settings_.verlet_skin * settings_.verlet_skin)
+    rebuild_contact_candidates();
+}
+
+bool BondedParticleSimulation::bonded_intact(std::uint32_t a, std::uint32_t b) const {
+  for (std::uint32_t e = bond_offsets_[a]; e < bond_offsets_[a + 1]; ++e) {
+    const std::uint32_t k = bond_entries_[e] >> 1;
+    const std::uint32_t other = (bond_entries_[e] & 1u) ? b_.i[k] : b_.j[k];
+    if (other == b)
+      return b_.state[k] == BondState::intact;
+  }
+  return false;
+}
+
+void BondedParticleSimulation::rebuild_contact_candidates() {
+  const std::size_t N = p_.size();
+  x_at_rebuild_ = p_.x;
+  if (N == 0)
+    return;
+  double rmax = 0.0;
+  double lo[3] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
+                  std::numeric_limits<double>::max()};
+  double hi[3] = {-lo[0], -lo[1], -lo[2]};
+  for (std::size_t q = 0; q < N; ++q) {
+    rmax = std::max(rmax, p_.radius[q]);
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = std::min(lo[d], p_.x[3 * q + d]);
+      hi[d] = std::max(hi[d], p_.x[3 * q + d]);
+    }
+  }
+  const double h = 2.0 * rmax + settings_.verlet_skin;
+  long nc[3];
+  for (int d = 0; d < 3; ++d)
+    nc[d] = std::max(1L, static_cast<long>((hi[d] - lo[d]) / h) + 1);
+  const auto cell_of = [&](std::size_t q, int d) {
+    return std::min(nc[d] - 1, static_cast<long>((p_.x[3 * q + d] - lo[d]) / h));
+  };
+  const std::size_t n_cells = static_cast<std::size_t>(nc[0] * nc[1] * nc[2]);
+  std::vector<std::uint32_t> start(n_cells + 1, 0), order(N);
+  std::vector<std::size_t> cell(N);
+  for (std::size_t q = 0; q < N; ++q) {
+    cell[q] =
+        static_cast<std::size_t>((cell_of(q, 2) * nc[1] + cell_of(q, 1)) * nc[0] + cell_of(q, 0));
+    ++start[cell[q] + 1];
+  }
+  for (std::size_t c = 0; c < n_cells; ++c)
+    start[c + 1] += start[c];
+  std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+  for (std::size_t q = 0; q < N; ++q)
+    order[fill[cell[q]]++] = static_cast<std::uint32_t>(q);
+
+  // Old shear forces are carried over to pairs that stay candidates.
+  std::vector<std::uint32_t> old_i, old_j;
+  std::vector<double> old_fs;
+  std::swap(old_i, contacts_i_);
+  std::swap(old_j, contacts_j_);
+  std::swap(old_fs, contacts_fs_);
+  std::vector<std::pair<std::uint64_t, std::size_t>> old_keys;
+  for (std::size_t c = 0; c < old_i.size(); ++c)
+    old_keys.emplace_back(
+        (std::uint64_t(std::min(old_i[c], old_j[c])) << 32) | std::max(old_i[c], old_j[c]), c);
+  std::sort(old_keys.begin(), old_keys.end());
+
+  for (std::size_t q = 0; q < N; ++q) {
+    const long cx = cell_of(q, 0), cy = cell_of(q, 1), cz = cell_of(q, 2);
+    for (long dz = -1; dz <= 1; ++dz)
+      for (long dy = -1; dy <= 1; ++dy)
+        for (long dx = -1; dx <= 1; ++dx) {
+          const long x = cx + dx, y = cy + dy, z = cz + dz;
+          if (x < 0 || y < 0 || z < 0 || x >= nc[0] || y >= nc[1] || z >= nc[2])
+            continue;
+          const std::size_t c = static_cast<std::size_t>((z * nc[1] + y) * nc[0] + x);
+          for (std::uint32_t e = start[c]; e < start[c + 1]; ++e) {
+            const std::uint32_t r = order[e];
+            if (r <= q)
+              continue;
+            double dist2 = 0.0;
+            for (int d = 0; d < 3; ++d) {
+              const double delta = p_.x[3 * r + d] - p_.x[3 * q + d];
+              dist2 += delta * delta;
+            }
+            const double reach = p_.radius[q] + p_.radius[r] + settings_.verlet_skin;
+            if (dist2 > reach * reach || bonded_intact(static_cast<std::uint32_t>(q), r))
+              continue;
+            contacts_i_.push_back(static_cast<std::uint32_t>(q));
+            contacts_j_.push_back(r);
+            const std::uint64_t key = (std::uint64_t(q) << 32) | r;
+            const auto it = std::lower_bound(old_keys.begin(), old_keys.end(),
+                                             std::make_pair(key, std::size_t(0)));
+            for (int d = 0; d < 3; ++d)
+              contacts_fs_.push_back(
+                  it != old_keys.end() && it->first == key ? old_fs[3 * it->second + d] : 0.0);
+          }
+        }
+  }
+}
+
+Vec3 BondedParticleSimulation::internal_force_on(std::size_t group) const {
+  Vec3 sum;
+  for (auto q : groups_[group].particles)
+    sum += Vec3::load(&p_.f[3 * q]);
+  return sum;
+}
+
+double BondedParticleSimulation::kinetic_energy() const {
+  double e = 0.0;
+  const bool centred = settings_.track_energy && v_prev_.size() == p_.v.size();
+  for (std::size_t q = 0; q < p_.size(); ++q)
+    for (int d = 0; d < 3; ++d) {
+      const std::size_t k = 3 * q + d;
+      // v at the integer step: the mean of the half-step velocities on either side
+      const double v = centred ? 0.5 * (p_.v[k] + v_prev_[k]) : p_.v[k];
+      const double w = centred ? 0.5 * (p_.w[k] + w_prev_[k]) : p_.w[k];
+      e += 0.5 * (p_.mass[q] * v * v + p_.inertia[q] * w * w);
+    }
+  return e;
+}
+
+double BondedParticleSimulation::bond_strain_energy() const {
+  double e = 0.0;
+  for (std::size_t k = 0; k < b_.size(); ++k) {
+    if (b_.state[k] != BondState::intact)
+      continue;
+    const BondType& t = types_[b_.type[k]];
+    const std::uint32_t i = b_.i[k], j = b_.j[k];
+    const double L = (Vec3::load(&p_.x[3 * j]) - Vec3::load(&p_.x[3 * i])).norm();
+    const double fn = t.kn_area * (L - b_.length0[k]);
+    e += 0.5 * fn * fn / t.kn_area;
+    e += 0.5 * Vec3::load(&b_.fs[3 * k]).norm2() / t.ks_area;
+    if (t.ks_polar > 0.0)
+      e += 0.5 * b_.mt[k] * b_.mt[k] / t.ks_polar;
+    if (t.kn_inertia > 0.0)
+      e += 0.5 * Vec3::load(&b_.mb[3 * k]).norm2() / t.kn_inertia;
+  }
+  return e;
+}
+
+} // namespace fdem::dem

@@ -1,0 +1,135 @@
+#pragma once
+
+#include "dem/bonds.h"
+#include "dem/linear_contact.h"
+#include "dem/parallel_bond.h"
+#include "dem/particles.h"
+#include "dem/vec3.h"
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace fdem::dem {
+
+/// Degrees of freedom a boundary condition prescribes (bit mask).
+enum PrescribedDof : std::uint8_t {
+  prescribe_vx = 1,
+  prescribe_vy = 2,
+  prescribe_vz = 4,
+  prescribe_rotation = 8, ///< all three angular velocities
+  prescribe_translation = prescribe_vx | prescribe_vy | prescribe_vz,
+  prescribe_all = prescribe_translation | prescribe_rotation,
+};
+
+/// A set of particles moved with a prescribed velocity on some degrees of freedom (a grip, a
+/// support).
+struct BoundaryGroup {
+  std::vector<std::uint32_t> particles;
+  std::uint8_t dofs = 0;
+  Vec3 velocity;         ///< prescribed translational velocity (components not in `dofs` ignored)
+  Vec3 angular_velocity; ///< prescribed angular velocity, when `dofs` has prescribe_rotation
+};
+
+struct SimulationSettings {
+  double time_step = 0.0;     ///< s; must be below the stable step (checked by the caller)
+  double local_damping = 0.7; ///< PFC's alpha: F_d = -alpha |F| sign(v) per degree of freedom
+  double beta = 1.0;          ///< moment-contribution factor of the bond edge stresses
+  int threads = 1;
+  std::optional<LinearContactCoefficients> contact; ///< no contact law if empty
+  double verlet_skin = 0.0; ///< m; contact candidates within 2R + skin, rebuilt after skin/2 motion
+  bool track_energy = false; ///< keep the previous velocities so kinetic_energy() is centred
+};
+
+/// A bond that broke, and where.
+struct BondBreak {
+  std::size_t bond = 0;
+  std::uint64_t step = 0;
+  BondState mode = BondState::intact;
+};
+
+/// The bonded-particle model: particles, their parallel bonds (PFC's linear parallel bond) and the
+/// linear frictional contact of touching unbonded pairs, advanced by central differences
+/// (leapfrog: v at half steps) with local damping. Boundary groups prescribe velocities.
+///
+/// One step: bond and contact forces at x_n from the motion over the last step, then
+/// v_{n+1/2} = v_{n-1/2} + dt (F + F_damping) / m, prescribed velocities imposed, and
+/// x_{n+1} = x_n + dt v_{n+1/2}; the same for rotation.
+///
+/// Threads: bonds are evaluated in parallel into a per-bond buffer (force on i, torque on i, torque
+/// on j), then every particle sums its own bonds in a fixed order. No atomics, no reduction whose
+/// order depends on the thread count: 1 and 2 threads give bit-identical results.
+class BondedParticleSimulation {
+public:
+  BondedParticleSimulation(Particles particles,
+                           Bonds bonds,
+                           std::vector<BondType> types,
+                           const SimulationSettings& settings);
+
+  /// Adds a boundary group; returns its index (its velocity can be changed between steps).
+  std::size_t add_boundary_group(BoundaryGroup g);
+  BoundaryGroup& boundary_group(std::size_t k) { return groups_[k]; }
+
+  /// Advances one step. Throws std::runtime_error naming the step and the particle if a position,
+  /// velocity or force becomes non-finite.
+  void step();
+
+  /// Sum over a group's particles of the internal (bond + contact) force at the last step. The
+  /// reaction the boundary applies is its negative.
+  Vec3 internal_force_on(std::size_t group) const;
+
+  const Particles& particles() const { return p_; }
+  Particles& particles() { return p_; }
+  const Bonds& bonds() const { return b_; }
+  const std::vector<BondType>& bond_types() const { return types_; }
+  const SimulationSettings& settings() const { return settings_; }
+  std::uint64_t steps_done() const { return step_; }
+  double time() const { return step_ * settings_.time_step; }
+
+  /// Bonds broken in the last step, in bond order.
+  const std::vector<BondBreak>& new_breaks() const { return new_breaks_; }
+  std::size_t broken_bond_count() const { return n_broken_; }
+  std::size_t contact_count() const { return contacts_i_.size(); }
+  std::size_t touching_contact_count() const { return n_touching_; }
+
+  /// Kinetic energy with the mid-step velocities averaged to the current time level (call after
+  /// step(); uses the velocities before and after the last update).
+  double kinetic_energy() const;
+  /// Elastic energy stored in the intact bonds: normal, shear, twist and bending springs.
+  double bond_strain_energy() const;
+
+private:
+  void compute_bond_forces();
+  void gather_forces();
+  void compute_contact_forces();
+  void integrate();
+  void rebuild_contact_candidates();
+  bool bonded_intact(std::uint32_t a, std::uint32_t b) const;
+
+  Particles p_;
+  Bonds b_;
+  std::vector<BondType> types_;
+  SimulationSettings settings_;
+  ParallelBondModel bond_model_;
+  std::optional<LinearContactModel> contact_model_;
+  std::vector<BoundaryGroup> groups_;
+  std::vector<std::uint8_t> prescribed_; ///< per particle: mask
+  std::vector<std::int32_t> group_of_;   ///< per particle: group index or -1
+
+  // Per-particle list of its bonds (CSR), each entry bond index * 2 + (0: is i, 1: is j).
+  std::vector<std::uint32_t> bond_offsets_, bond_entries_;
+  std::vector<double> bond_out_; ///< 9 per bond: force on i, torque on i, torque on j
+
+  // Contact candidates (unbonded pairs within reach), sorted, with their shear force.
+  std::vector<std::uint32_t> contacts_i_, contacts_j_;
+  std::vector<double> contacts_fs_;
+  std::vector<double> x_at_rebuild_;
+  std::size_t n_touching_ = 0;
+
+  std::vector<double> v_prev_, w_prev_; ///< velocities before the last update (for energy)
+  std::vector<BondBreak> new_breaks_;
+  std::size_t n_broken_ = 0;
+  std::uint64_t step_ = 0;
+};
+
+} // namespace fdem::dem

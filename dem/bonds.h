@@ -1,0 +1,48 @@
+#pragma once
+
+#include "dem/lattice.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace fdem::dem {
+
+/// What happened to a bond.
+enum class BondState : std::uint8_t { intact = 0, broken_tension = 1, broken_shear = 2 };
+
+/// The parallel bonds as a structure of arrays, sorted by their first particle. Stiffness and
+/// strength are per bond *type* (class x interlaminar, a small table), the evolving force and
+/// moment per bond. Forces are those acting on particle i; particle j gets the opposite.
+struct Bonds {
+  std::vector<std::uint32_t> i, j;
+  std::vector<std::uint8_t> type; ///< index into the bond-type table
+  std::vector<std::uint8_t> cls;  ///< BondClass
+  std::vector<std::uint8_t> interlaminar;
+  std::vector<BondState> state;
+  std::vector<double> length0;           ///< reference centre distance (m)
+  std::vector<double> fs;                ///< shear force on i (3M), in the contact plane
+  std::vector<double> mt;                ///< twisting moment on i about n (M)
+  std::vector<double> mb;                ///< bending moment on i (3M), normal to n
+  std::vector<std::uint64_t> break_step; ///< step at which it broke (0 while intact)
+
+  std::size_t size() const { return i.size(); }
+
+  void add(std::uint32_t a, std::uint32_t b, std::uint8_t t, BondClass c, bool inter, double L0) {
+    i.push_back(a);
+    j.push_back(b);
+    type.push_back(t);
+    cls.push_back(static_cast<std::uint8_t>(c));
+    interlaminar.push_back(inter ? 1 : 0);
+    state.push_back(BondState::intact);
+    length0.push_back(L0);
+    for (int k = 0; k < 3; ++k) {
+      fs.push_back(0.0);
+      mb.push_back(0.0);
+    }
+    mt.push_back(0.0);
+    break_step.push_back(0);
+  }
+};
+
+} // namespace fdem::dem

@@ -1,0 +1,80 @@
+#pragma once
+
+#include "dem/vec3.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fdem::dem {
+
+/// Coefficients of the linear frictional contact (PFC's linear model without dashpots).
+struct LinearContactCoefficients {
+  double kn = 0.0;       ///< normal stiffness, N/m
+  double ks = 0.0;       ///< shear stiffness, N/m
+  double friction = 0.5; ///< Coulomb coefficient mu
+};
+
+struct ContactUpdate {
+  Vec3 force_i, torque_i, torque_j;
+  bool touching = false;
+  bool sliding = false;
+};
+
+/// Linear frictional contact between two unbonded balls: no tension, normal force kn times the
+/// overlap, incremental shear force ks times the tangential relative displacement at the contact
+/// point, capped at mu Fn (sliding). `fs` (force on i) is the contact's state and is reset when
+/// the balls separate.
+class LinearContactModel {
+public:
+  explicit LinearContactModel(const LinearContactCoefficients& c)
+      : c_(c) {}
+  const LinearContactCoefficients& coefficients() const { return c_; }
+
+  ContactUpdate update(const Vec3& xi,
+                       const Vec3& xj,
+                       double Ri,
+                       double Rj,
+                       const Vec3& vi,
+                       const Vec3& vj,
+                       const Vec3& wi,
+                       const Vec3& wj,
+                       double dt,
+                       Vec3& fs) const {
+    ContactUpdate u;
+    const Vec3 d = xj - xi;
+    const double L = d.norm();
+    const double overlap = Ri + Rj - L;
+    if (overlap <= 0.0 || L <= 0.0) {
+      fs = Vec3{};
+      return u;
+    }
+    u.touching = true;
+    const Vec3 n = d * (1.0 / L);
+    const Vec3 ri = n * (Ri - 0.5 * overlap);
+    const Vec3 rj = ri - d;
+    const Vec3 vc = (vj + wj.cross(rj)) - (vi + wi.cross(ri));
+    const Vec3 dus = (vc - n * vc.dot(n)) * dt;
+    const double fs_old = fs.norm();
+    fs -= n * fs.dot(n);
+    const double fs_proj = fs.norm();
+    if (fs_proj > 0.0)
+      fs = fs * (fs_old / fs_proj);
+    fs += dus * c_.ks;
+    const double fn = c_.kn * overlap; // compressive
+    const double limit = c_.friction * fn;
+    const double fs_mag = fs.norm();
+    if (fs_mag > limit) {
+      fs = fs * (limit / fs_mag);
+      u.sliding = true;
+    }
+    u.force_i = fs - n * fn;
+    u.torque_i = ri.cross(u.force_i);
+    u.torque_j = rj.cross(-u.force_i);
+    return u;
+  }
+
+private:
+  LinearContactCoefficients c_;
+};
+
+} // namespace fdem::dem

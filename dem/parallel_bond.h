@@ -1,0 +1,155 @@
+#pragma once
+
+#include "dem/bonds.h"
+#include "dem/vec3.h"
+
+#include <cmath>
+#include <vector>
+
+namespace fdem::dem {
+
+/// Strength of one bond class (PFC's pb_ten, pb_coh, pb_fa).
+struct BondStrength {
+  double tensile_strength = 0.0; ///< sigma_c, Pa
+  double cohesion = 0.0;         ///< c, Pa
+  double friction_angle = 0.0;   ///< phi, rad
+};
+
+/// Everything a bond of one type needs, derived once: stiffness (per-area kn, ks times the
+/// section), section properties and strength.
+struct BondType {
+  double kn_area = 0.0;     ///< kn A, N/m
+  double ks_area = 0.0;     ///< ks A, N/m
+  double kn_inertia = 0.0;  ///< kn I, N m / rad (bending)
+  double ks_polar = 0.0;    ///< ks J, N m / rad (twist)
+  double area = 0.0;        ///< A = pi Rb^2
+  double inertia = 0.0;     ///< I = pi Rb^4 / 4
+  double polar = 0.0;       ///< J = 2 I
+  double bond_radius = 0.0; ///< Rb
+  double tensile_strength = 0.0;
+  double cohesion = 0.0;
+  double tan_friction = 0.0;
+
+  /// kn, ks per unit area (Pa/m), bond radius Rb (m), strength.
+  static BondType make(double kn_per_area, double ks_per_area, double Rb, const BondStrength& s);
+};
+
+/// The outcome of one bond update.
+struct BondUpdate {
+  Vec3 force_i;                        ///< on particle i (j gets -force_i)
+  Vec3 torque_i;                       ///< on particle i, about its centre
+  Vec3 torque_j;                       ///< on particle j, about its centre
+  double normal_stress = 0.0;          ///< sigma = Fn/A + beta |Mb| Rb / I (tension positive)
+  double shear_stress = 0.0;           ///< tau = |Fs|/A + beta |Mt| Rb / J
+  double shear_strength = 0.0;         ///< c - min(Fn/A, sigma_c) tan(phi)
+  BondState state = BondState::intact; ///< broken_* if it broke in this update
+};
+
+/// PFC 5's linear parallel bond (Potyondy and Cundall 2004; PFC 5 manual, "Linear Parallel Bond
+/// Model"), one model for all bonds:
+///  - normal force from the change of centre distance, Fn = kn A (L - L0), tension positive (the
+///    total form of PFC's increment dFn = kn A d(delta_n): identical for a linear law, without
+///    drift);
+///  - shear force, twisting and bending moments incremental, from the relative motion at the
+///    contact point; the old shear force and bending moment are first rotated into the new
+///    contact plane (projected, magnitude kept);
+///  - edge stresses sigma = Fn/A + beta |Mb| Rb / I, tau = |Fs|/A + beta |Mt| Rb / J;
+///  - breaks in tension when sigma >= sigma_c, else in shear when tau >= c - sigma_n tan(phi) with
+///    sigma_n = Fn/A capped at sigma_c (so the Mohr-Coulomb line is cut off where tension failure
+///    takes over, as PFC does); a broken bond carries nothing from that update on.
+class ParallelBondModel {
+public:
+  /// `beta`: moment-contribution factor in [0, 1].
+  explicit ParallelBondModel(double beta)
+      : beta_(beta) {}
+  double beta() const { return beta_; }
+
+  /// Updates one bond over the step dt. Positions are at the end of the step; velocities are
+  /// those that moved the particles over it. `fs`, `mt`, `mb` are the bond's state, updated in
+  /// place.
+  BondUpdate update(const BondType& t,
+                    double length0,
+                    const Vec3& xi,
+                    const Vec3& xj,
+                    double Ri,
+                    double Rj,
+                    const Vec3& vi,
+                    const Vec3& vj,
+                    const Vec3& wi,
+                    const Vec3& wj,
+                    double dt,
+                    Vec3& fs,
+                    double& mt,
+                    Vec3& mb) const;
+
+private:
+  double beta_;
+};
+
+inline BondUpdate ParallelBondModel::update(const BondType& t,
+                                            double length0,
+                                            const Vec3& xi,
+                                            const Vec3& xj,
+                                            double Ri,
+                                            double Rj,
+                                            const Vec3& vi,
+                                            const Vec3& vj,
+                                            const Vec3& wi,
+                                            const Vec3& wj,
+                                            double dt,
+                                            Vec3& fs,
+                                            double& mt,
+                                            Vec3& mb) const {
+  const Vec3 d = xj - xi;
+  const double L = d.norm();
+  const Vec3 n = d * (1.0 / L);
+  // Contact point in the middle of the gap: x_c = x_i + a n.
+  const double a = 0.5 * (L + Ri - Rj);
+  const Vec3 ri = n * a;       // x_c - x_i
+  const Vec3 rj = n * (a - L); // x_c - x_j
+  const Vec3 vc = (vj + wj.cross(rj)) - (vi + wi.cross(ri));
+  const Vec3 dus = (vc - n * vc.dot(n)) * dt; // shear displacement increment of j relative to i
+
+  // Rotate the shear force into the new contact plane, keeping its magnitude.
+  const double fs_old = fs.norm();
+  fs -= n * fs.dot(n);
+  const double fs_proj = fs.norm();
+  if (fs_proj > 0.0)
+    fs = fs * (fs_old / fs_proj);
+  fs += dus * t.ks_area;
+
+  const Vec3 dtheta = (wj - wi) * dt;
+  const double dtheta_t = dtheta.dot(n);
+  mt += t.ks_polar * dtheta_t;
+  const double mb_old = mb.norm();
+  mb -= n * mb.dot(n);
+  const double mb_proj = mb.norm();
+  if (mb_proj > 0.0)
+    mb = mb * (mb_old / mb_proj);
+  mb += (dtheta - n * dtheta_t) * t.kn_inertia;
+
+  const double fn = t.kn_area * (L - length0);
+  BondUpdate u;
+  const double sigma_n = fn / t.area;
+  u.normal_stress = sigma_n + beta_ * mb.norm() * t.bond_radius / t.inertia;
+  u.shear_stress = fs.norm() / t.area + beta_ * std::abs(mt) * t.bond_radius / t.polar;
+  u.shear_strength = t.cohesion - std::min(sigma_n, t.tensile_strength) * t.tan_friction;
+  if (u.normal_stress >= t.tensile_strength) {
+    u.state = BondState::broken_tension;
+  } else if (u.shear_stress >= u.shear_strength) {
+    u.state = BondState::broken_shear;
+  }
+  if (u.state != BondState::intact) {
+    fs = Vec3{};
+    mt = 0.0;
+    mb = Vec3{};
+    return u; // no force from this update on
+  }
+  const Vec3 m = n * mt + mb;
+  u.force_i = n * fn + fs;
+  u.torque_i = ri.cross(u.force_i) + m;
+  u.torque_j = rj.cross(-u.force_i) - m;
+  return u;
+}
+
+} // namespace fdem::dem

@@ -1,0 +1,128 @@
+#include "dem/stable_time_step.h"
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+
+namespace fdem::dem {
+
+namespace {
+
+using Vec12 = Eigen::Matrix<double, 12, 1>;
+using Mat12 = Eigen::Matrix<double, 12, 12>;
+
+Eigen::Vector3d e3(const double* p) {
+  return {p[0], p[1], p[2]};
+}
+
+// Orthonormal pair perpendicular to n.
+void tangents(const Eigen::Vector3d& n, Eigen::Vector3d& t1, Eigen::Vector3d& t2) {
+  const Eigen::Vector3d helper =
+      std::abs(n.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  t1 = n.cross(helper).normalized();
+  t2 = n.cross(t1);
+}
+
+} // namespace
+
+StableTimeStep compute_stable_time_step(const Particles& p,
+                                        const Bonds& b,
+                                        const std::vector<BondType>& types,
+                                        double contact_kn,
+                                        double contact_ks) {
+  const std::size_t N = p.size();
+  std::vector<double> row(6 * N, 0.0); // Gershgorin row sums, dofs (ux uy uz wx wy wz) per ball
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    const std::uint32_t i = b.i[k], j = b.j[k];
+    const BondType& t = types[b.type[k]];
+    const Eigen::Vector3d xi = e3(&p.x[3 * i]), xj = e3(&p.x[3 * j]);
+    const Eigen::Vector3d d = xj - xi;
+    const double L = d.norm();
+    const Eigen::Vector3d n = d / L;
+    const double a = 0.5 * (L + p.radius[i] - p.radius[j]);
+    const Eigen::Vector3d ri = a * n, rj = (a - L) * n;
+    Eigen::Vector3d t1, t2;
+    tangents(n, t1, t2);
+    const double kn = std::max(t.kn_area, contact_kn);
+    const double ks = std::max(t.ks_area, contact_ks);
+    Mat12 K = Mat12::Zero();
+    const auto add_mode = [&](double stiffness, const Vec12& mode) {
+      K += stiffness * mode * mode.transpose();
+    };
+    Vec12 v;
+    // normal spring: delta = n . (u_j - u_i)
+    v.setZero();
+    v.segment<3>(0) = -n;
+    v.segment<3>(3) = n;
+    add_mode(kn, v);
+    // shear springs at the contact point: delta = t . (u_j + th_j x r_j - u_i - th_i x r_i)
+    for (const Eigen::Vector3d& tt : {t1, t2}) {
+      v.setZero();
+      v.segment<3>(0) = -tt;
+      v.segment<3>(3) = tt;
+      v.segment<3>(6) = -ri.cross(tt);
+      v.segment<3>(9) = rj.cross(tt);
+      add_mode(ks, v);
+    }
+    // twist and bending: relative rotation
+    v.setZero();
+    v.segment<3>(6) = -n;
+    v.segment<3>(9) = n;
+    add_mode(t.ks_polar, v);
+    for (const Eigen::Vector3d& tt : {t1, t2}) {
+      v.setZero();
+      v.segment<3>(6) = -tt;
+      v.segment<3>(9) = tt;
+      add_mode(t.kn_inertia, v);
+    }
+    const std::size_t dof[12] = {6 * i,     6 * i + 1, 6 * i + 2, 6 * j,     6 * j + 1, 6 * j + 2,
+                                 6 * i + 3, 6 * i + 4, 6 * i + 5, 6 * j + 3, 6 * j + 4, 6 * j + 5};
+    for (int r = 0; r < 12; ++r)
+      row[dof[r]] += K.row(r).cwiseAbs().sum();
+  }
+  StableTimeStep s;
+  s.translational_stiffness.assign(N, 0.0);
+  s.rotational_stiffness.assign(N, 0.0);
+  double lambda_max = 0.0;
+  for (std::size_t q = 0; q < N; ++q) {
+    const double kt = std::max({row[6 * q], row[6 * q + 1], row[6 * q + 2]});
+    const double kr = std::max({row[6 * q + 3], row[6 * q + 4], row[6 * q + 5]});
+    s.translational_stiffness[q] = kt;
+    s.rotational_stiffness[q] = kr;
+    const double lt = kt / p.mass[q], lr = kr / p.inertia[q];
+    if (lt > lambda_max) {
+      lambda_max = lt;
+      s.limiting_particle = q;
+      s.limited_by_rotation = false;
+    }
+    if (lr > lambda_max) {
+      lambda_max = lr;
+      s.limiting_particle = q;
+      s.limited_by_rotation = true;
+    }
+  }
+  s.critical = lambda_max > 0.0 ? 2.0 / std::sqrt(lambda_max) : 1e30;
+  return s;
+}
+
+std::size_t
+apply_density_scaling(Particles& p, const StableTimeStep& s, double dt_target, double safety) {
+  // Need lambda_q = k / m <= (2 safety / dt_target)^2 for both kinds of degree of freedom.
+  const double lambda_allowed = std::pow(2.0 * safety / dt_target, 2);
+  std::size_t scaled = 0;
+  for (std::size_t q = 0; q < p.size(); ++q) {
+    const double factor =
+        std::max({1.0, s.translational_stiffness[q] / (lambda_allowed * p.mass[q]),
+                  s.rotational_stiffness[q] / (lambda_allowed * p.inertia[q])});
+    if (factor > 1.0) {
+      p.mass[q] *= factor;
+      p.inertia[q] *= factor;
+      ++scaled;
+    }
+  }
+  return scaled;
+}
+
+} // namespace fdem::dem
