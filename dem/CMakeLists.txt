@@ -7,6 +7,7 @@ add_library(fdem_dem
   plate_lattice.cc
   stable_time_step.cc
   bonded_particle_simulation.cc
+  virtual_material_test.cc
 )
 target_include_directories(fdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(OpenMP REQUIRED)

@@ -86,6 +86,9 @@ public:
   std::uint64_t steps_done() const { return step_; }
   double time() const { return step_ * settings_.time_step; }
 
+  /// Force of bond k on its particle i at the last step (zero once broken).
+  Vec3 bond_force_on_i(std::size_t k) const { return Vec3::load(&bond_out_[9 * k]); }
+
   /// Bonds broken in the last step, in bond order.
   const std::vector<BondBreak>& new_breaks() const { return new_breaks_; }
   std::size_t broken_bond_count() const { return n_broken_; }

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace fdem::dem {
 
@@ -79,50 +80,61 @@ StableTimeStep compute_stable_time_step(const Particles& p,
     }
     const std::size_t dof[12] = {6 * i,     6 * i + 1, 6 * i + 2, 6 * j,     6 * j + 1, 6 * j + 2,
                                  6 * i + 3, 6 * i + 4, 6 * i + 5, 6 * j + 3, 6 * j + 4, 6 * j + 5};
-    for (int r = 0; r < 12; ++r)
-      row[dof[r]] += K.row(r).cwiseAbs().sum();
+    double sqrt_m[12];
+    for (int r = 0; r < 12; ++r) {
+      const std::size_t ball = dof[r] / 6;
+      sqrt_m[r] = std::sqrt(dof[r] % 6 < 3 ? p.mass[ball] : p.inertia[ball]);
+    }
+    for (int r = 0; r < 12; ++r) {
+      double sum = 0.0;
+      for (int c = 0; c < 12; ++c)
+        sum += std::abs(K(r, c)) / sqrt_m[c];
+      row[dof[r]] += sum / sqrt_m[r];
+    }
   }
   StableTimeStep s;
-  s.translational_stiffness.assign(N, 0.0);
-  s.rotational_stiffness.assign(N, 0.0);
+  s.bound.assign(N, 0.0);
   double lambda_max = 0.0;
   for (std::size_t q = 0; q < N; ++q) {
-    const double kt = std::max({row[6 * q], row[6 * q + 1], row[6 * q + 2]});
-    const double kr = std::max({row[6 * q + 3], row[6 * q + 4], row[6 * q + 5]});
-    s.translational_stiffness[q] = kt;
-    s.rotational_stiffness[q] = kr;
-    const double lt = kt / p.mass[q], lr = kr / p.inertia[q];
-    if (lt > lambda_max) {
-      lambda_max = lt;
-      s.limiting_particle = q;
-      s.limited_by_rotation = false;
-    }
-    if (lr > lambda_max) {
-      lambda_max = lr;
-      s.limiting_particle = q;
-      s.limited_by_rotation = true;
+    for (int d = 0; d < 6; ++d) {
+      const double l = row[6 * q + d];
+      s.bound[q] = std::max(s.bound[q], l);
+      if (l > lambda_max) {
+        lambda_max = l;
+        s.limiting_particle = q;
+        s.limited_by_rotation = d >= 3;
+      }
     }
   }
   s.critical = lambda_max > 0.0 ? 2.0 / std::sqrt(lambda_max) : 1e30;
   return s;
 }
 
-std::size_t
-apply_density_scaling(Particles& p, const StableTimeStep& s, double dt_target, double safety) {
-  // Need lambda_q = k / m <= (2 safety / dt_target)^2 for both kinds of degree of freedom.
-  const double lambda_allowed = std::pow(2.0 * safety / dt_target, 2);
-  std::size_t scaled = 0;
-  for (std::size_t q = 0; q < p.size(); ++q) {
-    const double factor =
-        std::max({1.0, s.translational_stiffness[q] / (lambda_allowed * p.mass[q]),
-                  s.rotational_stiffness[q] / (lambda_allowed * p.inertia[q])});
-    if (factor > 1.0) {
-      p.mass[q] *= factor;
-      p.inertia[q] *= factor;
-      ++scaled;
-    }
+std::size_t apply_density_scaling(Particles& p,
+                                  const Bonds& b,
+                                  const std::vector<BondType>& types,
+                                  double contact_kn,
+                                  double contact_ks,
+                                  double dt_target,
+                                  double safety) {
+  // Need bound_q <= (2 safety / dt_target)^2 for every ball. Scaling a ball's mass by f divides
+  // its own terms by f and its neighbours' cross terms by sqrt(f): a few passes settle it.
+  const double allowed = std::pow(2.0 * safety / dt_target, 2);
+  std::vector<bool> touched(p.size(), false);
+  for (int pass = 0; pass < 30; ++pass) {
+    const StableTimeStep s = compute_stable_time_step(p, b, types, contact_kn, contact_ks);
+    bool any = false;
+    for (std::size_t q = 0; q < p.size(); ++q)
+      if (s.bound[q] > allowed) {
+        const double f = 1.0001 * s.bound[q] / allowed;
+        p.mass[q] *= f;
+        p.inertia[q] *= f;
+        touched[q] = any = true;
+      }
+    if (!any)
+      return static_cast<std::size_t>(std::count(touched.begin(), touched.end(), true));
   }
-  return scaled;
+  throw std::runtime_error("density scaling did not reach the target time step in 30 passes");
 }
 
 } // namespace fdem::dem

@@ -29,6 +29,7 @@ fdem_use_deal_ii(fdem_input_tests)
 fdem_test_executable(fdem_verification_tests verification
   verification/test_contact_stiffness_equations.cc
   verification/test_parallel_bond.cc
+  verification/test_lattice_elastic_constants.cc
 )
 target_link_libraries(fdem_verification_tests PRIVATE fdem_dem)
 

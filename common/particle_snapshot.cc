@@ -1,0 +1,426 @@
+#include "common/particle_snapshot.h"
+
+#include "common/results_writer.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fcntl.h>
+#include <hdf5.h>
+#include <iomanip>
+#include <locale>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+#include <unistd.h>
+#include <utility>
+
+namespace fdem {
+
+namespace fs = std::filesystem;
+
+void check_consistent(const ParticleSnapshot& s) {
+  const auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
+  const std::size_t n = s.radii.size();
+  const std::size_t m = s.bond_state.size();
+  const auto expect = [&](const char* name, std::size_t got, std::size_t want, const char* rule) {
+    if (got != want)
+      fail(std::string("particle snapshot: ") + name + " has " + std::to_string(got) +
+           " entries, expected " + std::to_string(want) + " (" + rule + ", N = " +
+           std::to_string(n) + " from radii, M = " + std::to_string(m) + " from bond_state)");
+  };
+  expect("positions", s.positions.size(), 3 * n, "3N");
+  expect("displacements", s.displacements.size(), 3 * n, "3N");
+  expect("bond_particles", s.bond_particles.size(), 2 * m, "2M");
+  expect("bond_class", s.bond_class.size(), m, "M");
+  expect("bond_interlaminar", s.bond_interlaminar.size(), m, "M");
+  if (n > std::size_t(UINT32_MAX))
+    fail("particle snapshot: " + std::to_string(n) + " particles do not fit 32-bit bond indices");
+  if (!std::isfinite(s.time_s))
+    fail("particle snapshot: time_s is not finite");
+
+  const auto bad_code = [&](const char* name, std::size_t b, unsigned value, unsigned max) {
+    fail(std::string("particle snapshot: ") + name + "[" + std::to_string(b) +
+         "] = " + std::to_string(value) + ", expected 0.." + std::to_string(max));
+  };
+  for (std::size_t b = 0; b < m; ++b) {
+    for (int end = 0; end < 2; ++end) {
+      const std::uint32_t p = s.bond_particles[2 * b + end];
+      if (p >= n)
+        fail("particle snapshot: bond_particles[" + std::to_string(2 * b + end) +
+             "] = " + std::to_string(p) + " (bond " + std::to_string(b) +
+             ") names no particle, N = " + std::to_string(n));
+    }
+    if (s.bond_state[b] > 2)
+      bad_code("bond_state", b, s.bond_state[b], 2);
+    if (s.bond_class[b] > 5)
+      bad_code("bond_class", b, s.bond_class[b], 5);
+    if (s.bond_interlaminar[b] > 1)
+      bad_code("bond_interlaminar", b, s.bond_interlaminar[b], 1);
+  }
+}
+
+namespace {
+
+// --- HDF5 plumbing ----------------------------------------------------------------------------
+
+// HDF5 prints its whole error stack to stderr by default. We report the failure ourselves, in an
+// exception that names the file, the call and HDF5's innermost reason, so the printing is off while
+// we work and the caller's setting (deal.II shares the library) is restored afterwards.
+class QuietHdf5Errors {
+public:
+  QuietHdf5Errors() {
+    H5Eget_auto2(H5E_DEFAULT, &func_, &data_);
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
+  ~QuietHdf5Errors() { H5Eset_auto2(H5E_DEFAULT, func_, data_); }
+  QuietHdf5Errors(const QuietHdf5Errors&) = delete;
+  QuietHdf5Errors& operator=(const QuietHdf5Errors&) = delete;
+
+private:
+  H5E_auto2_t func_ = nullptr;
+  void* data_ = nullptr;
+};
+
+// The deepest entry of the current error stack: where the failure started, usually the one that
+// says "No such file or directory" or "disk full".
+std::string innermost_hdf5_error() {
+  std::string message;
+  H5Ewalk2(
+      H5E_DEFAULT, H5E_WALK_UPWARD,
+      [](unsigned n, const H5E_error2_t* e, void* out) -> herr_t {
+        if (n == 0 && e->desc != nullptr)
+          *static_cast<std::string*>(out) = e->desc;
+        return 0;
+      },
+      &message);
+  H5Eclear2(H5E_DEFAULT);
+  return message.empty() ? "no detail from HDF5" : message;
+}
+
+// One HDF5 file being written: names it in every error.
+class Hdf5Writer {
+public:
+  explicit Hdf5Writer(fs::path path)
+      : path_(std::move(path)) {}
+
+  [[noreturn]] void fail(const std::string& call) const {
+    throw std::runtime_error("HDF5 " + call + " failed for '" + path_.string() +
+                             "': " + innermost_hdf5_error());
+  }
+  hid_t check(hid_t id, const std::string& call) const {
+    if (id < 0)
+      fail(call);
+    return id;
+  }
+  void check_status(herr_t status, const std::string& call) const {
+    if (status < 0)
+      fail(call);
+  }
+  const fs::path& path() const { return path_; }
+
+private:
+  fs::path path_;
+};
+
+// An HDF5 identifier that is closed when it goes out of scope.
+class Hid {
+public:
+  Hid(hid_t id, herr_t (*closer)(hid_t))
+      : id_(id)
+      , close_(closer) {}
+  ~Hid() {
+    if (id_ >= 0)
+      close_(id_);
+  }
+  Hid(const Hid&) = delete;
+  Hid& operator=(const Hid&) = delete;
+  hid_t get() const { return id_; }
+  /// Closes now, so that a failure (a file that cannot be flushed) is reported, not swallowed.
+  void close(const Hdf5Writer& w, const char* call) {
+    const hid_t id = std::exchange(id_, -1);
+    w.check_status(close_(id), call);
+  }
+
+private:
+  hid_t id_;
+  herr_t (*close_)(hid_t);
+};
+
+void write_string_attribute(const Hdf5Writer& w,
+                            hid_t object,
+                            const char* name,
+                            const std::string& value) {
+  Hid type(w.check(H5Tcopy(H5T_C_S1), "H5Tcopy"), H5Tclose);
+  w.check_status(H5Tset_size(type.get(), value.size() + 1), "H5Tset_size");
+  w.check_status(H5Tset_strpad(type.get(), H5T_STR_NULLTERM), "H5Tset_strpad");
+  Hid space(w.check(H5Screate(H5S_SCALAR), "H5Screate"), H5Sclose);
+  const std::string call = std::string("H5Acreate2(") + name + ")";
+  Hid attr(
+      w.check(H5Acreate2(object, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), call),
+      H5Aclose);
+  w.check_status(H5Awrite(attr.get(), type.get(), value.c_str()), call);
+}
+
+template <typename T>
+void write_scalar_attribute(
+    const Hdf5Writer& w, hid_t object, const char* name, hid_t file_type, hid_t mem_type, T value) {
+  Hid space(w.check(H5Screate(H5S_SCALAR), "H5Screate"), H5Sclose);
+  const std::string call = std::string("H5Acreate2(") + name + ")";
+  Hid attr(
+      w.check(H5Acreate2(object, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT), call),
+      H5Aclose);
+  w.check_status(H5Awrite(attr.get(), mem_type, &value), std::string("H5Awrite(") + name + ")");
+}
+
+// A contiguous dataset of `rows` x `columns` (columns == 0: one dimension), written whole.
+template <typename T>
+void write_dataset(const Hdf5Writer& w,
+                   hid_t file,
+                   const char* name,
+                   const std::vector<T>& data,
+                   std::size_t rows,
+                   std::size_t columns,
+                   hid_t file_type,
+                   hid_t mem_type,
+                   const std::string& description) {
+  const hsize_t dims[2] = {hsize_t(rows), hsize_t(columns)};
+  Hid space(w.check(H5Screate_simple(columns == 0 ? 1 : 2, dims, nullptr), "H5Screate_simple"),
+            H5Sclose);
+  const std::string where = std::string("(") + name + ")";
+  Hid set(
+      w.check(H5Dcreate2(file, name, file_type, space.get(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+              "H5Dcreate2" + where),
+      H5Dclose);
+  if (!data.empty()) // an empty vector may have no buffer; there is nothing to write then
+    w.check_status(H5Dwrite(set.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()),
+                   "H5Dwrite" + where);
+  write_string_attribute(w, set.get(), "description", description);
+}
+
+// Flushes a closed file's data to the disk, so that the rename that follows publishes a complete
+// file even across a power cut (the same guarantee write_file_atomically gives the index).
+void sync_to_disk(const fs::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0 || ::fsync(fd) != 0) {
+    const std::string reason = std::strerror(errno);
+    if (fd >= 0)
+      ::close(fd);
+    throw std::runtime_error("cannot flush '" + path.string() + "' to disk: " + reason);
+  }
+  ::close(fd);
+}
+
+void write_snapshot_file(const fs::path& path, const ParticleSnapshot& s) {
+  const std::size_t n = s.radii.size();
+  const std::size_t m = s.bond_state.size();
+  const Hdf5Writer w(path);
+  const QuietHdf5Errors quiet;
+
+  Hid fapl(w.check(H5Pcreate(H5P_FILE_ACCESS), "H5Pcreate(H5P_FILE_ACCESS)"), H5Pclose);
+#if H5_VERSION_GE(1, 10, 7)
+  // Each file is written once by this process and never opened twice: a lock is of no use, and
+  // file systems without flock (some network mounts) would make H5Fcreate fail.
+  w.check_status(H5Pset_file_locking(fapl.get(), false, true), "H5Pset_file_locking");
+#endif
+  Hid file(w.check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), "H5Fcreate"),
+           H5Fclose);
+
+  write_scalar_attribute(w, file.get(), "time_s", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, s.time_s);
+  write_scalar_attribute(w, file.get(), "step", H5T_STD_U64LE, H5T_NATIVE_UINT64, s.step);
+
+  write_dataset(w, file.get(), "positions", s.positions, n, 3, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                "current particle centres, N x 3, m");
+  write_dataset(w, file.get(), "displacements", s.displacements, n, 3, H5T_IEEE_F64LE,
+                H5T_NATIVE_DOUBLE, "current minus reference particle centres, N x 3, m");
+  write_dataset(w, file.get(), "radius", s.radii, n, 0, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                "particle radius, N, m");
+  // 0..N-1: the connectivity of the Polyvertex topology (ParaView's Xdmf3 readers make no vertex
+  // cells without it, and a grid without cells shows nothing) and a point attribute for picking.
+  std::vector<std::uint32_t> ids(n);
+  for (std::size_t p = 0; p < n; ++p)
+    ids[p] = static_cast<std::uint32_t>(p);
+  write_dataset(w, file.get(), "particle_id", ids, n, 0, H5T_STD_U32LE, H5T_NATIVE_UINT32,
+                "particle index 0..N-1, N (the index that /bonds refers to)");
+  write_dataset(w, file.get(), "bonds", s.bond_particles, m, 2, H5T_STD_U32LE, H5T_NATIVE_UINT32,
+                "particle indices i, j of each bond (0-based rows of /positions), M x 2");
+  write_dataset(w, file.get(), "bond_state", s.bond_state, m, 0, H5T_STD_U8LE, H5T_NATIVE_UINT8,
+                "0 intact, 1 broken in tension, 2 broken in shear");
+  write_dataset(w, file.get(), "bond_class", s.bond_class, m, 0, H5T_STD_U8LE, H5T_NATIVE_UINT8,
+                "0 xx, 1 yy, 2 zz, 3 xy, 4 xz, 5 yz");
+  write_dataset(w, file.get(), "bond_interlaminar", s.bond_interlaminar, m, 0, H5T_STD_U8LE,
+                H5T_NATIVE_UINT8, "1 if the bond crosses a lamina interface, else 0");
+
+  file.close(w, "H5Fclose");
+}
+
+// --- XDMF -------------------------------------------------------------------------------------
+
+std::string format_double(double v) {
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  s << std::setprecision(17) << v;
+  return s.str();
+}
+
+// <DataItem> for one dataset of a snapshot file. `dims` as XDMF writes them ("N 3" or "N").
+std::string data_item(const std::string& file,
+                      const char* dataset,
+                      const std::string& dims,
+                      const char* number_type,
+                      int precision) {
+  return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"" + number_type + "\" Precision=\"" +
+         std::to_string(precision) + "\" Format=\"HDF\">" + file + ":/" + dataset + "</DataItem>";
+}
+
+bool valid_basename(const std::string& name) {
+  if (name.empty() || name == "." || name == "..")
+    return false;
+  for (const char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
+    if (!ok)
+      return false;
+  }
+  return true;
+}
+
+} // namespace
+
+ParticleSnapshotSeries::ParticleSnapshotSeries(std::filesystem::path directory,
+                                               std::string basename)
+    : directory_(std::move(directory))
+    , basename_(std::move(basename)) {
+  if (!valid_basename(basename_))
+    throw std::invalid_argument("particle snapshot basename '" + basename_ +
+                                "' must be letters, digits, '_', '-' or '.' only");
+}
+
+std::string ParticleSnapshotSeries::snapshot_filename(std::size_t k) const {
+  std::ostringstream s;
+  s << basename_ << '_' << std::setw(5) << std::setfill('0') << k << ".h5";
+  return s.str();
+}
+
+std::filesystem::path ParticleSnapshotSeries::index_path() const {
+  return directory_ / (basename_ + ".xdmf");
+}
+
+std::filesystem::path ParticleSnapshotSeries::snapshot_path(std::size_t k) const {
+  return directory_ / "snapshots" / snapshot_filename(k);
+}
+
+void ParticleSnapshotSeries::write(const ParticleSnapshot& snapshot) {
+  check_consistent(snapshot);
+  if (!entries_.empty() && !(snapshot.time_s > entries_.back().time_s))
+    throw std::invalid_argument(
+        "particle snapshot " + std::to_string(entries_.size()) +
+        ": time_s = " + format_double(snapshot.time_s) + " is not after the previous snapshot's " +
+        format_double(entries_.back().time_s) + " (step " + std::to_string(snapshot.step) + ")");
+
+  const std::size_t k = entries_.size();
+  const fs::path final_path = snapshot_path(k);
+  std::error_code ec;
+  fs::create_directories(final_path.parent_path(), ec);
+  if (ec)
+    throw std::runtime_error("cannot create the snapshot directory '" +
+                             final_path.parent_path().string() + "': " + ec.message());
+
+  // Written under a temporary name and renamed when complete: the index never names a partial
+  // file, and a killed run leaves at worst a stray *.tmp.<pid>.
+  const fs::path tmp = final_path.string() + ".tmp." + std::to_string(::getpid());
+  try {
+    write_snapshot_file(tmp, snapshot);
+    sync_to_disk(tmp);
+    fs::rename(tmp, final_path, ec);
+    if (ec)
+      throw std::runtime_error("cannot rename '" + tmp.string() + "' to '" + final_path.string() +
+                               "': " + ec.message());
+  } catch (...) {
+    fs::remove(tmp, ec);
+    throw;
+  }
+
+  entries_.push_back({"snapshots/" + snapshot_filename(k), snapshot.time_s, snapshot.step,
+                      snapshot.radii.size(), snapshot.bond_state.size()});
+  try {
+    write_index();
+  } catch (...) {
+    entries_.pop_back(); // the index on disk still lists the snapshots before this one
+    throw;
+  }
+}
+
+void ParticleSnapshotSeries::write_index() const {
+  // Two temporal collections, "particles" and "bonds", rather than one spatial collection per
+  // step: ParaView's XDMF Reader then names the blocks "particles" and "bonds" at every time
+  // (with a spatial collection per step it appends "[k]" at step k, which breaks Extract Block
+  // selections as the time changes), and Xdmf3ReaderT keeps them as two blocks as well.
+  std::ostringstream particles;
+  std::ostringstream bonds;
+  bool any_bonds = false;
+  for (const Entry& e : entries_) {
+    const std::string n = std::to_string(e.n_particles);
+    const std::string m = std::to_string(e.n_bonds);
+    const auto item = [&](const char* dataset, const std::string& dims, const char* number_type,
+                          int precision) {
+      return data_item(e.relative_file, dataset, dims, number_type, precision);
+    };
+    const auto attribute = [&](const char* name, const char* type, const char* center,
+                               const std::string& data) {
+      return std::string("        <Attribute Name=\"") + name + "\" AttributeType=\"" + type +
+             "\" Center=\"" + center + "\">\n          " + data + "\n        </Attribute>\n";
+    };
+    const std::string time = "        <Time Value=\"" + format_double(e.time_s) + "\"/>\n";
+    const std::string geometry = "        <Geometry GeometryType=\"XYZ\">\n          " +
+                                 item("positions", n + " 3", "Float", 8) +
+                                 "\n        </Geometry>\n";
+
+    particles << "      <Grid Name=\"particles\" GridType=\"Uniform\">\n"
+              << "        <!-- snapshot step " << e.step << " -->\n"
+              << time << "        <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n
+              << "\" NodesPerElement=\"1\">\n          " << item("particle_id", n, "UInt", 4)
+              << "\n        </Topology>\n"
+              << geometry
+              << attribute("displacement", "Vector", "Node",
+                           item("displacements", n + " 3", "Float", 8))
+              << attribute("radius", "Scalar", "Node", item("radius", n, "Float", 8))
+              << attribute("particle_id", "Scalar", "Node", item("particle_id", n, "UInt", 4))
+              << "      </Grid>\n";
+
+    // A grid without cells upsets the readers: a snapshot without bonds has none in the index.
+    if (e.n_bonds == 0)
+      continue;
+    any_bonds = true;
+    bonds << "      <Grid Name=\"bonds\" GridType=\"Uniform\">\n"
+          << "        <!-- snapshot step " << e.step << " -->\n"
+          << time << "        <Topology TopologyType=\"Polyline\" NumberOfElements=\"" << m
+          << "\" NodesPerElement=\"2\">\n          " << item("bonds", m + " 2", "UInt", 4)
+          << "\n        </Topology>\n"
+          << geometry;
+    for (const char* name : {"bond_state", "bond_class", "bond_interlaminar"})
+      bonds << attribute(name, "Scalar", "Cell", item(name, m, "UChar", 1));
+    bonds << "      </Grid>\n";
+  }
+
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n"
+    << "<!-- Particle snapshots written by fdem (common/particle_snapshot.h). Two time series "
+       "over\n"
+    << "     the same points: 'particles' (Polyvertex) and 'bonds' (Polyline, 2 nodes a cell).\n"
+    << "     SI units. bond_state: 0 intact, 1 broken in tension, 2 broken in shear.\n"
+    << "     bond_class: 0 xx, 1 yy, 2 zz, 3 xy, 4 xz, 5 yz. Open in ParaView with the\n"
+    << "     \"XDMF Reader\" (or Xdmf3ReaderT); Xdmf3ReaderS merges the two series into one. -->\n"
+    << "<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n"
+    << "  <Domain>\n"
+    << "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n"
+    << particles.str() << "    </Grid>\n";
+  if (any_bonds)
+    x << "    <Grid Name=\"bonds\" GridType=\"Collection\" CollectionType=\"Temporal\">\n"
+      << bonds.str() << "    </Grid>\n";
+  x << "  </Domain>\n"
+    << "</Xdmf>\n";
+  write_file_atomically(index_path(), x.str());
+}
+
+} // namespace fdem
