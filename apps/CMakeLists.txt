@@ -24,3 +24,8 @@ add_executable(fdem fdem.cc)
 target_link_libraries(fdem PRIVATE fdem_commands)
 target_compile_options(fdem PRIVATE ${FDEM_WARNINGS})
 fdem_use_deal_ii(fdem)
+
+# Benchmarks (Google Benchmark): dem_bench.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

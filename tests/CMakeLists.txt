@@ -54,6 +54,9 @@ include(cli/cli_tests.cmake)
 # Particle snapshots (HDF5 + XDMF) and the result plots.
 include(snapshot_tests.cmake OPTIONAL)
 
+# Engine dynamics: wave speed, energy conservation.
+include(engine_tests.cmake OPTIONAL)
+
 # Layering: no deal.II header anywhere in dem/ (DESIGN.md: dem uses Eigen and the standard
 # library only) and no include of fem/ from dem/ or of dem/ from fem/.
 add_test(NAME layering.dem_has_no_deal_ii_headers
