@@ -14,10 +14,12 @@ add_library(fdem_commands
   commands/command_line.cc
   commands/calibrate_command.cc
   commands/template_command.cc
+  commands/run_command.cc
 )
 target_include_directories(fdem_commands PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fdem_commands PUBLIC fdem_input fdem_coupling fdem_dem fdem_common)
 target_compile_options(fdem_commands PRIVATE ${FDEM_WARNINGS})
+target_compile_definitions(fdem_commands PRIVATE FDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fdem_use_deal_ii(fdem_commands)
 
 add_executable(fdem fdem.cc)

@@ -18,6 +18,8 @@ bolted lap joints (the 19-ball bonded-particle lattice of the reference paper, a
 far field, a bridging-domain handshake).
 
 commands:
+  run SCENE.prm        run a scene (a plate tension test in the particle model) and write its
+                       results: summary.json, curves, snapshots, plots
   calibrate FILE.prm   contact stiffness of the lattice from a material's elastic constants
                        (the paper's Eq. 6 and 8), as a Table 2-like table or --json
   template scene|material
@@ -38,6 +40,8 @@ int main(int argc, char** argv) {
   const std::string command = args[0];
   args.erase(args.begin());
   try {
+    if (command == "run")
+      return fdem::app::run_command(args);
     if (command == "calibrate")
       return fdem::app::calibrate_command(args);
     if (command == "template")

@@ -96,6 +96,20 @@ std::string OrthotropicElasticConstants::describe() const {
   return s.str();
 }
 
+OrthotropicElasticConstants OrthotropicElasticConstants::turned_about_z() const {
+  OrthotropicElasticConstants t;
+  t.E1 = E2;
+  t.E2 = E1;
+  t.E3 = E3;
+  t.G12 = G12;
+  t.G13 = G23;
+  t.G23 = G13;
+  t.nu12 = nu21(); // new 1 = old 2
+  t.nu13 = nu23;
+  t.nu23 = nu13;
+  return t;
+}
+
 OrthotropicElasticConstants TransverselyIsotropicConstants::to_orthotropic() const {
   OrthotropicElasticConstants c;
   c.E1 = E_axial;

@@ -45,6 +45,10 @@ struct OrthotropicElasticConstants {
   /// Voigt stiffness C = S^-1. Checks admissibility first.
   Voigt6 stiffness() const;
 
+  /// The same material turned by 90 degrees about z: its 1-axis now along y. (A coupon cut across
+  /// the rovings, described in the coupon's axes.)
+  OrthotropicElasticConstants turned_about_z() const;
+
   /// One-line description with the values in GPa, for logs and error messages.
   std::string describe() const;
 };

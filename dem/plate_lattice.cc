@@ -22,12 +22,6 @@ std::vector<BondType> make_bond_types(const ContactStiffness& k, const BondStren
 PlateLattice build_plate_lattice(const PlateGeometry& g, const LatticeSpec& spec, double density) {
   if (spec.layers == 0 || spec.laminae == 0)
     throw InputError("a plate lattice needs at least one layer and one lamina");
-  if (spec.laminae > spec.layers) {
-    std::ostringstream msg;
-    msg << "Lattice: " << spec.laminae << " laminae cannot be resolved by " << spec.layers
-        << " ball layers (need layers >= laminae)";
-    throw InputError(msg.str());
-  }
   PlateLattice L;
   const double R = g.thickness / (2.0 * spec.layers);
   const double h = 2.0 * R;
@@ -59,8 +53,11 @@ PlateLattice build_plate_lattice(const PlateGeometry& g, const LatticeSpec& spec
         const double x = L.origin[0] + ix * h, y = L.origin[1] + iy * h, z = L.origin[2] + iz * h;
         if (hole_r2 > 0.0 && (x - hx) * (x - hx) + (y - hy) * (y - hy) < hole_r2)
           continue;
-        const auto lamina = static_cast<std::uint8_t>(
-            std::min<unsigned>(spec.laminae - 1, (iz * spec.laminae) / spec.layers));
+        // The lamina is the one the ball's centre lies in (laminae of equal thickness); with
+        // fewer layers than laminae some laminae hold no ball and every zz bond is interlaminar.
+        const auto lamina = static_cast<std::uint8_t>(std::min<unsigned>(
+            spec.laminae - 1,
+            static_cast<unsigned>((2 * iz + 1) * spec.laminae / (2 * spec.layers))));
         id[flat(ix, iy, iz)] = static_cast<std::int64_t>(L.particles.size());
         L.particles.add(x, y, z, R, mass, inertia, lamina);
         L.grid_index.push_back({ix, iy, iz});

@@ -39,6 +39,15 @@ void GeometrySection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("thickness", "0.0064", Double(1e-5, 1.0), "Plate thickness along z (m).");
   prm.declare_entry("hole diameter", "0", Double(0.0, 10.0),
                     "Diameter of a central through-hole (m); 0 for none.");
+  prm.declare_entry("roving direction", "x", Selection("x|y"),
+                    "Direction of the material's 1-axis (the rovings) in the plate: x along the "
+                    "length (a longitudinal coupon), y across it (a transverse coupon). Material "
+                    "constants and bond strengths are given in the material's axes (xx = along the "
+                    "rovings); for y they are turned by 90 degrees about z.");
+  prm.declare_entry(
+      "laminae", "5", Integer(1, 100),
+      "Number of laminae through the thickness. Bonds between balls of two laminae "
+      "are interlaminar and take the interlaminar strength. The paper's plates have 5.");
   prm.leave_subsection();
 }
 
@@ -48,6 +57,8 @@ void GeometrySection::parse_parameters(dealii::ParameterHandler& prm) {
   width = prm.get_double("width");
   thickness = prm.get_double("thickness");
   hole_diameter = prm.get_double("hole diameter");
+  laminae = static_cast<unsigned>(prm.get_integer("laminae"));
+  roving_direction = prm.get("roving direction");
   prm.leave_subsection();
   if (hole_diameter >= width) {
     std::ostringstream msg;
@@ -81,11 +92,203 @@ void LatticeSection::parse_parameters(dealii::ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
+namespace {
+const char* const class_names[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
+// Table 3 of the paper (xx, yy, xy) and its Section 4.2 (interlaminar); the in-plane shear
+// strengths are the paper's "never breaks" 1e4 MPa; zz within a lamina and the xz, yz diagonals
+// (full lattice only) are not calibrated by the paper and default to the same 1e4 MPa.
+const char* const default_normal[6] = {"330e6", "55e6", "1e10", "50e6", "1e10", "1e10"};
+} // namespace
+
+void BondStrengthSection::declare_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Bond strength");
+  const auto declare = [&](const char* normal, const char* cohesion, const std::string& what) {
+    prm.declare_entry("normal strength", normal, Double(0.0, 1e12),
+                      "Tensile strength sigma_c of the " + what +
+                          " (Pa): the bond breaks in tension when Fn/A + beta |Mb| Rb / I "
+                          "reaches it.");
+    prm.declare_entry("cohesion", cohesion, Double(0.0, 1e12),
+                      "Cohesion c of the " + what +
+                          " (Pa): the bond breaks in shear when |Fs|/A + beta |Mt| Rb / J reaches "
+                          "c - sigma tan(phi).");
+    prm.declare_entry("friction angle", "0", Double(0.0, 89.0),
+                      "Friction angle phi of the " + what + "'s shear strength, degrees.");
+  };
+  for (int c = 0; c < 6; ++c) {
+    prm.enter_subsection(class_names[c]);
+    declare(default_normal[c], "1e10", std::string(class_names[c]) + " bonds within a lamina");
+    prm.leave_subsection();
+  }
+  prm.enter_subsection("interlaminar");
+  declare("60e6", "100e6", "bonds joining two laminae (any class)");
+  prm.leave_subsection();
+  prm.leave_subsection();
+}
+
+void BondStrengthSection::parse_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Bond strength");
+  const auto read = [&](Strength& s) {
+    s.normal = prm.get_double("normal strength");
+    s.cohesion = prm.get_double("cohesion");
+    s.friction_angle = prm.get_double("friction angle");
+  };
+  for (int c = 0; c < 6; ++c) {
+    prm.enter_subsection(class_names[c]);
+    read(by_class[c]);
+    prm.leave_subsection();
+  }
+  prm.enter_subsection("interlaminar");
+  read(interlaminar);
+  prm.leave_subsection();
+  prm.leave_subsection();
+}
+
+void LoadingSection::declare_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Loading");
+  prm.declare_entry(
+      "grip mode", "axial", Selection("axial|clamped"),
+      "axial: the grip balls' x velocity is prescribed, they slide freely across and "
+      "rotate (the plate contracts freely). clamped: every degree of freedom of the "
+      "grip balls is prescribed (holds back the Poisson contraction under the grips).");
+  prm.declare_entry(
+      "grip length", "0.05", Double(0.0, 10.0),
+      "Length of each grip from the plate's end (m); 0: the end layer of balls only.");
+  prm.declare_entry("grip velocity", "0.5", Double(1e-6, 100.0),
+                    "Speed of the moving grip (m/s). The test's 1 mm/min is out of reach of an "
+                    "explicit model; quasi-static means halving it changes the peak by < 1 %.");
+  prm.declare_entry("ramp time", "0", Double(0.0, 1.0),
+                    "Time over which the grip speeds up smoothly (s); 0: five wave transits of the "
+                    "plate's length.");
+  prm.declare_entry("gauge length", "0.05", Double(0.0, 10.0),
+                    "Distance between the two target points on the top surface whose change is the "
+                    "deformation (the paper's video gauge), centred on the plate (m).");
+  prm.declare_entry("stop load fraction", "0.5", Double(0.0, 1.0),
+                    "The run stops once bonds have broken and the load has fallen below this "
+                    "fraction of its peak.");
+  prm.declare_entry("max grip displacement", "0", Double(0.0, 10.0),
+                    "Stop when the grip has moved this far (m); 0: 5 % of the free length.");
+  prm.declare_entry("max steps", "0", Integer(0), "Stop after this many steps; 0: no limit.");
+  prm.leave_subsection();
+}
+
+void LoadingSection::parse_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Loading");
+  grip_mode = prm.get("grip mode");
+  grip_length = prm.get_double("grip length");
+  grip_velocity = prm.get_double("grip velocity");
+  ramp_time = prm.get_double("ramp time");
+  gauge_length = prm.get_double("gauge length");
+  stop_load_fraction = prm.get_double("stop load fraction");
+  max_grip_displacement = prm.get_double("max grip displacement");
+  max_steps = static_cast<unsigned long>(prm.get_integer("max steps"));
+  prm.leave_subsection();
+}
+
+void SolverSection::declare_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Solver");
+  prm.declare_entry("time step", "0", Double(0.0, 1.0),
+                    "Time step (s); 0: the safety factor times the stable step. A step above the "
+                    "stable one is refused.");
+  prm.declare_entry(
+      "time step safety", "0.8", Double(0.01, 1.0),
+      "Fraction of the stable step (a rigorous Gershgorin bound covering translation, "
+      "rotation, bending and twist) used by the automatic step.");
+  prm.declare_entry(
+      "local damping", "0.7", Double(0.0, 0.99),
+      "PFC's local damping alpha: F_d = -alpha |F| sign(v) per degree of freedom; 0.7 "
+      "is PFC's default for quasi-static work.");
+  prm.declare_entry("moment contribution factor", "1", Double(0.0, 1.0),
+                    "beta: how much of the bond's bending and twisting moment enters its edge "
+                    "stresses (PFC's pb_mcf).");
+  prm.declare_entry("threads", "2", Integer(1, 256),
+                    "Threads for the force loops. The result does not depend on it.");
+  prm.declare_entry("density scaling", "false", dealii::Patterns::Bool(),
+                    "Raise the mass of balls whose stable step would be below the chosen one (for "
+                    "quasi-static runs with balls of very different mass).");
+  prm.leave_subsection();
+}
+
+void SolverSection::parse_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Solver");
+  time_step = prm.get_double("time step");
+  safety = prm.get_double("time step safety");
+  local_damping = prm.get_double("local damping");
+  beta = prm.get_double("moment contribution factor");
+  threads = static_cast<unsigned>(prm.get_integer("threads"));
+  density_scaling = prm.get_bool("density scaling");
+  prm.leave_subsection();
+}
+
+void ContactSection::declare_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Contact");
+  prm.declare_entry("enabled", "true", dealii::Patterns::Bool(),
+                    "Linear frictional contact between touching unbonded balls (broken bonds, "
+                    "fragments).");
+  prm.declare_entry("normal stiffness", "0", Double(0.0, 1e15),
+                    "Contact normal stiffness kn (N/m); 0: the xx bond's kn A.");
+  prm.declare_entry("stiffness ratio", "1", Double(0.0, 10.0), "Contact ks / kn.");
+  prm.declare_entry("friction", "0.5", Double(0.0, 10.0), "Coulomb friction coefficient mu.");
+  prm.leave_subsection();
+}
+
+void ContactSection::parse_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Contact");
+  enabled = prm.get_bool("enabled");
+  normal_stiffness = prm.get_double("normal stiffness");
+  stiffness_ratio = prm.get_double("stiffness ratio");
+  friction = prm.get_double("friction");
+  prm.leave_subsection();
+}
+
+void OutputSection::declare_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Output");
+  prm.declare_entry("snapshots", "10", Integer(0, 10000),
+                    "HDF5 snapshots (with an XDMF index for ParaView), evenly spaced in grip "
+                    "displacement, plus the first and the last state; 0: none.");
+  prm.declare_entry("progress interval", "2000", Integer(1),
+                    "Steps between progress lines on stderr (unless --quiet).");
+  prm.declare_entry("plots", "true", dealii::Patterns::Bool(),
+                    "Write the PNG plots (load-displacement curve, damage map).");
+  prm.leave_subsection();
+}
+
+void OutputSection::parse_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Output");
+  snapshots = static_cast<unsigned>(prm.get_integer("snapshots"));
+  progress_interval = static_cast<unsigned long>(prm.get_integer("progress interval"));
+  plots = prm.get_bool("plots");
+  prm.leave_subsection();
+}
+
+void ReferenceSection::declare_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Reference");
+  prm.declare_entry("test peak load", "0", Double(0.0, 1e9),
+                    "Peak load of the experiment (N) the run is compared with; 0: none.");
+  prm.declare_entry("paper DEM peak load", "0", Double(0.0, 1e9),
+                    "Peak load of the reference paper's DEM model (N); 0: none.");
+  prm.declare_entry("source", "", dealii::Patterns::Anything(), "Where the numbers come from.");
+  prm.leave_subsection();
+}
+
+void ReferenceSection::parse_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Reference");
+  test_peak_load = prm.get_double("test peak load");
+  paper_dem_peak_load = prm.get_double("paper DEM peak load");
+  source = prm.get("source");
+  prm.leave_subsection();
+}
+
 void SceneParameters::declare_parameters(dealii::ParameterHandler& prm) {
   SceneSection::declare_parameters(prm);
   GeometrySection::declare_parameters(prm);
   LatticeSection::declare_parameters(prm);
   MaterialParameters::declare_parameters(prm);
+  BondStrengthSection::declare_parameters(prm);
+  LoadingSection::declare_parameters(prm);
+  SolverSection::declare_parameters(prm);
+  ContactSection::declare_parameters(prm);
+  OutputSection::declare_parameters(prm);
+  ReferenceSection::declare_parameters(prm);
 }
 
 void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
@@ -93,6 +296,21 @@ void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
   geometry.parse_parameters(prm);
   lattice.parse_parameters(prm);
   material.parse_parameters(prm);
+  strength.parse_parameters(prm);
+  loading.parse_parameters(prm);
+  solver.parse_parameters(prm);
+  contact.parse_parameters(prm);
+  output.parse_parameters(prm);
+  reference.parse_parameters(prm);
+  std::ostringstream json;
+  prm.print_parameters(json, dealii::ParameterHandler::JSON | dealii::ParameterHandler::Short);
+  parameters_json = json.str();
+  if (2.0 * loading.grip_length >= geometry.length) {
+    std::ostringstream msg;
+    msg << "Loading/grip length = " << loading.grip_length << " m: two grips do not fit on "
+        << "Geometry/length = " << geometry.length << " m";
+    throw InputError(msg.str());
+  }
 }
 
 SceneParameters SceneParameters::read(const std::filesystem::path& file,

@@ -3,6 +3,7 @@
 #include "apps/input/material_parameters.h"
 #include "apps/input/parameter_file.h"
 
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -24,10 +25,12 @@ struct SceneSection {
 
 /// subsection Geometry: the plate (x along the length, y across, z through the thickness).
 struct GeometrySection {
-  double length = 0.0;        ///< m
-  double width = 0.0;         ///< m
-  double thickness = 0.0;     ///< m
-  double hole_diameter = 0.0; ///< m, 0 = no hole
+  double length = 0.0;          ///< m
+  double width = 0.0;           ///< m
+  double thickness = 0.0;       ///< m
+  double hole_diameter = 0.0;   ///< m, 0 = no hole
+  unsigned laminae = 5;         ///< laminae through the thickness
+  std::string roving_direction; ///< x: along the length; y: across (a transverse coupon)
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -43,6 +46,80 @@ struct LatticeSection {
   void parse_parameters(dealii::ParameterHandler& prm);
 };
 
+/// subsection Bond strength: one subsection per bond class (xx yy zz xy xz yz) and one for the
+/// interlaminar bonds (those joining two laminae, whatever their class).
+struct BondStrengthSection {
+  struct Strength {
+    double normal = 0.0;         ///< Pa
+    double cohesion = 0.0;       ///< Pa
+    double friction_angle = 0.0; ///< degrees as read
+  };
+  std::array<Strength, 6> by_class{}; ///< xx yy zz xy xz yz
+  Strength interlaminar{};
+
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
+/// subsection Loading: grips, rate, gauge, when to stop.
+struct LoadingSection {
+  std::string grip_mode;
+  double grip_length = 0.0;
+  double grip_velocity = 0.0;
+  double ramp_time = 0.0;
+  double gauge_length = 0.0;
+  double stop_load_fraction = 0.0;
+  double max_grip_displacement = 0.0;
+  unsigned long max_steps = 0;
+
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
+/// subsection Solver: time integration.
+struct SolverSection {
+  double time_step = 0.0; ///< 0: automatic
+  double safety = 0.8;
+  double local_damping = 0.7;
+  double beta = 1.0;
+  unsigned threads = 2;
+  bool density_scaling = false;
+
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
+/// subsection Contact: the linear frictional contact of touching unbonded balls.
+struct ContactSection {
+  bool enabled = true;
+  double normal_stiffness = 0.0; ///< N/m, 0: the xx bond's kn A
+  double stiffness_ratio = 1.0;  ///< ks / kn
+  double friction = 0.5;
+
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
+/// subsection Output.
+struct OutputSection {
+  unsigned snapshots = 0;
+  unsigned long progress_interval = 0;
+  bool plots = true;
+
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
+/// subsection Reference: the numbers a run is compared with (0: none).
+struct ReferenceSection {
+  double test_peak_load = 0.0;      ///< N
+  double paper_dem_peak_load = 0.0; ///< N
+  std::string source;
+
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
 /// A whole scene file. Each subsection is one struct; a scene names its parts and only those are
 /// built.
 struct SceneParameters {
@@ -50,6 +127,14 @@ struct SceneParameters {
   GeometrySection geometry;
   LatticeSection lattice;
   MaterialParameters material;
+  BondStrengthSection strength;
+  LoadingSection loading;
+  SolverSection solver;
+  ContactSection contact;
+  OutputSection output;
+  ReferenceSection reference;
+  /// Every entry as read (after overrides), for summary.json.
+  std::string parameters_json;
 
   /// Ball radius R = thickness / (2 layers), m.
   double ball_radius() const { return geometry.thickness / (2.0 * lattice.layers); }

@@ -1,0 +1,383 @@
+#include "apps/commands/command_line.h"
+#include "apps/commands/commands.h"
+#include "apps/input/scene_parameters.h"
+#include "common/errors.h"
+#include "common/particle_snapshot.h"
+#include "common/results_writer.h"
+#include "common/units.h"
+#include "dem/contact_stiffness.h"
+#include "dem/plate_lattice.h"
+#include "dem/plate_tension_test.h"
+#include "dem/stable_time_step.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+namespace fdem::app {
+
+const char* const run_help =
+    R"(usage: fdem run SCENE.prm [--output DIR] [--set "Section/entry=value"]... [--quiet]
+
+Runs a scene: a tension test of a plate in the bonded-particle model (Scene/model = dem).
+The lattice, its contact stiffness (the paper's Eq. 8 / Eq. 6), the bond strengths, the grips and the
+time step come from the scene file; `fdem template scene` prints every entry with its help.
+
+Writes to DIR (default results/<Scene/name>/):
+  summary.json            peak load and stress, displacement at the peak, initial stiffness, the first
+                          bond to break (where, class, mode, load), broken bonds by class and mode,
+                          time step, steps, wall time, the comparison with the scene's Reference, and
+                          every input entry as read
+  load_displacement.csv   step,time_s,grip_displacement_m,gauge_displacement_m,load_N,stress_Pa,
+                          load_fixed_grip_N,broken_bonds
+  broken_bonds.csv        every broken bond: step, midpoint, class, mode, interlaminar, load
+  particles.xdmf          HDF5 snapshots (snapshots/*.h5) for ParaView: positions, displacements,
+                          bond state; open particles.xdmf with the "XDMF Reader"
+  load_displacement.png, damage_map.png   (Output/plots; needs Debian's python3-matplotlib)
+
+options:
+  --output DIR   results directory
+  --set S/E=V    override an entry (repeatable)
+  --quiet        no progress lines on stderr
+  -h, --help     this text
+
+A requested time step above the stable one is refused with both numbers; a non-finite value stops
+the run naming the step and the particle (exit status 1, summary.json says "status": "aborted").
+)";
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Strengths are given in the material's axes; `turned` maps them to the plate's (xx <-> yy,
+// xz <-> yz), for a coupon cut across the rovings.
+dem::BondStrengths strengths_from(const input::BondStrengthSection& s, bool turned) {
+  dem::BondStrengths b;
+  const auto convert = [](const input::BondStrengthSection::Strength& in) {
+    return dem::BondStrength{in.normal, in.cohesion, in.friction_angle * M_PI / 180.0};
+  };
+  static constexpr int swap[6] = {1, 0, 2, 3, 5, 4};
+  for (int c = 0; c < 6; ++c)
+    b.by_class[c] = convert(s.by_class[turned ? swap[c] : c]);
+  b.interlaminar = convert(s.interlaminar);
+  return b;
+}
+
+const char* mode_name(dem::BondState s) {
+  return s == dem::BondState::broken_tension ? "tension"
+         : s == dem::BondState::broken_shear ? "shear"
+                                             : "intact";
+}
+
+ParticleSnapshot snapshot_of(const dem::BondedParticleSimulation& sim) {
+  const auto& p = sim.particles();
+  const auto& b = sim.bonds();
+  ParticleSnapshot s;
+  s.time_s = sim.time();
+  s.step = sim.steps_done();
+  s.positions = p.x;
+  s.displacements.resize(p.x.size());
+  for (std::size_t k = 0; k < p.x.size(); ++k)
+    s.displacements[k] = p.x[k] - p.x0[k];
+  s.radii = p.radius;
+  s.bond_particles.resize(2 * b.size());
+  s.bond_state.resize(b.size());
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    s.bond_particles[2 * k] = b.i[k];
+    s.bond_particles[2 * k + 1] = b.j[k];
+    s.bond_state[k] = static_cast<std::uint8_t>(b.state[k]);
+  }
+  s.bond_class = b.cls;
+  s.bond_interlaminar = b.interlaminar;
+  return s;
+}
+
+std::string format_duration(double seconds) {
+  std::ostringstream s;
+  if (seconds < 60)
+    s << std::fixed << std::setprecision(0) << seconds << " s";
+  else
+    s << int(seconds / 60) << " min " << int(std::fmod(seconds, 60)) << " s";
+  return s.str();
+}
+
+} // namespace
+
+int run_command(const std::vector<std::string>& args) {
+  const CommandLine cl(args, {"--output"}, {"--quiet"});
+  if (cl.help()) {
+    std::cout << run_help;
+    return 0;
+  }
+  if (cl.positional().size() != 1)
+    throw InputError("run needs exactly one SCENE.prm (got " +
+                     std::to_string(cl.positional().size()) + "); see fdem run --help");
+  const fs::path scene_file = cl.positional().front();
+  const bool quiet = cl.flag("--quiet");
+  const auto start = std::chrono::steady_clock::now();
+
+  // --- everything the user gave is read and checked before any work ---------------------------
+  const auto scene = input::SceneParameters::read(scene_file, cl.overrides());
+  if (scene.scene.model != "dem")
+    throw InputError("Scene/model = " + scene.scene.model +
+                     " is not available yet: this build runs the particle model (dem) only; the "
+                     "continuum (fem) and hybrid models come with their issues");
+  const fs::path out = cl.value("--output") ? fs::path(*cl.value("--output"))
+                                            : fs::path("results") / scene.scene.name;
+
+  const auto kind = dem::lattice_kind_from_string(scene.lattice.kind);
+  dem::PlateGeometry geometry{scene.geometry.length, scene.geometry.width, scene.geometry.thickness,
+                              scene.geometry.hole_diameter};
+  dem::LatticeSpec spec{kind, scene.lattice.layers, scene.lattice.radius_multiplier,
+                        scene.geometry.laminae};
+  const double R = scene.ball_radius();
+  const bool turned = scene.geometry.roving_direction == "y";
+  const auto material = turned ? scene.material.elastic.turned_about_z() : scene.material.elastic;
+  const auto stiffness =
+      dem::calibrate_contact_stiffness(material, {kind, R, scene.lattice.radius_multiplier});
+  auto lattice = dem::build_plate_lattice(geometry, spec, scene.material.density);
+  const auto types = dem::make_bond_types(stiffness, strengths_from(scene.strength, turned));
+
+  dem::SimulationSettings settings;
+  settings.local_damping = scene.solver.local_damping;
+  settings.beta = scene.solver.beta;
+  settings.threads = static_cast<int>(scene.solver.threads);
+  double contact_kn = 0.0, contact_ks = 0.0;
+  if (scene.contact.enabled) {
+    contact_kn = scene.contact.normal_stiffness > 0.0
+                     ? scene.contact.normal_stiffness
+                     : types[dem::bond_type_index(dem::BondClass::xx, false)].kn_area;
+    contact_ks = scene.contact.stiffness_ratio * contact_kn;
+    settings.contact =
+        dem::LinearContactCoefficients{contact_kn, contact_ks, scene.contact.friction};
+    settings.verlet_skin = 0.2 * R;
+  }
+  auto stable = dem::compute_stable_time_step(lattice.particles, lattice.bonds, types, contact_kn,
+                                              contact_ks);
+  std::size_t n_scaled = 0;
+  if (scene.solver.density_scaling) {
+    // Target: the step the median ball allows (or the requested one); balls that need less get
+    // heavier.
+    std::vector<double> bounds = stable.bound;
+    std::nth_element(bounds.begin(), bounds.begin() + bounds.size() / 2, bounds.end());
+    const double target = scene.solver.time_step > 0.0
+                              ? scene.solver.time_step
+                              : scene.solver.safety * 2.0 / std::sqrt(bounds[bounds.size() / 2]);
+    n_scaled = dem::apply_density_scaling(lattice.particles, lattice.bonds, types, contact_kn,
+                                          contact_ks, target, scene.solver.safety);
+    stable = dem::compute_stable_time_step(lattice.particles, lattice.bonds, types, contact_kn,
+                                           contact_ks);
+  }
+  if (scene.solver.time_step > 0.0) {
+    if (scene.solver.time_step > stable.critical) {
+      std::ostringstream msg;
+      msg << "Solver/time step = " << scene.solver.time_step << " s is above the stable step "
+          << stable.critical << " s (limited by the "
+          << (stable.limited_by_rotation ? "rotation" : "translation") << " of particle "
+          << stable.limiting_particle << "): refused. Use at most " << stable.critical
+          << " s, or 0 for the automatic step";
+      throw InputError(msg.str());
+    }
+    settings.time_step = scene.solver.time_step;
+  } else {
+    settings.time_step = scene.solver.safety * stable.critical;
+  }
+
+  dem::PlateTestSettings test_settings;
+  test_settings.grip_mode = dem::grip_mode_from_string(scene.loading.grip_mode);
+  test_settings.grip_length = scene.loading.grip_length;
+  test_settings.grip_velocity = scene.loading.grip_velocity;
+  test_settings.ramp_time = scene.loading.ramp_time;
+  test_settings.gauge_length = scene.loading.gauge_length;
+  test_settings.stop_load_fraction = scene.loading.stop_load_fraction;
+  test_settings.max_grip_displacement = scene.loading.max_grip_displacement;
+  test_settings.max_steps = scene.loading.max_steps;
+
+  const std::size_t n_particles = lattice.particles.size(), n_bonds = lattice.bonds.size();
+  dem::BondedParticleSimulation sim(lattice.particles, lattice.bonds, types, settings);
+  dem::PlateTensionTest test(sim, lattice, geometry, test_settings); // checks grips and gauge
+
+  // --- work ------------------------------------------------------------------------------------
+  fs::create_directories(out);
+  fs::remove_all(out / "snapshots");
+  if (!quiet)
+    std::cerr << "fdem run " << scene.scene.name << ": " << n_particles << " particles, " << n_bonds
+              << " bonds (" << dem::name(kind) << " lattice, R = " << R / units::mm
+              << " mm), time step " << settings.time_step << " s (stable " << stable.critical
+              << " s), " << settings.threads << " thread(s)"
+              << (n_scaled ? ", " + std::to_string(n_scaled) + " balls density-scaled" : "")
+              << "\n";
+  std::unique_ptr<ParticleSnapshotSeries> series;
+  if (scene.output.snapshots > 0) {
+    series = std::make_unique<ParticleSnapshotSeries>(out);
+    test.snapshot_count = scene.output.snapshots;
+    test.on_snapshot = [&](const dem::BondedParticleSimulation& s) {
+      series->write(snapshot_of(s));
+    };
+  }
+  test.progress_every = scene.output.progress_interval;
+  if (!quiet)
+    test.on_progress = [&](const dem::PlateTestProgress& pr) {
+      const double elapsed =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double done = pr.grip_displacement / pr.max_grip_displacement;
+      std::cerr << "  step " << std::setw(8) << pr.step << "  load " << std::setw(9)
+                << std::setprecision(4) << pr.load / units::kN << " kN  peak " << std::setw(9)
+                << pr.peak_load / units::kN << " kN  broken " << std::setw(7) << pr.broken_bonds
+                << "  grip " << std::setw(7) << pr.grip_displacement / units::mm << " mm";
+      if (done > 0.01) // the limit is the grip displacement; failure usually comes earlier
+        std::cerr << "  at most " << format_duration(elapsed * (1.0 / done - 1.0)) << " left";
+      std::cerr << "\n";
+    };
+
+  std::string status = "completed", error;
+  dem::PlateTestResult result;
+  try {
+    result = test.run();
+  } catch (const std::runtime_error& e) {
+    status = "aborted";
+    error = e.what();
+  }
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  // --- results ---------------------------------------------------------------------------------
+  const double area = scene.geometry.width * scene.geometry.thickness;
+  {
+    std::ostringstream csv;
+    csv << "step,time_s,grip_displacement_m,gauge_displacement_m,load_N,stress_Pa,"
+           "load_fixed_grip_N,broken_bonds\n";
+    csv << std::setprecision(10);
+    for (const auto& c : result.curve)
+      csv << c.step << ',' << c.time << ',' << c.grip_displacement << ',' << c.gauge_displacement
+          << ',' << c.load << ',' << c.load / area << ',' << c.load_fixed_grip << ','
+          << c.broken_bonds << '\n';
+    write_file_atomically(out / "load_displacement.csv", csv.str());
+  }
+  nlohmann::json by_class = nlohmann::json::object(), by_mode = {{"tension", 0}, {"shear", 0}};
+  std::size_t interlaminar_broken = 0;
+  {
+    std::ostringstream csv;
+    csv << "step,x_m,y_m,z_m,class,mode,interlaminar,load_N\n" << std::setprecision(10);
+    for (const auto& r : result.broken) {
+      const auto cls = static_cast<dem::BondClass>(sim.bonds().cls[r.bond]);
+      const bool inter = sim.bonds().interlaminar[r.bond] != 0;
+      csv << r.step << ',' << r.x << ',' << r.y << ',' << r.z << ',' << dem::name(cls) << ','
+          << mode_name(r.mode) << ',' << int(inter) << ',' << r.load << '\n';
+      by_class[dem::name(cls)] = by_class.value(dem::name(cls), 0) + 1;
+      by_mode[mode_name(r.mode)] = by_mode[mode_name(r.mode)].get<int>() + 1;
+      interlaminar_broken += inter;
+    }
+    write_file_atomically(out / "broken_bonds.csv", csv.str());
+  }
+  nlohmann::json first_break = nullptr;
+  if (!result.broken.empty()) {
+    const auto& r = result.broken.front();
+    first_break = {{"x_m", r.x},
+                   {"y_m", r.y},
+                   {"z_m", r.z},
+                   {"class", dem::name(static_cast<dem::BondClass>(sim.bonds().cls[r.bond]))},
+                   {"mode", mode_name(r.mode)},
+                   {"interlaminar", sim.bonds().interlaminar[r.bond] != 0},
+                   {"load_N", r.load},
+                   {"step", r.step}};
+  }
+  const auto ref_or_null = [](double v) { return v > 0.0 ? nlohmann::json(v) : nlohmann::json(); };
+  const auto error_vs = [&](double ref) {
+    return ref > 0.0 ? nlohmann::json(result.peak_load / ref - 1.0) : nlohmann::json();
+  };
+  nlohmann::json summary = {
+      {"scene", scene.scene.name},
+      {"model", "dem"},
+      {"status", status},
+      {"stop_reason", status == "completed" ? result.stop_reason : error},
+      {"peak_load_N", result.peak_load},
+      {"peak_stress_Pa", result.peak_load / area},
+      {"displacement_at_peak_m", result.gauge_displacement_at_peak},
+      {"grip_displacement_at_peak_m", result.grip_displacement_at_peak},
+      {"initial_stiffness_N_per_m", result.initial_stiffness},
+      {"gauge_modulus_Pa", result.initial_stiffness * scene.loading.gauge_length / area},
+      {"n_particles", n_particles},
+      {"n_bonds", n_bonds},
+      {"n_fe_dofs", 0},
+      {"steps", result.steps},
+      {"time_step_s", settings.time_step},
+      {"stable_time_step_s", stable.critical},
+      {"density_scaled_particles", n_scaled},
+      {"threads", settings.threads},
+      {"wall_time_s", wall},
+      {"broken_bonds",
+       {{"total", result.broken.size()},
+        {"by_class", by_class},
+        {"by_mode", by_mode},
+        {"interlaminar", interlaminar_broken}}},
+      {"first_break", first_break},
+      {"reference",
+       {{"test_peak_load_N", ref_or_null(scene.reference.test_peak_load)},
+        {"paper_dem_peak_load_N", ref_or_null(scene.reference.paper_dem_peak_load)},
+        {"error_vs_test", error_vs(scene.reference.test_peak_load)},
+        {"error_vs_paper_dem", error_vs(scene.reference.paper_dem_peak_load)},
+        {"source", scene.reference.source}}},
+      {"geometry",
+       {{"length_m", geometry.length},
+        {"width_m", geometry.width},
+        {"thickness_m", geometry.thickness},
+        {"hole_diameter_m", geometry.hole_diameter}}},
+      {"lattice",
+       {{"kind", dem::name(kind)},
+        {"radius_m", R},
+        {"balls", {lattice.cells[0], lattice.cells[1], lattice.cells[2]}},
+        {"lattice_size_m",
+         {lattice.cells[0] * 2 * R, lattice.cells[1] * 2 * R, lattice.cells[2] * 2 * R}}}},
+      {"grip_mode", scene.loading.grip_mode},
+      {"parameters", nlohmann::json::parse(scene.parameters_json)},
+  };
+  write_json_atomically(out / "summary.json", summary);
+
+  bool plotted = false;
+  if (scene.output.plots) {
+    const char* py = std::getenv("FDEM_PYTHON");
+    const std::string cmd = std::string(py ? py : "/usr/bin/python3") +
+                            " '" FDEM_SOURCE_DIR "/apps/scripts/plot_run.py' '" + out.string() +
+                            "' > /dev/null";
+    plotted = std::system(cmd.c_str()) == 0;
+    if (!plotted)
+      std::cerr << "fdem run: warning: the plots were not written (" << cmd << " failed)\n";
+  }
+
+  std::cout << scene.scene.name << ": " << status << ", "
+            << (status == "completed" ? result.stop_reason : error) << "\n  peak load "
+            << std::setprecision(4) << result.peak_load / units::kN << " kN, peak stress "
+            << result.peak_load / area / units::MPa << " MPa";
+  if (scene.reference.test_peak_load > 0.0)
+    std::cout << " (test " << scene.reference.test_peak_load / units::kN << " kN: " << std::showpos
+              << 100 * (result.peak_load / scene.reference.test_peak_load - 1) << std::noshowpos
+              << " %)";
+  std::cout << "\n  gauge modulus "
+            << result.initial_stiffness * scene.loading.gauge_length / area / units::GPa << " GPa, "
+            << result.broken.size() << " broken bonds";
+  if (!result.broken.empty()) {
+    const auto& f = first_break;
+    std::cout << "; first: " << f["class"].get<std::string>() << " in "
+              << f["mode"].get<std::string>() << " at (" << f["x_m"].get<double>() / units::mm
+              << ", " << f["y_m"].get<double>() / units::mm << ", "
+              << f["z_m"].get<double>() / units::mm << ") mm, load "
+              << f["load_N"].get<double>() / units::kN << " kN";
+  }
+  std::cout << "\n  " << result.steps << " steps of " << settings.time_step << " s, " << n_particles
+            << " particles, " << n_bonds << " bonds, wall time " << format_duration(wall)
+            << "\n  results: " << (out / "summary.json").string()
+            << (plotted ? " (plots: load_displacement.png, damage_map.png)" : "") << "\n";
+  return status == "completed" ? 0 : 1;
+}
+
+} // namespace fdem::app
