@@ -120,6 +120,9 @@ void BondedParticleSimulation::compute_bond_forces() {
       contacts_j_.push_back(b_.j[br.bond]);
       for (int c = 0; c < 3; ++c)
         contacts_fs_.push_back(0.0);
+      const BondType& t = types_[b_.type[br.bond]];
+      contacts_kn_.push_back(t.kn_area);
+      contacts_ks_.push_back(t.ks_area);
     }
   }
 }
@@ -153,10 +156,10 @@ void BondedParticleSimulation::compute_contact_forces() {
   for (std::size_t c = 0; c < contacts_i_.size(); ++c) {
     const std::uint32_t i = contacts_i_[c], j = contacts_j_[c];
     Vec3 fs = Vec3::load(&contacts_fs_[3 * c]);
-    const ContactUpdate u =
-        contact_model_->update(Vec3::load(&p_.x[3 * i]), Vec3::load(&p_.x[3 * j]), p_.radius[i],
-                               p_.radius[j], Vec3::load(&p_.v[3 * i]), Vec3::load(&p_.v[3 * j]),
-                               Vec3::load(&p_.w[3 * i]), Vec3::load(&p_.w[3 * j]), dt, fs);
+    const ContactUpdate u = contact_model_->update(
+        Vec3::load(&p_.x[3 * i]), Vec3::load(&p_.x[3 * j]), p_.radius[i], p_.radius[j],
+        Vec3::load(&p_.v[3 * i]), Vec3::load(&p_.v[3 * j]), Vec3::load(&p_.w[3 * i]),
+        Vec3::load(&p_.w[3 * j]), dt, contacts_kn_[c], contacts_ks_[c], fs);
     fs.store(&contacts_fs_[3 * c]);
     if (!u.touching)
       continue;
@@ -234,6 +237,16 @@ void BondedParticleSimulation::integrate() {
     rebuild_contact_candidates();
 }
 
+const BondType* BondedParticleSimulation::broken_bond_type(std::uint32_t a, std::uint32_t b) const {
+  for (std::uint32_t e = bond_offsets_[a]; e < bond_offsets_[a + 1]; ++e) {
+    const std::uint32_t k = bond_entries_[e] >> 1;
+    const std::uint32_t other = (bond_entries_[e] & 1u) ? b_.i[k] : b_.j[k];
+    if (other == b)
+      return b_.state[k] == BondState::intact ? nullptr : &types_[b_.type[k]];
+  }
+  return nullptr;
+}
+
 bool BondedParticleSimulation::bonded_intact(std::uint32_t a, std::uint32_t b) const {
   for (std::uint32_t e = bond_offsets_[a]; e < bond_offsets_[a + 1]; ++e) {
     const std::uint32_t k = bond_entries_[e] >> 1;
@@ -287,6 +300,8 @@ void BondedParticleSimulation::rebuild_contact_candidates() {
   std::swap(old_i, contacts_i_);
   std::swap(old_j, contacts_j_);
   std::swap(old_fs, contacts_fs_);
+  contacts_kn_.clear();
+  contacts_ks_.clear();
   std::vector<std::pair<std::uint64_t, std::size_t>> old_keys;
   for (std::size_t c = 0; c < old_i.size(); ++c)
     old_keys.emplace_back(
@@ -316,6 +331,9 @@ void BondedParticleSimulation::rebuild_contact_candidates() {
               continue;
             contacts_i_.push_back(static_cast<std::uint32_t>(q));
             contacts_j_.push_back(r);
+            const BondType* t = broken_bond_type(static_cast<std::uint32_t>(q), r);
+            contacts_kn_.push_back(t ? t->kn_area : contact_model_->coefficients().kn);
+            contacts_ks_.push_back(t ? t->ks_area : contact_model_->coefficients().ks);
             const std::uint64_t key = (std::uint64_t(q) << 32) | r;
             const auto it = std::lower_bound(old_keys.begin(), old_keys.end(),
                                              std::make_pair(key, std::size_t(0)));

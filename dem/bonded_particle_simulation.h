@@ -108,6 +108,8 @@ private:
   void integrate();
   void rebuild_contact_candidates();
   bool bonded_intact(std::uint32_t a, std::uint32_t b) const;
+  /// The type of the broken bond between a and b, or nullptr if they have none (or it is intact).
+  const BondType* broken_bond_type(std::uint32_t a, std::uint32_t b) const;
 
   Particles p_;
   Bonds b_;
@@ -126,6 +128,7 @@ private:
   // Contact candidates (unbonded pairs within reach), sorted, with their shear force.
   std::vector<std::uint32_t> contacts_i_, contacts_j_;
   std::vector<double> contacts_fs_;
+  std::vector<double> contacts_kn_, contacts_ks_;
   std::vector<double> x_at_rebuild_;
   std::size_t n_touching_ = 0;
 

@@ -7,7 +7,9 @@
 
 namespace fdem::dem {
 
-/// Coefficients of the linear frictional contact (PFC's linear model without dashpots).
+/// Coefficients of the linear frictional contact (PFC's linear model without dashpots). These are
+/// the defaults for any pair that comes to touch; a pair whose bond broke keeps its bond's kn A and
+/// ks A (its interface is as stiff in compression as before, and the stable step stays valid).
 struct LinearContactCoefficients {
   double kn = 0.0;       ///< normal stiffness, N/m
   double ks = 0.0;       ///< shear stiffness, N/m
@@ -23,7 +25,7 @@ struct ContactUpdate {
 /// Linear frictional contact between two unbonded balls: no tension, normal force kn times the
 /// overlap, incremental shear force ks times the tangential relative displacement at the contact
 /// point, capped at mu Fn (sliding). `fs` (force on i) is the contact's state and is reset when
-/// the balls separate.
+/// the balls separate. kn and ks are per pair; the friction coefficient is the model's.
 class LinearContactModel {
 public:
   explicit LinearContactModel(const LinearContactCoefficients& c)
@@ -39,6 +41,8 @@ public:
                        const Vec3& wi,
                        const Vec3& wj,
                        double dt,
+                       double kn,
+                       double ks,
                        Vec3& fs) const {
     ContactUpdate u;
     const Vec3 d = xj - xi;
@@ -59,8 +63,8 @@ public:
     const double fs_proj = fs.norm();
     if (fs_proj > 0.0)
       fs = fs * (fs_old / fs_proj);
-    fs += dus * c_.ks;
-    const double fn = c_.kn * overlap; // compressive
+    fs += dus * ks;
+    const double fn = kn * overlap; // compressive
     const double limit = c_.friction * fn;
     const double fs_mag = fs.norm();
     if (fs_mag > limit) {

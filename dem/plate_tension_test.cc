@@ -116,12 +116,27 @@ PlateTestResult PlateTensionTest::run() {
   if (on_snapshot && snapshot_count > 0)
     on_snapshot(sim_);
 
+  double work = 0.0;                   // work done by the moving grip on the plate
+  double v = 0.0;                      // grip speed now
+  double v_target = V;                 // what the quasi-static control asks for
+  const double dv_max = V * dt / ramp; // no faster change of speed than the initial ramp's
   for (std::uint64_t s = 0;; ++s) {
-    const double t = (s + 0.5) * dt; // the velocity applies over the coming step
-    const double v = t < ramp ? V * 0.5 * (1.0 - std::cos(M_PI * t / ramp)) : V;
+    // The quasi-static control: once bonds break, the grip slows down (to a stop) while the
+    // kinetic energy is above `equilibrium_ratio` times the work done, and speeds up again when
+    // it has settled; speed changes are as gentle as the start-up ramp, so that the control itself
+    // sends no shock through the plate.
+    if (settings_.equilibrium_ratio > 0.0 && sim_.broken_bond_count() > 0 &&
+        s % settings_.check_every == 0) {
+      const double excess = sim_.kinetic_energy() / (settings_.equilibrium_ratio * work);
+      v_target = V * std::clamp(2.0 - excess, 0.0, 1.0);
+    }
+    v += std::clamp(v_target - v, -dv_max, dv_max);
+    if (v < 0.5 * V && v_target < V)
+      ++r.held_steps;
     sim_.boundary_group(moving_group_).velocity = {v, 0.0, 0.0};
     sim_.step();
     grip_u += v * dt;
+    work += -sim_.internal_force_on(moving_group_).x * v * dt;
     // The forces of this step act at the positions before the update: the reaction is the
     // negative of the internal force on the grip balls.
     const double load = -sim_.internal_force_on(moving_group_).x;

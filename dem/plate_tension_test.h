@@ -29,6 +29,11 @@ struct PlateTestSettings {
   double max_grip_displacement = 0.0; ///< m; 0: 5 % of the free length
   std::uint64_t max_steps = 0;        ///< 0: no limit
   std::size_t curve_points = 2000;    ///< about this many rows in the load-displacement curve
+  /// Quasi-static control once bonds have started to break: the grip holds still while the
+  /// kinetic energy exceeds this fraction of the work done on the plate (its elastic energy), so
+  /// that each crack advance settles before the load grows again. 0: never hold.
+  double equilibrium_ratio = 1e-4;
+  std::uint64_t check_every = 10; ///< steps between checks of the kinetic energy while damaged
 };
 
 struct CurvePoint {
@@ -59,6 +64,7 @@ struct PlateTestResult {
   std::uint64_t peak_step = 0;
   double initial_stiffness = 0.0; ///< N/m, load over gauge displacement, 10-40 % of the peak
   std::uint64_t steps = 0;
+  std::uint64_t held_steps = 0; ///< steps the grip ran below half speed for equilibrium
   std::string stop_reason;
   std::array<std::size_t, 2> gauge_particles{};
 };

@@ -46,8 +46,9 @@ StableTimeStep compute_stable_time_step(const Particles& p,
     const Eigen::Vector3d ri = a * n, rj = (a - L) * n;
     Eigen::Vector3d t1, t2;
     tangents(n, t1, t2);
-    const double kn = std::max(t.kn_area, contact_kn);
-    const double ks = std::max(t.ks_area, contact_ks);
+    const bool face = is_face_bond(static_cast<BondClass>(b.cls[k]));
+    const double kn = face ? std::max(t.kn_area, contact_kn) : t.kn_area;
+    const double ks = face ? std::max(t.ks_area, contact_ks) : t.ks_area;
     Mat12 K = Mat12::Zero();
     const auto add_mode = [&](double stiffness, const Vec12& mode) {
       K += stiffness * mode * mode.transpose();

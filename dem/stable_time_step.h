@@ -18,8 +18,9 @@ namespace fdem::dem {
 /// inertia; same eigenvalues as M^-1 K) bounds the largest eigenvalue:
 ///   omega_max^2 <= max_a sum_b sum_c |K_b(a, c)| / sqrt(M_a M_c),
 /// so central differences are stable for dt < 2 / omega_max. Translation, rotation, bending and
-/// twist are all in it. Springs that a broken bond's pair may later get from the contact law are
-/// included by taking, per bond, the larger of the bond's and the contact's stiffness.
+/// twist are all in it. A broken bond's pair keeps its bond's stiffness as a contact; a pair of
+/// face neighbours (distance 2R) may also touch as a plain contact with the default coefficients,
+/// so for face bonds the larger of the bond's and the contact's stiffness is taken.
 struct StableTimeStep {
   double critical = 0.0; ///< 2 / sqrt(bound on omega_max^2), s
   std::size_t limiting_particle = 0;

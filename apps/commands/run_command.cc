@@ -20,6 +20,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -153,9 +154,14 @@ int run_command(const std::vector<std::string>& args) {
   settings.threads = static_cast<int>(scene.solver.threads);
   double contact_kn = 0.0, contact_ks = 0.0;
   if (scene.contact.enabled) {
-    contact_kn = scene.contact.normal_stiffness > 0.0
-                     ? scene.contact.normal_stiffness
-                     : types[dem::bond_type_index(dem::BondClass::xx, false)].kn_area;
+    // Default: the softest face bond's kn A, so that a new contact never stiffens a ball beyond
+    // what its bonds gave it (a broken bond's pair keeps its own bond's stiffness anyway).
+    contact_kn = scene.contact.normal_stiffness;
+    if (!(contact_kn > 0.0)) {
+      contact_kn = std::numeric_limits<double>::max();
+      for (auto c : {dem::BondClass::xx, dem::BondClass::yy, dem::BondClass::zz})
+        contact_kn = std::min(contact_kn, types[dem::bond_type_index(c, false)].kn_area);
+    }
     contact_ks = scene.contact.stiffness_ratio * contact_kn;
     settings.contact =
         dem::LinearContactCoefficients{contact_kn, contact_ks, scene.contact.friction};
@@ -201,6 +207,7 @@ int run_command(const std::vector<std::string>& args) {
   test_settings.stop_load_fraction = scene.loading.stop_load_fraction;
   test_settings.max_grip_displacement = scene.loading.max_grip_displacement;
   test_settings.max_steps = scene.loading.max_steps;
+  test_settings.equilibrium_ratio = scene.loading.equilibrium_ratio;
 
   const std::size_t n_particles = lattice.particles.size(), n_bonds = lattice.bonds.size();
   dem::BondedParticleSimulation sim(lattice.particles, lattice.bonds, types, settings);
@@ -310,6 +317,7 @@ int run_command(const std::vector<std::string>& args) {
       {"n_bonds", n_bonds},
       {"n_fe_dofs", 0},
       {"steps", result.steps},
+      {"held_steps", result.held_steps},
       {"time_step_s", settings.time_step},
       {"stable_time_step_s", stable.critical},
       {"density_scaled_particles", n_scaled},

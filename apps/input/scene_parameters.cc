@@ -168,6 +168,11 @@ void LoadingSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("max grip displacement", "0", Double(0.0, 10.0),
                     "Stop when the grip has moved this far (m); 0: 5 % of the free length.");
   prm.declare_entry("max steps", "0", Integer(0), "Stop after this many steps; 0: no limit.");
+  prm.declare_entry(
+      "equilibrium ratio", "1e-4", Double(0.0, 1.0),
+      "Quasi-static control once bonds break: the grip stands still while the kinetic "
+      "energy exceeds this fraction of the work done on the plate, so that each crack "
+      "advance settles before the load grows. 0: constant grip speed throughout.");
   prm.leave_subsection();
 }
 
@@ -181,6 +186,7 @@ void LoadingSection::parse_parameters(dealii::ParameterHandler& prm) {
   stop_load_fraction = prm.get_double("stop load fraction");
   max_grip_displacement = prm.get_double("max grip displacement");
   max_steps = static_cast<unsigned long>(prm.get_integer("max steps"));
+  equilibrium_ratio = prm.get_double("equilibrium ratio");
   prm.leave_subsection();
 }
 
@@ -225,8 +231,11 @@ void ContactSection::declare_parameters(dealii::ParameterHandler& prm) {
                     "Linear frictional contact between touching unbonded balls (broken bonds, "
                     "fragments).");
   prm.declare_entry("normal stiffness", "0", Double(0.0, 1e15),
-                    "Contact normal stiffness kn (N/m); 0: the xx bond's kn A.");
-  prm.declare_entry("stiffness ratio", "1", Double(0.0, 10.0), "Contact ks / kn.");
+                    "Normal stiffness kn (N/m) of a contact between balls that were never bonded; "
+                    "0: the softest face bond's kn A. A pair whose bond broke keeps that bond's "
+                    "kn A and ks A.");
+  prm.declare_entry("stiffness ratio", "0.5", Double(0.0, 10.0),
+                    "ks / kn of a contact between balls that were never bonded.");
   prm.declare_entry("friction", "0.5", Double(0.0, 10.0), "Coulomb friction coefficient mu.");
   prm.leave_subsection();
 }

@@ -71,6 +71,7 @@ struct LoadingSection {
   double stop_load_fraction = 0.0;
   double max_grip_displacement = 0.0;
   unsigned long max_steps = 0;
+  double equilibrium_ratio = 0.0;
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -93,7 +94,7 @@ struct SolverSection {
 struct ContactSection {
   bool enabled = true;
   double normal_stiffness = 0.0; ///< N/m, 0: the xx bond's kn A
-  double stiffness_ratio = 1.0;  ///< ks / kn
+  double stiffness_ratio = 0.5;  ///< ks / kn
   double friction = 0.5;
 
   static void declare_parameters(dealii::ParameterHandler& prm);
