@@ -4,7 +4,8 @@
 #   nothing), configures and builds, then does what the command asks.
 #
 #   ./setup.sh          install + build
-#   ./setup.sh demo     install + build + run the default scene (prints a summary and the results path)
+#   ./setup.sh demo     install + build + run the default scene, plate_hole (prints a summary and
+#                       the results path)
 #   ./setup.sh test     install + build + run the whole test suite (ctest)
 #
 # Environment: BUILD_DIR (default build), BUILD_TYPE (Release), JOBS (number of cores).
@@ -15,7 +16,7 @@ cd "$here"
 action="${1:-build}"
 case "$action" in
   build|demo|test) ;;
-  -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+  -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
   *) echo "setup.sh: unknown action '$action' (use build, demo or test)" >&2; exit 2 ;;
 esac
 
@@ -65,9 +66,8 @@ echo "setup.sh: build done in $(( $(date +%s) - t0 )) s ($build_dir, $build_type
 
 case "$action" in
   demo)
-    # The default scene: until the particle engine lands, the calibration of the paper's material.
-    out="results/calibration_extren500"
-    "$build_dir/apps/fdem" calibrate apps/scenes/materials/extren500.prm --output "$out"
+    # The default scene: the paper's plate with a hole, in the particle model (about a minute).
+    "$build_dir/apps/fdem" run apps/scenes/plate_hole.prm
     ;;
   test)
     cd "$build_dir"

@@ -13,6 +13,16 @@ namespace {
 inline double sign(double v) {
   return (v > 0.0) - (v < 0.0);
 }
+
+// Elastic energy of one bond's springs: normal, shear, twist, bending.
+inline double bond_energy(const BondType& t, double fn, const Vec3& fs, double mt, const Vec3& mb) {
+  double e = 0.5 * fn * fn / t.kn_area + 0.5 * fs.norm2() / t.ks_area;
+  if (t.ks_polar > 0.0)
+    e += 0.5 * mt * mt / t.ks_polar;
+  if (t.kn_inertia > 0.0)
+    e += 0.5 * mb.norm2() / t.kn_inertia;
+  return e;
+}
 } // namespace
 
 BondedParticleSimulation::BondedParticleSimulation(Particles particles,
@@ -81,7 +91,9 @@ void BondedParticleSimulation::compute_bond_forces() {
   const double* w = p_.w.data();
   const double* R = p_.radius.data();
   double* out = bond_out_.data();
-#pragma omp parallel num_threads(T)
+  const bool energy = settings_.track_energy;
+  double strain_energy = 0.0;
+#pragma omp parallel num_threads(T) reduction(+ : strain_energy)
   {
     auto& mine = broken[omp_get_thread_num()];
 #pragma omp for schedule(static)
@@ -106,9 +118,12 @@ void BondedParticleSimulation::compute_bond_forces() {
         b_.state[k] = u.state;
         b_.break_step[k] = step_ + 1;
         mine.push_back({k, step_ + 1, u.state});
+      } else if (energy) {
+        strain_energy += bond_energy(types_[b_.type[k]], u.normal_force, fs, mt, mb);
       }
     }
   }
+  strain_energy_ = strain_energy;
   new_breaks_.clear();
   for (auto& list : broken) // threads own contiguous, increasing ranges: this is bond order
     new_breaks_.insert(new_breaks_.end(), list.begin(), list.end());
@@ -367,6 +382,8 @@ double BondedParticleSimulation::kinetic_energy() const {
 }
 
 double BondedParticleSimulation::bond_strain_energy() const {
+  if (settings_.track_energy)
+    return strain_energy_;
   double e = 0.0;
   for (std::size_t k = 0; k < b_.size(); ++k) {
     if (b_.state[k] != BondState::intact)
@@ -374,13 +391,8 @@ double BondedParticleSimulation::bond_strain_energy() const {
     const BondType& t = types_[b_.type[k]];
     const std::uint32_t i = b_.i[k], j = b_.j[k];
     const double L = (Vec3::load(&p_.x[3 * j]) - Vec3::load(&p_.x[3 * i])).norm();
-    const double fn = t.kn_area * (L - b_.length0[k]);
-    e += 0.5 * fn * fn / t.kn_area;
-    e += 0.5 * Vec3::load(&b_.fs[3 * k]).norm2() / t.ks_area;
-    if (t.ks_polar > 0.0)
-      e += 0.5 * b_.mt[k] * b_.mt[k] / t.ks_polar;
-    if (t.kn_inertia > 0.0)
-      e += 0.5 * Vec3::load(&b_.mb[3 * k]).norm2() / t.kn_inertia;
+    e += bond_energy(t, t.kn_area * (L - b_.length0[k]), Vec3::load(&b_.fs[3 * k]), b_.mt[k],
+                     Vec3::load(&b_.mb[3 * k]));
   }
   return e;
 }

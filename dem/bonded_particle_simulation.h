@@ -98,7 +98,9 @@ public:
   /// Kinetic energy with the mid-step velocities averaged to the current time level (call after
   /// step(); uses the velocities before and after the last update).
   double kinetic_energy() const;
-  /// Elastic energy stored in the intact bonds: normal, shear, twist and bending springs.
+  /// Elastic energy stored in the intact bonds: normal, shear, twist and bending springs. With
+  /// track_energy it is the value at the time level of the last force evaluation (the level
+  /// kinetic_energy() is centred on); without, it is evaluated at the current positions.
   double bond_strain_energy() const;
 
 private:
@@ -136,6 +138,7 @@ private:
   std::vector<BondBreak> new_breaks_;
   std::size_t n_broken_ = 0;
   std::uint64_t step_ = 0;
+  double strain_energy_ = 0.0;
 };
 
 } // namespace fdem::dem

@@ -39,6 +39,7 @@ struct BondUpdate {
   Vec3 force_i;                        ///< on particle i (j gets -force_i)
   Vec3 torque_i;                       ///< on particle i, about its centre
   Vec3 torque_j;                       ///< on particle j, about its centre
+  double normal_force = 0.0;           ///< Fn, tension positive
   double normal_stress = 0.0;          ///< sigma = Fn/A + beta |Mb| Rb / I (tension positive)
   double shear_stress = 0.0;           ///< tau = |Fs|/A + beta |Mt| Rb / J
   double shear_strength = 0.0;         ///< c - min(Fn/A, sigma_c) tan(phi)
@@ -130,6 +131,7 @@ inline BondUpdate ParallelBondModel::update(const BondType& t,
 
   const double fn = t.kn_area * (L - length0);
   BondUpdate u;
+  u.normal_force = fn;
   const double sigma_n = fn / t.area;
   u.normal_stress = sigma_n + beta_ * mb.norm() * t.bond_radius / t.inertia;
   u.shear_stress = fs.norm() / t.area + beta_ * std::abs(mt) * t.bond_radius / t.polar;

@@ -41,3 +41,40 @@ fdem_cli_test(bad_radius unit 2 "--radius = '-x' is not a number"
               calibrate ${MAT} --radius -x --output out)
 fdem_cli_test(bad_lattice unit 2 "lattice kind 'hex' is not known"
               calibrate ${MAT} --lattice hex --output out)
+
+# --- the paper's plates, coarse (3 layers through the thickness), in CI --------------------------
+# Bounds from physics, not from earlier runs:
+#  - stiffness: the gauge modulus (load / gauge displacement x gauge length / area) is E1 or E2
+#    within 3 % (the lattice reproduces them within 0.2 % in the virtual tests; the rest is the
+#    finite section's edge columns and the gauge's discreteness);
+#  - strength: no higher than the affine estimate at which the first bond of the controlling class
+#    breaks (xx: sigma_x = 330 MPa E1 / (kn_xx 2R) = 308.8 MPa; yy: 55 MPa E2 / (kn_yy 2R) =
+#    101.4 MPa; +1 % for the discrete load steps), and no lower than 85 % of it (the grips' and the
+#    edges' stress concentrations are milder than that);
+#  - the holed plate breaks across the hole (net section): most broken bonds lie within the hole's
+#    radius plus two balls of its centre line, the first is an xy bond (the paper's Section 3.4),
+#    and the capacity lies between the net section at the plain strength (15 mm x 6.4 mm x
+#    308.8 MPa = 29.6 kN) and that divided by Lekhnitskii's orthotropic concentration factor (3.98).
+function(fdem_plate_test name scene)
+  cmake_parse_arguments(T "" "" "CHECKS;SETS" ${ARGN})
+  add_test(NAME validation.${name}
+           COMMAND ${CMAKE_COMMAND} -DFDEM=$<TARGET_FILE:fdem>
+                   -DSCENE=${PROJECT_SOURCE_DIR}/apps/scenes/${scene}.prm
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/validation_work/${name}
+                   "-DARGS=${T_SETS}" ${T_CHECKS}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake)
+  set_tests_properties(validation.${name} PROPERTIES LABELS validation TIMEOUT 600)
+endfunction()
+set(COARSE --set "Lattice/layers through thickness=3" --set Output/snapshots=2 --set Output/plots=false)
+fdem_plate_test(plate_longitudinal_coarse plate_longitudinal
+  SETS ${COARSE} --set "Solver/moment contribution factor=0"
+  CHECKS -DGAUGE_MODULUS_MIN=16.94e9 -DGAUGE_MODULUS_MAX=17.98e9
+         -DPEAK_STRESS_MIN=262.5e6 -DPEAK_STRESS_MAX=311.9e6 -DFIRST_BREAK_CLASS=xx)
+fdem_plate_test(plate_transverse_coarse plate_transverse
+  SETS ${COARSE} --set "Solver/moment contribution factor=0"
+  CHECKS -DGAUGE_MODULUS_MIN=5.354e9 -DGAUGE_MODULUS_MAX=5.686e9
+         -DPEAK_STRESS_MIN=86.2e6 -DPEAK_STRESS_MAX=102.4e6)
+fdem_plate_test(plate_hole_coarse plate_hole
+  SETS ${COARSE}
+  CHECKS -DPEAK_LOAD_MIN=7.44e3 -DPEAK_LOAD_MAX=29.6e3 -DFIRST_BREAK_CLASS=xy
+         -DBAND_LO=0.0929 -DBAND_HI=0.1071 -DBAND_PERMILLE=800)

@@ -87,7 +87,8 @@ double critical_step(const Bar& bar) {
 // A velocity step at one end of a long bar held in uniaxial strain (vy = vz = 0 everywhere) sends a
 // longitudinal front down the bar at c = sqrt(c11 / rho): the paper lattice's uniaxial-strain
 // modulus is c11 exactly, by the energy match of Eq. 6 (the balls do not rotate under a uniform
-// eps_xx: at an interior ball the torques of its four xy diagonals cancel pairwise).
+// eps_xx: at every ball, the edge rows' included, the torques of the forward and the backward xy
+// diagonal on the same side cancel).
 //
 // The section's edge rows bias it. Between two x layers a section of ny rows (per z layer) carries
 // ny xx bonds but only 2 (ny - 1) xy diagonals, not 2 ny: the rows iy = 0 and iy = ny - 1 lack the
@@ -185,26 +186,34 @@ TEST(Dynamics, LongitudinalWaveSpeedIsSqrtC11OverRho) {
 
 namespace {
 
-// Normal-spring energy of the intact bonds at positions x (the part of bond_strain_energy() that
-// is computed from the positions rather than from the stored bond state).
-double normal_spring_energy(const BondedParticleSimulation& sim, const std::vector<double>& x) {
+// The elastic energy of the intact bonds at the time level of the bond state: the normal springs
+// from the positions x at which step() last evaluated the bonds, the shear, twist and bending
+// springs from the stored (incremental) bond state, which step() updated at those positions.
+double strain_energy_at(const BondedParticleSimulation& sim, const std::vector<double>& x) {
   const auto& b = sim.bonds();
   double e = 0.0;
   for (std::size_t k = 0; k < b.size(); ++k) {
     if (b.state[k] != BondState::intact)
       continue;
-    const double L = (Vec3::load(&x[3 * b.j[k]]) - Vec3::load(&x[3 * b.i[k]])).norm();
-    e += 0.5 * sim.bond_types()[b.type[k]].kn_area * (L - b.length0[k]) * (L - b.length0[k]);
+    const BondType& t = sim.bond_types()[b.type[k]];
+    const double stretch =
+        (Vec3::load(&x[3 * b.j[k]]) - Vec3::load(&x[3 * b.i[k]])).norm() - b.length0[k];
+    e += 0.5 * t.kn_area * stretch * stretch;
+    e += 0.5 * Vec3::load(&b.fs[3 * k]).norm2() / t.ks_area;
+    if (t.ks_polar > 0.0)
+      e += 0.5 * b.mt[k] * b.mt[k] / t.ks_polar;
+    if (t.kn_inertia > 0.0)
+      e += 0.5 * Vec3::load(&b.mb[3 * k]).norm2() / t.kn_inertia;
   }
   return e;
 }
 
 struct VibratingBar {
   double E0 = 0.0;
-  double max_deviation = 0.0; // max |E - E0| / E0, E = kinetic_energy() + bond_strain_energy()
-  double max_deviation_same_level = 0.0; // the same with every term of E at one time level
-  double drift_same_level = 0.0;         // (mean E over the last 1000 steps - the first 1000) / E0
-  std::vector<double> x;                 // final positions
+  double max_deviation = 0.0;     // max |E - E0| / E0, E = kinetic_energy() + bond_strain_energy()
+  double drift = 0.0;             // (mean E over the last 1000 steps - over the first 1000) / E0
+  double max_account_error = 0.0; // max |bond_strain_energy() - strain_energy_at(x_n)| / E0
+  std::vector<double> x;          // final positions
 };
 
 // A free bar (no boundary groups) set vibrating by v_x = v0 sin(pi x / L), with a tenth of that
@@ -231,58 +240,55 @@ VibratingBar run_vibrating_bar(int threads, std::size_t steps) {
   // At t = 0 the lattice is unstrained, so the force is zero and v_{-1/2} = v_{+1/2}: E0 is the
   // initial kinetic energy exactly.
   VibratingBar r;
-  r.E0 = sim.kinetic_energy() + sim.bond_strain_energy();
+  r.E0 = 0.0;
+  for (std::size_t q = 0; q < p.size(); ++q)
+    for (int d = 0; d < 3; ++d)
+      r.E0 += 0.5 * p.mass[q] * p.v[3 * q + d] * p.v[3 * q + d];
   double first = 0.0, last = 0.0;
-  std::vector<double> x_before;
+  std::vector<double> x_n;
   for (std::size_t n = 0; n < steps; ++n) {
-    x_before = sim.particles().x;
-    sim.step();
-    const double kinetic = sim.kinetic_energy(); // centred: time level n
-    const double strain = sim.bond_strain_energy();
-    r.max_deviation = std::max(r.max_deviation, std::abs(kinetic + strain - r.E0) / r.E0);
-    // bond_strain_energy() takes the normal springs from the current positions x_{n+1} but the
-    // shear forces and moments from the bond state, which step() updated at x_n. With the normal
-    // springs at x_n as well, every term of E is at the kinetic energy's time level n.
-    const double E = kinetic + strain - normal_spring_energy(sim, sim.particles().x) +
-                     normal_spring_energy(sim, x_before);
-    r.max_deviation_same_level = std::max(r.max_deviation_same_level, std::abs(E - r.E0) / r.E0);
-    (n < window ? first : last) += n < window || n >= steps - window ? E / window : 0.0;
+    x_n = sim.particles().x;
+    sim.step(); // bonds evaluated at x_n; v_{n+1/2}; x_{n+1}
+    // Both at time level n: the kinetic energy centred on it, the strain energy of the bonds as
+    // step() evaluated them at x_n.
+    const double E = sim.kinetic_energy() + sim.bond_strain_energy();
+    r.max_deviation = std::max(r.max_deviation, std::abs(E - r.E0) / r.E0);
+    r.max_account_error =
+        std::max(r.max_account_error,
+                 std::abs(sim.bond_strain_energy() - strain_energy_at(sim, x_n)) / r.E0);
+    if (n < window)
+      first += E / window;
+    if (n >= steps - window)
+      last += E / window;
   }
-  r.drift_same_level = (last - first) / r.E0;
+  r.drift = (last - first) / r.E0;
   r.x = sim.particles().x;
-  return r;
-}
-
-// The 10^4-step run, once per process (ctest runs every test in a process of its own).
-const VibratingBar& ten_thousand_steps() {
-  static const VibratingBar r = run_vibrating_bar(1, 10000);
   return r;
 }
 
 } // namespace
 
-// Central differences conserve the energy of a linear system up to a bounded oscillation of
-// relative size ~ (omega dt)^2 / 4 (the centred kinetic energy of a mode is low by that factor);
-// there is no secular drift.
+// Central differences conserve the energy of a linear system up to a bounded oscillation, not a
+// drift: for a mode of frequency omega the centred velocity (v_{n-1/2} + v_{n+1/2}) / 2 carries
+// the kinetic energy times 1 - (omega dt)^2 / 4, so E oscillates by up to (omega dt)^2 / 4 of the
+// mode's energy as it swaps between kinetic and strain. The tolerance 0.1 % bounds that; the mean
+// of E over the first and the last 1000 steps must agree ten times more closely.
+//
+// E is the engine's own account, kinetic_energy() + bond_strain_energy(), and both must be at one
+// time level: the strain energy is checked against the test's own evaluation at x_n. (Taking the
+// normal springs at x_{n+1} instead, one step off the kinetic energy, puts a 1.7 % oscillation
+// into E for this bar.)
 TEST(Dynamics, UndampedBarConservesEnergy) {
-  const VibratingBar& r = ten_thousand_steps();
+  const VibratingBar r = run_vibrating_bar(1, 10000);
   std::printf("vibrating bar 30 x 4 x 3, 10^4 steps at 0.8 x critical, E0 = %.4g J:\n"
-              "  max |E - E0| / E0 = %.3e with every term at one time level, drift of the mean "
-              "%.2e\n",
-              r.E0, r.max_deviation_same_level, r.drift_same_level);
-  EXPECT_LT(r.max_deviation_same_level, 1e-3);
-  EXPECT_LT(std::abs(r.drift_same_level), 1e-4);
-}
-
-// The same through the engine's own energy accounts, kinetic_energy() (centred) +
-// bond_strain_energy(): they must describe one state.
-TEST(Dynamics, EngineEnergyAccountsAreConserved) {
-  const VibratingBar& r = ten_thousand_steps();
-  std::printf("  max |E - E0| / E0 = %.3e from kinetic_energy() + bond_strain_energy()\n",
-              r.max_deviation);
-  EXPECT_LT(r.max_deviation, 1e-3)
-      << "kinetic_energy() is centred at time level n (the mean of v_{n-1/2} and v_{n+1/2}) but "
-         "bond_strain_energy() takes the normal springs at x_{n+1}";
+              "  max |E - E0| / E0 = %.3e, drift of the mean %.2e; strain energy account off its "
+              "time level by at most %.1e E0\n",
+              r.E0, r.max_deviation, r.drift, r.max_account_error);
+  EXPECT_LT(r.max_deviation, 1e-3);
+  EXPECT_LT(std::abs(r.drift), 1e-4);
+  EXPECT_LT(r.max_account_error, 1e-9)
+      << "bond_strain_energy() is not the strain energy at the time level kinetic_energy() is "
+         "centred on (the positions at which step() last evaluated the bonds)";
 }
 
 // The engine claims a deterministic gather: every particle sums its bonds in a fixed order. A
