@@ -13,4 +13,5 @@ add_library(fdem_dem
 target_include_directories(fdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(OpenMP REQUIRED)
 target_link_libraries(fdem_dem PUBLIC fdem_common Threads::Threads OpenMP::OpenMP_CXX)
-target_compile_options(fdem_dem PRIVATE ${FDEM_WARNINGS})
+# The force loops never read errno: let sqrt compile to the instruction.
+target_compile_options(fdem_dem PRIVATE ${FDEM_WARNINGS} -fno-math-errno)

@@ -92,38 +92,47 @@ void BondedParticleSimulation::compute_bond_forces() {
   const double* R = p_.radius.data();
   double* out = bond_out_.data();
   const bool energy = settings_.track_energy;
-  double strain_energy = 0.0;
-#pragma omp parallel num_threads(T) reduction(+ : strain_energy)
+  // The strain energy is summed per fixed block of bonds, then the blocks in order: the same sum
+  // for any thread count.
+  constexpr std::size_t block = 4096;
+  const std::size_t n_blocks = (M + block - 1) / block;
+  std::vector<double> block_energy(energy ? n_blocks : 0, 0.0);
+#pragma omp parallel num_threads(T)
   {
     auto& mine = broken[omp_get_thread_num()];
 #pragma omp for schedule(static)
-    for (std::size_t k = 0; k < M; ++k) {
-      if (b_.state[k] != BondState::intact)
-        continue;
-      const std::uint32_t i = b_.i[k], j = b_.j[k];
-      Vec3 fs = Vec3::load(&b_.fs[3 * k]);
-      Vec3 mb = Vec3::load(&b_.mb[3 * k]);
-      double mt = b_.mt[k];
-      const BondUpdate u = bond_model_.update(
-          types_[b_.type[k]], b_.length0[k], Vec3::load(x + 3 * i), Vec3::load(x + 3 * j), R[i],
-          R[j], Vec3::load(v + 3 * i), Vec3::load(v + 3 * j), Vec3::load(w + 3 * i),
-          Vec3::load(w + 3 * j), dt, fs, mt, mb);
-      fs.store(&b_.fs[3 * k]);
-      mb.store(&b_.mb[3 * k]);
-      b_.mt[k] = mt;
-      u.force_i.store(out + 9 * k);
-      u.torque_i.store(out + 9 * k + 3);
-      u.torque_j.store(out + 9 * k + 6);
-      if (u.state != BondState::intact) {
-        b_.state[k] = u.state;
-        b_.break_step[k] = step_ + 1;
-        mine.push_back({k, step_ + 1, u.state});
-      } else if (energy) {
-        strain_energy += bond_energy(types_[b_.type[k]], u.normal_force, fs, mt, mb);
+    for (std::size_t kb = 0; kb < n_blocks; ++kb)
+      for (std::size_t k = kb * block; k < std::min(M, (kb + 1) * block); ++k) {
+        if (b_.state[k] != BondState::intact)
+          continue;
+        const std::uint32_t i = b_.i[k], j = b_.j[k];
+        Vec3 fs = Vec3::load(&b_.fs[3 * k]);
+        Vec3 mb = Vec3::load(&b_.mb[3 * k]);
+        double mt = b_.mt[k];
+        const BondUpdate u = bond_model_.update(
+            types_[b_.type[k]], b_.length0[k], Vec3::load(x + 3 * i), Vec3::load(x + 3 * j), R[i],
+            R[j], Vec3::load(v + 3 * i), Vec3::load(v + 3 * j), Vec3::load(w + 3 * i),
+            Vec3::load(w + 3 * j), dt, fs, mt, mb);
+        fs.store(&b_.fs[3 * k]);
+        mb.store(&b_.mb[3 * k]);
+        b_.mt[k] = mt;
+        u.force_i.store(out + 9 * k);
+        u.torque_i.store(out + 9 * k + 3);
+        u.torque_j.store(out + 9 * k + 6);
+        if (u.state != BondState::intact) {
+          b_.state[k] = u.state;
+          b_.break_step[k] = step_ + 1;
+          mine.push_back({k, step_ + 1, u.state});
+        } else if (energy) {
+          block_energy[kb] += bond_energy(types_[b_.type[k]], u.normal_force, fs, mt, mb);
+        }
       }
-    }
   }
-  strain_energy_ = strain_energy;
+  if (energy) {
+    strain_energy_ = 0.0;
+    for (double e : block_energy)
+      strain_energy_ += e;
+  }
   new_breaks_.clear();
   for (auto& list : broken) // threads own contiguous, increasing ranges: this is bond order
     new_breaks_.insert(new_breaks_.end(), list.begin(), list.end());
@@ -382,7 +391,7 @@ double BondedParticleSimulation::kinetic_energy() const {
 }
 
 double BondedParticleSimulation::bond_strain_energy() const {
-  if (settings_.track_energy)
+  if (settings_.track_energy && step_ > 0) // the value at the last force evaluation
     return strain_energy_;
   double e = 0.0;
   for (std::size_t k = 0; k < b_.size(); ++k) {

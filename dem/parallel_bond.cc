@@ -17,6 +17,9 @@ BondType BondType::make(double kn_per_area, double ks_per_area, double Rb, const
   t.tensile_strength = s.tensile_strength;
   t.cohesion = s.cohesion;
   t.tan_friction = std::tan(s.friction_angle);
+  t.inv_area = 1.0 / t.area;
+  t.rb_over_inertia = Rb / t.inertia;
+  t.rb_over_polar = Rb / t.polar;
   return t;
 }
 

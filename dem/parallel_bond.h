@@ -29,6 +29,10 @@ struct BondType {
   double tensile_strength = 0.0;
   double cohesion = 0.0;
   double tan_friction = 0.0;
+  // Derived once so that the bond loop multiplies instead of dividing.
+  double inv_area = 0.0;       ///< 1 / A
+  double rb_over_inertia = 0.0; ///< Rb / I
+  double rb_over_polar = 0.0;  ///< Rb / J
 
   /// kn, ks per unit area (Pa/m), bond radius Rb (m), strength.
   static BondType make(double kn_per_area, double ks_per_area, double Rb, const BondStrength& s);
@@ -87,6 +91,17 @@ private:
   double beta_;
 };
 
+/// Removes from `f` its component along the unit vector n and rescales it to its old length: the
+/// rotation of a shear force (or bending moment) into the new contact plane. One square root.
+inline void rotate_into_plane(Vec3& f, const Vec3& n) {
+  const double f2 = f.norm2();
+  const double fn = f.dot(n);
+  const double p2 = f2 - fn * fn;
+  f -= n * fn;
+  if (p2 > 0.0)
+    f = f * std::sqrt(f2 / p2);
+}
+
 inline BondUpdate ParallelBondModel::update(const BondType& t,
                                             double length0,
                                             const Vec3& xi,
@@ -112,29 +127,21 @@ inline BondUpdate ParallelBondModel::update(const BondType& t,
   const Vec3 dus = (vc - n * vc.dot(n)) * dt; // shear displacement increment of j relative to i
 
   // Rotate the shear force into the new contact plane, keeping its magnitude.
-  const double fs_old = fs.norm();
-  fs -= n * fs.dot(n);
-  const double fs_proj = fs.norm();
-  if (fs_proj > 0.0)
-    fs = fs * (fs_old / fs_proj);
+  rotate_into_plane(fs, n);
   fs += dus * t.ks_area;
 
   const Vec3 dtheta = (wj - wi) * dt;
   const double dtheta_t = dtheta.dot(n);
   mt += t.ks_polar * dtheta_t;
-  const double mb_old = mb.norm();
-  mb -= n * mb.dot(n);
-  const double mb_proj = mb.norm();
-  if (mb_proj > 0.0)
-    mb = mb * (mb_old / mb_proj);
+  rotate_into_plane(mb, n);
   mb += (dtheta - n * dtheta_t) * t.kn_inertia;
 
   const double fn = t.kn_area * (L - length0);
   BondUpdate u;
   u.normal_force = fn;
-  const double sigma_n = fn / t.area;
-  u.normal_stress = sigma_n + beta_ * mb.norm() * t.bond_radius / t.inertia;
-  u.shear_stress = fs.norm() / t.area + beta_ * std::abs(mt) * t.bond_radius / t.polar;
+  const double sigma_n = fn * t.inv_area;
+  u.normal_stress = beta_ > 0.0 ? sigma_n + beta_ * mb.norm() * t.rb_over_inertia : sigma_n;
+  u.shear_stress = fs.norm() * t.inv_area + beta_ * std::abs(mt) * t.rb_over_polar;
   u.shear_strength = t.cohesion - std::min(sigma_n, t.tensile_strength) * t.tan_friction;
   if (u.normal_stress >= t.tensile_strength) {
     u.state = BondState::broken_tension;

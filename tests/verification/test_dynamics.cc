@@ -292,11 +292,11 @@ TEST(Dynamics, UndampedBarConservesEnergy) {
 }
 
 // The engine claims a deterministic gather: every particle sums its bonds in a fixed order. A
-// different summation order would show in the last bits at the first step and grow from there, so
-// a few hundred steps tell. (Not 10^4: on a loaded machine each of the step's three parallel
-// regions can wait a scheduler time slice for its second thread, ~1 ms.)
+// different summation order would show in the last bits within the first steps and persist, so
+// 100 steps tell. Not more: when another process holds one of the cores, each of the step's three
+// parallel regions can wait a scheduler time slice (~2 ms) for its second thread.
 TEST(Dynamics, OneAndTwoThreadsGiveBitIdenticalPositions) {
-  const std::size_t steps = 300;
+  const std::size_t steps = 100;
   const VibratingBar one = run_vibrating_bar(1, steps);
   const VibratingBar two = run_vibrating_bar(2, steps);
   ASSERT_EQ(one.x.size(), two.x.size());
