@@ -30,6 +30,7 @@ fdem_test_executable(fdem_verification_tests verification
   verification/test_contact_stiffness_equations.cc
   verification/test_parallel_bond.cc
   verification/test_lattice_elastic_constants.cc
+  verification/test_stability_matrix.cc
 )
 target_link_libraries(fdem_verification_tests PRIVATE fdem_dem)
 
