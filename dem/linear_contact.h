@@ -1,5 +1,6 @@
 #pragma once
 
+#include "dem/contact_kinematics.h"
 #include "dem/vec3.h"
 
 #include <algorithm>
@@ -53,17 +54,9 @@ public:
       return u;
     }
     u.touching = true;
-    const Vec3 n = d * (1.0 / L);
-    const Vec3 ri = n * (Ri - 0.5 * overlap);
-    const Vec3 rj = ri - d;
-    const Vec3 vc = (vj + wj.cross(rj)) - (vi + wi.cross(ri));
-    const Vec3 dus = (vc - n * vc.dot(n)) * dt;
-    const double fs_old = fs.norm();
-    fs -= n * fs.dot(n);
-    const double fs_proj = fs.norm();
-    if (fs_proj > 0.0)
-      fs = fs * (fs_old / fs_proj);
-    fs += dus * ks;
+    const ContactKinematics k = contact_kinematics(xi, xj, Ri, Rj, vi, vj, wi, wj, dt);
+    rotate_into_plane(fs, k.n);
+    fs += k.dus * ks;
     const double fn = kn * overlap; // compressive
     const double limit = c_.friction * fn;
     const double fs_mag = fs.norm();
@@ -71,9 +64,9 @@ public:
       fs = fs * (limit / fs_mag);
       u.sliding = true;
     }
-    u.force_i = fs - n * fn;
-    u.torque_i = ri.cross(u.force_i);
-    u.torque_j = rj.cross(-u.force_i);
+    u.force_i = fs - k.n * fn;
+    u.torque_i = k.ri.cross(u.force_i);
+    u.torque_j = k.rj.cross(-u.force_i);
     return u;
   }
 

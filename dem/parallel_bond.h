@@ -1,6 +1,7 @@
 #pragma once
 
 #include "dem/bonds.h"
+#include "dem/contact_kinematics.h"
 #include "dem/vec3.h"
 
 #include <cmath>
@@ -30,9 +31,9 @@ struct BondType {
   double cohesion = 0.0;
   double tan_friction = 0.0;
   // Derived once so that the bond loop multiplies instead of dividing.
-  double inv_area = 0.0;       ///< 1 / A
+  double inv_area = 0.0;        ///< 1 / A
   double rb_over_inertia = 0.0; ///< Rb / I
-  double rb_over_polar = 0.0;  ///< Rb / J
+  double rb_over_polar = 0.0;   ///< Rb / J
 
   /// kn, ks per unit area (Pa/m), bond radius Rb (m), strength.
   static BondType make(double kn_per_area, double ks_per_area, double Rb, const BondStrength& s);
@@ -91,17 +92,6 @@ private:
   double beta_;
 };
 
-/// Removes from `f` its component along the unit vector n and rescales it to its old length: the
-/// rotation of a shear force (or bending moment) into the new contact plane. One square root.
-inline void rotate_into_plane(Vec3& f, const Vec3& n) {
-  const double f2 = f.norm2();
-  const double fn = f.dot(n);
-  const double p2 = f2 - fn * fn;
-  f -= n * fn;
-  if (p2 > 0.0)
-    f = f * std::sqrt(f2 / p2);
-}
-
 inline BondUpdate ParallelBondModel::update(const BondType& t,
                                             double length0,
                                             const Vec3& xi,
@@ -116,19 +106,12 @@ inline BondUpdate ParallelBondModel::update(const BondType& t,
                                             Vec3& fs,
                                             double& mt,
                                             Vec3& mb) const {
-  const Vec3 d = xj - xi;
-  const double L = d.norm();
-  const Vec3 n = d * (1.0 / L);
-  // Contact point in the middle of the gap: x_c = x_i + a n.
-  const double a = 0.5 * (L + Ri - Rj);
-  const Vec3 ri = n * a;       // x_c - x_i
-  const Vec3 rj = n * (a - L); // x_c - x_j
-  const Vec3 vc = (vj + wj.cross(rj)) - (vi + wi.cross(ri));
-  const Vec3 dus = (vc - n * vc.dot(n)) * dt; // shear displacement increment of j relative to i
+  const ContactKinematics c = contact_kinematics(xi, xj, Ri, Rj, vi, vj, wi, wj, dt);
+  const Vec3& n = c.n;
 
   // Rotate the shear force into the new contact plane, keeping its magnitude.
   rotate_into_plane(fs, n);
-  fs += dus * t.ks_area;
+  fs += c.dus * t.ks_area;
 
   const Vec3 dtheta = (wj - wi) * dt;
   const double dtheta_t = dtheta.dot(n);
@@ -136,7 +119,7 @@ inline BondUpdate ParallelBondModel::update(const BondType& t,
   rotate_into_plane(mb, n);
   mb += (dtheta - n * dtheta_t) * t.kn_inertia;
 
-  const double fn = t.kn_area * (L - length0);
+  const double fn = t.kn_area * (c.L - length0);
   BondUpdate u;
   u.normal_force = fn;
   const double sigma_n = fn * t.inv_area;
@@ -156,8 +139,8 @@ inline BondUpdate ParallelBondModel::update(const BondType& t,
   }
   const Vec3 m = n * mt + mb;
   u.force_i = n * fn + fs;
-  u.torque_i = ri.cross(u.force_i) + m;
-  u.torque_j = rj.cross(-u.force_i) - m;
+  u.torque_i = c.ri.cross(u.force_i) + m;
+  u.torque_j = c.rj.cross(-u.force_i) - m;
   return u;
 }
 
