@@ -78,3 +78,15 @@ fdem_plate_test(plate_hole_coarse plate_hole
   SETS ${COARSE}
   CHECKS -DPEAK_LOAD_MIN=7.44e3 -DPEAK_LOAD_MAX=29.6e3 -DFIRST_BREAK_CLASS=xy
          -DBAND_LO=0.0929 -DBAND_HI=0.1071 -DBAND_PERMILLE=800)
+
+# fdem run refuses before any work, and writes nothing.
+set(HOLE ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole.prm)
+fdem_cli_test(run_help unit 0 "fdem run SCENE.prm" run --help)
+fdem_cli_test(run_unstable_step unit 2 "Solver/time step = 1e-06 s is above the stable step [0-9.e-]+ s.*refused"
+              run ${HOLE} --set "Solver/time step=1e-6" --output out)
+fdem_cli_test(run_model_not_available unit 2 "Scene/model = fem is not available yet"
+              run ${HOLE} --set "Scene/model=fem" --output out)
+fdem_cli_test(run_bad_grip_mode unit 2 "Loading/grip mode=vice.*vice"
+              run ${HOLE} --set "Loading/grip mode=vice" --output out)
+fdem_cli_test(run_grips_do_not_fit unit 2 "Loading/grip length = 0.15 m: two grips do not fit"
+              run ${HOLE} --set "Loading/grip length=0.15" --output out)
