@@ -65,7 +65,10 @@ function(fdem_plate_test name scene)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake)
   set_tests_properties(validation.${name} PROPERTIES LABELS validation TIMEOUT 600)
 endfunction()
-set(COARSE --set "Lattice/layers through thickness=3" --set Output/snapshots=2 --set Output/plots=false)
+# The paper's Table 3 strengths, pinned here so that the bounds above hold whatever the scenes ship.
+set(COARSE --set "Lattice/layers through thickness=3" --set Output/snapshots=2 --set Output/plots=false
+    --set "Bond strength/xx/normal strength=330e6" --set "Bond strength/yy/normal strength=55e6"
+    --set "Bond strength/xy/normal strength=50e6")
 fdem_plate_test(plate_longitudinal_coarse plate_longitudinal
   SETS ${COARSE} --set "Solver/moment contribution factor=0"
   CHECKS -DGAUGE_MODULUS_MIN=16.94e9 -DGAUGE_MODULUS_MAX=17.98e9
