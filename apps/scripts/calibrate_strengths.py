@@ -89,7 +89,10 @@ def main():
             value = max(1e5, new)
         else:
             ok = False
-        fitted[cls] = rows[-1][2]  # the last run's strength: the fit, or the best try
+        # the fit, or (when the peak cannot reach the target, e.g. on top of the holed plate's
+        # non-monotonic xy curve, the paper's Fig. 14) the best try
+        best = min((r for r in rows if r[1] == entry), key=lambda r: abs(r[5]))
+        fitted[cls] = best[2]
 
     with open(os.path.join(args.output, "calibration.csv"), "w") as f:
         f.write("scene,entry,value_Pa,peak_load_N,target_N,relative_error\n")
