@@ -66,7 +66,7 @@ echo "setup.sh: build done in $(( $(date +%s) - t0 )) s ($build_dir, $build_type
 
 case "$action" in
   demo)
-    # The default scene: the paper's plate with a hole, in the particle model (about a minute).
+    # The default scene: the paper's plate with a hole, in the particle model (1-2 minutes).
     "$build_dir/apps/fdem" run apps/scenes/plate_hole.prm
     ;;
   test)
