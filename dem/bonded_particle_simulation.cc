@@ -109,10 +109,16 @@ void BondedParticleSimulation::compute_bond_forces() {
         Vec3 fs = Vec3::load(&b_.fs[3 * k]);
         Vec3 mb = Vec3::load(&b_.mb[3 * k]);
         double mt = b_.mt[k];
-        const BondUpdate u = bond_model_.update(
-            types_[b_.type[k]], b_.length0[k], Vec3::load(x + 3 * i), Vec3::load(x + 3 * j), R[i],
-            R[j], Vec3::load(v + 3 * i), Vec3::load(v + 3 * j), Vec3::load(w + 3 * i),
-            Vec3::load(w + 3 * j), dt, fs, mt, mb);
+        const PairState pair{Vec3::load(x + 3 * i),
+                             Vec3::load(x + 3 * j),
+                             R[i],
+                             R[j],
+                             Vec3::load(v + 3 * i),
+                             Vec3::load(v + 3 * j),
+                             Vec3::load(w + 3 * i),
+                             Vec3::load(w + 3 * j)};
+        const BondUpdate u =
+            bond_model_.update(types_[b_.type[k]], b_.length0[k], pair, dt, fs, mt, mb);
         fs.store(&b_.fs[3 * k]);
         mb.store(&b_.mb[3 * k]);
         b_.mt[k] = mt;
@@ -180,10 +186,15 @@ void BondedParticleSimulation::compute_contact_forces() {
   for (std::size_t c = 0; c < contacts_i_.size(); ++c) {
     const std::uint32_t i = contacts_i_[c], j = contacts_j_[c];
     Vec3 fs = Vec3::load(&contacts_fs_[3 * c]);
-    const ContactUpdate u = contact_model_->update(
-        Vec3::load(&p_.x[3 * i]), Vec3::load(&p_.x[3 * j]), p_.radius[i], p_.radius[j],
-        Vec3::load(&p_.v[3 * i]), Vec3::load(&p_.v[3 * j]), Vec3::load(&p_.w[3 * i]),
-        Vec3::load(&p_.w[3 * j]), dt, contacts_kn_[c], contacts_ks_[c], fs);
+    const PairState pair{Vec3::load(&p_.x[3 * i]),
+                         Vec3::load(&p_.x[3 * j]),
+                         p_.radius[i],
+                         p_.radius[j],
+                         Vec3::load(&p_.v[3 * i]),
+                         Vec3::load(&p_.v[3 * j]),
+                         Vec3::load(&p_.w[3 * i]),
+                         Vec3::load(&p_.w[3 * j])};
+    const ContactUpdate u = contact_model_->update(pair, dt, contacts_kn_[c], contacts_ks_[c], fs);
     fs.store(&contacts_fs_[3 * c]);
     if (!u.touching)
       continue;

@@ -16,15 +16,17 @@ struct ContactKinematics {
   Vec3 dus;     ///< shear displacement increment of j relative to i at x_c over dt
 };
 
-inline ContactKinematics contact_kinematics(const Vec3& xi,
-                                            const Vec3& xj,
-                                            double Ri,
-                                            double Rj,
-                                            const Vec3& vi,
-                                            const Vec3& vj,
-                                            const Vec3& wi,
-                                            const Vec3& wj,
-                                            double dt) {
+/// Where two balls are and how they move: the input of every pair interaction.
+struct PairState {
+  Vec3 xi, xj; ///< centres
+  double Ri = 0.0, Rj = 0.0;
+  Vec3 vi, vj; ///< translational velocities
+  Vec3 wi, wj; ///< angular velocities
+};
+
+inline ContactKinematics contact_kinematics(const PairState& s, double dt) {
+  const Vec3 &xi = s.xi, &xj = s.xj, &vi = s.vi, &vj = s.vj, &wi = s.wi, &wj = s.wj;
+  const double Ri = s.Ri, Rj = s.Rj;
   ContactKinematics k;
   const Vec3 d = xj - xi;
   k.L = d.norm();

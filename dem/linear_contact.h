@@ -33,28 +33,16 @@ public:
       : c_(c) {}
   const LinearContactCoefficients& coefficients() const { return c_; }
 
-  ContactUpdate update(const Vec3& xi,
-                       const Vec3& xj,
-                       double Ri,
-                       double Rj,
-                       const Vec3& vi,
-                       const Vec3& vj,
-                       const Vec3& wi,
-                       const Vec3& wj,
-                       double dt,
-                       double kn,
-                       double ks,
-                       Vec3& fs) const {
+  ContactUpdate update(const PairState& pair, double dt, double kn, double ks, Vec3& fs) const {
     ContactUpdate u;
-    const Vec3 d = xj - xi;
-    const double L = d.norm();
-    const double overlap = Ri + Rj - L;
+    const double L = (pair.xj - pair.xi).norm();
+    const double overlap = pair.Ri + pair.Rj - L;
     if (overlap <= 0.0 || L <= 0.0) {
       fs = Vec3{};
       return u;
     }
     u.touching = true;
-    const ContactKinematics k = contact_kinematics(xi, xj, Ri, Rj, vi, vj, wi, wj, dt);
+    const ContactKinematics k = contact_kinematics(pair, dt);
     rotate_into_plane(fs, k.n);
     fs += k.dus * ks;
     const double fn = kn * overlap; // compressive

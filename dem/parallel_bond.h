@@ -75,14 +75,7 @@ public:
   /// place.
   BondUpdate update(const BondType& t,
                     double length0,
-                    const Vec3& xi,
-                    const Vec3& xj,
-                    double Ri,
-                    double Rj,
-                    const Vec3& vi,
-                    const Vec3& vj,
-                    const Vec3& wi,
-                    const Vec3& wj,
+                    const PairState& pair,
                     double dt,
                     Vec3& fs,
                     double& mt,
@@ -94,26 +87,19 @@ private:
 
 inline BondUpdate ParallelBondModel::update(const BondType& t,
                                             double length0,
-                                            const Vec3& xi,
-                                            const Vec3& xj,
-                                            double Ri,
-                                            double Rj,
-                                            const Vec3& vi,
-                                            const Vec3& vj,
-                                            const Vec3& wi,
-                                            const Vec3& wj,
+                                            const PairState& pair,
                                             double dt,
                                             Vec3& fs,
                                             double& mt,
                                             Vec3& mb) const {
-  const ContactKinematics c = contact_kinematics(xi, xj, Ri, Rj, vi, vj, wi, wj, dt);
+  const ContactKinematics c = contact_kinematics(pair, dt);
   const Vec3& n = c.n;
 
   // Rotate the shear force into the new contact plane, keeping its magnitude.
   rotate_into_plane(fs, n);
   fs += c.dus * t.ks_area;
 
-  const Vec3 dtheta = (wj - wi) * dt;
+  const Vec3 dtheta = (pair.wj - pair.wi) * dt;
   const double dtheta_t = dtheta.dot(n);
   mt += t.ks_polar * dtheta_t;
   rotate_into_plane(mb, n);

@@ -133,8 +133,8 @@ TEST(ParallelBond, ShearStrengthUnderTensionIsCappedAtTheTensileStrength) {
   const double L0 = 2 * R;
   // stretch to just below sigma_c
   const double stretch = 0.999 * 10e6 / kn;
-  const auto u =
-      model.update(t, L0, {0, 0, 0}, {L0 + stretch, 0, 0}, R, R, {}, {}, {}, {}, 1e-9, fs, mt, mb);
+  const auto u = model.update(
+      t, L0, PairState{{0, 0, 0}, {L0 + stretch, 0, 0}, R, R, {}, {}, {}, {}}, 1e-9, fs, mt, mb);
   EXPECT_EQ(u.state, BondState::intact);
   EXPECT_NEAR(u.shear_strength, 40e6 - 0.999 * 10e6 * std::tan(60.0 * M_PI / 180.0), 1e-3);
   EXPECT_GT(u.shear_strength, 40e6 - 10e6 * std::tan(60.0 * M_PI / 180.0));
