@@ -136,10 +136,10 @@ PlateTestResult PlateTensionTest::run() {
     sim_.boundary_group(moving_group_).velocity = {v, 0.0, 0.0};
     sim_.step();
     grip_u += v * dt;
-    work += -sim_.internal_force_on(moving_group_).x * v * dt;
     // The forces of this step act at the positions before the update: the reaction is the
     // negative of the internal force on the grip balls.
     const double load = -sim_.internal_force_on(moving_group_).x;
+    work += load * v * dt;
     const double load_fixed = sim_.internal_force_on(fixed_group_).x;
     for (const auto& br : sim_.new_breaks()) {
       BrokenBondRecord rec;

@@ -1,4 +1,5 @@
 #include "common/particle_snapshot.h"
+#include "tests/test_files.h"
 
 #include <gtest/gtest.h>
 
@@ -15,18 +16,10 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("fdem_test_snapshot_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
+  return fdem::test_files::fresh_temp_dir("snapshot_" + name);
 }
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using fdem::test_files::slurp;
 
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;

@@ -1,28 +1,14 @@
 #include "common/results_writer.h"
+#include "tests/test_files.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 
-namespace {
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("fdem_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-} // namespace
+using fdem::test_files::slurp;
+const auto fresh_dir = fdem::test_files::fresh_temp_dir;
 
 TEST(ResultsWriter, WritesJsonAndLeavesNoTemporaryFile) {
   const fs::path dir = fresh_dir("json");
