@@ -15,7 +15,7 @@ inline double sign(double v) {
 }
 
 // Elastic energy of one bond's springs: normal, shear, twist, bending.
-inline double bond_energy(const BondType& t, double fn, const Vec3& fs, double mt, const Vec3& mb) {
+FDEM_INLINE double bond_energy(const BondType& t, double fn, const Vec3& fs, double mt, const Vec3& mb) {
   double e = 0.5 * fn * fn / t.kn_area + 0.5 * fs.norm2() / t.ks_area;
   if (t.ks_polar > 0.0)
     e += 0.5 * mt * mt / t.ks_polar;
@@ -81,58 +81,94 @@ void BondedParticleSimulation::step() {
   ++step_;
 }
 
-void BondedParticleSimulation::compute_bond_forces() {
-  const std::size_t M = b_.size();
+template <bool energy>
+FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
+                                                          std::size_t k1,
+                                                          std::vector<BondBreak>& broken) {
   const double dt = settings_.time_step;
-  const int T = std::max(1, settings_.threads);
-  std::vector<std::vector<BondBreak>> broken(T);
   const double* x = p_.x.data();
   const double* v = p_.v.data();
   const double* w = p_.w.data();
   const double* R = p_.radius.data();
   double* out = bond_out_.data();
+  double e = 0.0;
+  for (std::size_t k = k0; k < k1; ++k) {
+    if (b_.state[k] != BondState::intact)
+      continue;
+    const std::uint32_t i = b_.i[k], j = b_.j[k];
+    Vec3 fs = Vec3::load(&b_.fs[3 * k]);
+    Vec3 mb = Vec3::load(&b_.mb[3 * k]);
+    double mt = b_.mt[k];
+    const PairState pair{Vec3::load(x + 3 * i),
+                         Vec3::load(x + 3 * j),
+                         R[i],
+                         R[j],
+                         Vec3::load(v + 3 * i),
+                         Vec3::load(v + 3 * j),
+                         Vec3::load(w + 3 * i),
+                         Vec3::load(w + 3 * j)};
+    const BondType& t = types_[b_.type[k]];
+    const BondUpdate u = bond_model_.update(t, b_.length0[k], pair, dt, fs, mt, mb);
+    fs.store(&b_.fs[3 * k]);
+    mb.store(&b_.mb[3 * k]);
+    b_.mt[k] = mt;
+    u.force_i.store(out + 9 * k);
+    u.torque_i.store(out + 9 * k + 3);
+    u.torque_j.store(out + 9 * k + 6);
+    if (u.state != BondState::intact) {
+      b_.state[k] = u.state;
+      b_.break_step[k] = step_ + 1;
+      broken.push_back({k, step_ + 1, u.state});
+    } else if (energy) {
+      e += bond_energy(t, u.normal_force, fs, mt, mb);
+    }
+  }
+  return e;
+}
+
+// The bond loop is compiled twice: for x86-64 with AVX2 and FMA (fused multiply-adds, VEX
+// encoding) and for the baseline; the first call picks one for the machine, so every thread runs
+// the same code and 1 and 2 threads stay bit-identical. Machines with and without FMA differ in
+// rounding only.
+#if defined(__GNUC__) && defined(__x86_64__)
+#define FDEM_HAVE_FMA_CLONE 1
+__attribute__((target("avx2,fma"))) double
+BondedParticleSimulation::update_bonds_fma(std::size_t k0,
+                                           std::size_t k1,
+                                           bool energy,
+                                           std::vector<BondBreak>& broken) {
+  return energy ? update_bonds_impl<true>(k0, k1, broken) : update_bonds_impl<false>(k0, k1, broken);
+}
+#endif
+
+double BondedParticleSimulation::update_bonds(std::size_t k0,
+                                              std::size_t k1,
+                                              bool energy,
+                                              std::vector<BondBreak>& broken) {
+#ifdef FDEM_HAVE_FMA_CLONE
+  static const bool fma = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  if (fma)
+    return update_bonds_fma(k0, k1, energy, broken);
+#endif
+  return energy ? update_bonds_impl<true>(k0, k1, broken) : update_bonds_impl<false>(k0, k1, broken);
+}
+
+void BondedParticleSimulation::compute_bond_forces() {
+  const std::size_t M = b_.size();
+  const int T = std::max(1, settings_.threads);
+  std::vector<std::vector<BondBreak>> broken(T);
   const bool energy = settings_.track_energy;
-  // The strain energy is summed per fixed block of bonds, then the blocks in order: the same sum
-  // for any thread count.
+  // Nothing depends on which thread takes a block: each bond's update is its own, and the strain
+  // energy is summed per fixed block and then over the blocks in order.
   constexpr std::size_t block = 4096;
   const std::size_t n_blocks = (M + block - 1) / block;
-  std::vector<double> block_energy(energy ? n_blocks : 0, 0.0);
+  std::vector<double> block_energy(n_blocks, 0.0);
 #pragma omp parallel num_threads(T)
   {
     auto& mine = broken[omp_get_thread_num()];
 #pragma omp for schedule(static)
     for (std::size_t kb = 0; kb < n_blocks; ++kb)
-      for (std::size_t k = kb * block; k < std::min(M, (kb + 1) * block); ++k) {
-        if (b_.state[k] != BondState::intact)
-          continue;
-        const std::uint32_t i = b_.i[k], j = b_.j[k];
-        Vec3 fs = Vec3::load(&b_.fs[3 * k]);
-        Vec3 mb = Vec3::load(&b_.mb[3 * k]);
-        double mt = b_.mt[k];
-        const PairState pair{Vec3::load(x + 3 * i),
-                             Vec3::load(x + 3 * j),
-                             R[i],
-                             R[j],
-                             Vec3::load(v + 3 * i),
-                             Vec3::load(v + 3 * j),
-                             Vec3::load(w + 3 * i),
-                             Vec3::load(w + 3 * j)};
-        const BondUpdate u =
-            bond_model_.update(types_[b_.type[k]], b_.length0[k], pair, dt, fs, mt, mb);
-        fs.store(&b_.fs[3 * k]);
-        mb.store(&b_.mb[3 * k]);
-        b_.mt[k] = mt;
-        u.force_i.store(out + 9 * k);
-        u.torque_i.store(out + 9 * k + 3);
-        u.torque_j.store(out + 9 * k + 6);
-        if (u.state != BondState::intact) {
-          b_.state[k] = u.state;
-          b_.break_step[k] = step_ + 1;
-          mine.push_back({k, step_ + 1, u.state});
-        } else if (energy) {
-          block_energy[kb] += bond_energy(types_[b_.type[k]], u.normal_force, fs, mt, mb);
-        }
-      }
+      block_energy[kb] = update_bonds(kb * block, std::min(M, (kb + 1) * block), energy, mine);
   }
   if (energy) {
     strain_energy_ = 0.0;

@@ -105,6 +105,12 @@ public:
 
 private:
   void compute_bond_forces();
+  /// The bonds [k0, k1): forces, state, breaks (appended to `broken`); returns their strain energy
+  /// when `energy`.
+  double update_bonds(std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken);
+  double update_bonds_fma(std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken);
+  template <bool energy>
+  double update_bonds_impl(std::size_t k0, std::size_t k1, std::vector<BondBreak>& broken);
   void gather_forces();
   void compute_contact_forces();
   void integrate();

@@ -12,6 +12,7 @@ namespace fdem::dem {
 struct ContactKinematics {
   Vec3 n;       ///< unit normal from i to j
   double L = 0; ///< centre distance
+  double a = 0; ///< distance from x_i to x_c: ri = a n, rj = (a - L) n
   Vec3 ri, rj;  ///< x_c - x_i, x_c - x_j
   Vec3 dus;     ///< shear displacement increment of j relative to i at x_c over dt
 };
@@ -24,7 +25,7 @@ struct PairState {
   Vec3 wi, wj; ///< angular velocities
 };
 
-inline ContactKinematics contact_kinematics(const PairState& s, double dt) {
+FDEM_INLINE ContactKinematics contact_kinematics(const PairState& s, double dt) {
   const Vec3 &xi = s.xi, &xj = s.xj, &vi = s.vi, &vj = s.vj, &wi = s.wi, &wj = s.wj;
   const double Ri = s.Ri, Rj = s.Rj;
   ContactKinematics k;
@@ -32,22 +33,31 @@ inline ContactKinematics contact_kinematics(const PairState& s, double dt) {
   k.L = d.norm();
   k.n = d * (1.0 / k.L);
   const double a = 0.5 * (k.L + Ri - Rj);
+  k.a = a;
   k.ri = k.n * a;
   k.rj = k.n * (a - k.L);
-  const Vec3 vc = (vj + wj.cross(k.rj)) - (vi + wi.cross(k.ri));
+  // (vj + wj x rj) - (vi + wi x ri) with one cross product: ri, rj are both along n.
+  const Vec3 vc = (vj - vi) + (wj * (a - k.L) - wi * a).cross(k.n);
   k.dus = (vc - k.n * vc.dot(k.n)) * dt;
   return k;
 }
 
 /// Removes from `f` its component along the unit vector n and rescales it to its old length: the
-/// rotation of a shear force (or bending moment) into the new contact plane. One square root.
-inline void rotate_into_plane(Vec3& f, const Vec3& n) {
+/// rotation of a shear force (or bending moment) into the new contact plane. The scale is
+/// 1 / sqrt(1 - x) with x = (f.n)^2 / |f|^2; over one step the normal turns little, x < 1e-4, and
+/// the series 1 + x/2 + 3x^2/8 + 5x^3/16 + 35x^4/128 is exact to rounding (the next term is below
+/// 3e-21), so the square root is taken only for larger turns.
+FDEM_INLINE void rotate_into_plane(Vec3& f, const Vec3& n) {
   const double f2 = f.norm2();
+  if (!(f2 > 0.0))
+    return;
   const double fn = f.dot(n);
-  const double p2 = f2 - fn * fn;
+  const double x = fn * fn / f2;
   f -= n * fn;
-  if (p2 > 0.0)
-    f = f * std::sqrt(f2 / p2);
+  if (x < 1e-4)
+    f = f * (1.0 + x * (0.5 + x * (0.375 + x * (0.3125 + x * 0.2734375))));
+  else if (x < 1.0)
+    f = f * (1.0 / std::sqrt(1.0 - x));
 }
 
 } // namespace fdem::dem

@@ -45,8 +45,6 @@ struct BondUpdate {
   Vec3 torque_i;                       ///< on particle i, about its centre
   Vec3 torque_j;                       ///< on particle j, about its centre
   double normal_force = 0.0;           ///< Fn, tension positive
-  double normal_stress = 0.0;          ///< sigma = Fn/A + beta |Mb| Rb / I (tension positive)
-  double shear_stress = 0.0;           ///< tau = |Fs|/A + beta |Mt| Rb / J
   double shear_strength = 0.0;         ///< c - min(Fn/A, sigma_c) tan(phi)
   BondState state = BondState::intact; ///< broken_* if it broke in this update
 };
@@ -63,6 +61,8 @@ struct BondUpdate {
 ///  - breaks in tension when sigma >= sigma_c, else in shear when tau >= c - sigma_n tan(phi) with
 ///    sigma_n = Fn/A capped at sigma_c (so the Mohr-Coulomb line is cut off where tension failure
 ///    takes over, as PFC does); a broken bond carries nothing from that update on.
+/// Both criteria are tested in squared form (|Mb| >= r  <=>  r <= 0 or |Mb|^2 >= r^2), so that an
+/// update takes one square root (the centre distance) in the common case.
 class ParallelBondModel {
 public:
   /// `beta`: moment-contribution factor in [0, 1].
@@ -85,7 +85,7 @@ private:
   double beta_;
 };
 
-inline BondUpdate ParallelBondModel::update(const BondType& t,
+FDEM_INLINE BondUpdate ParallelBondModel::update(const BondType& t,
                                             double length0,
                                             const PairState& pair,
                                             double dt,
@@ -109,12 +109,16 @@ inline BondUpdate ParallelBondModel::update(const BondType& t,
   BondUpdate u;
   u.normal_force = fn;
   const double sigma_n = fn * t.inv_area;
-  u.normal_stress = beta_ > 0.0 ? sigma_n + beta_ * mb.norm() * t.rb_over_inertia : sigma_n;
-  u.shear_stress = fs.norm() * t.inv_area + beta_ * std::abs(mt) * t.rb_over_polar;
   u.shear_strength = t.cohesion - std::min(sigma_n, t.tensile_strength) * t.tan_friction;
-  if (u.normal_stress >= t.tensile_strength) {
+  // Tension: beta |Mb| Rb / I >= sigma_c - Fn / A.
+  const double tension_left = t.tensile_strength - sigma_n;
+  const double bending_scale = beta_ * t.rb_over_inertia;
+  // Shear: |Fs| / A >= shear strength - beta |Mt| Rb / J.
+  const double shear_left = (u.shear_strength - beta_ * std::abs(mt) * t.rb_over_polar) * t.area;
+  if (tension_left <= 0.0 ||
+      bending_scale * bending_scale * mb.norm2() >= tension_left * tension_left) {
     u.state = BondState::broken_tension;
-  } else if (u.shear_stress >= u.shear_strength) {
+  } else if (shear_left <= 0.0 || fs.norm2() >= shear_left * shear_left) {
     u.state = BondState::broken_shear;
   }
   if (u.state != BondState::intact) {
@@ -125,8 +129,10 @@ inline BondUpdate ParallelBondModel::update(const BondType& t,
   }
   const Vec3 m = n * mt + mb;
   u.force_i = n * fn + fs;
-  u.torque_i = c.ri.cross(u.force_i) + m;
-  u.torque_j = c.rj.cross(-u.force_i) - m;
+  // ri x F and rj x (-F) with one cross product: ri = a n, rj = (a - L) n.
+  const Vec3 n_cross_f = n.cross(fs); // n x (n fn + fs) = n x fs
+  u.torque_i = n_cross_f * c.a + m;
+  u.torque_j = n_cross_f * (c.L - c.a) - m;
   return u;
 }
 

@@ -2,6 +2,14 @@
 
 #include <cmath>
 
+/// Forces inlining of the functions of the force loops into the loop bodies (also into the loop
+/// compiled for another instruction set, where GCC would not inline on its own).
+#if defined(__GNUC__)
+#define FDEM_INLINE inline __attribute__((always_inline))
+#else
+#define FDEM_INLINE inline
+#endif
+
 namespace fdem::dem {
 
 /// A 3-vector for the hot loops: plain doubles, everything inline.

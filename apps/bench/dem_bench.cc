@@ -6,6 +6,11 @@
 //   plate_step/T        one BondedParticleSimulation::step() per iteration on T threads;
 //                       counters: bond_updates_per_second, particles, bonds, bytes_per_particle
 //   stable_time_step    one compute_stable_time_step() per iteration
+//
+// On a shared machine run it as
+//   dem_bench --benchmark_filter=plate_step --benchmark_repetitions=5 \
+//     --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
+// and read the "max" rows (the least disturbed run of each thread count).
 #include "dem/bonded_particle_simulation.h"
 #include "dem/contact_stiffness.h"
 #include "dem/plate_lattice.h"
@@ -14,6 +19,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
@@ -116,7 +122,21 @@ void plate_step(benchmark::State& state) {
   state.counters["bytes_per_particle"] = bytes_per_particle(sim);
   state.counters["broken_bonds"] = static_cast<double>(sim.broken_bond_count());
 }
-BENCHMARK(plate_step)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+// With --benchmark_repetitions=N the runs also report "min" and "max" over the repetitions: on a
+// shared machine the best run (min time, max bond_updates_per_second) is the one least disturbed.
+double min_of(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
+}
+double max_of(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+}
+BENCHMARK(plate_step)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->ComputeStatistics("min", min_of)
+    ->ComputeStatistics("max", max_of);
 
 void stable_time_step(benchmark::State& state) {
   const Plate& pl = plate();
