@@ -6,6 +6,7 @@
 #include <omp.h>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 namespace fdem::dem {
 
@@ -15,7 +16,8 @@ inline double sign(double v) {
 }
 
 // Elastic energy of one bond's springs: normal, shear, twist, bending.
-FDEM_INLINE double bond_energy(const BondType& t, double fn, const Vec3& fs, double mt, const Vec3& mb) {
+FDEM_INLINE double
+bond_energy(const BondType& t, double fn, const Vec3& fs, double mt, const Vec3& mb) {
   double e = 0.5 * fn * fn / t.kn_area + 0.5 * fs.norm2() / t.ks_area;
   if (t.ks_polar > 0.0)
     e += 0.5 * mt * mt / t.ks_polar;
@@ -39,8 +41,9 @@ BondedParticleSimulation::BondedParticleSimulation(Particles particles,
   const std::size_t N = p_.size(), M = b_.size();
   prescribed_.assign(N, 0);
   group_of_.assign(N, -1);
+  colour_bonds();
 
-  // CSR of bonds per particle, in bond order: the gather sums in this fixed order.
+  // CSR of bonds per particle (which bonds a ball has: the contact search asks).
   bond_offsets_.assign(N + 1, 0);
   for (std::size_t k = 0; k < M; ++k) {
     ++bond_offsets_[b_.i[k] + 1];
@@ -54,12 +57,64 @@ BondedParticleSimulation::BondedParticleSimulation(Particles particles,
     bond_entries_[fill[b_.i[k]]++] = static_cast<std::uint32_t>(2 * k);
     bond_entries_[fill[b_.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
   }
-  bond_out_.assign(9 * M, 0.0);
   for (std::size_t k = 0; k < M; ++k)
     if (b_.state[k] != BondState::intact)
       ++n_broken_;
   if (contact_model_)
     rebuild_contact_candidates();
+}
+
+namespace {
+// Bonds in the given order: every per-bond array permuted.
+template <class T>
+void permute(std::vector<T>& v, const std::vector<std::size_t>& order, std::size_t per_bond) {
+  std::vector<T> out(v.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    for (std::size_t c = 0; c < per_bond; ++c)
+      out[per_bond * k + c] = v[per_bond * order[k] + c];
+  v.swap(out);
+}
+} // namespace
+
+void BondedParticleSimulation::colour_bonds() {
+  const std::size_t N = p_.size(), M = b_.size();
+  // Greedy edge colouring in bond order: each bond takes the lowest colour that neither of its
+  // balls has yet. At most 2 (max bonds per ball) - 1 colours.
+  std::vector<std::uint64_t> used(N, 0);
+  std::vector<std::uint8_t> colour(M);
+  std::size_t n_colours = 0;
+  for (std::size_t k = 0; k < M; ++k) {
+    const std::uint64_t taken = used[b_.i[k]] | used[b_.j[k]];
+    if (taken == ~std::uint64_t(0))
+      throw std::invalid_argument("bond colouring: balls " + std::to_string(b_.i[k]) + " and " +
+                                  std::to_string(b_.j[k]) +
+                                  " have 64 colours taken (more than 32 bonds per ball)");
+    const auto c = static_cast<std::size_t>(__builtin_ctzll(~taken));
+    colour[k] = static_cast<std::uint8_t>(c);
+    used[b_.i[k]] |= std::uint64_t(1) << c;
+    used[b_.j[k]] |= std::uint64_t(1) << c;
+    n_colours = std::max(n_colours, c + 1);
+  }
+  // Bonds grouped by colour, in their old order within a colour (a stable counting sort).
+  colour_offsets_.assign(n_colours + 1, 0);
+  for (std::size_t k = 0; k < M; ++k)
+    ++colour_offsets_[colour[k] + 1];
+  for (std::size_t c = 0; c < n_colours; ++c)
+    colour_offsets_[c + 1] += colour_offsets_[c];
+  std::vector<std::size_t> order(M), fill(colour_offsets_.begin(), colour_offsets_.end() - 1);
+  for (std::size_t k = 0; k < M; ++k)
+    order[fill[colour[k]]++] = k;
+  permute(b_.i, order, 1);
+  permute(b_.j, order, 1);
+  permute(b_.type, order, 1);
+  permute(b_.cls, order, 1);
+  permute(b_.interlaminar, order, 1);
+  permute(b_.state, order, 1);
+  permute(b_.length0, order, 1);
+  permute(b_.fs, order, 3);
+  permute(b_.mt, order, 1);
+  permute(b_.mb, order, 3);
+  permute(b_.break_step, order, 1);
 }
 
 std::size_t BondedParticleSimulation::add_boundary_group(BoundaryGroup g) {
@@ -74,7 +129,6 @@ std::size_t BondedParticleSimulation::add_boundary_group(BoundaryGroup g) {
 
 void BondedParticleSimulation::step() {
   compute_bond_forces();
-  gather_forces();
   if (contact_model_)
     compute_contact_forces();
   integrate();
@@ -83,14 +137,15 @@ void BondedParticleSimulation::step() {
 
 template <bool energy>
 FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
-                                                          std::size_t k1,
-                                                          std::vector<BondBreak>& broken) {
+                                                               std::size_t k1,
+                                                               std::vector<BondBreak>& broken) {
   const double dt = settings_.time_step;
   const double* x = p_.x.data();
   const double* v = p_.v.data();
   const double* w = p_.w.data();
   const double* R = p_.radius.data();
-  double* out = bond_out_.data();
+  double* f = p_.f.data();
+  double* torque = p_.t.data();
   double e = 0.0;
   for (std::size_t k = k0; k < k1; ++k) {
     if (b_.state[k] != BondState::intact)
@@ -112,9 +167,12 @@ FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
     fs.store(&b_.fs[3 * k]);
     mb.store(&b_.mb[3 * k]);
     b_.mt[k] = mt;
-    u.force_i.store(out + 9 * k);
-    u.torque_i.store(out + 9 * k + 3);
-    u.torque_j.store(out + 9 * k + 6);
+    // No other bond of this colour touches i or j: no race, and each ball sums its bonds in
+    // colour order whatever the thread count.
+    u.force_i.add_to(f + 3 * i);
+    (-u.force_i).add_to(f + 3 * j);
+    u.torque_i.add_to(torque + 3 * i);
+    u.torque_j.add_to(torque + 3 * j);
     if (u.state != BondState::intact) {
       b_.state[k] = u.state;
       b_.break_step[k] = step_ + 1;
@@ -132,12 +190,10 @@ FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
 // rounding only.
 #if defined(__GNUC__) && defined(__x86_64__)
 #define FDEM_HAVE_FMA_CLONE 1
-__attribute__((target("avx2,fma"))) double
-BondedParticleSimulation::update_bonds_fma(std::size_t k0,
-                                           std::size_t k1,
-                                           bool energy,
-                                           std::vector<BondBreak>& broken) {
-  return energy ? update_bonds_impl<true>(k0, k1, broken) : update_bonds_impl<false>(k0, k1, broken);
+__attribute__((target("avx2,fma"))) double BondedParticleSimulation::update_bonds_fma(
+    std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken) {
+  return energy ? update_bonds_impl<true>(k0, k1, broken)
+                : update_bonds_impl<false>(k0, k1, broken);
 }
 #endif
 
@@ -150,25 +206,40 @@ double BondedParticleSimulation::update_bonds(std::size_t k0,
   if (fma)
     return update_bonds_fma(k0, k1, energy, broken);
 #endif
-  return energy ? update_bonds_impl<true>(k0, k1, broken) : update_bonds_impl<false>(k0, k1, broken);
+  return energy ? update_bonds_impl<true>(k0, k1, broken)
+                : update_bonds_impl<false>(k0, k1, broken);
 }
 
 void BondedParticleSimulation::compute_bond_forces() {
-  const std::size_t M = b_.size();
+  const std::size_t N = p_.size();
   const int T = std::max(1, settings_.threads);
   std::vector<std::vector<BondBreak>> broken(T);
   const bool energy = settings_.track_energy;
-  // Nothing depends on which thread takes a block: each bond's update is its own, and the strain
-  // energy is summed per fixed block and then over the blocks in order.
-  constexpr std::size_t block = 4096;
-  const std::size_t n_blocks = (M + block - 1) / block;
-  std::vector<double> block_energy(n_blocks, 0.0);
+  // Colour by colour, blocks of bonds in parallel: the bonds of one colour share no ball, so each
+  // adds its force to its two balls directly. Nothing depends on which thread takes a block; the
+  // strain energy is summed per fixed block, then over the blocks in order.
+  constexpr std::size_t block = 512;
+  std::vector<std::size_t> first_block(colour_offsets_.size(), 0);
+  for (std::size_t c = 0; c + 1 < colour_offsets_.size(); ++c)
+    first_block[c + 1] =
+        first_block[c] + (colour_offsets_[c + 1] - colour_offsets_[c] + block - 1) / block;
+  std::vector<double> block_energy(first_block.back(), 0.0);
 #pragma omp parallel num_threads(T)
   {
     auto& mine = broken[omp_get_thread_num()];
 #pragma omp for schedule(static)
-    for (std::size_t kb = 0; kb < n_blocks; ++kb)
-      block_energy[kb] = update_bonds(kb * block, std::min(M, (kb + 1) * block), energy, mine);
+    for (std::size_t q = 0; q < 3 * N; ++q) {
+      p_.f[q] = 0.0;
+      p_.t[q] = 0.0;
+    }
+    for (std::size_t c = 0; c + 1 < colour_offsets_.size(); ++c) {
+      const std::size_t k0 = colour_offsets_[c], k1 = colour_offsets_[c + 1];
+      const std::size_t n_blocks = first_block[c + 1] - first_block[c];
+#pragma omp for schedule(static)
+      for (std::size_t kb = 0; kb < n_blocks; ++kb)
+        block_energy[first_block[c] + kb] =
+            update_bonds(k0 + kb * block, std::min(k1, k0 + (kb + 1) * block), energy, mine);
+    }
   }
   if (energy) {
     strain_energy_ = 0.0;
@@ -176,8 +247,10 @@ void BondedParticleSimulation::compute_bond_forces() {
       strain_energy_ += e;
   }
   new_breaks_.clear();
-  for (auto& list : broken) // threads own contiguous, increasing ranges: this is bond order
+  for (auto& list : broken)
     new_breaks_.insert(new_breaks_.end(), list.begin(), list.end());
+  std::sort(new_breaks_.begin(), new_breaks_.end(),
+            [](const BondBreak& a, const BondBreak& b) { return a.bond < b.bond; });
   n_broken_ += new_breaks_.size();
   if (contact_model_ && !new_breaks_.empty()) {
     // A broken pair may touch again: it becomes a contact candidate at once.
@@ -190,29 +263,6 @@ void BondedParticleSimulation::compute_bond_forces() {
       contacts_kn_.push_back(t.kn_area);
       contacts_ks_.push_back(t.ks_area);
     }
-  }
-}
-
-void BondedParticleSimulation::gather_forces() {
-  const std::size_t N = p_.size();
-  const int T = std::max(1, settings_.threads);
-  const double* out = bond_out_.data();
-#pragma omp parallel for schedule(static) num_threads(T)
-  for (std::size_t q = 0; q < N; ++q) {
-    Vec3 f, t;
-    for (std::uint32_t e = bond_offsets_[q]; e < bond_offsets_[q + 1]; ++e) {
-      const std::uint32_t entry = bond_entries_[e];
-      const double* o = out + 9 * (entry >> 1);
-      if (entry & 1u) {
-        f -= Vec3::load(o);
-        t += Vec3::load(o + 6);
-      } else {
-        f += Vec3::load(o);
-        t += Vec3::load(o + 3);
-      }
-    }
-    f.store(&p_.f[3 * q]);
-    t.store(&p_.t[3 * q]);
   }
 }
 
@@ -414,6 +464,15 @@ void BondedParticleSimulation::rebuild_contact_candidates() {
           }
         }
   }
+}
+
+Vec3 BondedParticleSimulation::bond_force_on_i(std::size_t k) const {
+  if (b_.state[k] != BondState::intact)
+    return {};
+  const BondType& t = types_[b_.type[k]];
+  const Vec3 d = Vec3::load(&p_.x[3 * b_.j[k]]) - Vec3::load(&p_.x[3 * b_.i[k]]);
+  const double L = d.norm();
+  return d * (t.kn_area * (L - b_.length0[k]) / L) + Vec3::load(&b_.fs[3 * k]);
 }
 
 Vec3 BondedParticleSimulation::internal_force_on(std::size_t group) const {

@@ -56,9 +56,11 @@ struct BondBreak {
 /// v_{n+1/2} = v_{n-1/2} + dt (F + F_damping) / m, prescribed velocities imposed, and
 /// x_{n+1} = x_n + dt v_{n+1/2}; the same for rotation.
 ///
-/// Threads: bonds are evaluated in parallel into a per-bond buffer (force on i, torque on i, torque
-/// on j), then every particle sums its own bonds in a fixed order. No atomics, no reduction whose
-/// order depends on the thread count: 1 and 2 threads give bit-identical results.
+/// Threads: the bonds are edge-coloured once (no two bonds of one colour share a ball) and stored
+/// colour by colour; the bonds of one colour are updated in parallel and add their forces to their
+/// balls directly. No atomics, no buffer, and every ball sums its bonds in colour order whatever
+/// the thread count: 1 and 2 threads give bit-identical results. Bond indices (bonds(),
+/// new_breaks()) refer to this order, not to the order the bonds were given in.
 class BondedParticleSimulation {
 public:
   BondedParticleSimulation(Particles particles,
@@ -86,8 +88,11 @@ public:
   std::uint64_t steps_done() const { return step_; }
   double time() const { return step_ * settings_.time_step; }
 
-  /// Force of bond k on its particle i at the last step (zero once broken).
-  Vec3 bond_force_on_i(std::size_t k) const { return Vec3::load(&bond_out_[9 * k]); }
+  /// Force of bond k on its particle i (zero once broken): the normal force at the current
+  /// positions plus the shear force of the last update.
+  Vec3 bond_force_on_i(std::size_t k) const;
+  /// Number of bond colours (parallel sweeps per step).
+  std::size_t bond_colour_count() const { return colour_offsets_.size() - 1; }
 
   /// Bonds broken in the last step, in bond order.
   const std::vector<BondBreak>& new_breaks() const { return new_breaks_; }
@@ -108,10 +113,11 @@ private:
   /// The bonds [k0, k1): forces, state, breaks (appended to `broken`); returns their strain energy
   /// when `energy`.
   double update_bonds(std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken);
-  double update_bonds_fma(std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken);
+  double
+  update_bonds_fma(std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken);
   template <bool energy>
   double update_bonds_impl(std::size_t k0, std::size_t k1, std::vector<BondBreak>& broken);
-  void gather_forces();
+  void colour_bonds();
   void compute_contact_forces();
   void integrate();
   void rebuild_contact_candidates();
@@ -131,7 +137,7 @@ private:
 
   // Per-particle list of its bonds (CSR), each entry bond index * 2 + (0: is i, 1: is j).
   std::vector<std::uint32_t> bond_offsets_, bond_entries_;
-  std::vector<double> bond_out_; ///< 9 per bond: force on i, torque on i, torque on j
+  std::vector<std::size_t> colour_offsets_; ///< bonds of colour c: [offsets[c], offsets[c + 1])
 
   // Contact candidates (unbonded pairs within reach), sorted, with their shear force.
   std::vector<std::uint32_t> contacts_i_, contacts_j_;

@@ -86,12 +86,12 @@ private:
 };
 
 FDEM_INLINE BondUpdate ParallelBondModel::update(const BondType& t,
-                                            double length0,
-                                            const PairState& pair,
-                                            double dt,
-                                            Vec3& fs,
-                                            double& mt,
-                                            Vec3& mb) const {
+                                                 double length0,
+                                                 const PairState& pair,
+                                                 double dt,
+                                                 Vec3& fs,
+                                                 double& mt,
+                                                 Vec3& mb) const {
   const ContactKinematics c = contact_kinematics(pair, dt);
   const Vec3& n = c.n;
 

@@ -49,8 +49,8 @@ PlateTensionTest::PlateTensionTest(BondedParticleSimulation& sim,
     msg << "Loading/grip length = " << settings_.grip_length << " m leaves a grip without balls";
     throw InputError(msg.str());
   }
-  const std::uint8_t dofs =
-      settings_.grip_mode == GripMode::clamped ? prescribe_all : std::uint8_t(prescribe_vx);
+  const std::uint8_t dofs = settings_.grip_mode == GripMode::clamped ? std::uint8_t(prescribe_all)
+                                                                     : std::uint8_t(prescribe_vx);
   fixed_group_ = sim_.add_boundary_group({fixed, dofs, {}, {}});
   moving_group_ = sim_.add_boundary_group({moving, dofs, {}, {}});
 

@@ -8,8 +8,8 @@
 //   stable_time_step    one compute_stable_time_step() per iteration
 //
 // On a shared machine run it as
-//   dem_bench --benchmark_filter=plate_step --benchmark_repetitions=5 \
-//     --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
+//   dem_bench --benchmark_filter=plate_step --benchmark_repetitions=5
+//             --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
 // and read the "max" rows (the least disturbed run of each thread count).
 #include "dem/bonded_particle_simulation.h"
 #include "dem/contact_stiffness.h"
@@ -68,8 +68,8 @@ const Plate& plate() {
 }
 
 // Memory per particle from the engine's arrays: every vector of Particles and Bonds (the bond
-// arrays spread over the particles), the engine's per-bond output buffer (9 doubles) and its
-// bond CSR (2 entries per bond plus N + 1 offsets), and its per-particle boundary arrays.
+// arrays spread over the particles), the engine's bond CSR (2 entries per bond plus N + 1
+// offsets) and its per-particle boundary arrays.
 double bytes_per_particle(const BondedParticleSimulation& sim) {
   const Particles& p = sim.particles();
   const Bonds& b = sim.bonds();
@@ -83,11 +83,10 @@ double bytes_per_particle(const BondedParticleSimulation& sim) {
                        bytes(b.interlaminar) + bytes(b.state) + bytes(b.length0) + bytes(b.fs) +
                        bytes(b.mt) + bytes(b.mb) + bytes(b.break_step);
   const double N = static_cast<double>(p.size()), M = static_cast<double>(b.size());
-  const double bond_out = 9.0 * sizeof(double) * M;
   const double csr = 2.0 * sizeof(std::uint32_t) * M + sizeof(std::uint32_t) * (N + 1.0);
   const double boundary = (sizeof(std::uint8_t) + sizeof(std::int32_t)) * N; // mask, group
   const double energy = sim.settings().track_energy ? bytes(p.v) + bytes(p.w) : 0.0;
-  return (particles + bonds + bond_out + csr + boundary + energy) / N;
+  return (particles + bonds + csr + boundary + energy) / N;
 }
 
 void plate_step(benchmark::State& state) {
@@ -121,6 +120,7 @@ void plate_step(benchmark::State& state) {
   state.counters["bonds"] = M;
   state.counters["bytes_per_particle"] = bytes_per_particle(sim);
   state.counters["broken_bonds"] = static_cast<double>(sim.broken_bond_count());
+  state.counters["bond_colours"] = static_cast<double>(sim.bond_colour_count());
 }
 // With --benchmark_repetitions=N the runs also report "min" and "max" over the repetitions: on a
 // shared machine the best run (min time, max bond_updates_per_second) is the one least disturbed.

@@ -1,6 +1,6 @@
 // The engine's dynamics against analytic answers: the longitudinal wave speed of the paper lattice
 // under uniaxial strain (sqrt(c11 / rho)), conservation of energy in an undamped vibrating bar, and
-// the claimed determinism of the threaded force gather (1 and 2 threads bit-identical).
+// the claimed determinism of the coloured, threaded bond loop (1 and 2 threads bit-identical).
 #include "dem/bonded_particle_simulation.h"
 #include "dem/contact_stiffness.h"
 #include "dem/plate_lattice.h"
@@ -291,10 +291,10 @@ TEST(Dynamics, UndampedBarConservesEnergy) {
          "centred on (the positions at which step() last evaluated the bonds)";
 }
 
-// The engine claims a deterministic gather: every particle sums its bonds in a fixed order. A
-// different summation order would show in the last bits within the first steps and persist, so
-// 100 steps tell. Not more: when another process holds one of the cores, each of the step's three
-// parallel regions can wait a scheduler time slice (~2 ms) for its second thread.
+// The engine claims a deterministic sum: every particle adds its bonds colour by colour, whatever
+// thread updates them. A different summation order would show in the last bits within the first
+// steps and persist, so 100 steps tell. Not more: when another process holds one of the cores,
+// each of the step's parallel sweeps can wait a scheduler time slice (~2 ms) for its second thread.
 TEST(Dynamics, OneAndTwoThreadsGiveBitIdenticalPositions) {
   const std::size_t steps = 100;
   const VibratingBar one = run_vibrating_bar(1, steps);
