@@ -34,6 +34,15 @@ fdem_test_executable(fdem_verification_tests verification
 )
 target_link_libraries(fdem_verification_tests PRIVATE fdem_dem)
 
+# The continuum model (deal.II, Trilinos: MPI initialised by its own main()).
+add_executable(fdem_fem_tests fem_test_main.cc verification/test_fem_elasticity.cc
+               verification/test_fem_plate.cc)
+target_link_libraries(fdem_fem_tests PRIVATE fdem_fem GTest::gtest)
+target_compile_options(fdem_fem_tests PRIVATE ${FDEM_WARNINGS})
+target_compile_definitions(fdem_fem_tests PRIVATE FDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+fdem_use_deal_ii(fdem_fem_tests)
+gtest_discover_tests(fdem_fem_tests PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
+
 fdem_test_executable(fdem_validation_tests validation
   validation/test_table2.cc
 )

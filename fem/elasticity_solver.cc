@@ -1,0 +1,483 @@
+#include "fem/elasticity_solver.h"
+
+#include "fem/orthotropic_elasticity.h"
+
+#include <Eigen/Eigenvalues>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/solver_cg.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_vector.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/data_postprocessor.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+namespace fdem::fem {
+
+using namespace dealii;
+
+namespace {
+
+// A vector-valued Function from a point -> Tensor<1,3> callable (zero if empty).
+class TensorFunctionAdaptor : public Function<3> {
+public:
+  explicit TensorFunctionAdaptor(std::function<Tensor<1, 3>(const Point<3>&)> f)
+      : Function<3>(3)
+      , f_(std::move(f)) {}
+  double value(const Point<3>& p, const unsigned component) const override {
+    return f_ ? f_(p)[component] : 0.0;
+  }
+  void vector_value(const Point<3>& p, Vector<double>& values) const override {
+    const Tensor<1, 3> t = f_ ? f_(p) : Tensor<1, 3>();
+    for (unsigned d = 0; d < 3; ++d)
+      values[d] = t[d];
+  }
+
+private:
+  std::function<Tensor<1, 3>(const Point<3>&)> f_;
+};
+
+ComponentMask mask_of(const std::array<bool, 3>& c) {
+  return ComponentMask(std::vector<bool>(c.begin(), c.end()));
+}
+
+// Stress (xx, yy, zz, yz, xz, xy) from the displacement gradient, for DataOut.
+class StressPostprocessor : public DataPostprocessor<3> {
+public:
+  explicit StressPostprocessor(const ElasticitySolver& solver)
+      : solver_(solver) {}
+  void evaluate_vector_field(const DataPostprocessorInputs::Vector<3>& in,
+                             std::vector<Vector<double>>& out) const override {
+    for (unsigned q = 0; q < in.solution_gradients.size(); ++q) {
+      Tensor<2, 3> grad;
+      for (unsigned d = 0; d < 3; ++d)
+        grad[d] = in.solution_gradients[q][d];
+      const SymmetricTensor<2, 3> s =
+          solver_.stiffness_at(in.evaluation_points[q]) * symmetrize(grad);
+      out[q][0] = s[0][0];
+      out[q][1] = s[1][1];
+      out[q][2] = s[2][2];
+      out[q][3] = s[1][2];
+      out[q][4] = s[0][2];
+      out[q][5] = s[0][1];
+    }
+  }
+  std::vector<std::string> get_names() const override {
+    return {"stress_xx_Pa", "stress_yy_Pa", "stress_zz_Pa",
+            "stress_yz_Pa", "stress_xz_Pa", "stress_xy_Pa"};
+  }
+  UpdateFlags get_needed_update_flags() const override {
+    return update_gradients | update_quadrature_points;
+  }
+
+private:
+  const ElasticitySolver& solver_;
+};
+
+} // namespace
+
+ElasticitySolver::ElasticitySolver(const Triangulation<3>& triangulation,
+                                   const ElasticSolid& solid,
+                                   const ElasticitySettings& settings)
+    : triangulation_(triangulation)
+    , solid_(solid)
+    , settings_(settings)
+    , C_(elasticity_tensor(solid.stiffness))
+    , fe_(FE_Q<3>(settings.degree), 3)
+    , mapping_(std::make_unique<MappingQ<3>>(settings.degree))
+    , dof_handler_(triangulation) {
+  if (settings.degree < 1 || settings.degree > 2)
+    throw std::invalid_argument("ElasticitySolver: degree must be 1 or 2, got " +
+                                std::to_string(settings.degree));
+  if (!(solid.density > 0.0))
+    throw std::invalid_argument("ElasticitySolver: density must be positive, got " +
+                                std::to_string(solid.density));
+  setup_system();
+}
+
+ElasticitySolver::~ElasticitySolver() = default;
+
+double ElasticitySolver::weight_at(const Point<3>& p) const {
+  if (!settings_.weight)
+    return 1.0;
+  const double a = settings_.weight(p);
+  if (!(a > 0.0) || a > 1.0) {
+    std::ostringstream msg;
+    msg << "ElasticitySolver: the weight alpha must lie in (0, 1], got " << a << " at (" << p
+        << ")";
+    throw std::invalid_argument(msg.str());
+  }
+  return a;
+}
+
+SymmetricTensor<4, 3> ElasticitySolver::stiffness_at(const Point<3>& p) const {
+  return weight_at(p) * C_;
+}
+
+void ElasticitySolver::setup_system() {
+  dof_handler_.distribute_dofs(fe_);
+  u_.reinit(dof_handler_.n_dofs());
+  v_.reinit(dof_handler_.n_dofs());
+}
+
+namespace {
+// The element stiffness K_e = sum_q eps(phi_i) : alpha C : eps(phi_j) JxW, with the weight taken
+// at every quadrature point.
+void cell_stiffness(const FEValues<3>& fv,
+                    const std::function<SymmetricTensor<4, 3>(const Point<3>&)>& C_at,
+                    FullMatrix<double>& Ke) {
+  const unsigned n = fv.dofs_per_cell;
+  const FEValuesExtractors::Vector u(0);
+  std::vector<SymmetricTensor<2, 3>> eps(n), C_eps(n);
+  Ke = 0.0;
+  for (unsigned q = 0; q < fv.n_quadrature_points; ++q) {
+    const SymmetricTensor<4, 3> C = C_at(fv.quadrature_point(q));
+    for (unsigned i = 0; i < n; ++i) {
+      eps[i] = fv[u].symmetric_gradient(i, q);
+      C_eps[i] = C * eps[i];
+    }
+    const double w = fv.JxW(q);
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = i; j < n; ++j)
+        Ke(i, j) += (eps[i] * C_eps[j]) * w;
+  }
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = 0; j < i; ++j)
+      Ke(i, j) = Ke(j, i);
+}
+} // namespace
+
+std::vector<std::pair<types::global_dof_index, double>>
+ElasticitySolver::prescribed_values(const std::vector<BoundaryCondition>& conditions) const {
+  std::map<types::global_dof_index, double> values;
+  std::map<types::global_dof_index, Point<3>> support;
+  for (const auto& bc : conditions) {
+    const TensorFunctionAdaptor f(bc.value);
+    std::map<types::global_dof_index, double> these;
+    VectorTools::interpolate_boundary_values(*mapping_, dof_handler_, bc.boundary, f, these,
+                                             mask_of(bc.components));
+    if (bc.where && !these.empty()) {
+      if (support.empty())
+        DoFTools::map_dofs_to_support_points(*mapping_, dof_handler_, support);
+      for (auto it = these.begin(); it != these.end();)
+        it = bc.where(support.at(it->first)) ? std::next(it) : these.erase(it);
+      if (these.empty()) {
+        std::ostringstream msg;
+        msg << "no node of boundary " << static_cast<unsigned>(bc.boundary)
+            << " lies where a support condition asks";
+        throw std::invalid_argument(msg.str());
+      }
+    }
+    if (these.empty()) {
+      std::ostringstream msg;
+      msg << "the mesh has no boundary with id " << static_cast<unsigned>(bc.boundary)
+          << " (a boundary condition names it)";
+      throw std::invalid_argument(msg.str());
+    }
+    values.insert(these.begin(), these.end());
+  }
+  return {values.begin(), values.end()};
+}
+
+StaticSolveReport
+ElasticitySolver::solve_static(const std::vector<BoundaryCondition>& displacements,
+                               const std::function<Tensor<1, 3>(const Point<3>&)>& body_force) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const types::global_dof_index n = dof_handler_.n_dofs();
+  AffineConstraints<double> constraints;
+  for (const auto& [dof, value] : prescribed_values(displacements)) {
+    constraints.add_line(dof);
+    constraints.set_inhomogeneity(dof, value);
+  }
+  constraints.close();
+
+  DynamicSparsityPattern dsp(n);
+  DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints, false);
+  const IndexSet all = complete_index_set(n);
+  TrilinosWrappers::SparseMatrix K;
+  K.reinit(all, dsp, MPI_COMM_SELF);
+  Vector<double> rhs(n);
+
+  const QGauss<3> quadrature(settings_.degree + 1);
+  FEValues<3> fv(*mapping_, fe_, quadrature,
+                 update_values | update_gradients | update_quadrature_points | update_JxW_values);
+  const unsigned dpc = fe_.n_dofs_per_cell();
+  FullMatrix<double> Ke(dpc, dpc);
+  Vector<double> fe_rhs(dpc);
+  std::vector<types::global_dof_index> indices(dpc);
+  const auto C_at = [this](const Point<3>& p) { return stiffness_at(p); };
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    fv.reinit(cell);
+    cell_stiffness(fv, C_at, Ke);
+    fe_rhs = 0.0;
+    if (body_force)
+      for (unsigned q = 0; q < fv.n_quadrature_points; ++q) {
+        const Tensor<1, 3> b = body_force(fv.quadrature_point(q));
+        for (unsigned i = 0; i < dpc; ++i) {
+          const unsigned c = fe_.system_to_component_index(i).first;
+          fe_rhs(i) += fv.shape_value(i, q) * b[c] * fv.JxW(q);
+        }
+      }
+    cell->get_dof_indices(indices);
+    constraints.distribute_local_to_global(Ke, fe_rhs, indices, K, rhs);
+  }
+  K.compress(VectorOperation::add);
+
+  std::vector<std::vector<bool>> modes;
+  DoFTools::extract_constant_modes(dof_handler_, ComponentMask(3, true), modes);
+  TrilinosWrappers::PreconditionAMG amg;
+  TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
+  amg_data.elliptic = true;
+  amg_data.higher_order_elements = settings_.degree > 1;
+  amg_data.smoother_sweeps = 2;
+  amg_data.aggregation_threshold = 0.02;
+  amg_data.constant_modes = modes;
+  amg.initialize(K, amg_data);
+
+  TrilinosWrappers::MPI::Vector x(all, MPI_COMM_SELF), b(all, MPI_COMM_SELF);
+  for (types::global_dof_index i = 0; i < n; ++i) {
+    b[i] = rhs[i];
+    x[i] = constraints.is_constrained(i) ? constraints.get_inhomogeneity(i) : 0.0;
+  }
+  b.compress(VectorOperation::insert);
+  x.compress(VectorOperation::insert);
+  const double b_norm = b.l2_norm();
+  SolverControl control(settings_.max_iterations,
+                        std::max(settings_.static_tolerance * b_norm, 1e-300));
+  SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
+  try {
+    cg.solve(K, x, b, amg);
+  } catch (const SolverControl::NoConvergence& e) {
+    std::ostringstream msg;
+    msg << "static solve: CG did not converge in " << e.last_step << " iterations (residual "
+        << e.last_residual << ", target " << control.tolerance() << ")";
+    throw std::runtime_error(msg.str());
+  }
+  for (types::global_dof_index i = 0; i < n; ++i)
+    u_[i] = x[i];
+  constraints.distribute(u_);
+
+  StaticSolveReport report;
+  report.iterations = control.last_step();
+  report.residual = control.last_value();
+  report.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+void ElasticitySolver::assemble_explicit_operators() {
+  if (explicit_ready_)
+    return;
+  const types::global_dof_index n = dof_handler_.n_dofs();
+  DynamicSparsityPattern dsp(n);
+  DoFTools::make_sparsity_pattern(dof_handler_, dsp);
+  stiffness_.reinit(complete_index_set(n), dsp, MPI_COMM_SELF);
+  lumped_mass_.reinit(n);
+
+  const QGauss<3> quadrature(settings_.degree + 1);
+  FEValues<3> fv(*mapping_, fe_, quadrature,
+                 update_gradients | update_quadrature_points | update_JxW_values);
+  // Gauss-Lobatto points are FE_Q's nodes: the mass at this rule is diagonal, with positive
+  // entries for p = 1 and 2 (no row-sum needed).
+  const QGaussLobatto<3> nodal(settings_.degree + 1);
+  FEValues<3> fm(*mapping_, fe_, nodal,
+                 update_values | update_quadrature_points | update_JxW_values);
+  const unsigned dpc = fe_.n_dofs_per_cell();
+  FullMatrix<double> Ke(dpc, dpc);
+  std::vector<double> Me(dpc);
+  std::vector<types::global_dof_index> indices(dpc);
+  const auto C_at = [this](const Point<3>& p) { return stiffness_at(p); };
+  double lambda_bound = 0.0;
+  Eigen::MatrixXd A(dpc, dpc);
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    fv.reinit(cell);
+    fm.reinit(cell);
+    cell_stiffness(fv, C_at, Ke);
+    for (unsigned i = 0; i < dpc; ++i) {
+      double m = 0.0;
+      for (unsigned q = 0; q < fm.n_quadrature_points; ++q) {
+        const double phi = fm.shape_value(i, q);
+        m += phi * phi * solid_.density * weight_at(fm.quadrature_point(q)) * fm.JxW(q);
+      }
+      Me[i] = m;
+    }
+    cell->get_dof_indices(indices);
+    stiffness_.add(indices, Ke);
+    for (unsigned i = 0; i < dpc; ++i)
+      lumped_mass_[indices[i]] += Me[i];
+    // lambda_max(K_e, M_e) of the scaled matrix M^-1/2 K M^-1/2; its Gershgorin bound first, and
+    // the eigenvalue only where that bound could raise the maximum.
+    double gershgorin = 0.0;
+    for (unsigned i = 0; i < dpc; ++i) {
+      double row = 0.0;
+      for (unsigned j = 0; j < dpc; ++j) {
+        A(i, j) = Ke(i, j) / std::sqrt(Me[i] * Me[j]);
+        row += std::abs(A(i, j));
+      }
+      gershgorin = std::max(gershgorin, row);
+    }
+    if (gershgorin > lambda_bound) {
+      const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(A, Eigen::EigenvaluesOnly);
+      lambda_bound = std::max(lambda_bound, eig.eigenvalues().maxCoeff());
+    }
+  }
+  stiffness_.compress(VectorOperation::add);
+  for (types::global_dof_index i = 0; i < n; ++i)
+    if (!(lumped_mass_[i] > 0.0))
+      throw std::logic_error("lumped mass not positive at dof " + std::to_string(i));
+
+  // Power iteration on M^-1 K: the Rayleigh quotient approaches lambda_max from below.
+  Vector<double> x(n), y(n);
+  for (types::global_dof_index i = 0; i < n; ++i)
+    x[i] =
+        1.0 + 0.5 * std::sin(1.0 + 7.3 * static_cast<double>(i)); // not orthogonal to the top mode
+  double lambda = 0.0;
+  unsigned it = 0;
+  for (; it < 200; ++it) {
+    stiffness_.vmult(y, x);
+    double xKx = 0.0, xMx = 0.0;
+    for (types::global_dof_index i = 0; i < n; ++i) {
+      xKx += x[i] * y[i];
+      xMx += x[i] * lumped_mass_[i] * x[i];
+    }
+    const double next = xKx / xMx;
+    for (types::global_dof_index i = 0; i < n; ++i)
+      y[i] /= lumped_mass_[i];
+    x.equ(1.0 / y.linfty_norm(), y);
+    const bool converged = std::abs(next - lambda) <= 1e-4 * next;
+    lambda = next;
+    if (converged)
+      break;
+  }
+  step_bound_.rigorous = 2.0 / std::sqrt(lambda_bound);
+  step_bound_.estimate = 2.0 / std::sqrt(lambda);
+  step_bound_.power_iterations = it + 1;
+  explicit_ready_ = true;
+}
+
+ExplicitStepBound ElasticitySolver::stable_time_step() {
+  assemble_explicit_operators();
+  return step_bound_;
+}
+
+void ElasticitySolver::set_explicit_conditions(const std::vector<BoundaryCondition>& velocities,
+                                               double damping) {
+  if (!(damping >= 0.0))
+    throw std::invalid_argument("mass-proportional damping must be >= 0, got " +
+                                std::to_string(damping));
+  assemble_explicit_operators();
+  prescribed_velocity_ = prescribed_values(velocities);
+  damping_ = damping;
+}
+
+void ElasticitySolver::explicit_step(double dt) {
+  assemble_explicit_operators();
+  if (!(dt > 0.0) || dt > step_bound_.rigorous) {
+    std::ostringstream msg;
+    msg << "explicit time step " << dt << " s is not in (0, " << step_bound_.rigorous
+        << "] s, the stable step 2/omega_max of this mesh";
+    throw std::invalid_argument(msg.str());
+  }
+  const types::global_dof_index n = dof_handler_.n_dofs();
+  Vector<double> f(n);
+  stiffness_.vmult(f, u_);
+  strain_energy_at_step_ = 0.5 * (u_ * f); // at the level the centred kinetic energy refers to
+  v_prev_ = v_;
+  const double c = damping_ * dt / 2.0;
+  for (types::global_dof_index i = 0; i < n; ++i)
+    v_[i] = ((1.0 - c) * v_[i] - dt * f[i] / lumped_mass_[i]) / (1.0 + c);
+  for (const auto& [dof, value] : prescribed_velocity_)
+    v_[dof] = value;
+  u_.add(dt, v_);
+  for (types::global_dof_index i = 0; i < n; ++i)
+    if (!std::isfinite(u_[i])) {
+      std::ostringstream msg;
+      msg << "explicit step: non-finite displacement at dof " << i << " (time step " << dt << " s)";
+      throw std::runtime_error(msg.str());
+    }
+}
+
+double ElasticitySolver::kinetic_energy() const {
+  // v at the integer step: the mean of the half-step velocities on either side of it.
+  double e = 0.0;
+  const bool centred = v_prev_.size() == v_.size();
+  for (types::global_dof_index i = 0; i < v_.size(); ++i) {
+    const double v = centred ? 0.5 * (v_[i] + v_prev_[i]) : v_[i];
+    e += 0.5 * lumped_mass_[i] * v * v;
+  }
+  return e;
+}
+
+double ElasticitySolver::strain_energy() const {
+  if (v_prev_.size() == u_.size())
+    return strain_energy_at_step_;
+  const_cast<ElasticitySolver*>(this)->assemble_explicit_operators();
+  Vector<double> f(u_.size());
+  stiffness_.vmult(f, u_);
+  return 0.5 * (u_ * f);
+}
+
+Tensor<1, 3> ElasticitySolver::internal_force_on(types::boundary_id boundary) const {
+  const_cast<ElasticitySolver*>(this)->assemble_explicit_operators();
+  Vector<double> f(u_.size());
+  stiffness_.vmult(f, u_);
+  Tensor<1, 3> sum;
+  for (unsigned d = 0; d < 3; ++d) {
+    std::vector<bool> m(3, false);
+    m[d] = true;
+    const IndexSet dofs =
+        DoFTools::extract_boundary_dofs(dof_handler_, ComponentMask(m), {boundary});
+    for (const auto i : dofs)
+      sum[d] += f[i];
+  }
+  return sum;
+}
+
+SymmetricTensor<2, 3> ElasticitySolver::stress_at(const Point<3>& p) const {
+  const auto found = GridTools::find_active_cell_around_point(*mapping_, dof_handler_, p);
+  if (found.first.state() != IteratorState::valid) {
+    std::ostringstream msg;
+    msg << "stress_at: the point (" << p << ") lies outside the mesh";
+    throw std::invalid_argument(msg.str());
+  }
+  const Quadrature<3> q(GeometryInfo<3>::project_to_unit_cell(found.second));
+  FEValues<3> fv(*mapping_, fe_, q, update_gradients | update_quadrature_points);
+  fv.reinit(found.first);
+  std::vector<Tensor<2, 3>> grad(1);
+  fv[FEValuesExtractors::Vector(0)].get_function_gradients(u_, grad);
+  return stiffness_at(fv.quadrature_point(0)) * symmetrize(grad[0]);
+}
+
+void ElasticitySolver::write_output(const std::string& directory, const std::string& name) const {
+  DataOut<3> out;
+  out.attach_dof_handler(dof_handler_);
+  const std::vector<DataComponentInterpretation::DataComponentInterpretation> vec(
+      3, DataComponentInterpretation::component_is_part_of_vector);
+  out.add_data_vector(u_, std::vector<std::string>(3, "displacement_m"), DataOut<3>::type_dof_data,
+                      vec);
+  const StressPostprocessor stress(*this);
+  out.add_data_vector(u_, stress);
+  out.build_patches(*mapping_, settings_.degree);
+  DataOutBase::DataOutFilter filter(DataOutBase::DataOutFilterFlags(true, true));
+  out.write_filtered_data(filter);
+  const std::string h5 = name + ".h5";
+  const std::filesystem::path dir(directory);
+  out.write_hdf5_parallel(filter, (dir / h5).string(), MPI_COMM_SELF);
+  std::vector<XDMFEntry> entries{out.create_xdmf_entry(filter, h5, 0.0, MPI_COMM_SELF)};
+  out.write_xdmf_file(entries, (dir / (name + ".xdmf")).string(), MPI_COMM_SELF);
+}
+
+} // namespace fdem::fem

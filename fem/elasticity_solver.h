@@ -1,0 +1,150 @@
+#pragma once
+
+// The continuum far field: linear elasticity of an orthotropic solid on deal.II, static (CG with
+// Trilinos' algebraic multigrid) and explicit (central differences with a lumped mass). Included by
+// the fem tests and the fem run command only: it pulls in deal.II's headers.
+
+#include "common/elastic_constants.h"
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/vector.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fdem::fem {
+
+/// The solid: its Voigt stiffness in the global axes (turn the lamina constants first, see
+/// OrthotropicElasticConstants::turned_about_z) and its density.
+struct ElasticSolid {
+  Voigt6 stiffness = Voigt6::Zero();
+  double density = 0.0; ///< kg/m^3
+};
+
+/// A displacement (static) or velocity (explicit) prescribed on some components of a boundary.
+struct BoundaryCondition {
+  dealii::types::boundary_id boundary = 0;
+  std::array<bool, 3> components{{true, true, true}};
+  /// Value per component at a point (displacement in m, or velocity in m/s); empty: zero.
+  std::function<dealii::Tensor<1, 3>(const dealii::Point<3>&)> value;
+  /// Only the boundary's nodes where this holds (a line or point support); empty: all of them.
+  std::function<bool(const dealii::Point<3>&)> where;
+};
+
+struct ElasticitySettings {
+  unsigned degree = 1; ///< FE_Q degree, 1 or 2
+  /// Weight alpha(x) in (0, 1] on stiffness and mass (the handshake's partition of unity);
+  /// empty: 1.
+  std::function<double(const dealii::Point<3>&)> weight;
+  double static_tolerance = 1e-10; ///< CG: |r| <= tolerance |b|
+  unsigned max_iterations = 5000;
+};
+
+struct StaticSolveReport {
+  unsigned iterations = 0;
+  double residual = 0.0; ///< final |r|
+  double wall_time_s = 0.0;
+};
+
+/// Stable explicit step of the lumped-mass central difference: 2 / omega_max.
+struct ExplicitStepBound {
+  double rigorous = 0.0; ///< from max over cells of lambda_max(K_e, M_e) (an upper bound on
+                         ///< omega_max^2: Irons and Treharne), so the step is safe
+  double estimate = 0.0; ///< from a power iteration on M^-1 K (a lower bound on omega_max^2)
+  unsigned power_iterations = 0;
+};
+
+/// Orthotropic linear elasticity in 3D: FESystem of FE_Q(p)^3 on a hexahedral mesh, stiffness
+/// C : eps with C scaled by the weight alpha(x) at every quadrature point, lumped mass
+/// (Gauss-Lobatto nodal quadrature: diagonal and positive for p = 1 and 2) scaled the same way.
+///
+/// Static: K u = f with prescribed displacements as constraints (the matrix stays symmetric), CG
+/// preconditioned by Trilinos ML (the translations as its near null space).
+/// Explicit: M v' = f_ext - K u - c M v, leapfrog (v at half steps), prescribed velocities on
+/// boundary components, optional mass-proportional damping c.
+class ElasticitySolver {
+public:
+  ElasticitySolver(const dealii::Triangulation<3>& triangulation,
+                   const ElasticSolid& solid,
+                   const ElasticitySettings& settings);
+  ~ElasticitySolver();
+
+  unsigned n_dofs() const { return dof_handler_.n_dofs(); }
+  const dealii::DoFHandler<3>& dof_handler() const { return dof_handler_; }
+  const dealii::Vector<double>& displacement() const { return u_; }
+  dealii::Vector<double>& displacement() { return u_; }
+  const dealii::Vector<double>& velocity() const { return v_; }
+  const dealii::Mapping<3>& mapping() const { return *mapping_; }
+
+  // --- static ---
+  /// Solves K u = f for the given prescribed displacements and body force (N/m^3; empty: none).
+  /// Throws std::runtime_error if CG does not converge, with the iterations and the residual.
+  StaticSolveReport
+  solve_static(const std::vector<BoundaryCondition>& displacements,
+               const std::function<dealii::Tensor<1, 3>(const dealii::Point<3>&)>& body_force = {});
+
+  // --- explicit ---
+  /// The stable step bounds (assembles the explicit operators on first use).
+  ExplicitStepBound stable_time_step();
+  /// Sets the prescribed velocities of the explicit path and the damping coefficient c (1/s).
+  void set_explicit_conditions(const std::vector<BoundaryCondition>& velocities, double damping);
+  /// One step of length dt. Throws std::invalid_argument if dt exceeds the rigorous stable step.
+  void explicit_step(double dt);
+  /// After an explicit step: 1/2 v.M v with v the mean of the half-step velocities either side of
+  /// the last force evaluation, and 1/2 u.K u at that evaluation (the same time level, so their
+  /// sum is the conserved energy of the leapfrog). Before any step: at the current state.
+  double kinetic_energy() const;
+  double strain_energy() const;
+
+  // --- results ---
+  /// Internal force K u summed over the dofs of a boundary, by component (N): the reaction the
+  /// supports apply is its negative.
+  dealii::Tensor<1, 3> internal_force_on(dealii::types::boundary_id boundary) const;
+  /// Stress at a point inside the solid (Pa), from the cell that holds it.
+  dealii::SymmetricTensor<2, 3> stress_at(const dealii::Point<3>& p) const;
+  /// Displacement and stress (six components) as HDF5 with an XDMF index: DIR/NAME.h5, NAME.xdmf.
+  void write_output(const std::string& directory, const std::string& name) const;
+
+  /// The stiffness at a point: alpha(x) C.
+  dealii::SymmetricTensor<4, 3> stiffness_at(const dealii::Point<3>& p) const;
+
+private:
+  void setup_system();
+  void assemble_explicit_operators();
+  double weight_at(const dealii::Point<3>& p) const;
+  std::vector<std::pair<dealii::types::global_dof_index, double>>
+  prescribed_values(const std::vector<BoundaryCondition>& conditions) const;
+
+  const dealii::Triangulation<3>& triangulation_;
+  ElasticSolid solid_;
+  ElasticitySettings settings_;
+  dealii::SymmetricTensor<4, 3> C_;
+  dealii::FESystem<3> fe_;
+  std::unique_ptr<dealii::MappingQ<3>> mapping_;
+  dealii::DoFHandler<3> dof_handler_;
+
+  dealii::Vector<double> u_, v_;
+  dealii::Vector<double> v_prev_; ///< velocities before the last explicit step (centred energy)
+
+  // explicit path
+  bool explicit_ready_ = false;
+  dealii::TrilinosWrappers::SparseMatrix stiffness_; ///< K without constraints
+  dealii::Vector<double> lumped_mass_;
+  ExplicitStepBound step_bound_;
+  std::vector<std::pair<dealii::types::global_dof_index, double>> prescribed_velocity_;
+  double damping_ = 0.0;
+  double strain_energy_at_step_ = 0.0;
+};
+
+} // namespace fdem::fem

@@ -1,0 +1,141 @@
+#include "fem/plate_mesh.h"
+
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace fdem::fem {
+
+using namespace dealii;
+
+namespace {
+
+void require_positive(const char* entry, double value) {
+  if (!(value > 0.0)) {
+    std::ostringstream msg;
+    msg << "plate mesh: " << entry << " must be positive, got " << value;
+    throw std::invalid_argument(msg.str());
+  }
+}
+
+// Boundary ids from where each boundary face lies: the ends by x, the hole's wall by its distance
+// from the axis, everything else a free surface.
+void set_plate_boundary_ids(Triangulation<3>& tria, const PlateMeshSpec& s) {
+  const double tol = 1e-6 * std::max({s.length, s.width, s.thickness});
+  const double R = 0.5 * s.hole_diameter;
+  for (const auto& cell : tria.active_cell_iterators())
+    for (const auto f : cell->face_indices()) {
+      if (!cell->face(f)->at_boundary())
+        continue;
+      const Point<3> c = cell->face(f)->center();
+      types::boundary_id id = plate_surface;
+      if (std::abs(c[0]) < tol)
+        id = plate_fixed_end;
+      else if (std::abs(c[0] - s.length) < tol)
+        id = plate_loaded_end;
+      else if (R > 0.0 && std::hypot(c[0] - 0.5 * s.length, c[1] - 0.5 * s.width) < R + 0.05 * R)
+        id = plate_hole;
+      cell->face(f)->set_boundary_id(id);
+    }
+}
+
+} // namespace
+
+void make_plate_mesh(const PlateMeshSpec& s, Triangulation<3>& tria) {
+  require_positive("length", s.length);
+  require_positive("width", s.width);
+  require_positive("thickness", s.thickness);
+  require_positive("element size", s.element_size);
+  if (s.hole_diameter < 0.0 || s.hole_diameter >= std::min(s.length, s.width)) {
+    std::ostringstream msg;
+    msg << "plate mesh: hole diameter " << s.hole_diameter
+        << " m must be >= 0 and smaller than the width and length (" << s.width << ", " << s.length
+        << " m)";
+    throw std::invalid_argument(msg.str());
+  }
+  const auto cells = [&](double extent) {
+    return std::max(1u, static_cast<unsigned>(std::ceil(extent / s.element_size - 1e-9)));
+  };
+  if (s.hole_diameter == 0.0) {
+    GridGenerator::subdivided_hyper_rectangle(
+        tria, {cells(s.length), cells(s.width), cells(s.thickness)}, Point<3>(0, 0, 0),
+        Point<3>(s.length, s.width, s.thickness));
+    set_plate_boundary_ids(tria, s);
+    return;
+  }
+  // The O-grid box round the hole: half side a, at most 2R, inside the plate.
+  const double R = 0.5 * s.hole_diameter;
+  const double a = std::min({2.0 * R, 0.5 * s.width, 0.5 * s.length});
+  if (!(a > R * (1.0 + 1e-6)))
+    throw std::invalid_argument("plate mesh: the hole leaves no room for the mesh round it");
+  // Coarse mesh: 8 cells round the hole, so a quarter arc has 2 cells, pi R / 4 each. Refine until
+  // the arc cells are at most the element size; the thickness gets as many slices as that size.
+  const unsigned refinements = static_cast<unsigned>(
+      std::max(0.0, std::ceil(std::log2(M_PI * R / 4.0 / s.element_size) - 1e-9)));
+  const double h = M_PI * R / 4.0 / std::pow(2.0, refinements);
+  const unsigned slices = std::max(
+      2u, static_cast<unsigned>(std::ceil(s.thickness / h / std::pow(2.0, refinements) - 1e-9)));
+  const double cx = 0.5 * s.length, cy = 0.5 * s.width;
+  GridGenerator::plate_with_a_hole(tria, R, a, cy - a, cy - a, cx - a, cx - a,
+                                   Point<3>(cx, cy, 0.5 * s.thickness), 0, 1, s.thickness, slices,
+                                   false);
+  tria.refine_global(refinements);
+  set_plate_boundary_ids(tria, s);
+  const BoundingBox<3> box = GridTools::compute_bounding_box(tria);
+  const auto [lo, hi] = box.get_boundary_points();
+  if (std::abs(lo[0]) > 1e-9 || std::abs(lo[1]) > 1e-9 || std::abs(lo[2]) > 1e-9 ||
+      std::abs(hi[0] - s.length) > 1e-9 || std::abs(hi[1] - s.width) > 1e-9 ||
+      std::abs(hi[2] - s.thickness) > 1e-9) {
+    std::ostringstream msg;
+    msg << "plate mesh: the generated plate spans (" << lo << ") to (" << hi
+        << "), not the requested box";
+    throw std::logic_error(msg.str());
+  }
+}
+
+void read_gmsh_mesh(const std::string& path,
+                    Triangulation<3>& tria,
+                    const std::vector<types::boundary_id>& required) {
+  std::ifstream in(path);
+  if (!in)
+    throw std::invalid_argument("mesh file '" + path + "' cannot be opened");
+  GridIn<3> grid_in;
+  grid_in.attach_triangulation(tria);
+  try {
+    grid_in.read_msh(in);
+  } catch (const std::exception& e) {
+    std::string what = e.what();
+    // deal.II's messages carry a stack trace: keep the line that says what is wrong.
+    const auto pos = what.find("Additional information:");
+    if (pos != std::string::npos)
+      what = what.substr(pos + 23);
+    while (!what.empty() && (what.front() == '\n' || what.front() == ' '))
+      what.erase(what.begin());
+    what = what.substr(0, what.find("\n\nStacktrace"));
+    throw std::invalid_argument("mesh file '" + path +
+                                "' is not a gmsh mesh deal.II can read: " + what);
+  }
+  if (tria.n_active_cells() == 0)
+    throw std::invalid_argument("mesh file '" + path + "' has no cells");
+  if (!tria.all_reference_cells_are_hyper_cube())
+    throw std::invalid_argument("mesh file '" + path +
+                                "' is not all hexahedra (the continuum model needs hexahedral "
+                                "cells: recombine the mesh in gmsh)");
+  const std::vector<types::boundary_id> ids = tria.get_boundary_ids();
+  std::ostringstream missing;
+  for (const auto id : required)
+    if (std::find(ids.begin(), ids.end(), id) == ids.end())
+      missing << (missing.str().empty() ? "" : ", ") << static_cast<unsigned>(id);
+  if (!missing.str().empty())
+    throw std::invalid_argument("mesh file '" + path + "' has no boundary with id " +
+                                missing.str() + " (a physical surface with that tag)");
+}
+
+} // namespace fdem::fem

@@ -1,0 +1,45 @@
+#pragma once
+
+// Hexahedral meshes of the plates: built with deal.II's GridGenerator, or read from a gmsh file
+// (meshes/*.geo turned into .msh by gmsh).
+
+#include <deal.II/base/types.h>
+#include <deal.II/grid/tria.h>
+
+#include <string>
+
+namespace fdem::fem {
+
+/// Boundary ids of a plate mesh (the same for generated and gmsh meshes: the .geo files name
+/// their physical surfaces with these numbers).
+enum PlateBoundary : dealii::types::boundary_id {
+  plate_surface = 0,    ///< the free faces: sides, top, bottom
+  plate_fixed_end = 1,  ///< x = 0
+  plate_loaded_end = 2, ///< x = length
+  plate_hole = 3,       ///< the hole's wall
+};
+
+/// A plate of length (x) x width (y) x thickness (z) with its corner at the origin, and an
+/// optional central through hole.
+struct PlateMeshSpec {
+  double length = 0.0;
+  double width = 0.0;
+  double thickness = 0.0;
+  double hole_diameter = 0.0; ///< 0: no hole
+  double element_size = 0.0;  ///< target edge length (m); at the hole, the arc is resolved finer
+};
+
+/// Builds the mesh: a box subdivided to the element size, or, with a hole, deal.II's
+/// plate_with_a_hole (a transfinite O-grid round the hole, a cylindrical manifold on its wall)
+/// refined globally until the hole's quarter arc has at least element-size resolution. Throws
+/// std::invalid_argument naming the entry for an impossible geometry.
+void make_plate_mesh(const PlateMeshSpec& spec, dealii::Triangulation<3>& tria);
+
+/// Reads a gmsh .msh file (format 2.2 or 4.1) into `tria`. Throws std::invalid_argument naming the
+/// file if it cannot be read, is not a hexahedral 3D mesh, or lacks any of the boundary ids in
+/// `required` (PlateBoundary values), naming those.
+void read_gmsh_mesh(const std::string& path,
+                    dealii::Triangulation<3>& tria,
+                    const std::vector<dealii::types::boundary_id>& required = {});
+
+} // namespace fdem::fem
