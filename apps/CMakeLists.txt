@@ -15,9 +15,10 @@ add_library(fdem_commands
   commands/calibrate_command.cc
   commands/template_command.cc
   commands/run_command.cc
+  commands/fem_plate_run.cc
 )
 target_include_directories(fdem_commands PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fdem_commands PUBLIC fdem_input fdem_coupling fdem_dem fdem_common)
+target_link_libraries(fdem_commands PUBLIC fdem_input fdem_coupling fdem_fem fdem_dem fdem_common)
 target_compile_options(fdem_commands PRIVATE ${FDEM_WARNINGS})
 target_compile_definitions(fdem_commands PRIVATE FDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fdem_use_deal_ii(fdem_commands)

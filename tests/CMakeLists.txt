@@ -50,10 +50,12 @@ target_link_libraries(fdem_validation_tests PRIVATE fdem_dem)
 
 # The command line, end to end: bad input exits non-zero with a message naming the entry, and
 # writes nothing. Each case is one ctest entry driven by cli/expect.cmake.
+find_program(FDEM_GMSH gmsh)
 function(fdem_cli_test name label expect_rc regex)
   add_test(NAME cli.${name}
            COMMAND ${CMAKE_COMMAND}
                    -DFDEM=$<TARGET_FILE:fdem> -DEXPECT_RC=${expect_rc} -DREGEX=${regex}
+                   "-DGEO=${FDEM_CLI_GEO}" -DGMSH=${FDEM_GMSH}
                    -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/cli_work/${name}
                    "-DARGS=${ARGN}"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)

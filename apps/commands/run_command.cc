@@ -1,5 +1,6 @@
 #include "apps/commands/command_line.h"
 #include "apps/commands/commands.h"
+#include "apps/commands/fem_plate_run.h"
 #include "apps/input/scene_parameters.h"
 #include "common/errors.h"
 #include "common/particle_snapshot.h"
@@ -29,9 +30,12 @@ namespace fdem::app {
 const char* const run_help =
     R"(usage: fdem run SCENE.prm [--output DIR] [--set "Section/entry=value"]... [--quiet]
 
-Runs a scene: a tension test of a plate in the bonded-particle model (Scene/model = dem).
-The lattice, its contact stiffness (the paper's Eq. 8 / Eq. 6), the bond strengths, the grips and the
-time step come from the scene file; `fdem template scene` prints every entry with its help.
+Runs a scene: a tension test of a plate in the bonded-particle model (Scene/model = dem), or a
+static elastic one in the continuum model (Scene/model = fem).
+dem: the lattice, its contact stiffness (the paper's Eq. 8 / Eq. 6), the bond strengths, the grips
+and the time step come from the scene file. fem: the mesh (Mesh: generated, or a gmsh file), the
+element degree, the grip mode and the end displacement (Loading/max grip displacement; 0: 0.1 %
+of the length). `fdem template scene` prints every entry with its help.
 
 Writes to DIR (default results/<Scene/name>/):
   summary.json            peak load and stress, displacement at the peak, initial stiffness, the first
@@ -44,6 +48,9 @@ Writes to DIR (default results/<Scene/name>/):
   particles.xdmf          HDF5 snapshots (snapshots/*.h5) for ParaView: positions, displacements,
                           bond state; open particles.xdmf with the "XDMF Reader"
   load_displacement.png, damage_map.png   (Output/plots; needs Debian's python3-matplotlib)
+fem writes summary.json (stiffness, gauge modulus, the stress concentration factor at a hole and
+Lekhnitskii's value, unknowns, CG iterations, wall time) and fem.xdmf / fem.h5 (displacement_m,
+stress_*_Pa) for ParaView.
 
 options:
   --output DIR   results directory
@@ -128,12 +135,14 @@ int run_command(const std::vector<std::string>& args) {
 
   // --- everything the user gave is read and checked before any work ---------------------------
   const auto scene = input::SceneParameters::read(scene_file, cl.overrides());
-  if (scene.scene.model != "dem")
-    throw InputError("Scene/model = " + scene.scene.model +
-                     " is not available yet: this build runs the particle model (dem) only; the "
-                     "continuum (fem) and hybrid models come with their issues");
+  if (scene.scene.model == "hybrid")
+    throw InputError("Scene/model = hybrid is not available yet: this build runs the particle "
+                     "model (dem) and the continuum model (fem); the handshake comes with its "
+                     "issue");
   const fs::path out = cl.value("--output") ? fs::path(*cl.value("--output"))
                                             : fs::path("results") / scene.scene.name;
+  if (scene.scene.model == "fem")
+    return run_fem_plate(scene, scene_file, out, quiet);
 
   const auto kind = dem::lattice_kind_from_string(scene.lattice.kind);
   dem::PlateGeometry geometry{scene.geometry.length, scene.geometry.width, scene.geometry.thickness,

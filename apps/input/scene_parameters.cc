@@ -100,6 +100,27 @@ const char* const class_names[6] = {"xx", "yy", "zz", "xy", "xz", "yz"};
 const char* const default_normal[6] = {"330e6", "55e6", "1e10", "50e6", "1e10", "1e10"};
 } // namespace
 
+void MeshSection::declare_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Mesh");
+  prm.declare_entry("element size", "0.002", Double(1e-6, 1.0),
+                    "Target edge length of the hexahedra (m); at a hole, of the cells along its "
+                    "wall (the far field is coarser).");
+  prm.declare_entry("degree", "1", Integer(1, 2), "Polynomial degree p of the FE_Q elements.");
+  prm.declare_entry("file", "", dealii::Patterns::Anything(),
+                    "A gmsh mesh (.msh, format 2.2 or 4.1, hexahedra; physical surfaces 1: x = 0 "
+                    "end, 2: x = length end, 3: hole wall, 0: free faces), relative to the scene "
+                    "file; empty: generated from Geometry and element size.");
+  prm.leave_subsection();
+}
+
+void MeshSection::parse_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Mesh");
+  element_size = prm.get_double("element size");
+  degree = static_cast<unsigned>(prm.get_integer("degree"));
+  file = prm.get("file");
+  prm.leave_subsection();
+}
+
 void BondStrengthSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Bond strength");
   const auto declare = [&](const char* normal, const char* cohesion, const std::string& what) {
@@ -291,6 +312,7 @@ void SceneParameters::declare_parameters(dealii::ParameterHandler& prm) {
   SceneSection::declare_parameters(prm);
   GeometrySection::declare_parameters(prm);
   LatticeSection::declare_parameters(prm);
+  MeshSection::declare_parameters(prm);
   MaterialParameters::declare_parameters(prm);
   BondStrengthSection::declare_parameters(prm);
   LoadingSection::declare_parameters(prm);
@@ -304,6 +326,7 @@ void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
   scene.parse_parameters(prm);
   geometry.parse_parameters(prm);
   lattice.parse_parameters(prm);
+  mesh.parse_parameters(prm);
   material.parse_parameters(prm);
   strength.parse_parameters(prm);
   loading.parse_parameters(prm);

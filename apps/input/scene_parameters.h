@@ -46,6 +46,16 @@ struct LatticeSection {
   void parse_parameters(dealii::ParameterHandler& prm);
 };
 
+/// subsection Mesh: the continuum discretisation (Scene/model = fem).
+struct MeshSection {
+  double element_size = 0.002; ///< m; at a hole, the size of the cells along its wall
+  unsigned degree = 1;         ///< FE_Q degree
+  std::string file;            ///< gmsh .msh (relative to the scene file); empty: generated
+
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
 /// subsection Bond strength: one subsection per bond class (xx yy zz xy xz yz) and one for the
 /// interlaminar bonds (those joining two laminae, whatever their class).
 struct BondStrengthSection {
@@ -127,6 +137,7 @@ struct SceneParameters {
   SceneSection scene;
   GeometrySection geometry;
   LatticeSection lattice;
+  MeshSection mesh;
   MaterialParameters material;
   BondStrengthSection strength;
   LoadingSection loading;

@@ -4,13 +4,16 @@
 Usage:
     /usr/bin/python3 apps/scripts/sweep.py SCENE.prm --entry "Section/entry" --values v1,v2,...
         [--set "Section/entry=value"]... [--output DIR] [--fdem build/apps/fdem]
+        [--y load|stress] [--x-scale S] [--x-label TEXT]
 
 For each value, runs `fdem run SCENE --set ENTRY=VALUE [--set ...] --output DIR/<k>_<value> --quiet`
 and writes
     DIR/sweep.csv   value, peak_load_N, peak_stress_Pa, displacement_at_peak_m, error_vs_test,
                     error_vs_paper_dem, first_break_class, first_break_mode, first_break_load_N,
                     broken_bonds, steps, wall_time_s, status
-    DIR/sweep.png   peak load against the value (the test's and the paper's DEM peak as lines)
+    DIR/sweep.md    the same as a Markdown table (kN, MPa, per cent, seconds)
+    DIR/sweep.png   peak load (or, with --y stress, peak stress) against the value times --x-scale
+                    (the test's and the paper's DEM peak as lines)
 Several entries can be swept together by running the script once per combination with --set.
 Exit status: 0 when every run completed, 1 otherwise (the CSV still lists every run).
 """
@@ -30,6 +33,9 @@ def main():
     ap.add_argument("--values", required=True, help="comma-separated values")
     ap.add_argument("--set", action="append", default=[], help="extra override, repeatable")
     ap.add_argument("--output", default=None, help="directory (default results/sweep_<scene>_<entry>)")
+    ap.add_argument("--y", choices=["load", "stress"], default="load", help="what the plot shows")
+    ap.add_argument("--x-scale", type=float, default=1.0, help="plot the value times this (e.g. 1e-6: Pa to MPa)")
+    ap.add_argument("--x-label", default=None, help="x axis label (default: the entry)")
     ap.add_argument("--fdem", default=os.path.join(os.path.dirname(__file__), "..", "..", "build", "apps", "fdem"))
     args = ap.parse_args()
 
@@ -60,6 +66,20 @@ def main():
             s = json.load(f)
         fb = s.get("first_break") or {}
         ref = s.get("reference") or {}
+        if s.get("model") == "fem":
+            rows.append({
+                "value": value, "model": "fem", "n_fe_dofs": s["n_fe_dofs"],
+                "cg_iterations": s["solver"]["cg_iterations"],
+                "stiffness_N_per_m": s["initial_stiffness_N_per_m"],
+                "gauge_modulus_Pa": s["gauge_modulus_Pa"],
+                "stress_concentration_factor": s.get("stress_concentration_factor"),
+                "lekhnitskii_infinite_plate": s.get("lekhnitskii_infinite_plate"),
+                "wall_time_s": s["wall_time_s"], "status": s["status"],
+            })
+            print("  %d unknowns, stiffness %.5g N/mm, K %s, %.1f s" % (
+                s["n_fe_dofs"], s["initial_stiffness_N_per_m"] / 1e6,
+                s.get("stress_concentration_factor"), s["wall_time_s"]), flush=True)
+            continue
         rows.append({
             "value": value,
             "peak_load_N": s["peak_load_N"],
@@ -80,6 +100,9 @@ def main():
             "%.4g" % (fb["load_N"] / 1e3) if fb else "-", s["wall_time_s"]), flush=True)
         test_ref, paper_ref = ref.get("test_peak_load_N"), ref.get("paper_dem_peak_load_N")
 
+    fem = any(r.get("model") == "fem" for r in rows)
+    if fem:
+        return write_fem_tables(args, out, scene_name, rows, ok)
     fields = ["value", "peak_load_N", "peak_stress_Pa", "displacement_at_peak_m", "error_vs_test",
               "error_vs_paper_dem", "first_break_class", "first_break_mode", "first_break_load_N",
               "broken_bonds", "steps", "wall_time_s", "status"]
@@ -92,29 +115,110 @@ def main():
     os.replace(csv_path + ".tmp", csv_path)
     print("sweep: wrote", csv_path)
 
+    def pct(v):
+        return "" if v is None else "%+.2f %%" % (100.0 * v)
+
+    md_path = os.path.join(out, "sweep.md")
+    with open(md_path + ".tmp", "w") as f:
+        f.write("%s, varying `%s`%s\n\n" % (scene_name, args.entry,
+                                             "".join(" (with `%s`)" % x for x in args.set)))
+        f.write("| value | peak load (kN) | peak stress (MPa) | vs test | vs paper DEM | first break "
+                "| broken bonds | steps | wall time (s) | status |\n")
+        f.write("|---|---|---|---|---|---|---|---|---|---|\n")
+        for r in rows:
+            if "peak_load_N" not in r:
+                f.write("| %s | | | | | | | | | %s |\n" % (r["value"], r["status"]))
+                continue
+            fb = ("%s %s at %.4g kN" % (r["first_break_class"], r["first_break_mode"],
+                                         r["first_break_load_N"] / 1e3)
+                  if r["first_break_load_N"] is not None else "none")
+            f.write("| %s | %.4g | %.4g | %s | %s | %s | %d | %d | %.0f | %s |\n" % (
+                r["value"], r["peak_load_N"] / 1e3, r["peak_stress_Pa"] / 1e6, pct(r["error_vs_test"]),
+                pct(r["error_vs_paper_dem"]), fb, r["broken_bonds"], r["steps"], r["wall_time_s"],
+                r["status"]))
+    os.replace(md_path + ".tmp", md_path)
+    print("sweep: wrote", md_path)
+
     done = [r for r in rows if "peak_load_N" in r]
     if done:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         try:
-            x = [float(r["value"]) for r in done]
+            x = [float(r["value"]) * args.x_scale for r in done]
             numeric = True
         except ValueError:
             x = list(range(len(done)))
             numeric = False
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
-        ax.plot(x, [r["peak_load_N"] / 1e3 for r in done], "o-", label="model peak")
+        # stress = load / section: the same factor for every run of one scene
+        to_y = ((lambda load: load / 1e3) if args.y == "load" else
+                (lambda load: load * done[0]["peak_stress_Pa"] / done[0]["peak_load_N"] / 1e6))
+        unit = "kN" if args.y == "load" else "MPa"
+        ax.plot(x, [to_y(r["peak_load_N"]) for r in done], "o-", label="model peak")
         if test_ref:
-            ax.axhline(test_ref / 1e3, ls="--", color="k", label="test %.3g kN" % (test_ref / 1e3))
+            ax.axhline(to_y(test_ref), ls="--", color="k", label="test %.4g %s" % (to_y(test_ref), unit))
         if paper_ref:
-            ax.axhline(paper_ref / 1e3, ls=":", color="tab:red", label="paper DEM %.3g kN" % (paper_ref / 1e3))
+            ax.axhline(to_y(paper_ref), ls=":", color="tab:red",
+                       label="paper DEM %.4g %s" % (to_y(paper_ref), unit))
         if not numeric:
             ax.set_xticks(x)
             ax.set_xticklabels([r["value"] for r in done])
-        ax.set_xlabel(args.entry)
-        ax.set_ylabel("peak load (kN)")
-        ax.set_title("%s: peak load against %s" % (scene_name, args.entry), fontsize=10)
+        ax.set_xlabel(args.x_label or args.entry)
+        ax.set_ylabel("peak %s (%s)" % (args.y, unit))
+        ax.set_title("%s: peak %s against %s" % (scene_name, args.y, args.x_label or args.entry), fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        fig.tight_layout()
+        png = os.path.join(out, "sweep.png")
+        fig.savefig(png, dpi=120)
+        print("sweep: wrote", png)
+    return 0 if ok else 1
+
+
+def write_fem_tables(args, out, scene_name, rows, ok):
+    """The continuum runs of a sweep: unknowns, iterations, stiffness, stress concentration."""
+    fields = ["value", "n_fe_dofs", "cg_iterations", "stiffness_N_per_m", "gauge_modulus_Pa",
+              "stress_concentration_factor", "lekhnitskii_infinite_plate", "wall_time_s", "status"]
+    csv_path = os.path.join(out, "sweep.csv")
+    with open(csv_path + ".tmp", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in fields})
+    os.replace(csv_path + ".tmp", csv_path)
+    md_path = os.path.join(out, "sweep.md")
+    with open(md_path + ".tmp", "w") as f:
+        f.write("%s, varying `%s`%s\n\n" % (scene_name, args.entry,
+                                             "".join(" (with `%s`)" % x for x in args.set)))
+        f.write("| value | unknowns | CG iterations | stiffness (N/mm) | gauge modulus (GPa) "
+                "| stress concentration | vs Lekhnitskii (infinite plate) | wall time (s) |\n")
+        f.write("|---|---|---|---|---|---|---|---|\n")
+        for r in rows:
+            if "n_fe_dofs" not in r:
+                f.write("| %s | | | | | | | %s |\n" % (r["value"], r["status"]))
+                continue
+            K, K0 = r["stress_concentration_factor"], r["lekhnitskii_infinite_plate"]
+            f.write("| %s | %d | %d | %.5g | %.4g | %s | %s | %.1f |\n" % (
+                r["value"], r["n_fe_dofs"], r["cg_iterations"], r["stiffness_N_per_m"] / 1e6,
+                r["gauge_modulus_Pa"] / 1e9, "%.4f" % K if K is not None else "",
+                "%+.2f %%" % (100 * (K / K0 - 1)) if K is not None else "", r["wall_time_s"]))
+    os.replace(md_path + ".tmp", md_path)
+    print("sweep: wrote", csv_path, "and", md_path)
+    done = [r for r in rows if r.get("stress_concentration_factor") is not None]
+    if done:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        x = [float(r["value"]) * args.x_scale for r in done]
+        ax.plot(x, [r["stress_concentration_factor"] for r in done], "o-", label="FE (thickness average)")
+        ax.axhline(done[0]["lekhnitskii_infinite_plate"], ls="--", color="k",
+                   label="Lekhnitskii, infinite plate %.4g" % done[0]["lekhnitskii_infinite_plate"])
+        ax.set_xlabel(args.x_label or args.entry)
+        ax.set_ylabel("stress concentration factor")
+        ax.set_title("%s: stress concentration against %s" % (scene_name, args.x_label or args.entry),
+                     fontsize=10)
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
         fig.tight_layout()

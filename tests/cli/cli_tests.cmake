@@ -93,3 +93,26 @@ fdem_cli_test(run_bad_grip_mode unit 2 "Loading/grip mode=vice.*vice"
               run ${HOLE} --set "Loading/grip mode=vice" --output out)
 fdem_cli_test(run_grips_do_not_fit unit 2 "Loading/grip length = 0.15 m: two grips do not fit"
               run ${HOLE} --set "Loading/grip length=0.15" --output out)
+
+# The continuum plates (Scene/model = fem), coarse: the plain plate's gauge modulus is E1 (17.46 GPa)
+# to four digits; the holed coupon reports its stress concentration; a gmsh mesh from meshes/plate.geo
+# gives the same plate; a bad mesh file, or one without the loaded end, is refused by name.
+set(SCENES ${PROJECT_SOURCE_DIR}/apps/scenes)
+fdem_cli_test(fem_plain_plate validation 0 "gauge modulus 17\\.46 GPa"
+              run ${SCENES}/plate_longitudinal_fem.prm --set "Mesh/element size=0.004" --output out)
+fdem_cli_test(fem_hole_coupon validation 0 "stress concentration [0-9.]+ \\(Lekhnitskii, infinite plate: 3\\.98"
+              run ${SCENES}/plate_hole_fem.prm --set "Mesh/element size=0.002" --set "Mesh/degree=1"
+              --output out)
+fdem_cli_test(fem_bad_mesh_file unit 2 "Mesh/file: mesh file '.*no_such\\.msh' cannot be opened"
+              run ${SCENES}/plate_longitudinal_fem.prm --set "Mesh/file=no_such.msh" --output out)
+fdem_cli_test(fem_hybrid_not_yet unit 2 "Scene/model = hybrid is not available"
+              run ${SCENES}/plate_longitudinal_fem.prm --set "Scene/model=hybrid" --output out)
+if(FDEM_GMSH)
+  set(FDEM_CLI_GEO "-setnumber;h;0.004;${PROJECT_SOURCE_DIR}/meshes/plate.geo")
+  fdem_cli_test(fem_gmsh_plate validation 0 "gauge modulus 17\\.46 GPa"
+                run ${SCENES}/plate_longitudinal_fem.prm --set "Mesh/file=${CMAKE_CURRENT_BINARY_DIR}/cli_work/fem_gmsh_plate/mesh.msh" --output out)
+  set(FDEM_CLI_GEO "${CMAKE_CURRENT_SOURCE_DIR}/data/plate_without_loaded_end.geo")
+  fdem_cli_test(fem_mesh_without_boundary unit 2 "has no boundary with id 2"
+                run ${SCENES}/plate_longitudinal_fem.prm --set "Mesh/file=${CMAKE_CURRENT_BINARY_DIR}/cli_work/fem_mesh_without_boundary/mesh.msh" --output out)
+  unset(FDEM_CLI_GEO)
+endif()

@@ -2,8 +2,17 @@
 # match ${REGEX}. A failing run (EXPECT_RC != 0) must leave no results behind: nothing may be
 # created under ${WORKDIR}/out. A run with `--output out` that should succeed must leave a
 # parseable out/summary.json.
+# With GEO (a gmsh .geo) and GMSH, the mesh is made first: ${WORKDIR}/mesh.msh.
 file(REMOVE_RECURSE "${WORKDIR}")
 file(MAKE_DIRECTORY "${WORKDIR}")
+if(GEO)
+  execute_process(COMMAND ${GMSH} -3 -format msh2 ${GEO} -o mesh.msh
+                  WORKING_DIRECTORY "${WORKDIR}" RESULT_VARIABLE gmsh_rc OUTPUT_QUIET
+                  ERROR_VARIABLE gmsh_err)
+  if(NOT gmsh_rc EQUAL 0)
+    message(FATAL_ERROR "gmsh failed on ${GEO}: ${gmsh_err}")
+  endif()
+endif()
 execute_process(COMMAND ${FDEM} ${ARGS}
                 WORKING_DIRECTORY "${WORKDIR}"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
@@ -23,7 +32,7 @@ elseif(ARGS MATCHES "--output;out")
     message(FATAL_ERROR "no out/summary.json written")
   endif()
   file(READ "${WORKDIR}/out/summary.json" summary)
-  string(JSON lattice ERROR_VARIABLE json_error GET "${summary}" lattice)
+  string(JSON lattice ERROR_VARIABLE json_error GET "${summary}" scene)
   if(json_error)
     message(FATAL_ERROR "out/summary.json is not valid JSON: ${json_error}")
   endif()

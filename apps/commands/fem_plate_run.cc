@@ -1,0 +1,205 @@
+// fdem run for Scene/model = fem: a static elastic tension test of a plate in the continuum model.
+#include "apps/commands/fem_plate_run.h"
+
+#include "common/errors.h"
+#include "common/results_writer.h"
+#include "common/units.h"
+#include "fem/elasticity_solver.h"
+#include "fem/plate_mesh.h"
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/numerics/vector_tools.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace fdem::app {
+
+namespace {
+namespace fs = std::filesystem;
+using dealii::Point;
+using dealii::Tensor;
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+} // namespace
+
+int run_fem_plate(const input::SceneParameters& scene,
+                  const fs::path& scene_file,
+                  const fs::path& out,
+                  bool quiet) {
+  const auto start = std::chrono::steady_clock::now();
+  // Trilinos needs MPI (one process). A local, so that MPI is finalised when the run returns,
+  // after every solver object and before deal.II's static memory pools go (once per process).
+  int argc = 1;
+  char name[] = "fdem";
+  char* argv_storage[] = {name, nullptr};
+  char** argv = argv_storage;
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+
+  const auto& g = scene.geometry;
+  if (scene.loading.grip_length > 0.0)
+    throw InputError("Loading/grip length = " + std::to_string(scene.loading.grip_length) +
+                     " m: the continuum plate is loaded at its end faces; set it to 0");
+  const bool turned = g.roving_direction == "y";
+  const auto material = turned ? scene.material.elastic.turned_about_z() : scene.material.elastic;
+  const fem::ElasticSolid solid{material.stiffness(), scene.material.density};
+
+  // --- mesh ------------------------------------------------------------------------------------
+  const auto t_mesh = std::chrono::steady_clock::now();
+  dealii::Triangulation<3> tria;
+  const fem::PlateMeshSpec spec{g.length, g.width, g.thickness, g.hole_diameter,
+                                scene.mesh.element_size};
+  std::string mesh_source = "generated";
+  if (!scene.mesh.file.empty()) {
+    const fs::path file = fs::path(scene.mesh.file).is_absolute()
+                              ? fs::path(scene.mesh.file)
+                              : scene_file.parent_path() / scene.mesh.file;
+    std::vector<dealii::types::boundary_id> required{fem::plate_fixed_end, fem::plate_loaded_end};
+    try {
+      fem::read_gmsh_mesh(file.string(), tria, required);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("Mesh/file: ") + e.what());
+    }
+    mesh_source = file.string();
+  } else {
+    try {
+      fem::make_plate_mesh(spec, tria);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(std::string("Geometry/Mesh: ") + e.what());
+    }
+  }
+  const double mesh_time = seconds_since(t_mesh);
+
+  fem::ElasticitySettings settings;
+  settings.degree = scene.mesh.degree;
+  fem::ElasticitySolver solver(tria, solid, settings);
+  if (!quiet)
+    std::cerr << "fdem run " << scene.scene.name << ": " << tria.n_active_cells()
+              << " hexahedra, FE_Q(" << settings.degree << "), " << solver.n_dofs()
+              << " unknowns\n";
+
+  // --- loading: the x = length end displaced along x ---------------------------------------------
+  const double delta = scene.loading.max_grip_displacement > 0.0
+                           ? scene.loading.max_grip_displacement
+                           : 1e-3 * g.length; // 0.1 % strain: the result is linear anyway
+  const double tol = 1e-6 * g.width;
+  const auto pulled = [=](const Point<3>&) { return Tensor<1, 3>({delta, 0.0, 0.0}); };
+  std::vector<fem::BoundaryCondition> bcs;
+  if (scene.loading.grip_mode == "clamped") {
+    bcs = {{fem::plate_fixed_end, {{true, true, true}}, {}, {}},
+           {fem::plate_loaded_end, {{true, true, true}}, pulled, {}}};
+  } else { // axial: the ends slide freely across; a line and a point remove the rigid motions
+    const double yc = 0.5 * g.width;
+    const auto on_line = [=](const Point<3>& p) { return std::abs(p[1] - yc) < tol; };
+    bcs = {{fem::plate_fixed_end, {{true, false, false}}, {}, {}},
+           {fem::plate_loaded_end, {{true, false, false}}, pulled, {}},
+           {fem::plate_fixed_end, {{false, true, false}}, {}, on_line},
+           {fem::plate_fixed_end, {{false, false, true}}, {}, [=](const Point<3>& p) {
+              return on_line(p) && std::abs(p[2]) < tol;
+            }}};
+  }
+  fem::StaticSolveReport report;
+  std::string status = "completed", error;
+  try {
+    report = solver.solve_static(bcs);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(std::string("Mesh/Loading: ") + e.what());
+  } catch (const std::runtime_error& e) {
+    status = "aborted";
+    error = e.what();
+  }
+
+  // --- results -----------------------------------------------------------------------------------
+  const double area = g.width * g.thickness;
+  const double F = solver.internal_force_on(fem::plate_loaded_end)[0];
+  const auto ux_at = [&](double x, double y, double z) {
+    dealii::Vector<double> v(3);
+    dealii::VectorTools::point_value(solver.mapping(), solver.dof_handler(), solver.displacement(),
+                                     Point<3>(x, y, z), v);
+    return v[0];
+  };
+  const double xg0 = 0.5 * (g.length - scene.loading.gauge_length),
+               xg1 = 0.5 * (g.length + scene.loading.gauge_length);
+  const double gauge =
+      ux_at(xg1, 0.5 * g.width, g.thickness) - ux_at(xg0, 0.5 * g.width, g.thickness);
+  nlohmann::json scf = nullptr, lekhnitskii = nullptr;
+  if (g.hole_diameter > 0.0) {
+    // Thickness average (3-point Gauss) of sigma_xx at the hole's edge across the load, both
+    // sides, over the remote gross stress F / (W t).
+    const double gp[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)},
+                 gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+    double edge = 0.0;
+    for (const double side : {-1.0, 1.0})
+      for (int k = 0; k < 3; ++k)
+        edge += 0.25 * gw[k] *
+                solver.stress_at(Point<3>(0.5 * g.length,
+                                          0.5 * g.width + side * 0.5 * g.hole_diameter * (1 + 1e-6),
+                                          0.5 * g.thickness * (1.0 + gp[k])))[0][0];
+    scf = edge / (F / area);
+    lekhnitskii = 1.0 + std::sqrt(2.0 * (std::sqrt(material.E1 / material.E2) - material.nu12) +
+                                  material.E1 / material.G12);
+  }
+  const auto t_out = std::chrono::steady_clock::now();
+  fs::create_directories(out);
+  solver.write_output(out.string(), "fem");
+  const double output_time = seconds_since(t_out);
+  const double wall = seconds_since(start);
+
+  nlohmann::json summary = {
+      {"scene", scene.scene.name},
+      {"model", "fem"},
+      {"analysis", "static, linear elastic"},
+      {"status", status},
+      {"stop_reason", status == "completed" ? "static solution" : error},
+      {"peak_load_N", nullptr}, // an elastic model has no peak: see stiffness and stresses
+      {"applied_displacement_m", delta},
+      {"load_at_applied_displacement_N", F},
+      {"stress_at_applied_displacement_Pa", F / area},
+      {"gauge_displacement_m", gauge},
+      {"initial_stiffness_N_per_m", F / delta},
+      {"gauge_modulus_Pa", gauge != 0.0 ? F / area * scene.loading.gauge_length / gauge : 0.0},
+      {"stress_concentration_factor", scf},
+      {"lekhnitskii_infinite_plate", lekhnitskii},
+      {"n_fe_dofs", solver.n_dofs()},
+      {"n_cells", tria.n_active_cells()},
+      {"degree", settings.degree},
+      {"element_size_m", scene.mesh.element_size},
+      {"mesh", mesh_source},
+      {"solver", {{"cg_iterations", report.iterations}, {"residual", report.residual}}},
+      {"grip_mode", scene.loading.grip_mode},
+      {"n_particles", 0},
+      {"n_bonds", 0},
+      {"wall_time_s", wall},
+      {"time_s", {{"mesh", mesh_time}, {"solve", report.wall_time_s}, {"output", output_time}}},
+      {"geometry",
+       {{"length_m", g.length},
+        {"width_m", g.width},
+        {"thickness_m", g.thickness},
+        {"hole_diameter_m", g.hole_diameter}}},
+      {"parameters", nlohmann::json::parse(scene.parameters_json)},
+  };
+  write_json_atomically(out / "summary.json", summary);
+
+  std::cout << scene.scene.name << ": " << status << ", "
+            << (status == "completed" ? "static solution" : error) << "\n  " << solver.n_dofs()
+            << " unknowns (" << tria.n_active_cells() << " hexahedra, FE_Q(" << settings.degree
+            << ")), CG " << report.iterations << " iterations\n  stiffness " << std::setprecision(5)
+            << F / delta / 1e6 << " N/mm, gauge modulus "
+            << (gauge != 0.0 ? F / area * scene.loading.gauge_length / gauge / units::GPa : 0.0)
+            << " GPa";
+  if (g.hole_diameter > 0.0)
+    std::cout << "\n  stress concentration " << scf.get<double>()
+              << " (Lekhnitskii, infinite plate: " << lekhnitskii.get<double>() << ")";
+  std::cout << "\n  wall time " << std::setprecision(3) << wall
+            << " s\n  results: " << (out / "summary.json").string() << ", "
+            << (out / "fem.xdmf").string() << "\n";
+  return status == "completed" ? 0 : 1;
+}
+
+} // namespace fdem::app

@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# The plate studies of issue 3 at the paper's resolution, each a sweep (apps/scripts/sweep.py) whose
+# table (CSV, Markdown) and plot (PNG) are copied to apps/validation/plates/<study>.*:
+#
+#   layers_<scene>   3, 5 and 7 ball layers through the thickness: peak, error against the test,
+#                    steps and wall time (error against run time)
+#   fig13_xx         longitudinal strength against the xx normal strength (the paper's Fig. 13)
+#   fig13_yy         transverse strength against the yy normal strength (Fig. 13)
+#   fig14_xy         holed-plate capacity against the xy normal strength (Fig. 14)
+#   fem_scf_p1, fem_scf_p2   continuum: the stress concentration at the hole of the wide plate
+#                    (plate_hole_wide_fem) under mesh refinement, FE_Q(1) and FE_Q(2), against
+#                    Lekhnitskii's infinite-plate value
+#   fem_scf_coupon   the same for the paper's 25 mm coupon (plate_hole_fem): its finite-width value
+#
+# Usage: apps/scripts/plate_studies.sh [STUDY...]   (default: all; a particle study takes 5 to 30
+# minutes on two cores). Needs the build (./setup.sh) and /usr/bin/python3 with matplotlib; FDEM=path
+# runs another fdem binary. The per-run results (summary.json, snapshots) stay under
+# results/plate_studies/.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+cd "$root"
+fdem="${FDEM:-$root/build/apps/fdem}"
+[[ -x "$fdem" ]] || { echo "plate_studies.sh: $fdem not built; run ./setup.sh" >&2; exit 2; }
+out="$root/results/plate_studies"
+keep="$root/apps/validation/plates"
+mkdir -p "$out" "$keep"
+
+sweep() { # study scene entry values [sweep.py options...]
+  local study="$1" scene="$2" entry="$3" values="$4"
+  shift 4
+  /usr/bin/python3 apps/scripts/sweep.py "apps/scenes/$scene.prm" --entry "$entry" \
+    --values "$values" --output "$out/$study" --fdem "$fdem" "$@"
+  for ext in csv md png; do
+    cp "$out/$study/sweep.$ext" "$keep/$study.$ext"
+  done
+}
+
+run_study() {
+  case "$1" in
+    layers_longitudinal | layers_transverse | layers_hole)
+      sweep "$1" "plate_${1#layers_}" "Lattice/layers through thickness" 3,5,7 \
+        --x-label "ball layers through the thickness" ;;
+    fig13_xx)
+      sweep fig13_xx plate_longitudinal "Bond strength/xx/normal strength" \
+        280e6,300e6,318.6e6,340e6,360e6 --y stress --x-scale 1e-6 --x-label "sigma_nxx (MPa)" ;;
+    fig13_yy)
+      sweep fig13_yy plate_transverse "Bond strength/yy/normal strength" \
+        45e6,50e6,54.4e6,60e6,65e6 --y stress --x-scale 1e-6 --x-label "sigma_nyy (MPa)" ;;
+    fig14_xy)
+      sweep fig14_xy plate_hole "Bond strength/xy/normal strength" \
+        30e6,35e6,40e6,44.7e6,50e6,55e6,60e6,70e6 --x-scale 1e-6 --x-label "sigma_nxy (MPa)" ;;
+    fem_scf_p1)
+      sweep fem_scf_p1 plate_hole_wide_fem "Mesh/element size" 0.004,0.002,0.001,0.0005 \
+        --set "Mesh/degree=1" --x-scale 1e3 --x-label "element size at the hole (mm), FE_Q(1)" ;;
+    fem_scf_p2)
+      sweep fem_scf_p2 plate_hole_wide_fem "Mesh/element size" 0.004,0.002,0.001 \
+        --set "Mesh/degree=2" --x-scale 1e3 --x-label "element size at the hole (mm), FE_Q(2)" ;;
+    fem_scf_coupon)
+      sweep fem_scf_coupon plate_hole_fem "Mesh/element size" 0.002,0.001,0.0005 \
+        --set "Mesh/degree=2" --x-scale 1e3 --x-label "element size at the hole (mm), FE_Q(2)" ;;
+    *)
+      echo "plate_studies.sh: unknown study '$1' (layers_longitudinal, layers_transverse," \
+        "layers_hole, fig13_xx, fig13_yy, fig14_xy, fem_scf_p1, fem_scf_p2, fem_scf_coupon)" >&2
+      exit 2 ;;
+  esac
+}
+
+studies=("$@")
+[[ ${#studies[@]} -gt 0 ]] ||
+  studies=(layers_longitudinal layers_transverse layers_hole fig13_xx fig13_yy fig14_xy
+           fem_scf_p1 fem_scf_p2 fem_scf_coupon)
+for s in "${studies[@]}"; do
+  run_study "$s"
+done
