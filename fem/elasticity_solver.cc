@@ -383,7 +383,7 @@ void ElasticitySolver::set_explicit_conditions(const std::vector<BoundaryConditi
   damping_ = damping;
 }
 
-void ElasticitySolver::explicit_step(double dt) {
+void ElasticitySolver::explicit_step(double dt, double velocity_scale) {
   assemble_explicit_operators();
   if (!(dt > 0.0) || dt > step_bound_.rigorous) {
     std::ostringstream msg;
@@ -400,7 +400,7 @@ void ElasticitySolver::explicit_step(double dt) {
   for (types::global_dof_index i = 0; i < n; ++i)
     v_[i] = ((1.0 - c) * v_[i] - dt * f[i] / lumped_mass_[i]) / (1.0 + c);
   for (const auto& [dof, value] : prescribed_velocity_)
-    v_[dof] = value;
+    v_[dof] = velocity_scale * value;
   u_.add(dt, v_);
   for (types::global_dof_index i = 0; i < n; ++i)
     if (!std::isfinite(u_[i])) {
@@ -419,6 +419,15 @@ double ElasticitySolver::kinetic_energy() const {
     e += 0.5 * lumped_mass_[i] * v * v;
   }
   return e;
+}
+
+double ElasticitySolver::leapfrog_energy() const {
+  if (v_prev_.size() != v_.size())
+    return kinetic_energy() + strain_energy();
+  double e = 0.0;
+  for (types::global_dof_index i = 0; i < v_.size(); ++i)
+    e += 0.5 * lumped_mass_[i] * v_prev_[i] * v_[i];
+  return e + strain_energy_at_step_;
 }
 
 double ElasticitySolver::strain_energy() const {

@@ -99,13 +99,19 @@ public:
   ExplicitStepBound stable_time_step();
   /// Sets the prescribed velocities of the explicit path and the damping coefficient c (1/s).
   void set_explicit_conditions(const std::vector<BoundaryCondition>& velocities, double damping);
-  /// One step of length dt. Throws std::invalid_argument if dt exceeds the rigorous stable step.
-  void explicit_step(double dt);
+  /// One step of length dt, the prescribed velocities times `velocity_scale` (a ramp). Throws
+  /// std::invalid_argument if dt exceeds the rigorous stable step, std::runtime_error (naming the
+  /// dof) if a displacement becomes non-finite.
+  void explicit_step(double dt, double velocity_scale = 1.0);
   /// After an explicit step: 1/2 v.M v with v the mean of the half-step velocities either side of
   /// the last force evaluation, and 1/2 u.K u at that evaluation (the same time level, so their
   /// sum is the conserved energy of the leapfrog). Before any step: at the current state.
   double kinetic_energy() const;
   double strain_energy() const;
+  /// The leapfrog's exact invariant without damping, 1/2 v_{n-1/2}.M v_{n+1/2} + 1/2 u_n.K u_n
+  /// (after a step): constant to round-off while the step is stable, growing geometrically when
+  /// it is not, whatever modes the initial state excites.
+  double leapfrog_energy() const;
 
   // --- results ---
   /// Internal force K u summed over the dofs of a boundary, by component (N): the reaction the

@@ -100,6 +100,31 @@ void make_plate_mesh(const PlateMeshSpec& s, Triangulation<3>& tria) {
   }
 }
 
+Point<3> nearest_vertex(const Triangulation<3>& tria, const Point<3>& p) {
+  Point<3> best = tria.get_vertices().front();
+  for (const auto& v : tria.get_vertices())
+    if (v.distance_square(p) < best.distance_square(p))
+      best = v;
+  return best;
+}
+
+std::vector<BoundaryCondition>
+axial_plate_supports(const Triangulation<3>& tria,
+                     double width,
+                     double thickness,
+                     const std::function<Tensor<1, 3>(const Point<3>&)>& pulled) {
+  const Point<3> a = nearest_vertex(tria, Point<3>(0.0, 0.5 * width, 0.0));
+  const Point<3> b = nearest_vertex(tria, Point<3>(0.0, 0.5 * width, thickness));
+  const double tol = 1e-9 * std::max(width, thickness);
+  const auto at = [tol](const Point<3>& q) {
+    return [q, tol](const Point<3>& p) { return p.distance(q) < tol; };
+  };
+  return {{plate_fixed_end, {{true, false, false}}, {}, {}},
+          {plate_loaded_end, {{true, false, false}}, pulled, {}},
+          {plate_fixed_end, {{false, true, true}}, {}, at(a)},
+          {plate_fixed_end, {{false, true, false}}, {}, at(b)}};
+}
+
 void read_gmsh_mesh(const std::string& path,
                     Triangulation<3>& tria,
                     const std::vector<types::boundary_id>& required) {

@@ -3,6 +3,8 @@
 // Hexahedral meshes of the plates: built with deal.II's GridGenerator, or read from a gmsh file
 // (meshes/*.geo turned into .msh by gmsh).
 
+#include "fem/elasticity_solver.h"
+
 #include <deal.II/base/types.h>
 #include <deal.II/grid/tria.h>
 
@@ -34,6 +36,19 @@ struct PlateMeshSpec {
 /// refined globally until the hole's quarter arc has at least element-size resolution. Throws
 /// std::invalid_argument naming the entry for an impossible geometry.
 void make_plate_mesh(const PlateMeshSpec& spec, dealii::Triangulation<3>& tria);
+
+/// The mesh vertex nearest to p (for point supports).
+dealii::Point<3> nearest_vertex(const dealii::Triangulation<3>& tria, const dealii::Point<3>& p);
+
+/// Axial loading of a plate along x: x = 0 held along x; two vertices of that end nearest to
+/// (0, W/2, 0) and (0, W/2, T) held across (y), the first also through the thickness (z): the rigid
+/// motions and nothing more, so the plate contracts freely. The x = length end gets `pulled`
+/// along x (a displacement for a static solve, a velocity for an explicit one).
+std::vector<BoundaryCondition>
+axial_plate_supports(const dealii::Triangulation<3>& tria,
+                     double width,
+                     double thickness,
+                     const std::function<dealii::Tensor<1, 3>(const dealii::Point<3>&)>& pulled);
 
 /// Reads a gmsh .msh file (format 2.2 or 4.1) into `tria`. Throws std::invalid_argument naming the
 /// file if it cannot be read, is not a hexahedral 3D mesh, or lacks any of the boundary ids in

@@ -36,7 +36,7 @@ target_link_libraries(fdem_verification_tests PRIVATE fdem_dem)
 
 # The continuum model (deal.II, Trilinos: MPI initialised by its own main()).
 add_executable(fdem_fem_tests fem_test_main.cc verification/test_fem_elasticity.cc
-               verification/test_fem_plate.cc)
+               verification/test_fem_plate.cc verification/test_fem_stability.cc)
 target_link_libraries(fdem_fem_tests PRIVATE fdem_fem GTest::gtest)
 target_compile_options(fdem_fem_tests PRIVATE ${FDEM_WARNINGS})
 target_compile_definitions(fdem_fem_tests PRIVATE FDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -88,22 +88,13 @@ int run_fem_plate(const input::SceneParameters& scene,
   const double delta = scene.loading.max_grip_displacement > 0.0
                            ? scene.loading.max_grip_displacement
                            : 1e-3 * g.length; // 0.1 % strain: the result is linear anyway
-  const double tol = 1e-6 * g.width;
   const auto pulled = [=](const Point<3>&) { return Tensor<1, 3>({delta, 0.0, 0.0}); };
   std::vector<fem::BoundaryCondition> bcs;
-  if (scene.loading.grip_mode == "clamped") {
+  if (scene.loading.grip_mode == "clamped")
     bcs = {{fem::plate_fixed_end, {{true, true, true}}, {}, {}},
            {fem::plate_loaded_end, {{true, true, true}}, pulled, {}}};
-  } else { // axial: the ends slide freely across; a line and a point remove the rigid motions
-    const double yc = 0.5 * g.width;
-    const auto on_line = [=](const Point<3>& p) { return std::abs(p[1] - yc) < tol; };
-    bcs = {{fem::plate_fixed_end, {{true, false, false}}, {}, {}},
-           {fem::plate_loaded_end, {{true, false, false}}, pulled, {}},
-           {fem::plate_fixed_end, {{false, true, false}}, {}, on_line},
-           {fem::plate_fixed_end, {{false, false, true}}, {}, [=](const Point<3>& p) {
-              return on_line(p) && std::abs(p[2]) < tol;
-            }}};
-  }
+  else // axial: the ends slide freely across; two point supports remove the rigid motions
+    bcs = fem::axial_plate_supports(tria, g.width, g.thickness, pulled);
   fem::StaticSolveReport report;
   std::string status = "completed", error;
   try {

@@ -33,7 +33,7 @@ std::vector<BoundaryCondition>
 all_faces(const std::function<Tensor<1, 3>(const Point<3>&)>& value) {
   std::vector<BoundaryCondition> bcs;
   for (types::boundary_id b = 0; b < 6; ++b)
-    bcs.push_back({b, {{true, true, true}}, value});
+    bcs.push_back({b, {{true, true, true}}, value, {}});
   return bcs;
 }
 
@@ -201,11 +201,11 @@ std::unique_ptr<Bar> make_bar(unsigned degree, unsigned cells_along) {
   const double L = bar->L;
   VectorTools::interpolate(bar->solver->mapping(), bar->solver->dof_handler(), FirstMode(L),
                            bar->solver->displacement());
-  std::vector<BoundaryCondition> rollers{{0, {{true, false, false}}, {}},
-                                         {2, {{false, true, false}}, {}},
-                                         {3, {{false, true, false}}, {}},
-                                         {4, {{false, false, true}}, {}},
-                                         {5, {{false, false, true}}, {}}};
+  std::vector<BoundaryCondition> rollers{{0, {{true, false, false}}, {}, {}},
+                                         {2, {{false, true, false}}, {}, {}},
+                                         {3, {{false, true, false}}, {}, {}},
+                                         {4, {{false, false, true}}, {}, {}},
+                                         {5, {{false, false, true}}, {}, {}}};
   bar->solver->set_explicit_conditions(rollers, 0.0);
   return bar;
 }
@@ -278,7 +278,7 @@ TEST(StaticElasticity, UnknownBoundaryIsNamed) {
   GridGenerator::hyper_cube(tria, 0.0, 1.0, true);
   ElasticitySolver solver(tria, general_solid(), {});
   try {
-    solver.solve_static({{42, {{true, true, true}}, {}}});
+    solver.solve_static({{42, {{true, true, true}}, {}, {}}});
     FAIL() << "a boundary the mesh lacks was accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("42"), std::string::npos) << e.what();

@@ -21,25 +21,12 @@ ElasticSolid extren() {
   return {test_materials::extren500().stiffness(), 1800.0};
 }
 
-// Axial loading: x = 0 held in x, x = L displaced by delta in x, the ends free to contract; a line
-// (y = W/2 on x = 0) holds y and one point of it holds z, which removes the rigid motions and
-// nothing else.
-std::vector<BoundaryCondition> axial(const PlateMeshSpec& s, double delta) {
-  const double tol = 1e-6 * s.width;
-  const auto on_centre_line = [=](const Point<3>& p) {
-    return std::abs(p[1] - 0.5 * s.width) < tol;
-  };
-  return {{plate_fixed_end, {{true, false, false}}, {}, {}},
-          {plate_loaded_end,
-           {{true, false, false}},
-           [=](const Point<3>&) {
-             return Tensor<1, 3>({delta, 0.0, 0.0});
-           },
-           {}},
-          {plate_fixed_end, {{false, true, false}}, {}, on_centre_line},
-          {plate_fixed_end, {{false, false, true}}, {}, [=](const Point<3>& p) {
-             return on_centre_line(p) && std::abs(p[2]) < tol;
-           }}};
+// Axial loading: x = 0 held in x, x = L displaced by delta in x, the ends free to contract.
+std::vector<BoundaryCondition>
+axial(const Triangulation<3>& tria, const PlateMeshSpec& s, double delta) {
+  return axial_plate_supports(tria, s.width, s.thickness, [=](const Point<3>&) {
+    return Tensor<1, 3>({delta, 0.0, 0.0});
+  });
 }
 
 TEST(PlateMesh, GeneratedPlatesHaveTheirVolumeAndBoundaries) {
@@ -91,7 +78,7 @@ TEST(PlateStiffness, PlainPlateGivesE1TimesAreaOverLength) {
   make_plate_mesh(s, tria);
   ElasticitySolver solver(tria, extren(), {});
   const double delta = 1e-4;
-  solver.solve_static(axial(s, delta));
+  solver.solve_static(axial(tria, s, delta));
   const double F = solver.internal_force_on(plate_loaded_end)[0];
   const double k_exact = test_materials::extren500().E1 * s.width * s.thickness / s.length;
   EXPECT_NEAR(F / delta / k_exact, 1.0, 1e-8);
@@ -109,7 +96,7 @@ double stress_concentration(unsigned degree, double element_size) {
   ElasticitySettings settings;
   settings.degree = degree;
   ElasticitySolver solver(tria, extren(), settings);
-  solver.solve_static(axial(s, 1e-4));
+  solver.solve_static(axial(tria, s, 1e-4));
   const double remote = solver.internal_force_on(plate_loaded_end)[0] / (s.width * s.thickness);
   // Gauss-Legendre average over the thickness at the edge point on the y axis of the hole.
   const double g[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)}, w[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
