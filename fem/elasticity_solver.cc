@@ -19,6 +19,8 @@
 #include <deal.II/numerics/data_postprocessor.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <Epetra_MultiVector.h>
+#include <Teuchos_ParameterList.hpp>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -130,6 +132,13 @@ SymmetricTensor<4, 3> ElasticitySolver::stiffness_at(const Point<3>& p) const {
 
 void ElasticitySolver::setup_system() {
   dof_handler_.distribute_dofs(fe_);
+  component_of_dof_.assign(dof_handler_.n_dofs(), 0);
+  for (unsigned d = 0; d < 3; ++d) {
+    std::vector<bool> m(3, false);
+    m[d] = true;
+    for (const auto i : DoFTools::extract_dofs(dof_handler_, ComponentMask(m)))
+      component_of_dof_[i] = d;
+  }
   u_.reinit(dof_handler_.n_dofs());
   v_.reinit(dof_handler_.n_dofs());
 }
@@ -237,16 +246,39 @@ ElasticitySolver::solve_static(const std::vector<BoundaryCondition>& displacemen
   }
   K.compress(VectorOperation::add);
 
-  std::vector<std::vector<bool>> modes;
-  DoFTools::extract_constant_modes(dof_handler_, ComponentMask(3, true), modes);
+  // ML's near null space: the six rigid-body modes (three translations, three rotations e_k x x),
+  // which deal.II 9.4's AdditionalData cannot pass (it takes 0/1 modes only).
   TrilinosWrappers::PreconditionAMG amg;
   TrilinosWrappers::PreconditionAMG::AdditionalData amg_data;
   amg_data.elliptic = true;
   amg_data.higher_order_elements = settings_.degree > 1;
   amg_data.smoother_sweeps = 2;
-  amg_data.aggregation_threshold = 0.02;
-  amg_data.constant_modes = modes;
-  amg.initialize(K, amg_data);
+  amg_data.aggregation_threshold = 1e-4;
+  std::vector<std::vector<bool>> translations;
+  DoFTools::extract_constant_modes(dof_handler_, ComponentMask(3, true), translations);
+  amg_data.constant_modes = translations;
+  Teuchos::ParameterList ml;
+  std::unique_ptr<Epetra_MultiVector> deal_modes;
+  amg_data.set_parameters(ml, deal_modes, K);
+  Epetra_MultiVector rigid(K.trilinos_matrix().DomainMap(), 6);
+  {
+    std::map<types::global_dof_index, Point<3>> x;
+    DoFTools::map_dofs_to_support_points(*mapping_, dof_handler_, x);
+    for (const auto& [i, p] : x) {
+      const unsigned c = component_of_dof_[i];
+      rigid[c][i] = 1.0;
+      // rotation about axis k: (e_k x p)_c
+      for (unsigned k = 0; k < 3; ++k) {
+        Tensor<1, 3> e;
+        e[k] = 1.0;
+        rigid[3 + k][i] = cross_product_3d(e, Tensor<1, 3>(p))[c];
+      }
+    }
+  }
+  ml.set("null space: type", "pre-computed");
+  ml.set("null space: dimension", rigid.NumVectors());
+  ml.set("null space: vectors", rigid.Values());
+  amg.initialize(K, ml);
 
   TrilinosWrappers::MPI::Vector x(all, MPI_COMM_SELF), b(all, MPI_COMM_SELF);
   for (types::global_dof_index i = 0; i < n; ++i) {

@@ -140,6 +140,7 @@ private:
   std::unique_ptr<dealii::MappingQ<3>> mapping_;
   dealii::DoFHandler<3> dof_handler_;
 
+  std::vector<unsigned char> component_of_dof_; ///< 0, 1, 2: x, y, z
   dealii::Vector<double> u_, v_;
   dealii::Vector<double> v_prev_; ///< velocities before the last explicit step (centred energy)
 
