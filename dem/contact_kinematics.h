@@ -49,15 +49,17 @@ FDEM_INLINE ContactKinematics contact_kinematics(const PairState& s, double dt) 
 /// 3e-21), so the square root is taken only for larger turns.
 FDEM_INLINE void rotate_into_plane(Vec3& f, const Vec3& n) {
   const double f2 = f.norm2();
-  if (!(f2 > 0.0))
-    return;
   const double fn = f.dot(n);
-  const double x = fn * fn / f2;
-  f -= n * fn;
-  if (x < 1e-4)
-    f = f * (1.0 + x * (0.5 + x * (0.375 + x * (0.3125 + x * 0.2734375))));
-  else if (x < 1.0)
-    f = f * (1.0 / std::sqrt(1.0 - x));
+  const double fn2 = fn * fn;
+  // The branch compares without the division, so it does not wait for it.
+  if (fn2 < 1e-4 * f2) {
+    const double x = fn2 / f2;
+    f = (f - n * fn) * (1.0 + x * (0.5 + x * (0.375 + x * (0.3125 + x * 0.2734375))));
+  } else if (fn2 < f2) {
+    f = (f - n * fn) * (1.0 / std::sqrt(1.0 - fn2 / f2));
+  } else if (f2 > 0.0) {
+    f -= n * fn; // along n: nothing is left in the plane
+  }
 }
 
 } // namespace fdem::dem

@@ -39,7 +39,9 @@ run_study() {
   case "$1" in
     layers_longitudinal | layers_transverse | layers_hole)
       sweep "$1" "plate_${1#layers_}" "Lattice/layers through thickness" 3,5,7 \
-        --x-label "ball layers through the thickness" ;;
+        --x-label "ball layers through the thickness"
+      # where the plate breaks at the calibrated resolution (5 layers: the sweep's second run)
+      cp "$out/$1/01_5/damage_map.png" "$keep/damage_plate_${1#layers_}.png" ;;
     fig13_xx)
       sweep fig13_xx plate_longitudinal "Bond strength/xx/normal strength" \
         280e6,300e6,318.6e6,340e6,360e6 --y stress --x-scale 1e-6 --x-label "sigma_nxx (MPa)" ;;

@@ -87,8 +87,8 @@ set(HOLE ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole.prm)
 fdem_cli_test(run_help unit 0 "fdem run SCENE.prm" run --help)
 fdem_cli_test(run_unstable_step unit 2 "Solver/time step = 1e-06 s is above the stable step [0-9.e-]+ s.*refused"
               run ${HOLE} --set "Solver/time step=1e-6" --output out)
-fdem_cli_test(run_model_not_available unit 2 "Scene/model = fem is not available yet"
-              run ${HOLE} --set "Scene/model=fem" --output out)
+fdem_cli_test(run_model_not_available unit 2 "Scene/model = hybrid is not available yet"
+              run ${HOLE} --set "Scene/model=hybrid" --output out)
 fdem_cli_test(run_bad_grip_mode unit 2 "Loading/grip mode=vice.*vice"
               run ${HOLE} --set "Loading/grip mode=vice" --output out)
 fdem_cli_test(run_grips_do_not_fit unit 2 "Loading/grip length = 0.15 m: two grips do not fit"
@@ -105,8 +105,6 @@ fdem_cli_test(fem_hole_coupon validation 0 "stress concentration [0-9.]+ \\(Lekh
               --output out)
 fdem_cli_test(fem_bad_mesh_file unit 2 "Mesh/file: mesh file '.*no_such\\.msh' cannot be opened"
               run ${SCENES}/plate_longitudinal_fem.prm --set "Mesh/file=no_such.msh" --output out)
-fdem_cli_test(fem_hybrid_not_yet unit 2 "Scene/model = hybrid is not available"
-              run ${SCENES}/plate_longitudinal_fem.prm --set "Scene/model=hybrid" --output out)
 if(FDEM_GMSH)
   set(FDEM_CLI_GEO "-setnumber;h;0.004;${PROJECT_SOURCE_DIR}/meshes/plate.geo")
   fdem_cli_test(fem_gmsh_plate validation 0 "gauge modulus 17\\.46 GPa"
