@@ -26,6 +26,46 @@ import subprocess
 import sys
 
 
+def write_csv(path, fields, rows):
+    """Rows as CSV, atomically (temporary file, then rename); missing values left empty."""
+    with open(path + ".tmp", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=fields)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in fields})
+    os.replace(path + ".tmp", path)
+
+
+def write_markdown(path, args, scene_name, header, lines):
+    """A Markdown table: a title naming the sweep, the header row, then the given lines."""
+    with open(path + ".tmp", "w") as f:
+        f.write("%s, varying `%s`%s\n\n" % (scene_name, args.entry,
+                                             "".join(" (with `%s`)" % x for x in args.set)))
+        f.write("| " + " | ".join(header) + " |\n")
+        f.write("|" + "---|" * len(header) + "\n")
+        for line in lines:
+            f.write("| " + " | ".join(line) + " |\n")
+    os.replace(path + ".tmp", path)
+
+
+def new_plot():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt.subplots(figsize=(6.4, 4.2))
+
+
+def save_plot(fig, ax, args, title, ylabel, png):
+    ax.set_xlabel(args.x_label or args.entry)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png, dpi=120)
+    print("sweep: wrote", png)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scene")
@@ -107,50 +147,38 @@ def main():
               "error_vs_paper_dem", "first_break_class", "first_break_mode", "first_break_load_N",
               "broken_bonds", "steps", "wall_time_s", "status"]
     csv_path = os.path.join(out, "sweep.csv")
-    with open(csv_path + ".tmp", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in fields})
-    os.replace(csv_path + ".tmp", csv_path)
+    write_csv(csv_path, fields, rows)
     print("sweep: wrote", csv_path)
 
     def pct(v):
         return "" if v is None else "%+.2f %%" % (100.0 * v)
 
     md_path = os.path.join(out, "sweep.md")
-    with open(md_path + ".tmp", "w") as f:
-        f.write("%s, varying `%s`%s\n\n" % (scene_name, args.entry,
-                                             "".join(" (with `%s`)" % x for x in args.set)))
-        f.write("| value | peak load (kN) | peak stress (MPa) | vs test | vs paper DEM | first break "
-                "| broken bonds | steps | wall time (s) | status |\n")
-        f.write("|---|---|---|---|---|---|---|---|---|---|\n")
-        for r in rows:
-            if "peak_load_N" not in r:
-                f.write("| %s | | | | | | | | | %s |\n" % (r["value"], r["status"]))
-                continue
-            fb = ("%s %s at %.4g kN" % (r["first_break_class"], r["first_break_mode"],
-                                         r["first_break_load_N"] / 1e3)
-                  if r["first_break_load_N"] is not None else "none")
-            f.write("| %s | %.4g | %.4g | %s | %s | %s | %d | %d | %.0f | %s |\n" % (
-                r["value"], r["peak_load_N"] / 1e3, r["peak_stress_Pa"] / 1e6, pct(r["error_vs_test"]),
-                pct(r["error_vs_paper_dem"]), fb, r["broken_bonds"], r["steps"], r["wall_time_s"],
-                r["status"]))
-    os.replace(md_path + ".tmp", md_path)
+    lines = []
+    for r in rows:
+        if "peak_load_N" not in r:
+            lines.append([r["value"]] + [""] * 8 + [r["status"]])
+            continue
+        fb = ("%s %s at %.4g kN" % (r["first_break_class"], r["first_break_mode"],
+                                     r["first_break_load_N"] / 1e3)
+              if r["first_break_load_N"] is not None else "none")
+        lines.append([r["value"], "%.4g" % (r["peak_load_N"] / 1e3), "%.4g" % (r["peak_stress_Pa"] / 1e6),
+                      pct(r["error_vs_test"]), pct(r["error_vs_paper_dem"]), fb, "%d" % r["broken_bonds"],
+                      "%d" % r["steps"], "%.0f" % r["wall_time_s"], r["status"]])
+    write_markdown(md_path, args, scene_name,
+                   ["value", "peak load (kN)", "peak stress (MPa)", "vs test", "vs paper DEM",
+                    "first break", "broken bonds", "steps", "wall time (s)", "status"], lines)
     print("sweep: wrote", md_path)
 
     done = [r for r in rows if "peak_load_N" in r]
     if done:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
         try:
             x = [float(r["value"]) * args.x_scale for r in done]
             numeric = True
         except ValueError:
             x = list(range(len(done)))
             numeric = False
-        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        fig, ax = new_plot()
         # stress = load / section: the same factor for every run of one scene
         to_y = ((lambda load: load / 1e3) if args.y == "load" else
                 (lambda load: load * done[0]["peak_stress_Pa"] / done[0]["peak_load_N"] / 1e6))
@@ -164,15 +192,8 @@ def main():
         if not numeric:
             ax.set_xticks(x)
             ax.set_xticklabels([r["value"] for r in done])
-        ax.set_xlabel(args.x_label or args.entry)
-        ax.set_ylabel("peak %s (%s)" % (args.y, unit))
-        ax.set_title("%s: peak %s against %s" % (scene_name, args.y, args.x_label or args.entry), fontsize=10)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-        fig.tight_layout()
-        png = os.path.join(out, "sweep.png")
-        fig.savefig(png, dpi=120)
-        print("sweep: wrote", png)
+        save_plot(fig, ax, args, "%s: peak %s against %s" % (scene_name, args.y, args.x_label or args.entry),
+                  "peak %s (%s)" % (args.y, unit), os.path.join(out, "sweep.png"))
     return 0 if ok else 1
 
 
@@ -181,50 +202,31 @@ def write_fem_tables(args, out, scene_name, rows, ok):
     fields = ["value", "n_fe_dofs", "cg_iterations", "stiffness_N_per_m", "gauge_modulus_Pa",
               "stress_concentration_factor", "lekhnitskii_infinite_plate", "wall_time_s", "status"]
     csv_path = os.path.join(out, "sweep.csv")
-    with open(csv_path + ".tmp", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=fields)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: ("" if r.get(k) is None else r.get(k)) for k in fields})
-    os.replace(csv_path + ".tmp", csv_path)
+    write_csv(csv_path, fields, rows)
     md_path = os.path.join(out, "sweep.md")
-    with open(md_path + ".tmp", "w") as f:
-        f.write("%s, varying `%s`%s\n\n" % (scene_name, args.entry,
-                                             "".join(" (with `%s`)" % x for x in args.set)))
-        f.write("| value | unknowns | CG iterations | stiffness (N/mm) | gauge modulus (GPa) "
-                "| stress concentration | vs Lekhnitskii (infinite plate) | wall time (s) |\n")
-        f.write("|---|---|---|---|---|---|---|---|\n")
-        for r in rows:
-            if "n_fe_dofs" not in r:
-                f.write("| %s | | | | | | | %s |\n" % (r["value"], r["status"]))
-                continue
-            K, K0 = r["stress_concentration_factor"], r["lekhnitskii_infinite_plate"]
-            f.write("| %s | %d | %d | %.5g | %.4g | %s | %s | %.1f |\n" % (
-                r["value"], r["n_fe_dofs"], r["cg_iterations"], r["stiffness_N_per_m"] / 1e6,
-                r["gauge_modulus_Pa"] / 1e9, "%.4f" % K if K is not None else "",
-                "%+.2f %%" % (100 * (K / K0 - 1)) if K is not None else "", r["wall_time_s"]))
-    os.replace(md_path + ".tmp", md_path)
+    lines = []
+    for r in rows:
+        if "n_fe_dofs" not in r:
+            lines.append([r["value"]] + [""] * 6 + [r["status"]])
+            continue
+        K, K0 = r["stress_concentration_factor"], r["lekhnitskii_infinite_plate"]
+        lines.append([r["value"], "%d" % r["n_fe_dofs"], "%d" % r["cg_iterations"],
+                      "%.5g" % (r["stiffness_N_per_m"] / 1e6), "%.4g" % (r["gauge_modulus_Pa"] / 1e9),
+                      "%.4f" % K if K is not None else "",
+                      "%+.2f %%" % (100 * (K / K0 - 1)) if K is not None else "", "%.1f" % r["wall_time_s"]])
+    write_markdown(md_path, args, scene_name,
+                   ["value", "unknowns", "CG iterations", "stiffness (N/mm)", "gauge modulus (GPa)",
+                    "stress concentration", "vs Lekhnitskii (infinite plate)", "wall time (s)"], lines)
     print("sweep: wrote", csv_path, "and", md_path)
     done = [r for r in rows if r.get("stress_concentration_factor") is not None]
     if done:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+        fig, ax = new_plot()
         x = [float(r["value"]) * args.x_scale for r in done]
         ax.plot(x, [r["stress_concentration_factor"] for r in done], "o-", label="FE (thickness average)")
         ax.axhline(done[0]["lekhnitskii_infinite_plate"], ls="--", color="k",
                    label="Lekhnitskii, infinite plate %.4g" % done[0]["lekhnitskii_infinite_plate"])
-        ax.set_xlabel(args.x_label or args.entry)
-        ax.set_ylabel("stress concentration factor")
-        ax.set_title("%s: stress concentration against %s" % (scene_name, args.x_label or args.entry),
-                     fontsize=10)
-        ax.grid(alpha=0.3)
-        ax.legend(fontsize=8)
-        fig.tight_layout()
-        png = os.path.join(out, "sweep.png")
-        fig.savefig(png, dpi=120)
-        print("sweep: wrote", png)
+        save_plot(fig, ax, args, "%s: stress concentration against %s" % (scene_name, args.x_label or args.entry),
+                  "stress concentration factor", os.path.join(out, "sweep.png"))
     return 0 if ok else 1
 
 
