@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace {
 
@@ -159,6 +160,8 @@ TEST(ManufacturedSolution, ConvergesAtRatePPlusOneInL2AndPInH1) {
       e.push_back(manufactured_errors(p, n));
     const double rate_l2 = std::log2(e[1].l2 / e[2].l2);
     const double rate_h1 = std::log2(e[1].h1 / e[2].h1);
+    std::printf("[ measured ] p = %u: L2 rate %.3f, H1 rate %.3f (errors L2 %.3e %.3e %.3e)\n", p,
+                rate_l2, rate_h1, e[0].l2, e[1].l2, e[2].l2);
     EXPECT_NEAR(rate_l2, p + 1.0, 0.2)
         << "p = " << p << ": L2 errors " << e[0].l2 << ", " << e[1].l2 << ", " << e[2].l2;
     EXPECT_NEAR(rate_h1, p, 0.2) << "p = " << p << ": H1 errors " << e[0].h1 << ", " << e[1].h1
@@ -241,6 +244,8 @@ TEST(ExplicitElasticity, FirstModeGivesTheLongitudinalWaveSpeedWithinOnePercent)
     ASSERT_GE(crossings.size(), 5u);
     const double period = (crossings[4] - crossings[0]) / 2.0;
     const double c = 4.0 * bar->L / period;
+    std::printf("[ measured ] p = %u: c = %.2f m/s, sqrt(C11/rho) = %.2f m/s (%+.4f %%)\n", p, c,
+                c_exact, 100.0 * (c / c_exact - 1.0));
     EXPECT_NEAR(c / c_exact, 1.0, 0.01)
         << "p = " << p << ": c = " << c << " m/s, sqrt(C11/rho) = " << c_exact << " m/s";
   }
@@ -258,6 +263,7 @@ TEST(ExplicitElasticity, UndampedEnergyDriftsLessThanOneTenthPercentOver10000Ste
       s.explicit_step(dt);
       worst = std::max(worst, std::abs(s.kinetic_energy() + s.strain_energy() - e0));
     }
+    std::printf("[ measured ] p = %u: largest energy change over 10^4 steps %.3e\n", p, worst / e0);
     EXPECT_LT(worst / e0, 1e-3) << "p = " << p << ": largest energy change " << worst / e0;
   }
 }

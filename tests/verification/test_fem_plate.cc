@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 namespace {
@@ -113,6 +114,8 @@ TEST(HoleStressConcentration, WidePlateWithinThreePercentOfLekhnitskii) {
   const auto m = test_materials::extren500();
   const double K_inf = 1.0 + std::sqrt(2.0 * (std::sqrt(m.E1 / m.E2) - m.nu12) + m.E1 / m.G12);
   const double K2 = stress_concentration(2, 0.002);
+  std::printf("[ measured ] wide plate, p = 2, 2 mm at the hole: K = %.4f, Lekhnitskii %.4f\n", K2,
+              K_inf);
   EXPECT_NEAR(K2 / K_inf, 1.0, 0.03) << "p = 2: K = " << K2 << ", Lekhnitskii " << K_inf;
 }
 

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace {
 
@@ -67,6 +68,7 @@ TEST(ExplicitElasticity, QuasiStaticPullGivesTheStaticStiffnessWithinHalfAPercen
     dynamics.explicit_step(dt, 0.0);
   const double k_explicit = dynamics.internal_force_on(plate_loaded_end)[0] / moved;
   EXPECT_NEAR(moved / delta, 1.0, 1e-12);
+  std::printf("[ measured ] explicit / static stiffness = %.5f\n", k_explicit / k_static);
   EXPECT_NEAR(k_explicit / k_static, 1.0, 5e-3)
       << "explicit " << k_explicit << " N/m, static " << k_static << " N/m";
 }
@@ -113,6 +115,8 @@ void expect_bounded_energy(const Triangulation<3>& tria,
     ASSERT_NO_THROW(s.explicit_step(dt)) << what << ", step " << n;
     worst = std::max(worst, std::abs(s.leapfrog_energy() - e0));
   }
+  std::printf("[ measured ] %s: leapfrog energy change %.2e, rigorous step / estimate %.4f\n",
+              what.c_str(), worst / e0, bound.rigorous / bound.estimate);
   EXPECT_LT(worst / e0, 1e-8) << what << ": the leapfrog energy changed by " << worst / e0
                               << " (rigorous step " << bound.rigorous << " s, estimate "
                               << bound.estimate << " s)";
