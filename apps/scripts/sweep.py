@@ -225,7 +225,7 @@ def write_fem_tables(args, out, scene_name, rows, ok):
         ax.plot(x, [r["stress_concentration_factor"] for r in done], "o-", label="FE (thickness average)")
         ax.axhline(done[0]["lekhnitskii_infinite_plate"], ls="--", color="k",
                    label="Lekhnitskii, infinite plate %.4g" % done[0]["lekhnitskii_infinite_plate"])
-        save_plot(fig, ax, args, "%s: stress concentration against %s" % (scene_name, args.x_label or args.entry),
+        save_plot(fig, ax, args, "%s: stress concentration at the hole" % scene_name,
                   "stress concentration factor", os.path.join(out, "sweep.png"))
     return 0 if ok else 1
 
