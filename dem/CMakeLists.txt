@@ -9,6 +9,7 @@ add_library(fdem_dem
   bonded_particle_simulation.cc
   virtual_material_test.cc
   plate_tension_test.cc
+  lap_joint_lattice.cc
 )
 target_include_directories(fdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(OpenMP REQUIRED)

@@ -13,6 +13,7 @@ endfunction()
 fdem_test_executable(fdem_unit_tests unit
   unit/test_elastic_constants.cc
   unit/test_lattice.cc
+  unit/test_lap_joint_lattice.cc
   unit/test_results_writer.cc
   unit/test_bridging_weight.cc
 )

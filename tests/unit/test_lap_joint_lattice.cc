@@ -1,0 +1,67 @@
+// The lap joint's lattice: two plates in place, one hole through both, bonded within each plate and
+// touching (unbonded) across the lap.
+#include "common/errors.h"
+#include "dem/lap_joint_lattice.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace fdem::dem;
+
+namespace {
+
+TEST(LapJointLattice, TwoPlatesInPlaceWithOneHoleThroughBoth) {
+  const LapJointGeometry g; // 40 mm wide, E = 25 mm, F = 87.5 mm
+  LatticeSpec spec;
+  spec.layers = 2; // R = 1.6 mm: coarse, fast
+  const LapJointLattice j = build_lap_joint_lattice(g, spec, 1800.0);
+  const double R = j.radius, T = g.thickness;
+  ASSERT_NEAR(R, T / 4.0, 1e-15);
+  ASSERT_EQ(j.plate.size(), j.particles.size());
+  const auto& x = j.particles.x;
+  double lower_x_max = 0.0, upper_x_min = 1.0;
+  for (std::size_t q = 0; q < j.particles.size(); ++q) {
+    const double px = x[3 * q], py = x[3 * q + 1], pz = x[3 * q + 2];
+    const bool upper = j.plate[q] == 1;
+    EXPECT_EQ(upper, q >= j.n_lower);
+    // each plate in its own thickness
+    EXPECT_TRUE(upper ? (pz > T && pz < 2 * T) : (pz > 0 && pz < T)) << "ball " << q;
+    // no ball centre in the hole of either plate
+    EXPECT_GE(std::hypot(px - j.bolt_axis.x, py - j.bolt_axis.y), 0.5 * g.hole_diameter);
+    (upper ? upper_x_min : lower_x_max) =
+        upper ? std::min(upper_x_min, px) : std::max(lower_x_max, px);
+  }
+  // The plates overlap over the lap: lower up to F + E, upper from F, ball centres R inside (the
+  // lattice is centred in its plate, and the upper one moved by whole spacings: within 2R).
+  EXPECT_NEAR(lower_x_max, g.free_length + g.lap_length - R, 2 * R);
+  EXPECT_NEAR(upper_x_min, g.free_length + R, 2 * R);
+  EXPECT_NEAR(j.bolt_axis.x, g.free_length + 0.5 * g.lap_length, 1e-15);
+  // Bonds join balls of one plate only.
+  for (std::size_t k = 0; k < j.bonds.size(); ++k)
+    EXPECT_EQ(j.plate[j.bonds.i[k]], j.plate[j.bonds.j[k]]) << "bond " << k;
+  // Across the lap, the lower plate's top balls and the upper plate's bottom balls touch: some pair
+  // lies exactly 2R apart through the thickness, unbonded.
+  std::size_t touching = 0;
+  for (std::size_t q = 0; q < j.n_lower; ++q)
+    if (std::abs(x[3 * q + 2] - (T - R)) < 1e-12)
+      for (std::size_t r = j.n_lower; r < j.particles.size(); ++r)
+        if (std::abs(x[3 * r] - x[3 * q]) < 1e-12 &&
+            std::abs(x[3 * r + 1] - x[3 * q + 1]) < 1e-12 &&
+            std::abs(x[3 * r + 2] - x[3 * q + 2] - 2 * R) < 1e-12)
+          ++touching;
+  EXPECT_GT(touching, 0u);
+}
+
+TEST(LapJointLattice, HoleLargerThanTheLapIsRefusedByName) {
+  LapJointGeometry g;
+  g.lap_length = 0.008; // shorter than the 10 mm hole
+  try {
+    build_lap_joint_lattice(g, {}, 1800.0);
+    FAIL() << "a hole longer than the lap was accepted";
+  } catch (const fdem::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lap length"), std::string::npos) << e.what();
+  }
+}
+
+} // namespace
