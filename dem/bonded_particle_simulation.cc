@@ -64,18 +64,6 @@ BondedParticleSimulation::BondedParticleSimulation(Particles particles,
     rebuild_contact_candidates();
 }
 
-namespace {
-// Bonds in the given order: every per-bond array permuted.
-template <class T>
-void permute(std::vector<T>& v, const std::vector<std::size_t>& order, std::size_t per_bond) {
-  std::vector<T> out(v.size());
-  for (std::size_t k = 0; k < order.size(); ++k)
-    for (std::size_t c = 0; c < per_bond; ++c)
-      out[per_bond * k + c] = v[per_bond * order[k] + c];
-  v.swap(out);
-}
-} // namespace
-
 void BondedParticleSimulation::colour_bonds() {
   const std::size_t N = p_.size(), M = b_.size();
   // Greedy edge colouring in bond order: each bond takes the lowest colour that neither of its
@@ -104,17 +92,14 @@ void BondedParticleSimulation::colour_bonds() {
   std::vector<std::size_t> order(M), fill(colour_offsets_.begin(), colour_offsets_.end() - 1);
   for (std::size_t k = 0; k < M; ++k)
     order[fill[colour[k]]++] = k;
-  permute(b_.i, order, 1);
-  permute(b_.j, order, 1);
-  permute(b_.type, order, 1);
-  permute(b_.cls, order, 1);
-  permute(b_.interlaminar, order, 1);
-  permute(b_.state, order, 1);
-  permute(b_.length0, order, 1);
-  permute(b_.fs, order, 3);
-  permute(b_.mt, order, 1);
-  permute(b_.mb, order, 3);
-  permute(b_.break_step, order, 1);
+  b_.reorder(order);
+  // Each colour's bonds in fixed blocks (the unit of parallel work and of the energy sum).
+  colour_first_block_.assign(n_colours + 1, 0);
+  for (std::size_t c = 0; c < n_colours; ++c)
+    colour_first_block_[c + 1] =
+        colour_first_block_[c] +
+        (colour_offsets_[c + 1] - colour_offsets_[c] + bond_block - 1) / bond_block;
+  block_energy_.assign(colour_first_block_.back(), 0.0);
 }
 
 std::size_t BondedParticleSimulation::add_boundary_group(BoundaryGroup g) {
@@ -218,12 +203,8 @@ void BondedParticleSimulation::compute_bond_forces() {
   // Colour by colour, blocks of bonds in parallel: the bonds of one colour share no ball, so each
   // adds its force to its two balls directly. Nothing depends on which thread takes a block; the
   // strain energy is summed per fixed block, then over the blocks in order.
-  constexpr std::size_t block = 512;
-  std::vector<std::size_t> first_block(colour_offsets_.size(), 0);
-  for (std::size_t c = 0; c + 1 < colour_offsets_.size(); ++c)
-    first_block[c + 1] =
-        first_block[c] + (colour_offsets_[c + 1] - colour_offsets_[c] + block - 1) / block;
-  std::vector<double> block_energy(first_block.back(), 0.0);
+  const auto& first_block = colour_first_block_;
+  constexpr std::size_t block = bond_block;
 #pragma omp parallel num_threads(T)
   {
     auto& mine = broken[omp_get_thread_num()];
@@ -237,13 +218,13 @@ void BondedParticleSimulation::compute_bond_forces() {
       const std::size_t n_blocks = first_block[c + 1] - first_block[c];
 #pragma omp for schedule(static)
       for (std::size_t kb = 0; kb < n_blocks; ++kb)
-        block_energy[first_block[c] + kb] =
+        block_energy_[first_block[c] + kb] =
             update_bonds(k0 + kb * block, std::min(k1, k0 + (kb + 1) * block), energy, mine);
     }
   }
   if (energy) {
     strain_energy_ = 0.0;
-    for (double e : block_energy)
+    for (double e : block_energy_)
       strain_energy_ += e;
   }
   new_breaks_.clear();

@@ -28,6 +28,22 @@ struct Bonds {
 
   std::size_t size() const { return i.size(); }
 
+  /// Puts the bonds in the given order: bond k becomes old bond order[k]. Every per-bond array is
+  /// permuted here, beside the list of arrays, so a new array cannot be forgotten.
+  void reorder(const std::vector<std::size_t>& order) {
+    permute(i, order, 1);
+    permute(j, order, 1);
+    permute(type, order, 1);
+    permute(cls, order, 1);
+    permute(interlaminar, order, 1);
+    permute(state, order, 1);
+    permute(length0, order, 1);
+    permute(fs, order, 3);
+    permute(mt, order, 1);
+    permute(mb, order, 3);
+    permute(break_step, order, 1);
+  }
+
   void add(std::uint32_t a, std::uint32_t b, std::uint8_t t, BondClass c, bool inter, double L0) {
     i.push_back(a);
     j.push_back(b);
@@ -42,6 +58,16 @@ struct Bonds {
     }
     mt.push_back(0.0);
     break_step.push_back(0);
+  }
+
+private:
+  template <class T>
+  static void permute(std::vector<T>& v, const std::vector<std::size_t>& order, std::size_t per) {
+    std::vector<T> out(v.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      for (std::size_t c = 0; c < per; ++c)
+        out[per * k + c] = v[per * order[k] + c];
+    v.swap(out);
   }
 };
 

@@ -371,7 +371,16 @@ void ElasticitySolver::assemble_explicit_operators() {
     if (!(lumped_mass_[i] > 0.0))
       throw std::logic_error("lumped mass not positive at dof " + std::to_string(i));
 
+  step_bound_.rigorous = 2.0 / std::sqrt(lambda_bound);
+  explicit_ready_ = true;
+}
+
+ExplicitStepBound ElasticitySolver::stable_time_step() {
+  assemble_explicit_operators();
+  if (step_bound_.power_iterations > 0)
+    return step_bound_;
   // Power iteration on M^-1 K: the Rayleigh quotient approaches lambda_max from below.
+  const types::global_dof_index n = dof_handler_.n_dofs();
   Vector<double> x(n), y(n);
   for (types::global_dof_index i = 0; i < n; ++i)
     x[i] =
@@ -394,14 +403,8 @@ void ElasticitySolver::assemble_explicit_operators() {
     if (converged)
       break;
   }
-  step_bound_.rigorous = 2.0 / std::sqrt(lambda_bound);
   step_bound_.estimate = 2.0 / std::sqrt(lambda);
   step_bound_.power_iterations = it + 1;
-  explicit_ready_ = true;
-}
-
-ExplicitStepBound ElasticitySolver::stable_time_step() {
-  assemble_explicit_operators();
   return step_bound_;
 }
 
@@ -453,7 +456,7 @@ double ElasticitySolver::kinetic_energy() const {
   return e;
 }
 
-double ElasticitySolver::leapfrog_energy() const {
+double ElasticitySolver::leapfrog_energy() {
   if (v_prev_.size() != v_.size())
     return kinetic_energy() + strain_energy();
   double e = 0.0;
@@ -462,17 +465,17 @@ double ElasticitySolver::leapfrog_energy() const {
   return e + strain_energy_at_step_;
 }
 
-double ElasticitySolver::strain_energy() const {
+double ElasticitySolver::strain_energy() {
   if (v_prev_.size() == u_.size())
     return strain_energy_at_step_;
-  const_cast<ElasticitySolver*>(this)->assemble_explicit_operators();
+  assemble_explicit_operators();
   Vector<double> f(u_.size());
   stiffness_.vmult(f, u_);
   return 0.5 * (u_ * f);
 }
 
-Tensor<1, 3> ElasticitySolver::internal_force_on(types::boundary_id boundary) const {
-  const_cast<ElasticitySolver*>(this)->assemble_explicit_operators();
+Tensor<1, 3> ElasticitySolver::internal_force_on(types::boundary_id boundary) {
+  assemble_explicit_operators();
   Vector<double> f(u_.size());
   stiffness_.vmult(f, u_);
   Tensor<1, 3> sum;

@@ -95,7 +95,8 @@ public:
                const std::function<dealii::Tensor<1, 3>(const dealii::Point<3>&)>& body_force = {});
 
   // --- explicit ---
-  /// The stable step bounds (assembles the explicit operators on first use).
+  /// The stable step bounds (assembles the explicit operators on first use; the power-iteration
+  /// estimate is computed on the first call, the rigorous bound with the operators).
   ExplicitStepBound stable_time_step();
   /// Sets the prescribed velocities of the explicit path and the damping coefficient c (1/s).
   void set_explicit_conditions(const std::vector<BoundaryCondition>& velocities, double damping);
@@ -107,16 +108,17 @@ public:
   /// the last force evaluation, and 1/2 u.K u at that evaluation (the same time level, so their
   /// sum is the conserved energy of the leapfrog). Before any step: at the current state.
   double kinetic_energy() const;
-  double strain_energy() const;
+  double strain_energy(); ///< assembles the stiffness on first use
   /// The leapfrog's exact invariant without damping, 1/2 v_{n-1/2}.M v_{n+1/2} + 1/2 u_n.K u_n
   /// (after a step): constant to round-off while the step is stable, growing geometrically when
   /// it is not, whatever modes the initial state excites.
-  double leapfrog_energy() const;
+  double leapfrog_energy();
 
   // --- results ---
   /// Internal force K u summed over the dofs of a boundary, by component (N): the reaction the
   /// supports apply is its negative.
-  dealii::Tensor<1, 3> internal_force_on(dealii::types::boundary_id boundary) const;
+  /// (Assembles the stiffness on first use.)
+  dealii::Tensor<1, 3> internal_force_on(dealii::types::boundary_id boundary);
   /// Stress at a point inside the solid (Pa), from the cell that holds it.
   dealii::SymmetricTensor<2, 3> stress_at(const dealii::Point<3>& p) const;
   /// Displacement and stress (six components) as HDF5 with an XDMF index: DIR/NAME.h5, NAME.xdmf.

@@ -125,6 +125,20 @@ axial_plate_supports(const Triangulation<3>& tria,
           {plate_fixed_end, {{false, true, false}}, {}, at(b)}};
 }
 
+double hole_edge_stress_xx(const ElasticitySolver& solver, const PlateMeshSpec& s) {
+  const double gp[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)};
+  const double gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+  double edge = 0.0;
+  for (const double side : {-1.0, 1.0})
+    for (int k = 0; k < 3; ++k) {
+      // just outside the wall, inside the solid
+      const Point<3> p(0.5 * s.length, 0.5 * s.width + side * 0.5 * s.hole_diameter * (1.0 + 1e-6),
+                       0.5 * s.thickness * (1.0 + gp[k]));
+      edge += 0.25 * gw[k] * solver.stress_at(p)[0][0];
+    }
+  return edge;
+}
+
 void read_gmsh_mesh(const std::string& path,
                     Triangulation<3>& tria,
                     const std::vector<types::boundary_id>& required) {

@@ -50,6 +50,11 @@ axial_plate_supports(const dealii::Triangulation<3>& tria,
                      double thickness,
                      const std::function<dealii::Tensor<1, 3>(const dealii::Point<3>&)>& pulled);
 
+/// sigma_xx at the edge of a plate's central hole across the load, averaged over the thickness
+/// (3-point Gauss) and over both sides (y = W/2 -+ D/2): the plane-stress value that Lekhnitskii's
+/// stress concentration refers to, once divided by the remote stress.
+double hole_edge_stress_xx(const ElasticitySolver& solver, const PlateMeshSpec& plate);
+
 /// Reads a gmsh .msh file (format 2.2 or 4.1) into `tria`. Throws std::invalid_argument naming the
 /// file if it cannot be read, is not a hexahedral 3D mesh, or lacks any of the boundary ids in
 /// `required` (PlateBoundary values), naming those.

@@ -121,18 +121,7 @@ int run_fem_plate(const input::SceneParameters& scene,
       ux_at(xg1, 0.5 * g.width, g.thickness) - ux_at(xg0, 0.5 * g.width, g.thickness);
   nlohmann::json scf = nullptr, lekhnitskii = nullptr;
   if (g.hole_diameter > 0.0) {
-    // Thickness average (3-point Gauss) of sigma_xx at the hole's edge across the load, both
-    // sides, over the remote gross stress F / (W t).
-    const double gp[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)},
-                 gw[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
-    double edge = 0.0;
-    for (const double side : {-1.0, 1.0})
-      for (int k = 0; k < 3; ++k)
-        edge += 0.25 * gw[k] *
-                solver.stress_at(Point<3>(0.5 * g.length,
-                                          0.5 * g.width + side * 0.5 * g.hole_diameter * (1 + 1e-6),
-                                          0.5 * g.thickness * (1.0 + gp[k])))[0][0];
-    scf = edge / (F / area);
+    scf = fem::hole_edge_stress_xx(solver, spec) / (F / area); // over the remote gross stress
     lekhnitskii = 1.0 + std::sqrt(2.0 * (std::sqrt(material.E1 / material.E2) - material.nu12) +
                                   material.E1 / material.G12);
   }

@@ -99,14 +99,7 @@ double stress_concentration(unsigned degree, double element_size) {
   ElasticitySolver solver(tria, extren(), settings);
   solver.solve_static(axial(tria, s, 1e-4));
   const double remote = solver.internal_force_on(plate_loaded_end)[0] / (s.width * s.thickness);
-  // Gauss-Legendre average over the thickness at the edge point on the y axis of the hole.
-  const double g[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)}, w[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
-  double edge = 0.0;
-  for (int k = 0; k < 3; ++k) {
-    const Point<3> p(0.5 * s.length, 0.5 * s.width + 0.5 * s.hole_diameter * (1.0 + 1e-6),
-                     0.5 * s.thickness * (1.0 + g[k]));
-    edge += 0.5 * w[k] * solver.stress_at(p)[0][0];
-  }
+  const double edge = hole_edge_stress_xx(solver, s);
   return edge / remote;
 }
 
