@@ -8,8 +8,11 @@ add_library(fdem_dem
   stable_time_step.cc
   bonded_particle_simulation.cc
   virtual_material_test.cc
+  tension_test.cc
   plate_tension_test.cc
+  bolt_assembly.cc
   lap_joint_lattice.cc
+  lap_joint_model.cc
 )
 target_include_directories(fdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(OpenMP REQUIRED)

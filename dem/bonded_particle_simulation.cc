@@ -116,7 +116,11 @@ void BondedParticleSimulation::step() {
   compute_bond_forces();
   if (contact_model_)
     compute_contact_forces();
+  for (auto* body : bodies_)
+    body->add_contact_forces(p_, settings_.time_step);
   integrate();
+  for (auto* body : bodies_)
+    body->advance(settings_.time_step, settings_.local_damping);
   ++step_;
 }
 
@@ -474,6 +478,8 @@ double BondedParticleSimulation::kinetic_energy() const {
       const double w = centred ? 0.5 * (p_.w[k] + w_prev_[k]) : p_.w[k];
       e += 0.5 * (p_.mass[q] * v * v + p_.inertia[q] * w * w);
     }
+  for (const auto* body : bodies_)
+    e += body->kinetic_energy();
   return e;
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "dem/bonds.h"
+#include "dem/external_body.h"
 #include "dem/linear_contact.h"
 #include "dem/parallel_bond.h"
 #include "dem/particles.h"
@@ -72,6 +73,9 @@ public:
   std::size_t add_boundary_group(BoundaryGroup g);
   BoundaryGroup& boundary_group(std::size_t k) { return groups_[k]; }
 
+  /// Adds a body that meets the balls (a bolt); not owned, it must outlive the simulation.
+  void add_body(ExternalBody* body) { bodies_.push_back(body); }
+
   /// Advances one step. Throws std::runtime_error naming the step and the particle if a position,
   /// velocity or force becomes non-finite.
   void step();
@@ -101,7 +105,7 @@ public:
   std::size_t touching_contact_count() const { return n_touching_; }
 
   /// Kinetic energy with the mid-step velocities averaged to the current time level (call after
-  /// step(); uses the velocities before and after the last update).
+  /// step(); uses the velocities before and after the last update), with the bodies' own.
   double kinetic_energy() const;
   /// Elastic energy stored in the intact bonds: normal, shear, twist and bending springs. With
   /// track_energy it is the value at the time level of the last force evaluation (the level
@@ -132,6 +136,7 @@ private:
   ParallelBondModel bond_model_;
   std::optional<LinearContactModel> contact_model_;
   std::vector<BoundaryGroup> groups_;
+  std::vector<ExternalBody*> bodies_;
   std::vector<std::uint8_t> prescribed_; ///< per particle: mask
   std::vector<std::int32_t> group_of_;   ///< per particle: group index or -1
 

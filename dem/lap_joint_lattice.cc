@@ -1,9 +1,12 @@
 #include "dem/lap_joint_lattice.h"
 
 #include "common/errors.h"
+#include "dem/bolt_assembly.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <unordered_map>
 
 namespace fdem::dem {
 
@@ -45,6 +48,10 @@ build_lap_joint_lattice(const LapJointGeometry& g, const LatticeSpec& spec, doub
   j.radius = a.radius;
   j.n_lower = a.particles.size();
   j.bolt_axis = {hole_x, 0.5 * g.width, g.thickness};
+  j.upper_shift = shift;
+  j.plate_length = plate_length;
+  j.thickness = g.thickness;
+  j.width = g.width;
   j.particles = a.particles;
   j.bonds = a.bonds;
   j.plate.assign(a.particles.size(), 0);
@@ -60,6 +67,100 @@ build_lap_joint_lattice(const LapJointGeometry& g, const LatticeSpec& spec, doub
                 static_cast<BondClass>(b.bonds.cls[k]), b.bonds.interlaminar[k] != 0,
                 b.bonds.length0[k]);
   return j;
+}
+
+std::vector<double> hole_wall_reach(const LapJointLattice& j, double hole_diameter) {
+  const auto& p = j.particles;
+  const double r_hole = 0.5 * hole_diameter, h = 2.0 * j.radius;
+  const auto inside = [&](double x, double y) {
+    return std::hypot(x - j.bolt_axis.x, y - j.bolt_axis.y) < r_hole;
+  };
+  std::vector<double> reach(p.radius);
+  for (std::size_t q = 0; q < p.size(); ++q) {
+    const double x = p.x0[3 * q], y = p.x0[3 * q + 1];
+    if (inside(x + h, y) || inside(x - h, y) || inside(x, y + h) || inside(x, y - h))
+      reach[q] = std::hypot(x - j.bolt_axis.x, y - j.bolt_axis.y) - r_hole;
+  }
+  return reach;
+}
+
+void add_interface_gershgorin_rows(const LapJointLattice& j,
+                                   double kn,
+                                   double ks,
+                                   std::vector<double>& rows) {
+  // The two plates' balls stand in columns across the lap: the lower plate's top-layer ball at
+  // (x, y) faces the upper plate's bottom-layer ball at the same (x, y).
+  const auto& p = j.particles;
+  const double h = 2.0 * j.radius;
+  const auto key = [&](std::size_t q) {
+    const auto ix = static_cast<std::int64_t>(std::llround(p.x0[3 * q] / h * 2.0));
+    const auto iy = static_cast<std::int64_t>(std::llround(p.x0[3 * q + 1] / h * 2.0));
+    return (ix << 32) ^ iy;
+  };
+  const double top = j.thickness - j.radius, bottom = j.thickness + j.radius;
+  std::unordered_map<std::int64_t, std::size_t> lower_top;
+  for (std::size_t q = 0; q < j.n_lower; ++q)
+    if (std::abs(p.x0[3 * q + 2] - top) < 0.5 * j.radius)
+      lower_top.emplace(key(q), q);
+  for (std::size_t q = j.n_lower; q < p.size(); ++q) {
+    if (std::abs(p.x0[3 * q + 2] - bottom) > 0.5 * j.radius)
+      continue;
+    const auto it = lower_top.find(key(q));
+    if (it == lower_top.end())
+      continue;
+    const std::size_t o = it->second;
+    rows[q] += contact_gershgorin_row(kn, ks, p.mass[q], p.inertia[q], p.radius[q], p.mass[o],
+                                      p.inertia[o], p.radius[o]);
+    rows[o] += contact_gershgorin_row(kn, ks, p.mass[o], p.inertia[o], p.radius[o], p.mass[q],
+                                      p.inertia[q], p.radius[q]);
+  }
+}
+
+TensionSpecimen lap_joint_specimen(const LapJointLattice& j,
+                                   const LapJointGeometry& g,
+                                   const TensionTestSettings& settings) {
+  const Particles& p = j.particles;
+  const double x_end = j.upper_shift + j.plate_length;
+  TensionSpecimen s;
+  auto grips = end_grips(p, 0.0, x_end, settings.grip_length);
+  // Each grip holds its own plate only (a grip never reaches the lap).
+  for (auto q : grips[0])
+    if (j.plate[q] == 0)
+      s.fixed_grip.push_back(q);
+  for (auto q : grips[1])
+    if (j.plate[q] == 1)
+      s.moving_grip.push_back(q);
+  s.grip_dofs = grip_dofs(settings.grip_mode);
+  s.length = x_end;
+  s.free_length = x_end - 2.0 * settings.grip_length;
+  s.spacing = 2.0 * j.radius;
+  const double gauge = settings.gauge_length;
+  const double lo = j.bolt_axis.x - 0.5 * gauge, hi = j.bolt_axis.x + 0.5 * gauge;
+  if (!(gauge > g.lap_length) || lo < settings.grip_length || hi > x_end - settings.grip_length) {
+    std::ostringstream msg;
+    msg << "Loading/gauge length = " << gauge << " m: the joint's gauge spans the lap ("
+        << g.lap_length << " m) and ends on both plates outside the grips, so it must lie in ("
+        << g.lap_length << ", " << 2.0 * std::min(j.bolt_axis.x - settings.grip_length,
+                                                  x_end - settings.grip_length - j.bolt_axis.x)
+        << "] m";
+    throw InputError(msg.str());
+  }
+  // Target points: the top-surface ball of each plate nearest to its target.
+  for (int side = 0; side < 2; ++side) {
+    const double tx = side == 0 ? lo : hi, ty = 0.5 * j.width;
+    const double top = (side + 1) * j.thickness - j.radius; // centre height of the top layer
+    double best = std::numeric_limits<double>::max();
+    for (std::size_t q = 0; q < p.size(); ++q) {
+      if (j.plate[q] != side || std::abs(p.x0[3 * q + 2] - top) > 0.5 * j.radius)
+        continue;
+      const double d2 = std::pow(p.x0[3 * q] - tx, 2) + std::pow(p.x0[3 * q + 1] - ty, 2);
+      if (d2 < best) {
+        best = d2;
+        s.gauge[side] = q;
+      }
+    }
+  }
+  return s;
 }
 
 } // namespace fdem::dem

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "dem/plate_lattice.h"
+#include "dem/tension_test.h"
 #include "dem/vec3.h"
 
 #include <cstdint>
@@ -13,16 +14,16 @@ namespace fdem::dem {
 /// [0, F + E], z in [0, T]; the upper one x in [F, 2F + E], z in [T, 2T]; the hole's axis is at
 /// x = F + E/2, y = W/2. F is each plate's length beyond the lap (grip included).
 ///
-/// The defaults: the paper's section cuts of its 40 mm joint lie at y = 10, 20 and 30 mm and run
-/// through the bolt at 20 mm, so its plates are taken 40 mm wide (not the 25 mm coupon), 6.4 mm
-/// thick, with the 10 mm hole; F = 87.5 mm puts the bolt of the 25 mm joint at x = 100 mm, where
-/// the paper's transverse cuts of the 40 mm joint lie (x = 100-112 mm).
+/// The defaults: the paper's 25 mm joint as this project reads it (apps/scenes/joint_e25.prm): the
+/// paper's E as the end distance, so a 50 mm overlap; 40 mm wide (the paper's section cuts of its
+/// 40 mm joint lie at y = 10, 20 and 30 mm, the middle one through the bolt), 6.4 mm thick, the
+/// 10 mm hole; 86 mm of each plate beyond the lap (50 mm of it in the grips).
 struct LapJointGeometry {
   double width = 0.040;
   double thickness = 0.0064;
   double hole_diameter = 0.010;
-  double lap_length = 0.025;   ///< E
-  double free_length = 0.0875; ///< F
+  double lap_length = 0.050;  ///< the overlap
+  double free_length = 0.086; ///< F
 };
 
 struct LapJointLattice {
@@ -32,6 +33,10 @@ struct LapJointLattice {
   std::size_t n_lower = 0;         ///< balls of the lower plate (indices [0, n_lower))
   double radius = 0.0;
   Vec3 bolt_axis; ///< the hole's axis at the plates' interface (z = T)
+  double upper_shift = 0.0; ///< the upper plate spans x in [shift, shift + F + E]
+  double plate_length = 0.0; ///< F + E
+  double thickness = 0.0;
+  double width = 0.0;
 };
 
 /// Both plates' lattices (build_plate_lattice each, the same radius and lattice kind), the upper
@@ -40,5 +45,31 @@ struct LapJointLattice {
 /// joint.
 LapJointLattice
 build_lap_joint_lattice(const LapJointGeometry& g, const LatticeSpec& spec, double density);
+
+/// How far each ball reaches towards the bolt's shank (a radius of the hole's diameter): the
+/// balls of the hole's wall (those with an in-plane face neighbour position inside the hole) reach
+/// exactly to the hole's circle, r - D/2 for a centre at r from the axis; every other ball by its
+/// radius. The cut lattice's wall is ragged (centres between D/2 and D/2 + 2R from the axis);
+/// with these reaches the bolt fits the hole as drilled, touching every wall ball without force at
+/// the start, so that bearing spreads round the hole as in the plate rather than on the one or two
+/// balls that stand furthest in.
+std::vector<double> hole_wall_reach(const LapJointLattice& lattice, double hole_diameter);
+
+/// Adds to `rows` (per ball, see stable_time_step.h) the Gershgorin row sums of the plate-on-plate
+/// contacts in the lap: each ball facing a ball of the other plate at a centre distance of 2R
+/// gets one contact with stiffness kn, ks.
+void add_interface_gershgorin_rows(const LapJointLattice& lattice,
+                                   double kn,
+                                   double ks,
+                                   std::vector<double>& rows);
+
+/// The joint's tension test: the lower plate's far end (x < grip length) held, the upper plate's
+/// far end pulled; the deformation across the lap as the test's gauge measures it, between a
+/// target point on the lower plate's top surface at bolt x - gauge/2 and one on the upper plate's
+/// top surface at bolt x + gauge/2 (both on the centre line). Throws InputError if a grip is
+/// empty, the gauge length does not exceed the lap length or a target point lies in a grip.
+TensionSpecimen lap_joint_specimen(const LapJointLattice& lattice,
+                                   const LapJointGeometry& geometry,
+                                   const TensionTestSettings& settings);
 
 } // namespace fdem::dem

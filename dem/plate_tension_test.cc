@@ -2,72 +2,46 @@
 
 #include "common/errors.h"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 namespace fdem::dem {
 
-GripMode grip_mode_from_string(const std::string& s) {
-  if (s == "clamped")
-    return GripMode::clamped;
-  if (s == "axial")
-    return GripMode::axial;
-  throw InputError("grip mode '" + s + "' is not known: use clamped or axial");
-}
-
-const char* name(GripMode m) {
-  return m == GripMode::clamped ? "clamped" : "axial";
-}
-
-PlateTensionTest::PlateTensionTest(BondedParticleSimulation& sim,
-                                   const PlateLattice& lattice,
-                                   const PlateGeometry& geometry,
-                                   const PlateTestSettings& settings)
-    : sim_(sim)
-    , lattice_(lattice)
-    , geometry_(geometry)
-    , settings_(settings) {
-  const auto& p = sim_.particles();
-  const auto& grid = lattice_.grid_index;
-  const int nx = lattice_.cells[0];
-  std::vector<std::uint32_t> fixed, moving;
-  for (std::size_t q = 0; q < p.size(); ++q) {
-    const double x = p.x0[3 * q];
-    const bool in_fixed = settings_.grip_length > 0.0 ? x < settings_.grip_length : grid[q][0] == 0;
-    const bool in_moving = settings_.grip_length > 0.0
-                               ? x > geometry_.length - settings_.grip_length
-                               : grid[q][0] == nx - 1;
-    if (in_fixed)
-      fixed.push_back(static_cast<std::uint32_t>(q));
-    else if (in_moving)
-      moving.push_back(static_cast<std::uint32_t>(q));
+TensionSpecimen plate_specimen(const PlateLattice& lattice,
+                               const PlateGeometry& geometry,
+                               const TensionTestSettings& settings) {
+  const auto& p = lattice.particles;
+  const auto& grid = lattice.grid_index;
+  TensionSpecimen s;
+  if (settings.grip_length > 0.0) {
+    auto g = end_grips(p, 0.0, geometry.length, settings.grip_length);
+    s.fixed_grip = std::move(g[0]);
+    s.moving_grip = std::move(g[1]);
+  } else { // the end layers of balls
+    const int nx = lattice.cells[0];
+    for (std::size_t q = 0; q < p.size(); ++q) {
+      if (grid[q][0] == 0)
+        s.fixed_grip.push_back(static_cast<std::uint32_t>(q));
+      else if (grid[q][0] == nx - 1)
+        s.moving_grip.push_back(static_cast<std::uint32_t>(q));
+    }
   }
-  if (fixed.empty() || moving.empty()) {
+  s.grip_dofs = grip_dofs(settings.grip_mode);
+  s.length = geometry.length;
+  s.free_length = geometry.length - 2.0 * settings.grip_length;
+  s.spacing = 2.0 * lattice.radius;
+  if (settings.gauge_length >= s.free_length) {
     std::ostringstream msg;
-    msg << "Loading/grip length = " << settings_.grip_length << " m leaves a grip without balls";
+    msg << "Loading/gauge length = " << settings.gauge_length
+        << " m does not fit between the grips (free length " << s.free_length << " m)";
     throw InputError(msg.str());
   }
-  const std::uint8_t dofs = settings_.grip_mode == GripMode::clamped ? std::uint8_t(prescribe_all)
-                                                                     : std::uint8_t(prescribe_vx);
-  fixed_group_ = sim_.add_boundary_group({fixed, dofs, {}, {}});
-  moving_group_ = sim_.add_boundary_group({moving, dofs, {}, {}});
-
-  const double free_length = geometry_.length - 2.0 * settings_.grip_length;
-  if (settings_.gauge_length >= free_length) {
-    std::ostringstream msg;
-    msg << "Loading/gauge length = " << settings_.gauge_length
-        << " m does not fit between the grips (free length " << free_length << " m)";
-    throw InputError(msg.str());
-  }
-  max_displacement_ =
-      settings_.max_grip_displacement > 0.0 ? settings_.max_grip_displacement : 0.05 * free_length;
   // Gauge target points: top-surface balls nearest to (L/2 -+ g/2, W/2).
-  const int top = lattice_.cells[2] - 1;
+  const int top = lattice.cells[2] - 1;
   for (int side = 0; side < 2; ++side) {
-    const double tx = 0.5 * geometry_.length + (side == 0 ? -0.5 : 0.5) * settings_.gauge_length;
-    const double ty = 0.5 * geometry_.width;
+    const double tx = 0.5 * geometry.length + (side == 0 ? -0.5 : 0.5) * settings.gauge_length;
+    const double ty = 0.5 * geometry.width;
     double best = std::numeric_limits<double>::max();
     for (std::size_t q = 0; q < p.size(); ++q) {
       if (grid[q][2] != top)
@@ -75,132 +49,11 @@ PlateTensionTest::PlateTensionTest(BondedParticleSimulation& sim,
       const double d2 = std::pow(p.x0[3 * q] - tx, 2) + std::pow(p.x0[3 * q + 1] - ty, 2);
       if (d2 < best) {
         best = d2;
-        gauge_[side] = q;
+        s.gauge[side] = q;
       }
     }
   }
-}
-
-PlateTestResult PlateTensionTest::run() {
-  const auto& p = sim_.particles();
-  const double dt = sim_.settings().time_step;
-  // Wave transit along the plate with the stiffest bond (an upper bound on the wave speed).
-  double cmax = 0.0;
-  for (const auto& t : sim_.bond_types())
-    cmax = std::max(cmax, t.kn_area);
-  const double m = p.mass.empty() ? 1.0 : p.mass[0];
-  const double h = 2.0 * lattice_.radius;
-  transit_ = geometry_.length / (h * std::sqrt(cmax / m));
-  const double ramp = settings_.ramp_time > 0.0 ? settings_.ramp_time : 5.0 * transit_;
-  const double V = settings_.grip_velocity;
-
-  // Expected steps to the displacement limit, to space the curve rows and the snapshots.
-  const double t_end = ramp / 2.0 + max_displacement_ / V;
-  const auto expected_steps = static_cast<std::uint64_t>(t_end / dt) + 1;
-  const std::uint64_t record_every =
-      std::max<std::uint64_t>(1, expected_steps / std::max<std::size_t>(1, settings_.curve_points));
-  std::size_t next_snapshot = 1;
-
-  PlateTestResult r;
-  r.gauge_particles = gauge_;
-  double grip_u = 0.0;
-  const auto gauge = [&] {
-    return (p.x[3 * gauge_[1]] - p.x0[3 * gauge_[1]]) - (p.x[3 * gauge_[0]] - p.x0[3 * gauge_[0]]);
-  };
-  const auto bond_midpoint = [&](std::size_t k, BrokenBondRecord& rec) {
-    const auto i = sim_.bonds().i[k], j = sim_.bonds().j[k];
-    rec.x = 0.5 * (p.x0[3 * i] + p.x0[3 * j]);
-    rec.y = 0.5 * (p.x0[3 * i + 1] + p.x0[3 * j + 1]);
-    rec.z = 0.5 * (p.x0[3 * i + 2] + p.x0[3 * j + 2]);
-  };
-  if (on_snapshot && snapshot_count > 0)
-    on_snapshot(sim_);
-
-  double work = 0.0;                   // work done by the moving grip on the plate
-  double v = 0.0;                      // grip speed now
-  double v_target = V;                 // what the quasi-static control asks for
-  const double dv_max = V * dt / ramp; // no faster change of speed than the initial ramp's
-  for (std::uint64_t s = 0;; ++s) {
-    // The quasi-static control: once bonds break, the grip slows down (to a stop) while the
-    // kinetic energy is above `equilibrium_ratio` times the work done, and speeds up again when
-    // it has settled; speed changes are as gentle as the start-up ramp, so that the control itself
-    // sends no shock through the plate.
-    if (settings_.equilibrium_ratio > 0.0 && sim_.broken_bond_count() > 0 &&
-        s % settings_.check_every == 0) {
-      const double excess = sim_.kinetic_energy() / (settings_.equilibrium_ratio * work);
-      v_target = V * std::clamp(2.0 - excess, 0.0, 1.0);
-    }
-    v += std::clamp(v_target - v, -dv_max, dv_max);
-    if (v < 0.5 * V && v_target < V)
-      ++r.held_steps;
-    sim_.boundary_group(moving_group_).velocity = {v, 0.0, 0.0};
-    sim_.step();
-    grip_u += v * dt;
-    // The forces of this step act at the positions before the update: the reaction is the
-    // negative of the internal force on the grip balls.
-    const double load = -sim_.internal_force_on(moving_group_).x;
-    work += load * v * dt;
-    const double load_fixed = sim_.internal_force_on(fixed_group_).x;
-    for (const auto& br : sim_.new_breaks()) {
-      BrokenBondRecord rec;
-      rec.bond = br.bond;
-      rec.step = br.step;
-      rec.mode = br.mode;
-      rec.load = load;
-      bond_midpoint(br.bond, rec);
-      r.broken.push_back(rec);
-    }
-    if (load > r.peak_load) {
-      r.peak_load = load;
-      r.peak_step = sim_.steps_done();
-      r.gauge_displacement_at_peak = gauge();
-      r.grip_displacement_at_peak = grip_u;
-    }
-    const bool failed =
-        !r.broken.empty() && r.peak_load > 0.0 && load < settings_.stop_load_fraction * r.peak_load;
-    const bool at_limit = grip_u >= max_displacement_;
-    const bool out_of_steps = settings_.max_steps > 0 && sim_.steps_done() >= settings_.max_steps;
-    const bool last = failed || at_limit || out_of_steps;
-    if (s % record_every == 0 || last || !sim_.new_breaks().empty())
-      r.curve.push_back({sim_.steps_done(), sim_.time(), grip_u, gauge(), load, load_fixed,
-                         sim_.broken_bond_count()});
-    if (on_snapshot && snapshot_count > 0 && next_snapshot < snapshot_count &&
-        grip_u >= max_displacement_ * next_snapshot / snapshot_count) {
-      on_snapshot(sim_);
-      ++next_snapshot;
-    }
-    if (on_progress && (s % progress_every == 0 || last))
-      on_progress({sim_.steps_done(), load, r.peak_load, sim_.broken_bond_count(), grip_u,
-                   max_displacement_});
-    if (last) {
-      r.stop_reason = failed     ? "failure: load fell below the stop fraction of the peak"
-                      : at_limit ? "grip displacement limit reached"
-                                 : "step limit reached";
-      break;
-    }
-  }
-  if (on_snapshot && snapshot_count > 0)
-    on_snapshot(sim_);
-  r.steps = sim_.steps_done();
-
-  // Initial stiffness: least-squares slope of load against gauge displacement, 10-40 % of peak,
-  // before the peak.
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  int n = 0;
-  for (const auto& c : r.curve) {
-    if (c.step > r.peak_step)
-      break;
-    if (c.load < 0.1 * r.peak_load || c.load > 0.4 * r.peak_load)
-      continue;
-    sx += c.gauge_displacement;
-    sy += c.load;
-    sxx += c.gauge_displacement * c.gauge_displacement;
-    sxy += c.gauge_displacement * c.load;
-    ++n;
-  }
-  if (n >= 2 && n * sxx - sx * sx > 0.0)
-    r.initial_stiffness = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  return r;
+  return s;
 }
 
 } // namespace fdem::dem

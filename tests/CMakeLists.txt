@@ -31,6 +31,8 @@ fdem_test_executable(fdem_verification_tests verification
   verification/test_contact_stiffness_equations.cc
   verification/test_parallel_bond.cc
   verification/test_bolt_contact.cc
+  verification/test_bolt_assembly.cc
+  verification/test_lap_joint.cc
   verification/test_lattice_elastic_constants.cc
   verification/test_stability_matrix.cc
 )

@@ -7,6 +7,8 @@
 #include "common/results_writer.h"
 #include "common/units.h"
 #include "dem/contact_stiffness.h"
+#include "dem/bolt_assembly.h"
+#include "dem/lap_joint_model.h"
 #include "dem/plate_lattice.h"
 #include "dem/plate_tension_test.h"
 #include "dem/stable_time_step.h"
@@ -23,6 +25,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace fdem::app {
@@ -30,8 +33,11 @@ namespace fdem::app {
 const char* const run_help =
     R"(usage: fdem run SCENE.prm [--output DIR] [--set "Section/entry=value"]... [--quiet]
 
-Runs a scene: a tension test of a plate in the bonded-particle model (Scene/model = dem), or a
-static elastic one in the continuum model (Scene/model = fem).
+Runs a scene: a tension test of a plate or of a single-bolt lap joint (Scene/specimen) in the
+bonded-particle model (Scene/model = dem), or a static elastic test of a plate in the continuum
+model (Scene/model = fem). A joint's bolt is a free rigid body (shank and washers) meeting the
+balls through frictional contact, its plates meet through contact in the lap, and its
+deformation is measured across the lap (Loading/gauge length, centred on the bolt).
 dem: the lattice, its contact stiffness (the paper's Eq. 8 / Eq. 6), the bond strengths, the grips
 and the time step come from the scene file. fem: the mesh (Mesh: generated, or a gmsh file), the
 element degree, the grip mode and the end displacement (Loading/max grip displacement; 0: 0.1 %
@@ -44,10 +50,16 @@ Writes to DIR (default results/<Scene/name>/):
                           every input entry as read
   load_displacement.csv   step,time_s,grip_displacement_m,gauge_displacement_m,load_N,stress_Pa,
                           load_fixed_grip_N,broken_bonds
-  broken_bonds.csv        every broken bond: step, midpoint, class, mode, interlaminar, load
+  broken_bonds.csv        every broken bond: step, midpoint, class, mode, interlaminar, load, plate
+                          (0 lower, 1 upper; plates: 0)
+  particles_final.csv     lap joints: every ball's reference position, final displacement, plate
   particles.xdmf          HDF5 snapshots (snapshots/*.h5) for ParaView: positions, displacements,
                           bond state; open particles.xdmf with the "XDMF Reader"
-  load_displacement.png, damage_map.png   (Output/plots; needs Debian's python3-matplotlib)
+  load_displacement.png, damage_map.png   (Output/plots; needs Debian's python3-matplotlib);
+                          lap joints also damage_top.png (each plate from above),
+                          damage_side.png (the deformed joint from the side: its rotation) and
+                          damage_sections.png (Output/longitudinal and transverse sections,
+                          broken interlaminar bonds marked: delamination)
 fem writes summary.json (stiffness, gauge modulus, the stress concentration factor at a hole and
 Lekhnitskii's value, unknowns, CG iterations, wall time) and fem.xdmf / fem.h5 (displacement_m,
 stress_*_Pa) for ParaView.
@@ -145,8 +157,12 @@ int run_command(const std::vector<std::string>& args) {
     return run_fem_plate(scene, scene_file, out, quiet);
 
   const auto kind = dem::lattice_kind_from_string(scene.lattice.kind);
+  const bool joint = scene.scene.specimen == "lap joint";
   dem::PlateGeometry geometry{scene.geometry.length, scene.geometry.width, scene.geometry.thickness,
                               scene.geometry.hole_diameter};
+  dem::LapJointGeometry joint_geometry{scene.geometry.width, scene.geometry.thickness,
+                                       scene.geometry.hole_diameter, scene.joint.lap_length,
+                                       scene.geometry.length - scene.joint.lap_length};
   dem::LatticeSpec spec{kind, scene.lattice.layers, scene.lattice.radius_multiplier,
                         scene.geometry.laminae};
   const double R = scene.ball_radius();
@@ -154,7 +170,20 @@ int run_command(const std::vector<std::string>& args) {
   const auto material = turned ? scene.material.elastic.turned_about_z() : scene.material.elastic;
   const auto stiffness =
       dem::calibrate_contact_stiffness(material, {kind, R, scene.lattice.radius_multiplier});
-  auto lattice = dem::build_plate_lattice(geometry, spec, scene.material.density);
+  // Only the specimen the scene names is built.
+  std::optional<dem::PlateLattice> plate;
+  std::optional<dem::LapJointModel> joint_model;
+  const dem::LapJointLattice* lap = nullptr;
+  if (joint) {
+    if (!scene.contact.enabled)
+      throw InputError("Contact/enabled = false: a lap joint's plates and bolt meet through "
+                       "contact, so a joint needs it");
+    if (scene.solver.density_scaling)
+      throw InputError("Solver/density scaling = true is not available for lap joints (the "
+                       "bolt's contacts are not in its bound): use false");
+  } else {
+    plate = dem::build_plate_lattice(geometry, spec, scene.material.density);
+  }
   const auto types = dem::make_bond_types(stiffness, strengths_from(scene.strength, turned));
 
   dem::SimulationSettings settings;
@@ -176,8 +205,24 @@ int run_command(const std::vector<std::string>& args) {
         dem::LinearContactCoefficients{contact_kn, contact_ks, scene.contact.friction};
     settings.verlet_skin = 0.2 * R;
   }
-  auto stable = dem::compute_stable_time_step(lattice.particles, lattice.bonds, types, contact_kn,
-                                              contact_ks);
+  // The joint: its lattice, its bolt and its stable step (with the joint's own contacts).
+  std::unique_ptr<dem::BoltAssembly> bolt;
+  double bolt_mass_scale = 1.0;
+  dem::StableTimeStep stable;
+  if (joint) {
+    joint_model = dem::build_lap_joint_model(
+        joint_geometry, spec, scene.material.density, types, *settings.contact,
+        {scene.joint.washer_diameter, scene.joint.bolt_mass, scene.joint.bolt_friction});
+    lap = &joint_model->lattice;
+    bolt = std::move(joint_model->bolt);
+    bolt_mass_scale = joint_model->bolt_mass_scale;
+    stable = joint_model->stable;
+  } else {
+    stable = dem::compute_stable_time_step(plate->particles, plate->bonds, types, contact_kn,
+                                           contact_ks);
+  }
+  dem::Particles& particles = joint ? joint_model->lattice.particles : plate->particles;
+  const dem::Bonds& bonds = joint ? lap->bonds : plate->bonds;
   std::size_t n_scaled = 0;
   if (scene.solver.density_scaling) {
     // Target: the step the median ball allows (or the requested one); balls that need less get
@@ -187,10 +232,10 @@ int run_command(const std::vector<std::string>& args) {
     const double target = scene.solver.time_step > 0.0
                               ? scene.solver.time_step
                               : scene.solver.safety * 2.0 / std::sqrt(bounds[bounds.size() / 2]);
-    n_scaled = dem::apply_density_scaling(lattice.particles, lattice.bonds, types, contact_kn,
-                                          contact_ks, target, scene.solver.safety);
-    stable = dem::compute_stable_time_step(lattice.particles, lattice.bonds, types, contact_kn,
-                                           contact_ks);
+    n_scaled = dem::apply_density_scaling(particles, plate->bonds, types, contact_kn, contact_ks,
+                                          target, scene.solver.safety);
+    stable =
+        dem::compute_stable_time_step(particles, plate->bonds, types, contact_kn, contact_ks);
   }
   if (scene.solver.time_step > 0.0) {
     if (scene.solver.time_step > stable.critical) {
@@ -207,7 +252,7 @@ int run_command(const std::vector<std::string>& args) {
     settings.time_step = scene.solver.safety * stable.critical;
   }
 
-  dem::PlateTestSettings test_settings;
+  dem::TensionTestSettings test_settings;
   test_settings.grip_mode = dem::grip_mode_from_string(scene.loading.grip_mode);
   test_settings.grip_length = scene.loading.grip_length;
   test_settings.grip_velocity = scene.loading.grip_velocity;
@@ -218,9 +263,23 @@ int run_command(const std::vector<std::string>& args) {
   test_settings.max_steps = scene.loading.max_steps;
   test_settings.equilibrium_ratio = scene.loading.equilibrium_ratio;
 
-  const std::size_t n_particles = lattice.particles.size(), n_bonds = lattice.bonds.size();
-  dem::BondedParticleSimulation sim(lattice.particles, lattice.bonds, types, settings);
-  dem::PlateTensionTest test(sim, lattice, geometry, test_settings); // checks grips and gauge
+  const std::size_t n_particles = particles.size(), n_bonds = bonds.size();
+  // Grips and gauge are checked here, before any work.
+  const dem::TensionSpecimen specimen =
+      joint ? dem::lap_joint_specimen(*lap, joint_geometry, test_settings)
+            : dem::plate_specimen(*plate, geometry, test_settings);
+  dem::BondedParticleSimulation sim(particles, bonds, types, settings);
+  if (bolt)
+    sim.add_body(bolt.get());
+  dem::TensionTest test(sim, specimen, test_settings);
+  // The bolt's state at the peak load.
+  double bolt_tilt_at_peak = 0.0;
+  dem::Vec3 bolt_shift_at_peak;
+  if (bolt)
+    test.on_new_peak = [&] {
+      bolt_tilt_at_peak = bolt->tilt();
+      bolt_shift_at_peak = bolt->bolt().centre - lap->bolt_axis;
+    };
 
   // --- work ------------------------------------------------------------------------------------
   fs::create_directories(out);
@@ -242,7 +301,7 @@ int run_command(const std::vector<std::string>& args) {
   }
   test.progress_every = scene.output.progress_interval;
   if (!quiet)
-    test.on_progress = [&](const dem::PlateTestProgress& pr) {
+    test.on_progress = [&](const dem::TensionTestProgress& pr) {
       const double elapsed =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       const double done = pr.grip_displacement / pr.max_grip_displacement;
@@ -256,7 +315,7 @@ int run_command(const std::vector<std::string>& args) {
     };
 
   std::string status = "completed", error;
-  dem::PlateTestResult result;
+  dem::TensionTestResult result;
   try {
     result = test.run();
   } catch (const std::runtime_error& e) {
@@ -283,12 +342,13 @@ int run_command(const std::vector<std::string>& args) {
   std::size_t interlaminar_broken = 0;
   {
     std::ostringstream csv;
-    csv << "step,x_m,y_m,z_m,class,mode,interlaminar,load_N\n" << std::setprecision(10);
+    csv << "step,x_m,y_m,z_m,class,mode,interlaminar,load_N,plate\n" << std::setprecision(10);
     for (const auto& r : result.broken) {
       const auto cls = static_cast<dem::BondClass>(sim.bonds().cls[r.bond]);
       const bool inter = sim.bonds().interlaminar[r.bond] != 0;
       csv << r.step << ',' << r.x << ',' << r.y << ',' << r.z << ',' << dem::name(cls) << ','
-          << mode_name(r.mode) << ',' << int(inter) << ',' << r.load << '\n';
+          << mode_name(r.mode) << ',' << int(inter) << ',' << r.load << ','
+          << (lap ? int(lap->plate[sim.bonds().i[r.bond]]) : 0) << '\n';
       by_class[dem::name(cls)] = by_class.value(dem::name(cls), 0) + 1;
       by_mode[mode_name(r.mode)] = by_mode[mode_name(r.mode)].get<int>() + 1;
       interlaminar_broken += inter;
@@ -306,6 +366,74 @@ int run_command(const std::vector<std::string>& args) {
                    {"interlaminar", sim.bonds().interlaminar[r.bond] != 0},
                    {"load_N", r.load},
                    {"step", r.step}};
+  }
+  nlohmann::json geometry_json = {{"length_m", geometry.length},
+                                  {"width_m", geometry.width},
+                                  {"thickness_m", geometry.thickness},
+                                  {"hole_diameter_m", geometry.hole_diameter}};
+  nlohmann::json joint_json = nullptr;
+  if (joint) {
+    const dem::RigidBolt& b = bolt->bolt();
+    geometry_json["lap_length_m"] = joint_geometry.lap_length;
+    geometry_json["free_length_m"] = joint_geometry.free_length;
+    geometry_json["joint_length_m"] = lap->upper_shift + lap->plate_length;
+    geometry_json["lower_plate_x_m"] = {0.0, lap->plate_length};
+    geometry_json["upper_plate_x_m"] = {lap->upper_shift, lap->upper_shift + lap->plate_length};
+    geometry_json["hole_center_m"] = {lap->bolt_axis.x, lap->bolt_axis.y};
+    geometry_json["washer_diameter_m"] = scene.joint.washer_diameter;
+    // Broken bonds in the section cuts, all and interlaminar, as the paper's Fig. 22(e-f) shows
+    // them: bond midpoints in the slab [at - R, at + R) (half open, so that the diagonal bonds
+    // between two ball rows, whose midpoints lie half way, count in one slab only).
+    const auto cut = [&](bool longitudinal, double at) {
+      std::size_t all = 0, inter = 0;
+      for (const auto& r : result.broken)
+        if (const double d = (longitudinal ? r.y : r.x) - at;
+            d >= -R * (1.0 + 1e-6) && d < R * (1.0 - 1e-6)) {
+          ++all;
+          inter += sim.bonds().interlaminar[r.bond] != 0;
+        }
+      return nlohmann::json{{longitudinal ? "y_m" : "x_m", at},
+                            {"broken", all},
+                            {"interlaminar", inter}};
+    };
+    nlohmann::json longitudinal = nlohmann::json::array(), transverse = nlohmann::json::array();
+    for (double y : scene.output.longitudinal_sections)
+      longitudinal.push_back(cut(true, y));
+    for (double dx : scene.output.transverse_sections)
+      transverse.push_back(cut(false, lap->bolt_axis.x + dx));
+    std::size_t upper = 0, upper_inter = 0, lower_inter = 0;
+    for (const auto& r : result.broken) {
+      const bool up = lap->plate[sim.bonds().i[r.bond]] == 1;
+      const bool inter = sim.bonds().interlaminar[r.bond] != 0;
+      upper += up;
+      (up ? upper_inter : lower_inter) += inter;
+    }
+    joint_json = {
+        {"bolt",
+         {{"radius_m", b.radius},
+          {"washer_radius_m", b.washer_radius},
+          {"mass_kg", bolt->inertia().mass},
+          {"mass_scale", bolt_mass_scale},
+          {"tilt_at_peak_deg", bolt_tilt_at_peak * 180.0 / M_PI},
+          {"tilt_final_deg", bolt->tilt() * 180.0 / M_PI},
+          {"displacement_at_peak_m",
+           {bolt_shift_at_peak.x, bolt_shift_at_peak.y, bolt_shift_at_peak.z}},
+          {"contacts_shank_final", bolt->touching_shank()},
+          {"contacts_washers_final", bolt->touching_washers()}}},
+        {"broken_bonds_by_plate",
+         {{"lower", {{"total", result.broken.size() - upper}, {"interlaminar", lower_inter}}},
+          {"upper", {{"total", upper}, {"interlaminar", upper_inter}}}}},
+        {"sections", {{"longitudinal", longitudinal}, {"transverse", transverse}}},
+    };
+    // The final state, for the side view and the section pictures.
+    std::ostringstream csv;
+    csv << "x0_m,y0_m,z0_m,ux_m,uy_m,uz_m,plate\n" << std::setprecision(8);
+    const auto& pp = sim.particles();
+    for (std::size_t q = 0; q < pp.size(); ++q)
+      csv << pp.x0[3 * q] << ',' << pp.x0[3 * q + 1] << ',' << pp.x0[3 * q + 2] << ','
+          << pp.x[3 * q] - pp.x0[3 * q] << ',' << pp.x[3 * q + 1] - pp.x0[3 * q + 1] << ','
+          << pp.x[3 * q + 2] - pp.x0[3 * q + 2] << ',' << int(lap->plate[q]) << '\n';
+    write_file_atomically(out / "particles_final.csv", csv.str());
   }
   const auto ref_or_null = [](double v) { return v > 0.0 ? nlohmann::json(v) : nlohmann::json(); };
   const auto error_vs = [&](double ref) {
@@ -344,18 +472,18 @@ int run_command(const std::vector<std::string>& args) {
         {"error_vs_test", error_vs(scene.reference.test_peak_load)},
         {"error_vs_paper_dem", error_vs(scene.reference.paper_dem_peak_load)},
         {"source", scene.reference.source}}},
-      {"geometry",
-       {{"length_m", geometry.length},
-        {"width_m", geometry.width},
-        {"thickness_m", geometry.thickness},
-        {"hole_diameter_m", geometry.hole_diameter}}},
+      {"geometry", geometry_json},
       {"lattice",
        {{"kind", dem::name(kind)},
         {"radius_m", R},
-        {"balls", {lattice.cells[0], lattice.cells[1], lattice.cells[2]}},
-        {"lattice_size_m",
-         {lattice.cells[0] * 2 * R, lattice.cells[1] * 2 * R, lattice.cells[2] * 2 * R}}}},
+        {"balls", plate ? nlohmann::json{plate->cells[0], plate->cells[1], plate->cells[2]}
+                        : nlohmann::json()},
+        {"lattice_size_m", plate ? nlohmann::json{plate->cells[0] * 2 * R, plate->cells[1] * 2 * R,
+                                                  plate->cells[2] * 2 * R}
+                                 : nlohmann::json()}}},
       {"grip_mode", scene.loading.grip_mode},
+      {"specimen", scene.scene.specimen},
+      {"joint", joint_json},
       {"parameters", nlohmann::json::parse(scene.parameters_json)},
   };
   write_json_atomically(out / "summary.json", summary);
@@ -390,10 +518,21 @@ int run_command(const std::vector<std::string>& args) {
               << f["z_m"].get<double>() / units::mm << ") mm, load "
               << f["load_N"].get<double>() / units::kN << " kN";
   }
+  if (joint) {
+    const auto& b = summary["joint"]["bolt"];
+    std::cout << "\n  joint: " << interlaminar_broken << " broken interlaminar bonds (delamination), "
+              << "bolt tilt " << std::setprecision(3) << b["tilt_at_peak_deg"].get<double>()
+              << " deg at the peak, " << b["tilt_final_deg"].get<double>() << " deg at the end"
+              << std::setprecision(4);
+  }
   std::cout << "\n  " << result.steps << " steps of " << settings.time_step << " s, " << n_particles
             << " particles, " << n_bonds << " bonds, wall time " << format_duration(wall)
             << "\n  results: " << (out / "summary.json").string()
-            << (plotted ? " (plots: load_displacement.png, damage_map.png)" : "") << "\n";
+            << (plotted ? joint ? " (plots: load_displacement.png, damage_map.png, damage_top.png, "
+                                  "damage_side.png, damage_sections.png)"
+                                : " (plots: load_displacement.png, damage_map.png)"
+                        : "")
+            << "\n";
   return status == "completed" ? 0 : 1;
 }
 

@@ -3,6 +3,7 @@
 #include "common/errors.h"
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/utilities.h>
 
 #include <limits>
 #include <sstream>
@@ -20,6 +21,10 @@ void SceneSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("model", "dem", Selection("dem|fem|hybrid"),
                     "dem: particles everywhere; fem: continuum everywhere; hybrid: particles near "
                     "the damage, continuum in the far field, joined by a bridging domain.");
+  prm.declare_entry("specimen", "plate", Selection("plate|lap joint"),
+                    "plate: one plate (Geometry), pulled at its ends. lap joint: two such plates "
+                    "overlapping over Joint/lap length, joined by one bolt through Geometry/hole "
+                    "diameter at the middle of the lap (dem only).");
   prm.leave_subsection();
 }
 
@@ -27,6 +32,7 @@ void SceneSection::parse_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Scene");
   name = prm.get("name");
   model = prm.get("model");
+  specimen = prm.get("specimen");
   prm.leave_subsection();
   if (name.empty() || name.find('/') != std::string::npos)
     throw InputError("Scene/name = '" + name + "' must be non-empty and contain no '/'");
@@ -277,6 +283,14 @@ void OutputSection::declare_parameters(dealii::ParameterHandler& prm) {
                     "displacement, plus the first and the last state; 0: none.");
   prm.declare_entry("progress interval", "2000", Integer(1),
                     "Steps between progress lines on stderr (unless --quiet).");
+  prm.declare_entry("longitudinal sections", "0.01, 0.02, 0.03",
+                    dealii::Patterns::List(Double(0.0, 10.0)),
+                    "Lap joints: y (m) of the longitudinal cuts (x-z planes) of the damage map and "
+                    "of the broken-bond counts by section; the paper's Fig. 22(e) cuts.");
+  prm.declare_entry("transverse sections", "-0.006, 0, 0.006",
+                    dealii::Patterns::List(Double(-10.0, 10.0)),
+                    "Lap joints: x (m) of the transverse cuts (y-z planes) relative to the bolt "
+                    "axis; the paper's Fig. 22(f) cuts at x = 100, 106, 112 mm.");
   prm.declare_entry("plots", "true", dealii::Patterns::Bool(),
                     "Write the PNG plots (load-displacement curve, damage map).");
   prm.leave_subsection();
@@ -287,6 +301,40 @@ void OutputSection::parse_parameters(dealii::ParameterHandler& prm) {
   snapshots = static_cast<unsigned>(prm.get_integer("snapshots"));
   progress_interval = static_cast<unsigned long>(prm.get_integer("progress interval"));
   plots = prm.get_bool("plots");
+  const auto doubles = [&](const char* entry) {
+    std::vector<double> v;
+    for (const auto& item : dealii::Utilities::split_string_list(prm.get(entry)))
+      v.push_back(dealii::Utilities::string_to_double(item));
+    return v;
+  };
+  longitudinal_sections = doubles("longitudinal sections");
+  transverse_sections = doubles("transverse sections");
+  prm.leave_subsection();
+}
+
+void JointSection::declare_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Joint");
+  prm.declare_entry("lap length", "0.025", Double(1e-4, 10.0),
+                    "Overlap E of the two plates (m); the bolt sits at its middle, on the centre "
+                    "line. Each plate is Geometry/length long, so the joint is 2 length - E long.");
+  prm.declare_entry("washer diameter", "0.02", Double(0.0, 10.0),
+                    "Outer diameter of the washers under the head and the nut (m): the balls of "
+                    "the outer faces within it are held against opening by the bolt (no "
+                    "pre-stress); 0: no washers. The default is an ISO 7089 washer for M10.");
+  prm.declare_entry("bolt friction", "0.5", Double(0.0, 10.0),
+                    "Coulomb coefficient of the bolt's contacts with the balls (shank and washers).");
+  prm.declare_entry("bolt mass", "0.03", Double(1e-6, 100.0),
+                    "Mass of the bolt with its nut and washers (kg); raised automatically (and "
+                    "reported) when the bolt would limit the stable time step.");
+  prm.leave_subsection();
+}
+
+void JointSection::parse_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Joint");
+  lap_length = prm.get_double("lap length");
+  washer_diameter = prm.get_double("washer diameter");
+  bolt_friction = prm.get_double("bolt friction");
+  bolt_mass = prm.get_double("bolt mass");
   prm.leave_subsection();
 }
 
@@ -319,6 +367,7 @@ void SceneParameters::declare_parameters(dealii::ParameterHandler& prm) {
   SolverSection::declare_parameters(prm);
   ContactSection::declare_parameters(prm);
   OutputSection::declare_parameters(prm);
+  JointSection::declare_parameters(prm);
   ReferenceSection::declare_parameters(prm);
 }
 
@@ -333,11 +382,40 @@ void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
   solver.parse_parameters(prm);
   contact.parse_parameters(prm);
   output.parse_parameters(prm);
+  joint.parse_parameters(prm);
   reference.parse_parameters(prm);
   std::ostringstream json;
   prm.print_parameters(json, dealii::ParameterHandler::JSON | dealii::ParameterHandler::Short);
   parameters_json = json.str();
-  if (2.0 * loading.grip_length >= geometry.length) {
+  if (scene.specimen == "lap joint") {
+    if (scene.model != "dem")
+      throw InputError("Scene/specimen = lap joint runs in Scene/model = dem only (got " +
+                       scene.model + ")");
+    if (!(geometry.hole_diameter > 0.0))
+      throw InputError("Scene/specimen = lap joint needs the bolt hole: Geometry/hole diameter "
+                       "= 0");
+    if (joint.lap_length >= geometry.length || geometry.hole_diameter >= joint.lap_length) {
+      std::ostringstream msg;
+      msg << "Joint/lap length = " << joint.lap_length
+          << " m must exceed Geometry/hole diameter = " << geometry.hole_diameter
+          << " m and be shorter than Geometry/length = " << geometry.length << " m";
+      throw InputError(msg.str());
+    }
+    if (joint.washer_diameter > 0.0 && joint.washer_diameter <= geometry.hole_diameter) {
+      std::ostringstream msg;
+      msg << "Joint/washer diameter = " << joint.washer_diameter
+          << " m must exceed Geometry/hole diameter = " << geometry.hole_diameter
+          << " m (or be 0: no washers)";
+      throw InputError(msg.str());
+    }
+    if (loading.grip_length >= geometry.length - joint.lap_length) {
+      std::ostringstream msg;
+      msg << "Loading/grip length = " << loading.grip_length
+          << " m reaches into the lap: each plate has Geometry/length - Joint/lap length = "
+          << geometry.length - joint.lap_length << " m outside it";
+      throw InputError(msg.str());
+    }
+  } else if (2.0 * loading.grip_length >= geometry.length) {
     std::ostringstream msg;
     msg << "Loading/grip length = " << loading.grip_length << " m: two grips do not fit on "
         << "Geometry/length = " << geometry.length << " m";

@@ -18,6 +18,7 @@ namespace fdem::input {
 struct SceneSection {
   std::string name;  ///< results go to results/<name>/ by default
   std::string model; ///< dem | fem | hybrid
+  std::string specimen; ///< plate | lap joint
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -111,11 +112,24 @@ struct ContactSection {
   void parse_parameters(dealii::ParameterHandler& prm);
 };
 
+/// subsection Joint: the single-bolt lap joint (Scene/specimen = lap joint).
+struct JointSection {
+  double lap_length = 0.0;      ///< m
+  double washer_diameter = 0.0; ///< m, 0: no washers
+  double bolt_friction = 0.5;
+  double bolt_mass = 0.0; ///< kg
+
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
 /// subsection Output.
 struct OutputSection {
   unsigned snapshots = 0;
   unsigned long progress_interval = 0;
   bool plots = true;
+  std::vector<double> longitudinal_sections; ///< m, y of the joint's x-z cuts
+  std::vector<double> transverse_sections;   ///< m, x - bolt x of the joint's y-z cuts
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -144,6 +158,7 @@ struct SceneParameters {
   SolverSection solver;
   ContactSection contact;
   OutputSection output;
+  JointSection joint;
   ReferenceSection reference;
   /// Every entry as read (after overrides), for summary.json.
   std::string parameters_json;

@@ -10,8 +10,12 @@ Reads RESULTS_DIR/summary.json, load_displacement.csv and broken_bonds.csv and w
     RESULTS_DIR/damage_map.png          broken bonds seen from the top (x-y) and from the side (x-z),
                                         coloured by mode, interlaminar ones as triangles, the first
                                         break as a star
+and, for a lap joint (summary.json specimen = "lap joint"), also what plot_joint.py writes:
+    RESULTS_DIR/damage_top.png, damage_side.png, damage_sections.png   (see plot_joint.py; it also
+                                        reads particles_final.csv)
 and prints the paths it wrote. Exit status 0 on success, 2 when an input file, a column, a key or
-a value is missing or cannot be read (the message names which), 1 when matplotlib is missing.
+a value is missing or cannot be read (the message names which), 1 when matplotlib (or, for a lap
+joint, numpy) is missing. Nothing is written when an input is bad.
 
 Inputs (SI units, as the run writes them):
   load_displacement.csv  step,time_s,grip_displacement_m,gauge_displacement_m,load_N,stress_Pa,
@@ -27,7 +31,10 @@ Inputs (SI units, as the run writes them):
 
 Where the plate lies: x along the length, y across, z through the thickness, with its lowest corner
 at geometry.origin_m = [x, y, z] (default [0, 0, 0]) and the hole centred in the plate unless
-geometry.hole_center_m = [x, y] says otherwise. Both keys are optional.
+geometry.hole_center_m = [x, y] says otherwise. Both keys are optional. A lap joint (specimen
+"lap joint"; missing or "plate": a plate) has two plates of the same width and thickness T:
+geometry.lower_plate_x_m = [x0, x1] at z 0..T and geometry.upper_plate_x_m = [x0, x1] at z T..2T
+(z, y from origin_m), the hole through both at hole_center_m; damage_map.png draws both outlines.
 
 matplotlib is run with the Agg backend (no display needed). Debian's /usr/bin/python3 has it
 (package python3-matplotlib); a pyenv or venv python3 may not.
@@ -163,6 +170,25 @@ def read_summary(path):
     g["hole_center_m"] = [g["origin_m"][0] + g["length_m"] / 2, g["origin_m"][1] + g["width_m"] / 2]
     if "hole_center_m" in geometry:
         g["hole_center_m"] = vector(geometry["hole_center_m"], 2, path, "geometry.hole_center_m")
+    specimen = s.get("specimen", "plate")
+    if specimen not in ("plate", "lap joint"):
+        raise InputError(f"{path}: 'specimen' = {json.dumps(specimen)}, expected \"plate\" or "
+                         "\"lap joint\"")
+    summary["specimen"] = specimen
+    # The plates as (x0, length, z0, thickness) boxes of width geometry.width_m from origin_m's y.
+    x0, _, z0 = g["origin_m"]
+    g["plates"] = [(x0, g["length_m"], z0, g["thickness_m"])]
+    if specimen == "lap joint":
+        boxes = []
+        for i, k in enumerate(("lower_plate_x_m", "upper_plate_x_m")):
+            if k not in geometry:
+                raise InputError(f"{path}: key 'geometry.{k}' missing (needed for a lap joint)")
+            xs = vector(geometry[k], 2, path, f"geometry.{k}")
+            if not xs[0] < xs[1]:
+                raise InputError(f"{path}: 'geometry.{k}' = {json.dumps(geometry[k])}, expected "
+                                 "[x0, x1] with x0 < x1")
+            boxes.append((xs[0], xs[1] - xs[0], z0 + i * g["thickness_m"], g["thickness_m"]))
+        g["plates"] = boxes
     summary["geometry"] = g
 
     reference = s.get("reference") or {}
@@ -242,8 +268,14 @@ def plot_damage_map(plt, summary, bonds, path):
     from matplotlib.patches import Circle, Rectangle
 
     g = summary["geometry"]
-    x0, y0, z0 = (c * MM for c in g["origin_m"])
-    length, width, thick = g["length_m"] * MM, g["width_m"] * MM, g["thickness_m"] * MM
+    y0 = g["origin_m"][1] * MM
+    width = g["width_m"] * MM
+    plates = [tuple(v * MM for v in p) for p in g["plates"]]  # (x0, length, z0, thickness)
+    # The specimen's extent: the plate, or both plates of a lap joint.
+    x0 = min(p[0] for p in plates)
+    z0 = min(p[2] for p in plates)
+    length = max(p[0] + p[1] for p in plates) - x0
+    thick = max(p[2] + p[3] for p in plates) - z0
     hole_d = g["hole_diameter_m"] * MM
     hx, hy = (c * MM for c in g["hole_center_m"])
     margin = 0.04 * max(length, width)
@@ -258,8 +290,9 @@ def plot_damage_map(plt, summary, bonds, path):
     side = fig.add_subplot(grid[1], sharex=top)
 
     outline = dict(fill=False, ec="0.25", lw=1.2, zorder=4)  # above dense damage
-    top.add_patch(Rectangle((x0, y0), length, width, **outline))
-    side.add_patch(Rectangle((x0, z0), length, thick, **outline))
+    for px, plength, pz, pthick in plates:
+        top.add_patch(Rectangle((px, y0), plength, width, **outline))
+        side.add_patch(Rectangle((px, pz), plength, pthick, **outline))
     if hole_d > 0:
         top.add_patch(Circle((hx, hy), hole_d / 2, fill=False, ec="0.25", lw=1.2, zorder=4))
         for xe in (hx - hole_d / 2, hx + hole_d / 2):  # the hole's edges seen from the side
@@ -301,7 +334,7 @@ def plot_damage_map(plt, summary, bonds, path):
                               label=f"first break: {first['class']} {first['mode']} at "
                                     f"{first['load_N'] * KN:.2f} kN"))
 
-    # The plate, and every broken bond even if one lies outside it (a wrong origin_m shows).
+    # The plate(s), and every broken bond even if one lies outside (a wrong origin_m shows).
     xs = [x0, x0 + length] + [b["x_m"] * MM for b in bonds]
     ys = [y0, y0 + width] + [b["y_m"] * MM for b in bonds]
     zs = [z0, z0 + thick] + [b["z_m"] * MM for b in bonds]
@@ -336,7 +369,8 @@ def plot_damage_map(plt, summary, bonds, path):
                        and y0 - tol <= b["y_m"] * MM <= y0 + width + tol
                        and z0 - tol <= b["z_m"] * MM <= z0 + thick + tol)]
     if outside:
-        print(f"warning: {len(outside)} of {len(bonds)} broken bonds lie outside the plate "
+        what = "the plate" if len(plates) == 1 else "the joint"
+        print(f"warning: {len(outside)} of {len(bonds)} broken bonds lie outside {what} "
               f"x {x0:g}..{x0 + length:g}, y {y0:g}..{y0 + width:g}, z {z0:g}..{z0 + thick:g} mm; "
               "is geometry.origin_m right?", file=sys.stderr)
 
@@ -373,6 +407,30 @@ def main(argv):
         print(f"plot_run.py: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
 
+    joint = None
+    if summary["specimen"] == "lap joint":
+        # plot_joint.py imports this file as `plot_run`: let it find this module, not a second copy
+        # (whose InputError would not be the one caught here).
+        sys.modules.setdefault("plot_run", sys.modules[__name__])
+        sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        try:
+            import plot_joint
+        except ImportError as e:
+            print(f"plot_run.py: error: plot_joint.py cannot be imported by {sys.executable} ({e})",
+                  file=sys.stderr)
+            return EXIT_NO_MATPLOTLIB
+        if plot_joint.np is None:
+            print(f"plot_run.py: error: numpy cannot be imported by {sys.executable} "
+                  f"({plot_joint.NUMPY_ERROR}); use Debian's /usr/bin/python3 with python3-numpy",
+                  file=sys.stderr)
+            return EXIT_NO_MATPLOTLIB
+        try:
+            joint = plot_joint.read_inputs(d)
+        except (InputError, plot_joint.InputError, OSError, UnicodeDecodeError) as e:
+            print(f"plot_run.py: error: {e}", file=sys.stderr)
+            return EXIT_BAD_INPUT
+
     try:
         import matplotlib
         matplotlib.use("Agg")
@@ -386,6 +444,8 @@ def main(argv):
     outputs = (d / "load_displacement.png", d / "damage_map.png")
     plot_load_displacement(plt, summary, curve, outputs[0])
     plot_damage_map(plt, summary, bonds, outputs[1])
+    if joint is not None:
+        outputs += tuple(plot_joint.plot_all(plt, joint, d))
     for p in outputs:
         print(p)
     return 0

@@ -83,6 +83,23 @@ fdem_plate_test(plate_hole_coarse plate_hole
          -DBAND_LO=0.0929 -DBAND_HI=0.1071 -DBAND_PERMILLE=800)
 
 # fdem run refuses before any work, and writes nothing.
+# The 25 mm joint at 3 layers: it fails within 25 % of the test's 16.8 kN (a coarse lattice; the
+# calibrated resolution is 5 layers) and breaks in the lap, around the bolt.
+fdem_plate_test(joint_e25_coarse joint_e25
+  SETS --set "Lattice/layers through thickness=3" --set Output/snapshots=0 --set Output/plots=false
+  CHECKS -DPEAK_LOAD_MIN=12.6e3 -DPEAK_LOAD_MAX=21.0e3
+         -DBAND_LO=0.086 -DBAND_HI=0.136 -DBAND_PERMILLE=950)
+
+set(JOINT ${PROJECT_SOURCE_DIR}/apps/scenes/joint_e25.prm)
+fdem_cli_test(run_joint_washer_inside_hole unit 2 "Joint/washer diameter = 0.008 m must exceed Geometry/hole diameter"
+              run ${JOINT} --set "Joint/washer diameter=0.008" --output out)
+fdem_cli_test(run_joint_without_hole unit 2 "lap joint needs the bolt hole: Geometry/hole diameter = 0"
+              run ${JOINT} --set "Geometry/hole diameter=0" --output out)
+fdem_cli_test(run_joint_short_gauge unit 2 "Loading/gauge length = 0.04 m: the joint's gauge spans the lap"
+              run ${JOINT} --set "Loading/gauge length=0.04" --set "Lattice/layers through thickness=2" --output out)
+fdem_cli_test(run_joint_fem unit 2 "Scene/specimen = lap joint runs in Scene/model = dem only"
+              run ${JOINT} --set "Scene/model=fem" --output out)
+
 set(HOLE ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole.prm)
 fdem_cli_test(run_help unit 0 "fdem run SCENE.prm" run --help)
 fdem_cli_test(run_unstable_step unit 2 "Solver/time step = 1e-06 s is above the stable step [0-9.e-]+ s.*refused"

@@ -12,7 +12,7 @@ using namespace fdem::dem;
 namespace {
 
 TEST(LapJointLattice, TwoPlatesInPlaceWithOneHoleThroughBoth) {
-  const LapJointGeometry g; // 40 mm wide, E = 25 mm, F = 87.5 mm
+  const LapJointGeometry g; // 40 mm wide, 50 mm overlap, F = 86 mm
   LatticeSpec spec;
   spec.layers = 2; // R = 1.6 mm: coarse, fast
   const LapJointLattice j = build_lap_joint_lattice(g, spec, 1800.0);

@@ -89,3 +89,68 @@ TEST(BoltContact, MovingShankDrivesTheBallLikeABallWould) {
 }
 
 } // namespace
+
+// --- the washers: flat rings at the shank's ends, pushing only ------------------------------------
+
+namespace {
+
+TEST(WasherContact, BallPressedIntoTheTopWasherGetsKnTimesOverlapAlongTheAxis) {
+  const LinearContactModel law({kn, ks, mu});
+  RigidBolt bolt = bolt_at_origin();
+  bolt.washer_radius = 10e-3;
+  // The top face lies at centre.z + half_length = 6.4 mm; a ball 7 mm off the axis whose centre
+  // stands R - 3 micrometres below it.
+  const double overlap = 3e-6;
+  const Vec3 x{7e-3, 0.0, 6.4e-3 - R + overlap};
+  Vec3 fs;
+  const BoltContactUpdate u = washer_contact(law, bolt, +1, x, R, {}, {}, dt, kn, ks, fs);
+  ASSERT_TRUE(u.ball.touching);
+  EXPECT_NEAR(u.ball.force_i.z, -kn * overlap, 1e-9 * kn * overlap); // pushed back into the plate
+  EXPECT_NEAR(std::hypot(u.ball.force_i.x, u.ball.force_i.y), 0.0, 1e-12);
+  EXPECT_NEAR((u.force_on_bolt + u.ball.force_i).norm(), 0.0, 1e-15);
+  // The push at 7 mm off the axis turns the bolt about y: moment (x_c - centre) x F.
+  const Vec3 xc{x.x, 0.0, 6.4e-3 - 0.5 * overlap};
+  const Vec3 expected = (xc - bolt.centre).cross(u.force_on_bolt);
+  EXPECT_NEAR((u.torque_on_bolt - expected).norm(), 0.0, 1e-9 * expected.norm());
+  // The bottom washer does not reach it.
+  Vec3 fs_bottom;
+  EXPECT_FALSE(washer_contact(law, bolt, -1, x, R, {}, {}, dt, kn, ks, fs_bottom).ball.touching);
+}
+
+TEST(WasherContact, PullsNothingAndHoldsNothingBeyondItsRim) {
+  const LinearContactModel law({kn, ks, mu});
+  RigidBolt bolt = bolt_at_origin();
+  bolt.washer_radius = 10e-3;
+  Vec3 fs;
+  // Clear of the face by 1 micrometre: no force (no pre-stress, no adhesion).
+  EXPECT_FALSE(washer_contact(law, bolt, +1, {7e-3, 0.0, 6.4e-3 - R - 1e-6}, R, {}, {}, dt, kn,
+                              ks, fs)
+                   .ball.touching);
+  // Outside the ring, even when pushed past the face.
+  EXPECT_FALSE(
+      washer_contact(law, bolt, +1, {10.5e-3, 0.0, 6.4e-3}, R, {}, {}, dt, kn, ks, fs).ball.touching);
+  // The bottom washer holds from below.
+  const BoltContactUpdate b =
+      washer_contact(law, bolt, -1, {0.0, 8e-3, R - 2e-6}, R, {}, {}, dt, kn, ks, fs);
+  ASSERT_TRUE(b.ball.touching);
+  EXPECT_NEAR(b.ball.force_i.z, kn * 2e-6, 1e-9 * kn * 2e-6);
+}
+
+TEST(WasherContact, TiltedBoltTiltsItsFaces) {
+  // The bolt turned by 5 degrees about y: the top face's normal is the axis, and a ball standing
+  // on the tilted face (distance R - overlap along the axis) gets kn overlap along -axis.
+  const LinearContactModel law({kn, ks, mu});
+  RigidBolt bolt = bolt_at_origin();
+  bolt.washer_radius = 10e-3;
+  const double a = 5.0 * M_PI / 180.0;
+  bolt.axis = {std::sin(a), 0.0, std::cos(a)};
+  const Vec3 radial{std::cos(a), 0.0, -std::sin(a)}; // in the face, perpendicular to the axis
+  const double overlap = 4e-6;
+  const Vec3 x = bolt.centre + bolt.axis * (bolt.half_length - R + overlap) + radial * 6e-3;
+  Vec3 fs;
+  const BoltContactUpdate u = washer_contact(law, bolt, +1, x, R, {}, {}, dt, kn, ks, fs);
+  ASSERT_TRUE(u.ball.touching);
+  EXPECT_NEAR((u.ball.force_i + bolt.axis * (kn * overlap)).norm(), 0.0, 1e-9 * kn * overlap);
+}
+
+} // namespace

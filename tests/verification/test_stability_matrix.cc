@@ -206,7 +206,7 @@ TEST(StabilityMatrix, LoadingAHundredTimesFasterStaysFinite) {
   ss.contact = LinearContactCoefficients{kn_c, 0.5 * kn_c, 0.5};
   ss.verlet_skin = 0.2 * R;
   BondedParticleSimulation sim(lattice.particles, lattice.bonds, types, ss);
-  PlateTestSettings ts;
+  TensionTestSettings ts;
   ts.grip_length = 0.0;
   ts.grip_velocity = 50.0;
   ts.gauge_length = 0.01;
@@ -215,7 +215,7 @@ TEST(StabilityMatrix, LoadingAHundredTimesFasterStaysFinite) {
   ts.max_grip_displacement = 1.0;
   ts.equilibrium_ratio = 0.0; // no quasi-static control: the full rate throughout
   PlateTensionTest test(sim, lattice, g, ts);
-  PlateTestResult r;
+  TensionTestResult r;
   ASSERT_NO_THROW(r = test.run());
   EXPECT_GT(r.broken.size(), 0u);
   EXPECT_EQ(r.steps, 10000u);

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# The lap-joint studies of issue 5, each a sweep (apps/scripts/sweep.py) whose table (CSV,
+# Markdown) and plot (PNG) are copied to apps/validation/joints/<study>.*:
+#
+#   capacity_e25, capacity_e40   the shipped scenes at full resolution (5 layers): capacity against
+#                    the tests and the paper's DEM, the failure mode; the run's pictures are
+#                    copied as <scene>_*.png
+#   literal_e25      the paper's E read as the overlap (25 mm, end distance 12.5 mm), to show why
+#                    the scenes read it as the end distance
+#   rate_e25         quasi-static check: grip velocity 0.5 (the scene's) and 0.25 m/s
+#   layers_e25       3, 5 and 7 ball layers: peak, error against the test, wall time
+#   fig19_e25        capacity of the 25 mm joint against the interlaminar normal strength
+#                    (the paper's Fig. 19), 3 layers
+#   fig20_e40        capacity of the 40 mm joint against the interlaminar shear strength
+#                    (cohesion; Fig. 20), 3 layers
+#
+# Usage: apps/scripts/joint_studies.sh [STUDY...]   (default: all, about an hour and a half on two
+# cores). Needs the build (./setup.sh) and /usr/bin/python3 with matplotlib; FDEM=path runs another
+# fdem binary. The per-run results stay under results/joint_studies/.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/../.." && pwd)"
+cd "$root"
+fdem="${FDEM:-$root/build/apps/fdem}"
+[[ -x "$fdem" ]] || { echo "joint_studies.sh: $fdem not built; run ./setup.sh" >&2; exit 2; }
+out="$root/results/joint_studies"
+keep="$root/apps/validation/joints"
+mkdir -p "$out" "$keep"
+
+sweep() { # study scene entry values [sweep.py options...]
+  local study="$1" scene="$2" entry="$3" values="$4"
+  shift 4
+  /usr/bin/python3 apps/scripts/sweep.py "apps/scenes/$scene.prm" --entry "$entry" \
+    --values "$values" --output "$out/$study" --fdem "$fdem" --set "Output/snapshots=0" "$@"
+  for ext in csv md png; do
+    cp "$out/$study/sweep.$ext" "$keep/$study.$ext"
+  done
+}
+
+run_study() {
+  case "$1" in
+    capacity_e25 | capacity_e40)
+      local scene="joint_${1#capacity_}"
+      sweep "$1" "$scene" "Lattice/layers through thickness" 5
+      for png in load_displacement damage_map damage_top damage_side damage_sections; do
+        cp "$out/$1/00_5/$png.png" "$keep/${scene}_$png.png"
+      done
+      cp "$out/$1/00_5/summary.json" "$keep/${scene}_summary.json" ;;
+    literal_e25)
+      sweep literal_e25 joint_e25 "Joint/lap length" 0.025 \
+        --set "Geometry/length=0.111" --set "Loading/gauge length=0.045"
+      cp "$out/literal_e25/00_0.025/damage_map.png" "$keep/literal_e25_damage_map.png" ;;
+    rate_e25)
+      sweep rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25 \
+        --x-label "grip velocity (m/s)" ;;
+    layers_e25)
+      sweep layers_e25 joint_e25 "Lattice/layers through thickness" 3,5,7 \
+        --x-label "ball layers through the thickness" ;;
+    fig19_e25)
+      sweep fig19_e25 joint_e25 "Bond strength/interlaminar/normal strength" \
+        10e6,20e6,30e6,40e6,60e6,80e6,100e6 --set "Lattice/layers through thickness=3" \
+        --x-scale 1e-6 --x-label "interlaminar normal strength sigma_nzz (MPa), 3 layers" ;;
+    fig20_e40)
+      sweep fig20_e40 joint_e40 "Bond strength/interlaminar/cohesion" \
+        10e6,20e6,40e6,60e6,80e6,100e6,150e6 --set "Lattice/layers through thickness=3" \
+        --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa), 3 layers" ;;
+    *)
+      echo "joint_studies.sh: unknown study '$1' (capacity_e25, capacity_e40, literal_e25," \
+        "rate_e25, layers_e25, fig19_e25, fig20_e40)" >&2
+      exit 2 ;;
+  esac
+}
+
+studies=("$@")
+[[ ${#studies[@]} -gt 0 ]] ||
+  studies=(capacity_e25 capacity_e40 literal_e25 rate_e25 fig19_e25 fig20_e40 layers_e25)
+for s in "${studies[@]}"; do
+  run_study "$s"
+done

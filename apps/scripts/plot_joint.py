@@ -1,0 +1,735 @@
+#!/usr/bin/env python3
+"""Plots of one fdem lap-joint run (Scene/specimen = lap joint), written as PNG files into the run's
+results directory. plot_run.py calls these functions after its own plots for a lap joint; the
+script can also be run by itself.
+
+Usage:
+    /usr/bin/python3 apps/scripts/plot_joint.py RESULTS_DIR [--magnify F] [--magnify-x FX]
+
+Reads RESULTS_DIR/summary.json, broken_bonds.csv and particles_final.csv and writes
+    RESULTS_DIR/damage_top.png       the top-surface view: one x-y panel per plate (upper above,
+                                     lower below) with both plates' outlines, the lap, the hole and
+                                     the washer; that plate's broken bonds coloured by mode,
+                                     interlaminar ones as triangles
+    RESULTS_DIR/damage_side.png      side view (x-z) of the deformed joint at the end of the run,
+                                     ball centres at (x0 + FX ux, z0 + F uz) coloured by plate: the
+                                     whole joint seen along y, and the lap +- 15 mm in the plane of
+                                     the bolt axis; the undeformed plates and bolt axis for
+                                     reference, broken bonds as x marks moved as their nearest ball
+    RESULTS_DIR/damage_sections.png  the section cuts of summary.json's joint.sections (the paper's
+                                     Fig. 22(e)-(f)): longitudinal cuts (x-z at y) in one row,
+                                     transverse cuts (y-z at x) in the next, balls and broken bonds
+                                     within one ball radius of the cut at their reference positions,
+                                     interlaminar (delamination) bonds in red
+and prints the paths it wrote. F, the magnification of the z displacements in the side view, is
+--magnify or by default a round number (1, 2 or 5 times a power of ten) at or below T / max|u_z|,
+so that the largest z displacement is drawn about one plate thickness T; FX, that of the x
+displacements, is --magnify-x, by default 1 (true size: magnifying the plates' slip, some mm, by F
+would pull the lap apart in the picture). The title states both. Exit status 0 on success, 2 when
+an input file, a column, a key or a value is missing or cannot be read (the message names which),
+1 when matplotlib or numpy is missing.
+
+Inputs (SI units, as the run writes them):
+  summary.json           scene, specimen ("lap joint"), peak_load_N, lattice.radius_m (ball
+                         radius R), geometry {width_m, thickness_m (T, one plate), hole_diameter_m,
+                         lap_length_m, lower_plate_x_m [x0, x1] (z 0..T), upper_plate_x_m [x0, x1]
+                         (z T..2T), hole_center_m [x, y] (the bolt axis), washer_diameter_m},
+                         joint.sections {longitudinal: [{y_m, broken, interlaminar}],
+                         transverse: [{x_m, broken, interlaminar}]}; optional
+                         joint.bolt.tilt_final_deg and joint.broken_bonds_by_plate
+  broken_bonds.csv       step,x_m,y_m,z_m,class,mode,interlaminar,load_N,plate (bond midpoint in the
+                         undeformed configuration; plate 0 lower, 1 upper; may hold only the header)
+  particles_final.csv    x0_m,y0_m,z0_m,ux_m,uy_m,uz_m,plate (every ball's reference position and
+                         final displacement)
+
+The section counts in the panel titles are counted here from broken_bonds.csv (midpoints with
+-R <= y - y_m < R or -R <= x - x_m < R, see SECTION_TOL); where they differ from summary.json's, the title
+gives both and a warning goes to stderr.
+
+matplotlib is run with the Agg backend (no display needed). Debian's /usr/bin/python3 has it and
+numpy (packages python3-matplotlib, python3-numpy); a pyenv or venv python3 may not.
+"""
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree from importing plot_run
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+try:
+    import numpy as np
+except ImportError as _e:  # main() reports it (exit status 1); plot_run.py checks `np`
+    np = None
+    NUMPY_ERROR = _e
+
+from plot_run import (  # noqa: E402  (after the sys.path line)
+    BOND_CLASSES, BROKEN_COLUMNS, EXIT_BAD_INPUT, EXIT_NO_MATPLOTLIB, KN, MM, MODE_COLOURS,
+    InputError, number, parse_float, read_csv, save, vector)
+
+JOINT_BROKEN_COLUMNS = BROKEN_COLUMNS + ["plate"]
+PARTICLE_COLUMNS = ["x0_m", "y0_m", "z0_m", "ux_m", "uy_m", "uz_m", "plate"]
+PLATE_NAMES = ("lower", "upper")
+PLATE_COLOURS = ("#4c72b0", "#dd8452")  # muted blue, muted orange: not the modes' red and blue
+INTERLAMINAR_COLOUR = "#d62728"
+LAP_MARGIN_M = 0.015  # the section and side-view close-ups show the lap +- this
+# The slab of a cut as the run counts it: bond midpoints with -R <= d < R (half open, so that the
+# diagonal bonds between two rows of balls, whose midpoints lie at exactly d = -+R, count in one
+# slab only), both ends moved by 1e-6 R to absorb the CSV files' 10 significant digits.
+SECTION_TOL = 1e-6
+OUTPUTS = ("damage_top.png", "damage_side.png", "damage_sections.png")
+
+
+# --- reading -------------------------------------------------------------------------------------
+
+def read_joint_summary(path):
+    """The keys of summary.json that the joint plots need; InputError naming a key otherwise."""
+    try:
+        with open(path) as f:
+            s = json.load(f)
+    except json.JSONDecodeError as e:
+        raise InputError(f"{path}: not valid JSON ({e})") from None
+    if not isinstance(s, dict):
+        raise InputError(f"{path}: expected a JSON object")
+    if not isinstance(s.get("scene"), str):
+        raise InputError(f"{path}: key 'scene' missing or not a string")
+    if s.get("specimen") != "lap joint":
+        raise InputError(f"{path}: 'specimen' = {json.dumps(s.get('specimen'))}, expected "
+                         "\"lap joint\" (these plots are for lap joints)")
+    out = {"scene": s["scene"], "peak_load_N": number(s, "peak_load_N", path)}
+
+    lattice = s.get("lattice")
+    if not isinstance(lattice, dict):
+        raise InputError(f"{path}: key 'lattice' missing or not an object")
+    out["radius_m"] = number(lattice, "radius_m", path, "lattice.")
+    if out["radius_m"] <= 0:
+        raise InputError(f"{path}: 'lattice.radius_m' = {out['radius_m']}, expected > 0")
+
+    geometry = s.get("geometry")
+    if not isinstance(geometry, dict):
+        raise InputError(f"{path}: key 'geometry' missing or not an object")
+    g = {k: number(geometry, k, path, "geometry.")
+         for k in ("width_m", "thickness_m", "hole_diameter_m", "lap_length_m",
+                   "washer_diameter_m")}
+    for k in ("width_m", "thickness_m"):
+        if g[k] <= 0:
+            raise InputError(f"{path}: 'geometry.{k}' = {g[k]}, expected > 0")
+    for k, n in (("lower_plate_x_m", 2), ("upper_plate_x_m", 2), ("hole_center_m", 2)):
+        if k not in geometry:
+            raise InputError(f"{path}: key 'geometry.{k}' missing")
+        g[k] = vector(geometry[k], n, path, f"geometry.{k}")
+    for k in ("lower_plate_x_m", "upper_plate_x_m"):
+        if not g[k][0] < g[k][1]:
+            raise InputError(f"{path}: 'geometry.{k}' = {g[k]}, expected [x0, x1] with x0 < x1")
+    out["geometry"] = g
+
+    joint = s.get("joint")
+    if not isinstance(joint, dict):
+        raise InputError(f"{path}: key 'joint' missing or not an object")
+    sections = joint.get("sections")
+    if not isinstance(sections, dict):
+        raise InputError(f"{path}: key 'joint.sections' missing or not an object")
+    for kind, at in (("longitudinal", "y_m"), ("transverse", "x_m")):
+        cuts = sections.get(kind)
+        if not isinstance(cuts, list):
+            raise InputError(f"{path}: key 'joint.sections.{kind}' missing or not a list")
+        parsed = []
+        for i, cut in enumerate(cuts):
+            where = f"joint.sections.{kind}[{i}]."
+            if not isinstance(cut, dict):
+                raise InputError(f"{path}: 'joint.sections.{kind}[{i}]' is not an object")
+            parsed.append({"at_m": number(cut, at, path, where),
+                           "broken": number(cut, "broken", path, where),
+                           "interlaminar": number(cut, "interlaminar", path, where)})
+        out[kind] = parsed
+
+    bolt = joint.get("bolt")
+    out["tilt_final_deg"] = None
+    if isinstance(bolt, dict) and "tilt_final_deg" in bolt:
+        out["tilt_final_deg"] = number(bolt, "tilt_final_deg", path, "joint.bolt.", True)
+    by_plate = joint.get("broken_bonds_by_plate")
+    out["by_plate"] = None
+    if isinstance(by_plate, dict) and all(isinstance(by_plate.get(p), dict) for p in PLATE_NAMES):
+        out["by_plate"] = {p: {k: number(by_plate[p], k, path, f"joint.broken_bonds_by_plate.{p}.")
+                               for k in ("total", "interlaminar")} for p in PLATE_NAMES}
+    return out
+
+
+def read_joint_bonds(path):
+    """broken_bonds.csv as numpy arrays: xyz (n, 3), mode, cls (str), interlaminar (bool), plate."""
+    xyz, mode, cls, inter, plate = [], [], [], [], []
+    for line, row in read_csv(path, JOINT_BROKEN_COLUMNS):
+        where = f"{path}, line {line}"
+        xyz.append([parse_float(row[c], f"{where}, column {c}") for c in ("x_m", "y_m", "z_m")])
+        if row["mode"] not in MODE_COLOURS:
+            raise InputError(f"{where}, column mode: '{row['mode']}', expected tension or shear")
+        if row["class"] not in BOND_CLASSES:
+            raise InputError(f"{where}, column class: '{row['class']}', expected one of "
+                             f"{'|'.join(BOND_CLASSES)}")
+        if row["interlaminar"] not in ("0", "1"):
+            raise InputError(f"{where}, column interlaminar: '{row['interlaminar']}', "
+                             "expected 0 or 1")
+        if row["plate"] not in ("0", "1"):
+            raise InputError(f"{where}, column plate: '{row['plate']}', expected 0 or 1")
+        mode.append(row["mode"])
+        cls.append(row["class"])
+        inter.append(row["interlaminar"] == "1")
+        plate.append(int(row["plate"]))
+    return {"xyz": np.array(xyz, dtype=float).reshape(-1, 3), "mode": np.array(mode, dtype=str),
+            "class": np.array(cls, dtype=str), "interlaminar": np.array(inter, dtype=bool),
+            "plate": np.array(plate, dtype=int)}
+
+
+def read_particles(path):
+    """particles_final.csv as numpy arrays: x0 (n, 3), u (n, 3), plate (n)."""
+    with open(path) as f:
+        first = f.readline()
+    header = [h.strip() for h in first.strip().split(",")] if first.strip() else []
+    if not header:
+        raise InputError(f"{path}: empty file, expected the header line "
+                         f"{','.join(PARTICLE_COLUMNS)}")
+    missing = [c for c in PARTICLE_COLUMNS if c not in header]
+    if missing:
+        raise InputError(f"{path}: column{'s' if len(missing) > 1 else ''} {', '.join(missing)} "
+                         f"missing; the header is {','.join(header)}")
+    with open(path) as f:
+        f.readline()
+        if not any(line.strip() for line in f):
+            raise InputError(f"{path}: no data rows, only the header")
+    try:
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2,
+                          usecols=[header.index(c) for c in PARTICLE_COLUMNS])
+    except (ValueError, IndexError) as e:
+        raise InputError(first_bad_line(path, header) or f"{path}: {e}") from None
+    bad = ~np.isfinite(data).all(axis=1)
+    if bad.any():
+        raise InputError(f"{path}, line {int(np.argmax(bad)) + 2}: a value is not finite")
+    plate = data[:, 6]
+    bad = (plate != 0) & (plate != 1)
+    if bad.any():
+        raise InputError(f"{path}, line {int(np.argmax(bad)) + 2}, column plate: "
+                         f"'{plate[bad][0]:g}', expected 0 or 1")
+    return {"x0": data[:, 0:3], "u": data[:, 3:6], "plate": plate.astype(int)}
+
+
+def first_bad_line(path, header):
+    """Where numpy.loadtxt failed, found again line by line: 'PATH, line N: ...' or None."""
+    with open(path) as f:
+        f.readline()
+        for line, text in enumerate(f, start=2):
+            if not text.strip():
+                continue
+            fields = [v.strip() for v in text.rstrip("\r\n").split(",")]
+            if len(fields) != len(header):
+                return f"{path}, line {line}: {len(fields)} fields, expected {len(header)}"
+            for name, value in zip(header, fields):
+                if name in PARTICLE_COLUMNS:
+                    try:
+                        float(value)
+                    except ValueError:
+                        return f"{path}, line {line}, column {name}: '{value}' is not a number"
+    return None
+
+
+def read_inputs(results_dir):
+    """Everything the joint plots need from RESULTS_DIR; InputError (or OSError) otherwise."""
+    d = Path(results_dir)
+    if not d.is_dir():
+        raise InputError(f"{d}: no such directory")
+    names = ("summary.json", "broken_bonds.csv", "particles_final.csv")
+    missing = [n for n in names if not (d / n).is_file()]
+    if "summary.json" in missing:
+        raise InputError(f"{d}: missing {', '.join(missing)}")
+    summary = read_joint_summary(d / "summary.json")  # first: is it a lap joint?
+    if missing:
+        raise InputError(f"{d}: missing {', '.join(missing)}")
+    return {"summary": summary,
+            "bonds": read_joint_bonds(d / "broken_bonds.csv"),
+            "particles": read_particles(d / "particles_final.csv")}
+
+
+# --- geometry helpers ----------------------------------------------------------------------------
+
+def nice_floor(value):
+    """The largest of 1, 2, 5 times a power of ten that is <= value (value > 0)."""
+    p = 10.0 ** math.floor(math.log10(value))
+    for m in (5.0, 2.0, 1.0):
+        if m * p <= value * (1 + 1e-12):
+            return m * p
+    return p
+
+
+def default_magnification(summary, particles):
+    """A round factor that draws the largest |u_z| about one plate thickness."""
+    uz = float(np.max(np.abs(particles["u"][:, 2])))
+    if not math.isfinite(uz) or uz <= 0:
+        return 1.0
+    return nice_floor(summary["geometry"]["thickness_m"] / uz)
+
+
+def nearest_ball(points, point_plate, particles):
+    """For each point the index of the nearest ball (reference positions) of the same plate."""
+    result = np.zeros(len(points), dtype=int)
+    for p in (0, 1):
+        sel = np.flatnonzero(point_plate == p)
+        if sel.size == 0:
+            continue
+        balls = np.flatnonzero(particles["plate"] == p)
+        if balls.size == 0:
+            balls = np.arange(len(particles["plate"]))
+        ref = particles["x0"][balls]
+        try:
+            from scipy.spatial import cKDTree
+            result[sel] = balls[cKDTree(ref).query(points[sel])[1]]
+            continue
+        except ImportError:
+            pass
+        r2 = np.einsum("ij,ij->i", ref, ref)
+        chunk = max(1, 4_000_000 // len(ref))
+        for i in range(0, sel.size, chunk):
+            q = points[sel[i:i + chunk]]
+            d2 = r2[None, :] - 2.0 * q @ ref.T  # + |q|^2, the same along each row
+            result[sel[i:i + chunk]] = balls[np.argmin(d2, axis=1)]
+    return result
+
+
+def joint_extent(g):
+    """x0, x1 of the whole joint and the lap (mm)."""
+    lx, ux = [v * MM for v in g["lower_plate_x_m"]], [v * MM for v in g["upper_plate_x_m"]]
+    return (min(lx[0], ux[0]), max(lx[1], ux[1]), max(lx[0], ux[0]), min(lx[1], ux[1]))
+
+
+def plate_boxes(g):
+    """(x0, x1, z0, z1) in mm of the lower and the upper plate."""
+    t = g["thickness_m"] * MM
+    lx, ux = [v * MM for v in g["lower_plate_x_m"]], [v * MM for v in g["upper_plate_x_m"]]
+    return ((lx[0], lx[1], 0.0, t), (ux[0], ux[1], t, 2 * t))
+
+
+def mode_handles(bonds, selection=None):
+    from matplotlib.lines import Line2D
+    sel = np.ones(len(bonds["mode"]), dtype=bool) if selection is None else selection
+    handles = []
+    for mode, colour in MODE_COLOURS.items():
+        m = sel & (bonds["mode"] == mode)
+        label = f"{mode}: {int(m.sum())}"
+        n_inter = int((m & bonds["interlaminar"]).sum())
+        if n_inter:
+            label += f" ({n_inter} interlaminar)"
+        handles.append(Line2D([], [], ls="none", marker="o", color=colour, label=label))
+    handles.append(Line2D([], [], ls="none", marker="^", color="0.4",
+                          label=f"interlaminar: {int((sel & bonds['interlaminar']).sum())}"))
+    return handles
+
+
+# --- damage_top.png ------------------------------------------------------------------------------
+
+def plot_damage_top(plt, data, path):
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Circle, Rectangle
+
+    s, bonds = data["summary"], data["bonds"]
+    g = s["geometry"]
+    width = g["width_m"] * MM
+    hx, hy = (c * MM for c in g["hole_center_m"])
+    x_lo, x_hi, lap0, lap1 = joint_extent(g)
+    boxes = plate_boxes(g)
+    margin = 0.03 * (x_hi - x_lo)
+
+    fig_w = 12.0
+    panel_h = max(1.6, min(4.5, 0.93 * fig_w * (width + 2 * margin) / (x_hi - x_lo + 2 * margin)))
+    fig, axes = plt.subplots(2, 1, figsize=(fig_w, 2 * panel_h + 1.9), sharex=True,
+                             constrained_layout=True)
+    counts = {}
+    for ax, p in zip(axes, (1, 0)):  # the upper plate on top, as seen from above
+        ax.add_patch(Rectangle((lap0, 0.0), lap1 - lap0, width, fc="0.92", ec="none", zorder=0))
+        for q in (0, 1):
+            x0, x1 = boxes[q][0], boxes[q][1]
+            style = (dict(ec="0.2", lw=1.3, ls="-", zorder=4) if q == p
+                     else dict(ec="0.55", lw=1.0, ls="--", zorder=1))
+            ax.add_patch(Rectangle((x0, 0.0), x1 - x0, width, fill=False, **style))
+        if g["hole_diameter_m"] > 0:
+            ax.add_patch(Circle((hx, hy), g["hole_diameter_m"] * MM / 2, fill=False, ec="0.2",
+                                lw=1.2, zorder=4))
+        if g["washer_diameter_m"] > 0:
+            ax.add_patch(Circle((hx, hy), g["washer_diameter_m"] * MM / 2, fill=False, ec="0.35",
+                                lw=1.0, ls="--", zorder=4))
+
+        mine = bonds["plate"] == p
+        n_mode = {m: int((mine & (bonds["mode"] == m)).sum()) for m in MODE_COLOURS}
+        for mode in sorted(MODE_COLOURS, key=lambda m: -n_mode[m]):
+            for inter, marker in ((False, "o"), (True, "^")):
+                sel = mine & (bonds["mode"] == mode) & (bonds["interlaminar"] == inter)
+                if sel.any():
+                    ax.scatter(bonds["xyz"][sel, 0] * MM, bonds["xyz"][sel, 1] * MM,
+                               s=18 if inter else 10, c=MODE_COLOURS[mode], marker=marker,
+                               alpha=0.8, linewidths=0, zorder=3)
+        n, n_inter = int(mine.sum()), int((mine & bonds["interlaminar"]).sum())
+        counts[p] = (n, n_inter)
+        z0, z1 = boxes[p][2], boxes[p][3]
+        ax.set_title(f"{PLATE_NAMES[p]} plate (z {z0:g}..{z1:g} mm): {n} broken "
+                     f"({n_mode['tension']} tension, {n_mode['shear']} shear), "
+                     f"{n_inter} interlaminar", fontsize=10, loc="left")
+        if n == 0:  # in this plate's own part, away from the lap
+            own = boxes[p][0] if lap0 - boxes[p][0] > boxes[p][1] - lap1 else lap1
+            ax.text(0.5 * (own + (lap0 if own == boxes[p][0] else boxes[p][1])), 0.5 * width,
+                    "no broken bonds", ha="center", va="center", fontsize=11, color="0.4",
+                    zorder=5)
+        ax.set_xlim(x_lo - margin, x_hi + margin)
+        ax.set_ylim(-margin, width + margin)
+        ax.set_aspect("equal", adjustable="box")
+        ax.set_ylabel("y (mm)")
+        ax.grid(True, alpha=0.25)
+    axes[1].set_xlabel("x (mm)")
+
+    handles = mode_handles(bonds)
+    handles += [Line2D([], [], color="0.2", lw=1.3, label="this plate"),
+                Line2D([], [], color="0.55", lw=1.0, ls="--", label="the other plate"),
+                Rectangle((0, 0), 1, 1, fc="0.92", ec="none", label="lap"),
+                Line2D([], [], color="0.35", lw=1.0, ls="--", label="washer")]
+    axes[1].legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.32),
+                   ncol=4, frameon=False, fontsize=9)
+    n = len(bonds["mode"])
+    fig.suptitle(f"{s['scene']}: {n} broken bonds seen from the top (undeformed positions), "
+                 f"peak {s['peak_load_N'] * KN:.2f} kN")
+    save(fig, path)
+    plt.close(fig)
+
+    by_plate = s["by_plate"]
+    if by_plate is not None:
+        for p in (0, 1):
+            want = (by_plate[PLATE_NAMES[p]]["total"], by_plate[PLATE_NAMES[p]]["interlaminar"])
+            if tuple(float(c) for c in counts[p]) != want:
+                print(f"warning: broken_bonds.csv has {counts[p][0]} broken bonds "
+                      f"({counts[p][1]} interlaminar) in the {PLATE_NAMES[p]} plate, summary.json "
+                      f"joint.broken_bonds_by_plate.{PLATE_NAMES[p]} says {want[0]:g} "
+                      f"({want[1]:g})", file=sys.stderr)
+    outside_plate_warning(s, bonds)
+
+
+def outside_plate_warning(s, bonds):
+    """Warns of broken bonds outside their own plate (the plate column or a key would be off)."""
+    g = s["geometry"]
+    boxes = plate_boxes(g)
+    width = g["width_m"] * MM
+    tol = 1e-6 * (boxes[1][1] - boxes[0][0])
+    xyz = bonds["xyz"] * MM
+    outside = 0
+    for p in (0, 1):
+        x0, x1, z0, z1 = boxes[p]
+        sel = bonds["plate"] == p
+        inside = ((xyz[:, 0] >= x0 - tol) & (xyz[:, 0] <= x1 + tol) & (xyz[:, 1] >= -tol)
+                  & (xyz[:, 1] <= width + tol) & (xyz[:, 2] >= z0 - tol) & (xyz[:, 2] <= z1 + tol))
+        outside += int((sel & ~inside).sum())
+    if outside:
+        print(f"warning: {outside} of {len(xyz)} broken bonds lie outside the plate that "
+              "broken_bonds.csv's plate column gives them", file=sys.stderr)
+
+
+# --- damage_side.png -----------------------------------------------------------------------------
+
+def draw_balls(ax, xs, zs, radius, colour, **kw):
+    """Balls as circles of their true radius (data units: the axes must have equal aspect)."""
+    from matplotlib.collections import EllipseCollection
+    d = np.full(len(xs), 2.0 * radius)
+    ax.add_collection(EllipseCollection(d, d, np.zeros(len(xs)), units="xy",
+                                        offsets=np.column_stack([xs, zs]),
+                                        transOffset=ax.transData, facecolors=colour, **kw))
+
+
+def plot_damage_side(plt, data, path, magnify=None, magnify_x=1.0):
+    """The side view; magnify scales z displacements (default: default_magnification), magnify_x
+    the x ones (default 1: true size, so the plates' slip and the hole's elongation stay to scale
+    and only the rotation is exaggerated). Returns (magnify, magnify_x)."""
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Rectangle
+
+    s, bonds, balls = data["summary"], data["bonds"], data["particles"]
+    g = s["geometry"]
+    fz = default_magnification(s, balls) if magnify is None else float(magnify)
+    fx = float(magnify_x)
+    t, radius = g["thickness_m"] * MM, s["radius_m"] * MM
+    hx, hy = (c * MM for c in g["hole_center_m"])
+    x_lo, x_hi, lap0, lap1 = joint_extent(g)
+    boxes = plate_boxes(g)
+
+    scale = np.array([fx, 0.0, fz])
+    pos = (balls["x0"] + scale * balls["u"]) * MM
+    if len(bonds["mode"]):
+        near = nearest_ball(bonds["xyz"], bonds["plate"], balls)
+        bond_pos = (bonds["xyz"] + scale * balls["u"][near]) * MM
+    else:
+        bond_pos = np.zeros((0, 3))
+    # The close-up: the balls in the plane of the bolt axis, and the bonds broken there.
+    tol = s["radius_m"] * (1 + SECTION_TOL)
+    in_plane = np.abs(balls["x0"][:, 1] - g["hole_center_m"][1]) <= tol
+    bonds_in_plane = np.abs(bonds["xyz"][:, 1] - g["hole_center_m"][1]) <= tol
+    everything = np.ones(len(pos), dtype=bool)
+
+    def z_limits(x_range, sel):
+        xs, zs = pos[sel, 0], pos[sel, 2]
+        keep = (xs >= x_range[0]) & (xs <= x_range[1])
+        z_lo = min(0.0, float(zs[keep].min()) - radius) if keep.any() else 0.0
+        z_hi = max(2 * t, float(zs[keep].max()) + radius) if keep.any() else 2 * t
+        pad = 0.08 * (z_hi - z_lo)
+        return z_lo - pad, z_hi + pad
+
+    full_x = (min(x_lo, float(pos[:, 0].min()) - radius) - 2.0,
+              max(x_hi, float(pos[:, 0].max()) + radius) + 2.0)
+    zoom_x = (lap0 - LAP_MARGIN_M * MM, lap1 + LAP_MARGIN_M * MM)
+    full_z, zoom_z = z_limits(full_x, everything), z_limits(zoom_x, in_plane)
+
+    # Axes placed in inches (constrained layout misplaces fixed-aspect axes): equal aspect in
+    # both panels, except that the whole joint is stretched in z if it would be under 1.1 in tall.
+    fig_w, left, right = 12.0, 0.75, 0.25
+    aw = fig_w - left - right
+    stretch = 1.0
+    h_full = aw * (full_z[1] - full_z[0]) / (full_x[1] - full_x[0])
+    if h_full < 1.1:
+        stretch, h_full = 1.1 / h_full, 1.1
+    h_zoom = min(6.0, aw * (zoom_z[1] - zoom_z[0]) / (zoom_x[1] - zoom_x[0]))
+    zoom_w = h_zoom * (zoom_x[1] - zoom_x[0]) / (zoom_z[1] - zoom_z[0])
+    top, title_h, below, legend_h = 0.5, 0.3, 0.55, 0.75
+    fig_h = top + 2 * title_h + h_full + below + h_zoom + below + legend_h
+    fig = plt.figure(figsize=(fig_w, fig_h))
+
+    def place(y_top, w, h):  # y_top: inches from the figure's top edge to the axes' top
+        x0 = left + (aw - w) / 2
+        return fig.add_axes([x0 / fig_w, 1 - (y_top + h) / fig_h, w / fig_w, h / fig_h])
+
+    ax_full = place(top + title_h, aw, h_full)
+    ax_zoom = place(top + 2 * title_h + h_full + below, zoom_w, h_zoom)
+
+    for ax, sel, bsel, xr, zr in ((ax_full, everything, np.ones(len(bond_pos), dtype=bool),
+                                   full_x, full_z),
+                                  (ax_zoom, in_plane, bonds_in_plane, zoom_x, zoom_z)):
+        for p in (0, 1):
+            x0, x1, z0, z1 = boxes[p]
+            ax.add_patch(Rectangle((x0, z0), x1 - x0, z1 - z0, fill=False, ec="0.3", lw=0.9,
+                                   ls="--", zorder=3))
+            m = sel & (balls["plate"] == p)
+            if ax is ax_full and stretch > 1.0:  # circles would be ellipses: draw points
+                ax.scatter(pos[m, 0], pos[m, 2], s=3, c=PLATE_COLOURS[p], linewidths=0,
+                           alpha=0.6, zorder=2, rasterized=True)
+            else:
+                draw_balls(ax, pos[m, 0], pos[m, 2], radius, PLATE_COLOURS[p],
+                           alpha=0.5 if ax is ax_full else 0.8, linewidths=0, zorder=2)
+        ax.plot([hx, hx], [0.0, 2 * t], color="black", lw=1.4, ls="-.", zorder=5)
+        if bsel.any():
+            ax.scatter(bond_pos[bsel, 0], bond_pos[bsel, 2], s=14 if ax is ax_zoom else 8,
+                       marker="x", c="black", linewidths=0.8 if ax is ax_zoom else 0.6,
+                       zorder=4)
+        ax.set_xlim(*xr)
+        ax.set_ylim(*zr)
+        ax.set_aspect(stretch if ax is ax_full else 1.0, adjustable="box")
+        ax.set_xlabel("x (mm)")
+        ax.set_ylabel("z (mm)")
+        ax.grid(True, alpha=0.25)
+    ax_full.set_title("the whole joint, all balls seen along y" +
+                      (f", z stretched {stretch:.2f}x" if stretch > 1.0 else ", equal scales"),
+                      fontsize=10, loc="left")
+    ax_zoom.set_title(f"the lap +- {LAP_MARGIN_M * MM:g} mm: the balls within R of the bolt axis "
+                      f"plane y = {hy:g} mm and the bonds broken there", fontsize=10, loc="left")
+
+    handles = [Line2D([], [], ls="none", marker="o", color=PLATE_COLOURS[p], ms=7,
+                      label=f"{PLATE_NAMES[p]} plate") for p in (0, 1)]
+    handles += [Line2D([], [], ls="none", marker="x", color="black",
+                       label=f"broken bond ({len(bond_pos)} in all), moved as its nearest ball"),
+                Line2D([], [], color="0.3", lw=0.9, ls="--", label="undeformed plates"),
+                Line2D([], [], color="black", lw=1.4, ls="-.", label="bolt axis (undeformed)")]
+    fig.legend(handles=handles, loc="lower center", bbox_to_anchor=(0.5, 0.1 / fig_h), ncol=3,
+               frameon=False, fontsize=9)
+    tilt = s["tilt_final_deg"]
+    x_text = "true size" if fx == 1.0 else f"x {fx:g}"
+    fig.suptitle(f"{s['scene']}: side view (x-z) of the deformed joint at the end of the run, "
+                 f"z displacements x {fz:g}, x displacements {x_text}"
+                 + (f"; bolt tilt {tilt:.2f} deg" if tilt is not None else ""),
+                 y=1 - 0.15 / fig_h, va="top")
+    save(fig, path)
+    plt.close(fig)
+    return fz, fx
+
+
+# --- damage_sections.png -------------------------------------------------------------------------
+
+def section_counts(bonds, axis, at, radius):
+    """Broken bonds whose midpoint lies in the slab [at - radius, at + radius) of the plane
+    coordinate[axis] = at."""
+    d = bonds["xyz"][:, axis] - at
+    sel = (d >= -radius * (1 + SECTION_TOL)) & (d < radius * (1 - SECTION_TOL))
+    return sel, int(sel.sum()), int((sel & bonds["interlaminar"]).sum())
+
+
+def plot_damage_sections(plt, data, path):
+    from matplotlib.lines import Line2D
+
+    s, bonds, balls = data["summary"], data["bonds"], data["particles"]
+    g = s["geometry"]
+    radius_m = s["radius_m"]
+    radius, t, width = radius_m * MM, g["thickness_m"] * MM, g["width_m"] * MM
+    hole_r = g["hole_diameter_m"] * MM / 2
+    hx, hy = (c * MM for c in g["hole_center_m"])
+    _, _, lap0, lap1 = joint_extent(g)
+    boxes = plate_boxes(g)
+    x_range = (lap0 - LAP_MARGIN_M * MM, lap1 + LAP_MARGIN_M * MM)
+    rows = [(kind, s[kind]) for kind in ("longitudinal", "transverse") if s[kind]]
+    ncols = max([len(cuts) for _, cuts in rows], default=1)
+    z_range = (-0.12 * 2 * t, 2 * t * 1.12)
+    panel_w = 4.6
+    heights = [panel_w * (z_range[1] - z_range[0]) /
+               ((x_range[1] - x_range[0]) if kind == "longitudinal" else width * 1.08)
+               for kind, _ in rows] or [1.0]
+    fig = plt.figure(figsize=(max(9.5, panel_w * ncols + 0.6),
+                              sum(heights) + 0.75 * len(rows) + 1.5),
+                     constrained_layout=True)
+    # A last row for the legend (matplotlib 3.6's constrained layout ignores figure legends).
+    grid = fig.add_gridspec(len(heights) + 1, ncols, height_ratios=heights + [0.35])
+    mismatches = []
+    for r, (kind, cuts) in enumerate(rows):
+        axis = 1 if kind == "longitudinal" else 0  # the coordinate fixed by the cut
+        for c, cut in enumerate(cuts):
+            ax = fig.add_subplot(grid[r, c])
+            at = cut["at_m"]
+            b_sel, n, n_inter = section_counts(bonds, axis, at, radius_m)
+            near = np.abs(balls["x0"][:, axis] - at) <= radius_m * (1 + SECTION_TOL)
+            h = 0 if axis == 1 else 1  # the horizontal coordinate of the panel: x or y
+            for p in (0, 1):
+                m = near & (balls["plate"] == p)
+                draw_balls(ax, balls["x0"][m, h] * MM, balls["x0"][m, 2] * MM, radius,
+                           ("0.86", "0.74")[p], edgecolors="0.5", linewidths=0.4, zorder=1)
+            at_mm = at * MM
+            if axis == 1:  # x-z: both plates where they are, the hole's chord, the bolt axis
+                for x0, x1, z0, z1 in boxes:
+                    ax.plot([x0, x1, x1, x0, x0], [z0, z0, z1, z1, z0], color="0.35", lw=0.8,
+                            zorder=2)
+                if abs(at_mm - hy) < hole_r:
+                    half = math.sqrt(hole_r ** 2 - (at_mm - hy) ** 2)
+                    for xe in (hx - half, hx + half):
+                        ax.plot([xe, xe], [0.0, 2 * t], color="0.35", lw=0.8, ls=":", zorder=2)
+                    ax.plot([hx, hx], [0.0, 2 * t], color="black", lw=1.0, ls="-.", zorder=2)
+                ax.set_xlim(*x_range)
+                ax.set_xlabel("x (mm)")
+                label = f"longitudinal y = {at_mm:.4g} mm"
+            else:  # y-z: the plates present at this x, the hole's chord
+                for x0, x1, z0, z1 in boxes:
+                    if x0 <= at_mm <= x1:
+                        ax.plot([0, width, width, 0, 0], [z0, z0, z1, z1, z0], color="0.35",
+                                lw=0.8, zorder=2)
+                if abs(at_mm - hx) < hole_r:
+                    half = math.sqrt(hole_r ** 2 - (at_mm - hx) ** 2)
+                    for ye in (hy - half, hy + half):
+                        ax.plot([ye, ye], [0.0, 2 * t], color="0.35", lw=0.8, ls=":", zorder=2)
+                ax.set_xlim(-0.04 * width, 1.04 * width)
+                ax.set_xlabel("y (mm)")
+                off = at_mm - hx
+                label = f"transverse x = {at_mm:.4g} mm " + (
+                    "(the bolt axis)" if abs(off) < 1e-6 * width
+                    else f"(bolt axis {'+' if off > 0 else '-'} {abs(off):.3g} mm)")
+            intra = b_sel & ~bonds["interlaminar"]
+            inter = b_sel & bonds["interlaminar"]
+            if intra.any():
+                ax.scatter(bonds["xyz"][intra, h] * MM, bonds["xyz"][intra, 2] * MM, s=16,
+                           marker="x", c="black", linewidths=0.9, zorder=3)
+            if inter.any():
+                ax.scatter(bonds["xyz"][inter, h] * MM, bonds["xyz"][inter, 2] * MM, s=46,
+                           marker="D", c=INTERLAMINAR_COLOUR, edgecolors="black",
+                           linewidths=0.6, zorder=4)
+            title = f"{label}\n{n} broken, {n_inter} interlaminar"
+            if (n, n_inter) != (cut["broken"], cut["interlaminar"]):
+                title += f" (summary.json: {cut['broken']:g}, {cut['interlaminar']:g})"
+                mismatches.append(f"{label}: {n} broken, {n_inter} interlaminar in "
+                                  f"broken_bonds.csv, summary.json says {cut['broken']:g}, "
+                                  f"{cut['interlaminar']:g}")
+            ax.set_title(title, fontsize=9.5, loc="left")
+            ax.set_ylim(*z_range)
+            ax.set_aspect("equal", adjustable="box")
+            ax.set_ylabel("z (mm)")
+            ax.axhline(t, color="0.35", lw=0.5, ls="--", zorder=0)
+    if not rows:
+        ax = fig.add_subplot(grid[0, 0])
+        ax.axis("off")
+        ax.text(0.5, 0.5, "no section cuts in summary.json joint.sections", ha="center",
+                va="center", fontsize=11, color="0.4")
+    handles = [Line2D([], [], ls="none", marker="o", mfc="0.86", mec="0.5", ms=8,
+                      label="lower plate ball"),
+               Line2D([], [], ls="none", marker="o", mfc="0.74", mec="0.5", ms=8,
+                      label="upper plate ball"),
+               Line2D([], [], ls="none", marker="x", color="black", ms=7,
+                      label="broken bond, intralaminar"),
+               Line2D([], [], ls="none", marker="D", mfc=INTERLAMINAR_COLOUR, mec="black", ms=7,
+                      label="broken bond, interlaminar (delamination)")]
+    legend_ax = fig.add_subplot(grid[-1, :])
+    legend_ax.axis("off")
+    legend_ax.legend(handles=handles, loc="center", ncol=4, frameon=False, fontsize=9)
+    fig.suptitle(f"{s['scene']}: section cuts, balls and broken bonds within R = {radius:.3g} mm "
+                 "of the cut (undeformed positions)")
+    save(fig, path)
+    plt.close(fig)
+    for m in mismatches:
+        print(f"warning: {m}", file=sys.stderr)
+
+
+# --- all of them ---------------------------------------------------------------------------------
+
+def plot_all(plt, data, results_dir, magnify=None, magnify_x=1.0):
+    """Writes the three joint PNGs into results_dir; returns their paths."""
+    d = Path(results_dir)
+    paths = [d / name for name in OUTPUTS]
+    plot_damage_top(plt, data, paths[0])
+    plot_damage_side(plt, data, paths[1], magnify, magnify_x)
+    plot_damage_sections(plt, data, paths[2])
+    return paths
+
+
+def positive_float(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"'{text}': expected a number > 0")
+    return value
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(
+        description="Write damage_top.png, damage_side.png and damage_sections.png for an fdem "
+                    "lap-joint results directory.")
+    parser.add_argument("results_dir", type=Path, help="directory holding summary.json, "
+                        "broken_bonds.csv and particles_final.csv; the PNGs go there too")
+    parser.add_argument("--magnify", type=positive_float, default=None, metavar="F",
+                        help="displacement magnification of the side view (default: a round "
+                             "number near plate thickness / max |u_z|)")
+    parser.add_argument("--magnify-x", type=positive_float, default=1.0, metavar="FX",
+                        help="magnification of the x displacements in the side view (default 1: "
+                             "true size)")
+    args = parser.parse_args(argv)
+    if np is None:
+        print(f"plot_joint.py: error: numpy cannot be imported by {sys.executable} "
+              f"({NUMPY_ERROR}); use Debian's /usr/bin/python3 with python3-numpy", file=sys.stderr)
+        return EXIT_NO_MATPLOTLIB
+
+    try:
+        data = read_inputs(args.results_dir)
+    except (InputError, OSError, UnicodeDecodeError) as e:
+        print(f"plot_joint.py: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as e:
+        print(f"plot_joint.py: error: matplotlib cannot be imported by {sys.executable} ({e}); "
+              "use Debian's /usr/bin/python3 with python3-matplotlib", file=sys.stderr)
+        return EXIT_NO_MATPLOTLIB
+
+    for p in plot_all(plt, data, args.results_dir, args.magnify, args.magnify_x):
+        print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,173 @@
+#include "dem/bolt_assembly.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fdem::dem {
+
+namespace {
+inline double sign(double v) {
+  return (v > 0.0) - (v < 0.0);
+}
+} // namespace
+
+double contact_gershgorin_row(double kn,
+                              double ks,
+                              double m_i,
+                              double I_i,
+                              double r_i,
+                              double m_j,
+                              double I_j,
+                              double r_j) {
+  // A spring k along the unit vector t between the contact points moves with
+  // a = [t, r_i x t, -t, -(r_j x t)] (translation and rotation of i, then of j), K = k a a^T.
+  // |a_c| <= 1 for a translation, <= r for a rotation, and the three components of a vector sum
+  // to at most sqrt(3) times its length.
+  const double s3 = std::sqrt(3.0);
+  const double k = kn + 2.0 * ks;
+  const double translation =
+      k * s3 *
+      (1.0 / m_i + r_i / std::sqrt(m_i * I_i) + 1.0 / std::sqrt(m_i * m_j) +
+       r_j / std::sqrt(m_i * I_j));
+  const double rotation = k * r_i * s3 *
+                          (1.0 / std::sqrt(I_i * m_i) + r_i / I_i + 1.0 / std::sqrt(I_i * m_j) +
+                           r_j / std::sqrt(I_i * I_j));
+  return std::max(translation, rotation);
+}
+
+BoltAssembly::BoltAssembly(const RigidBolt& bolt,
+                           const Inertia& inertia,
+                           const LinearContactCoefficients& contact,
+                           const Particles& p,
+                           std::vector<double> shank_reach)
+    : bolt_(bolt)
+    , axis0_(bolt.axis)
+    , inertia_(inertia)
+    , law_(contact)
+    , reach_(std::move(shank_reach)) {
+  if (reach_.empty())
+    reach_ = p.radius;
+  find_candidates(p);
+}
+
+void BoltAssembly::find_candidates(const Particles& p) {
+  double rmax = 0.0;
+  for (double r : p.radius)
+    rmax = std::max(rmax, r);
+  const double reach = std::max(bolt_.washer_radius, bolt_.radius) + 3.0 * rmax;
+  std::vector<std::uint32_t> balls;
+  std::vector<double> fs;
+  std::size_t old = 0;
+  for (std::size_t q = 0; q < p.size(); ++q) {
+    const Vec3 x = Vec3::load(&p.x[3 * q]);
+    if (bolt_.radial_distance(x) > reach || std::abs(bolt_.height_of(x)) > bolt_.half_length + reach)
+      continue;
+    while (old < balls_.size() && balls_[old] < q)
+      ++old;
+    balls.push_back(static_cast<std::uint32_t>(q));
+    for (int c = 0; c < 9; ++c)
+      fs.push_back(old < balls_.size() && balls_[old] == q ? fs_[9 * old + c] : 0.0);
+  }
+  balls_.swap(balls);
+  fs_.swap(fs);
+  since_rebuild_ = 0;
+}
+
+void BoltAssembly::add_contact_forces(Particles& p, double dt) {
+  if (++since_rebuild_ >= rebuild_every)
+    find_candidates(p);
+  const double kn = law_.coefficients().kn, ks = law_.coefficients().ks;
+  force_ = {};
+  torque_ = {};
+  n_shank_ = n_washer_ = 0;
+  for (std::size_t c = 0; c < balls_.size(); ++c) {
+    const std::uint32_t q = balls_[c];
+    const Vec3 x = Vec3::load(&p.x[3 * q]), v = Vec3::load(&p.v[3 * q]),
+               w = Vec3::load(&p.w[3 * q]);
+    const double R = p.radius[q];
+    const auto apply = [&](const BoltContactUpdate& u) {
+      if (!u.ball.touching)
+        return false;
+      u.ball.force_i.add_to(&p.f[3 * q]);
+      u.ball.torque_i.add_to(&p.t[3 * q]);
+      force_ += u.force_on_bolt;
+      torque_ += u.torque_on_bolt;
+      return true;
+    };
+    Vec3 fs = Vec3::load(&fs_[9 * c]);
+    n_shank_ += apply(bolt_contact(law_, bolt_, x, reach_[q], v, w, dt, kn, ks, fs));
+    fs.store(&fs_[9 * c]);
+    if (bolt_.washer_radius > 0.0)
+      for (int s = 0; s < 2; ++s) {
+        Vec3 fw = Vec3::load(&fs_[9 * c + 3 + 3 * s]);
+        n_washer_ += apply(washer_contact(law_, bolt_, s == 0 ? 1 : -1, x, R, v, w, dt, kn, ks, fw));
+        fw.store(&fs_[9 * c + 3 + 3 * s]);
+      }
+  }
+}
+
+void BoltAssembly::advance(double dt, double alpha) {
+  // Translation: as a ball, per component with local damping.
+  const double F[3] = {force_.x, force_.y, force_.z};
+  double v[3] = {bolt_.velocity.x, bolt_.velocity.y, bolt_.velocity.z};
+  for (int d = 0; d < 3; ++d)
+    v[d] += dt * (F[d] - alpha * std::abs(F[d]) * sign(v[d])) / inertia_.mass;
+  bolt_.velocity = {v[0], v[1], v[2]};
+  bolt_.centre += bolt_.velocity * dt;
+  // Rotation: the damped moment through the inverse of the inertia tensor
+  // I = I_t (1 - a a^T) + I_a a a^T (a the axis); the gyroscopic term is left out (the bolt turns
+  // slowly in a quasi-static test).
+  const Vec3& a = bolt_.axis;
+  const double M[3] = {torque_.x, torque_.y, torque_.z};
+  const double w[3] = {bolt_.angular_velocity.x, bolt_.angular_velocity.y,
+                       bolt_.angular_velocity.z};
+  Vec3 Md;
+  double* md = &Md.x;
+  for (int d = 0; d < 3; ++d)
+    md[d] = M[d] - alpha * std::abs(M[d]) * sign(w[d]);
+  const Vec3 along = a * Md.dot(a);
+  bolt_.angular_velocity += ((Md - along) * (1.0 / inertia_.transverse) + along * (1.0 / inertia_.axial)) * dt;
+  const Vec3 axis = a + bolt_.angular_velocity.cross(a) * dt;
+  bolt_.axis = axis * (1.0 / axis.norm());
+}
+
+double BoltAssembly::kinetic_energy() const {
+  const Vec3& w = bolt_.angular_velocity;
+  const double wa = w.dot(bolt_.axis);
+  return 0.5 * inertia_.mass * bolt_.velocity.norm2() +
+         0.5 * (inertia_.axial * wa * wa + inertia_.transverse * (w.norm2() - wa * wa));
+}
+
+void BoltAssembly::scale_inertia(double factor) {
+  inertia_.mass *= factor;
+  inertia_.axial *= factor;
+  inertia_.transverse *= factor;
+}
+
+double BoltAssembly::tilt() const {
+  return std::acos(std::clamp(bolt_.axis.dot(axis0_), -1.0, 1.0));
+}
+
+double BoltAssembly::add_gershgorin_rows(const Particles& p, std::vector<double>& ball_rows) const {
+  const double kn = law_.coefficients().kn, ks = law_.coefficients().ks;
+  const double m_b = inertia_.mass, I_b = std::min(inertia_.axial, inertia_.transverse);
+  const double r_b = std::hypot(std::max(bolt_.washer_radius, bolt_.radius), bolt_.half_length);
+  double bolt_row = 0.0;
+  for (auto q : balls_) {
+    const double m = p.mass[q], I = p.inertia[q], R = std::max(p.radius[q], reach_[q]);
+    // The contacts a ball can have: the shank if it stands within R of touching it, a washer if
+    // it stands within R of touching its face (the outer layers under the rings).
+    const Vec3 x = Vec3::load(&p.x[3 * q]);
+    const double r = bolt_.radial_distance(x);
+    const int n = (r < bolt_.radius + reach_[q] + p.radius[q]) +
+                  (bolt_.washer_radius > 0.0 && r <= bolt_.washer_radius + R &&
+                   std::abs(bolt_.height_of(x)) > bolt_.half_length - 2.0 * R);
+    if (n == 0)
+      continue;
+    ball_rows[q] += n * contact_gershgorin_row(kn, ks, m, I, R, m_b, I_b, r_b);
+    bolt_row += n * contact_gershgorin_row(kn, ks, m_b, I_b, r_b, m, I, R);
+  }
+  return bolt_row;
+}
+
+} // namespace fdem::dem

@@ -1,0 +1,47 @@
+#include "dem/lap_joint_model.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fdem::dem {
+
+LapJointModel build_lap_joint_model(const LapJointGeometry& g,
+                                    const LatticeSpec& spec,
+                                    double density,
+                                    const std::vector<BondType>& types,
+                                    const LinearContactCoefficients& contact,
+                                    const BoltSpec& b) {
+  LapJointModel m;
+  m.lattice = build_lap_joint_lattice(g, spec, density);
+  const Particles& p = m.lattice.particles;
+
+  RigidBolt shank;
+  shank.centre = m.lattice.bolt_axis;
+  shank.radius = 0.5 * g.hole_diameter;
+  shank.half_length = g.thickness;
+  shank.washer_radius = 0.5 * b.washer_diameter;
+  const double r = shank.radius, L = 2.0 * shank.half_length;
+  m.bolt = std::make_unique<BoltAssembly>(
+      shank,
+      BoltAssembly::Inertia{b.mass, 0.5 * b.mass * r * r, b.mass * (3.0 * r * r + L * L) / 12.0},
+      LinearContactCoefficients{contact.kn, contact.ks, b.friction}, p,
+      hole_wall_reach(m.lattice, g.hole_diameter));
+
+  m.stable = compute_stable_time_step(p, m.lattice.bonds, types, contact.kn, contact.ks);
+  add_interface_gershgorin_rows(m.lattice, contact.kn, contact.ks, m.stable.bound);
+  double bolt_row = m.bolt->add_gershgorin_rows(p, m.stable.bound);
+  const auto worst = std::max_element(m.stable.bound.begin(), m.stable.bound.end());
+  if (bolt_row > *worst) {
+    // The bolt's row falls at least as 1 / sqrt(mass) (every term has the bolt's mass or moment
+    // of inertia under a root or alone).
+    m.bolt_mass_scale = std::pow(bolt_row / *worst, 2) * 1.01;
+    m.bolt->scale_inertia(m.bolt_mass_scale);
+    std::vector<double> scratch(p.size(), 0.0);
+    bolt_row = m.bolt->add_gershgorin_rows(p, scratch);
+  }
+  m.stable.limiting_particle = static_cast<std::size_t>(worst - m.stable.bound.begin());
+  m.stable.critical = 2.0 / std::sqrt(std::max(*worst, bolt_row));
+  return m;
+}
+
+} // namespace fdem::dem

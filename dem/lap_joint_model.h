@@ -1,0 +1,40 @@
+#pragma once
+
+#include "dem/bolt_assembly.h"
+#include "dem/lap_joint_lattice.h"
+#include "dem/stable_time_step.h"
+
+#include <memory>
+
+namespace fdem::dem {
+
+/// The bolt of a lap joint: a 10 mm (Geometry/hole diameter) shank through both plates with a
+/// washer at each end.
+struct BoltSpec {
+  double washer_diameter = 0.02; ///< m; 0: no washers
+  double mass = 0.03;            ///< kg (bolt, nut and washers)
+  double friction = 0.5;         ///< Coulomb coefficient of its contacts with the balls
+};
+
+/// Everything of a lap joint that is not the engine: the two plates' lattice, the bolt (a free
+/// rigid body fitted to the hole as drilled, see hole_wall_reach) and the stable time step with
+/// the joint's own contacts (plate on plate, balls on the bolt) in its Gershgorin bound. The
+/// bolt's mass is raised when its own row would limit the step (its inertia plays no part in a
+/// quasi-static test): bolt_mass_scale says by how much.
+struct LapJointModel {
+  LapJointLattice lattice;
+  std::unique_ptr<BoltAssembly> bolt;
+  double bolt_mass_scale = 1.0;
+  StableTimeStep stable;
+};
+
+/// `contact`: the ball-ball contact law's default coefficients (plate on plate); the bolt's
+/// contacts take the same stiffness with the bolt's friction.
+LapJointModel build_lap_joint_model(const LapJointGeometry& geometry,
+                                    const LatticeSpec& spec,
+                                    double density,
+                                    const std::vector<BondType>& types,
+                                    const LinearContactCoefficients& contact,
+                                    const BoltSpec& bolt);
+
+} // namespace fdem::dem
