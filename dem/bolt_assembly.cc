@@ -80,6 +80,7 @@ void BoltAssembly::add_contact_forces(Particles& p, double dt) {
   force_ = {};
   torque_ = {};
   n_shank_ = n_washer_ = 0;
+  updates_ += balls_.size() * (bolt_.washer_radius > 0.0 ? 3 : 1);
   for (std::size_t c = 0; c < balls_.size(); ++c) {
     const std::uint32_t q = balls_[c];
     const Vec3 x = Vec3::load(&p.x[3 * q]), v = Vec3::load(&p.v[3 * q]),

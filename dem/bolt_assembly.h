@@ -48,6 +48,8 @@ public:
   std::size_t touching_shank() const { return n_shank_; }
   std::size_t touching_washers() const { return n_washer_; }
   const std::vector<std::uint32_t>& candidates() const { return balls_; }
+  /// Ball-bolt pair updates (shank and washers) over all steps so far.
+  std::uint64_t contact_updates() const { return updates_; }
   /// Turn of the axis from its start, radians.
   double tilt() const;
 
@@ -72,6 +74,7 @@ private:
   Vec3 force_, torque_;
   std::size_t n_shank_ = 0, n_washer_ = 0;
   unsigned since_rebuild_ = 0;
+  std::uint64_t updates_ = 0;
 };
 
 /// Row sum of one frictional contact (a normal spring kn and two shear springs ks at the contact

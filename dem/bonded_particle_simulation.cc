@@ -113,6 +113,7 @@ std::size_t BondedParticleSimulation::add_boundary_group(BoundaryGroup g) {
 }
 
 void BondedParticleSimulation::step() {
+  bond_updates_ += b_.size() - n_broken_;
   compute_bond_forces();
   if (contact_model_)
     compute_contact_forces();
@@ -254,6 +255,7 @@ void BondedParticleSimulation::compute_bond_forces() {
 void BondedParticleSimulation::compute_contact_forces() {
   const double dt = settings_.time_step;
   n_touching_ = 0;
+  contact_updates_ += contacts_i_.size();
   for (std::size_t c = 0; c < contacts_i_.size(); ++c) {
     const std::uint32_t i = contacts_i_[c], j = contacts_j_[c];
     Vec3 fs = Vec3::load(&contacts_fs_[3 * c]);

@@ -102,6 +102,9 @@ public:
   const std::vector<BondBreak>& new_breaks() const { return new_breaks_; }
   std::size_t broken_bond_count() const { return n_broken_; }
   std::size_t contact_count() const { return contacts_i_.size(); }
+  /// Bond updates (intact bonds visited) and ball-ball contact-pair updates over all steps so far.
+  std::uint64_t bond_updates() const { return bond_updates_; }
+  std::uint64_t contact_updates() const { return contact_updates_; }
   std::size_t touching_contact_count() const { return n_touching_; }
 
   /// Kinetic energy with the mid-step velocities averaged to the current time level (call after
@@ -158,6 +161,7 @@ private:
   std::vector<BondBreak> new_breaks_;
   std::size_t n_broken_ = 0;
   std::uint64_t step_ = 0;
+  std::uint64_t bond_updates_ = 0, contact_updates_ = 0;
   double strain_energy_ = 0.0;
 };
 

@@ -316,6 +316,7 @@ int run_command(const std::vector<std::string>& args) {
 
   std::string status = "completed", error;
   dem::TensionTestResult result;
+  const auto loop_start = std::chrono::steady_clock::now();
   try {
     result = test.run();
   } catch (const std::runtime_error& e) {
@@ -324,6 +325,8 @@ int run_command(const std::vector<std::string>& args) {
   }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double loop_wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - loop_start).count();
 
   // --- results ---------------------------------------------------------------------------------
   const double area = scene.geometry.width * scene.geometry.thickness;
@@ -460,6 +463,14 @@ int run_command(const std::vector<std::string>& args) {
       {"density_scaled_particles", n_scaled},
       {"threads", settings.threads},
       {"wall_time_s", wall},
+      {"performance",
+       {{"time_loop_s", loop_wall},
+        {"bond_updates", sim.bond_updates()},
+        {"contact_updates", sim.contact_updates() + (bolt ? bolt->contact_updates() : 0)},
+        {"bond_updates_per_s", sim.bond_updates() / std::max(loop_wall, 1e-9)},
+        {"contact_updates_per_s",
+         (sim.contact_updates() + (bolt ? bolt->contact_updates() : 0)) /
+             std::max(loop_wall, 1e-9)}}},
       {"broken_bonds",
        {{"total", result.broken.size()},
         {"by_class", by_class},

@@ -9,13 +9,14 @@
 #                    the scenes read it as the end distance
 #   rate_e25         quasi-static check: grip velocity 0.5 (the scene's) and 0.25 m/s
 #   layers_e25       3, 5 and 7 ball layers: peak, error against the test, wall time
-#   fig19_e25        capacity of the 25 mm joint against the interlaminar normal strength
-#                    (the paper's Fig. 19), 3 layers
-#   fig20_e40        capacity of the 40 mm joint against the interlaminar shear strength
-#                    (cohesion; Fig. 20), 3 layers
+#   fig19_e25        the paper's Fig. 19 step of its fit (Section 4.2): capacity of the 25 mm joint
+#                    against the interlaminar normal strength, the interlaminar shear strength
+#                    out of the way (1e4 MPa)
+#   fig20_e40        its Fig. 20 step: capacity of the 40 mm joint against the interlaminar shear
+#                    strength (cohesion), the normal strength at 60 MPa
 #
-# Usage: apps/scripts/joint_studies.sh [STUDY...]   (default: all, about an hour and a half on two
-# cores). Needs the build (./setup.sh) and /usr/bin/python3 with matplotlib; FDEM=path runs another
+# Usage: apps/scripts/joint_studies.sh [STUDY...]   (default: all, about an hour and a quarter on
+# two cores; a 5-layer joint runs 3 to 4 minutes, the 7-layer one about 12). Needs the build (./setup.sh) and /usr/bin/python3 with matplotlib; FDEM=path runs another
 # fdem binary. The per-run results stay under results/joint_studies/.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
@@ -57,12 +58,12 @@ run_study() {
         --x-label "ball layers through the thickness" ;;
     fig19_e25)
       sweep fig19_e25 joint_e25 "Bond strength/interlaminar/normal strength" \
-        10e6,20e6,30e6,40e6,60e6,80e6,100e6 --set "Lattice/layers through thickness=3" \
-        --x-scale 1e-6 --x-label "interlaminar normal strength sigma_nzz (MPa), 3 layers" ;;
+        10e6,20e6,40e6,60e6,100e6 --set "Bond strength/interlaminar/cohesion=1e10" \
+        --x-scale 1e-6 --x-label "interlaminar normal strength sigma_nzz (MPa)" ;;
     fig20_e40)
       sweep fig20_e40 joint_e40 "Bond strength/interlaminar/cohesion" \
-        10e6,20e6,40e6,60e6,80e6,100e6,150e6 --set "Lattice/layers through thickness=3" \
-        --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa), 3 layers" ;;
+        20e6,40e6,60e6,100e6,150e6 \
+        --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa)" ;;
     *)
       echo "joint_studies.sh: unknown study '$1' (capacity_e25, capacity_e40, literal_e25," \
         "rate_e25, layers_e25, fig19_e25, fig20_e40)" >&2
@@ -72,7 +73,7 @@ run_study() {
 
 studies=("$@")
 [[ ${#studies[@]} -gt 0 ]] ||
-  studies=(capacity_e25 capacity_e40 literal_e25 rate_e25 fig19_e25 fig20_e40 layers_e25)
+  studies=(capacity_e25 capacity_e40 fig19_e25 fig20_e40 rate_e25 literal_e25 layers_e25)
 for s in "${studies[@]}"; do
   run_study "$s"
 done
