@@ -24,7 +24,8 @@ struct UnbreakableJoint {
   std::vector<double> x, x0; ///< final positions
 };
 
-UnbreakableJoint pull_unbreakable_joint(double grip_displacement, double velocity) {
+UnbreakableJoint pull_joint(double grip_displacement, double velocity, bool breakable,
+                            std::uint64_t max_steps = 0) {
   const LapJointGeometry g{0.040, 0.0064, 0.010, 0.050, 0.086};
   LatticeSpec spec;
   spec.layers = 2;
@@ -35,6 +36,12 @@ UnbreakableJoint pull_unbreakable_joint(double grip_displacement, double velocit
   for (auto& c : s.by_class)
     c = {1e15, 1e15, 0.0};
   s.interlaminar = {1e15, 1e15, 0.0};
+  if (breakable) { // the paper's Table 3 and Section 4.2
+    s.by_class[0].tensile_strength = 330e6;
+    s.by_class[1].tensile_strength = 55e6;
+    s.by_class[3].tensile_strength = 50e6;
+    s.interlaminar = {60e6, 100e6, 0.0};
+  }
   const auto types = make_bond_types(k, s);
   const double kn_c = types[bond_type_index(BondClass::zz, false)].kn_area;
   const LinearContactCoefficients contact{kn_c, 0.5 * kn_c, 0.5};
@@ -53,6 +60,11 @@ UnbreakableJoint pull_unbreakable_joint(double grip_displacement, double velocit
   ts.gauge_length = 0.07;
   ts.grip_velocity = velocity;
   ts.max_grip_displacement = grip_displacement;
+  ts.max_steps = max_steps;
+  if (max_steps > 0) { // run the full count, no quasi-static hold
+    ts.stop_load_fraction = -1e30;
+    ts.equilibrium_ratio = 0.0;
+  }
   TensionTest test(sim, lap_joint_specimen(j.model.lattice, g, ts), ts);
   j.result = test.run();
   j.x = sim.particles().x;
@@ -61,7 +73,7 @@ UnbreakableJoint pull_unbreakable_joint(double grip_displacement, double velocit
 }
 
 TEST(LapJoint, UnbreakableJointRespondsLinearly) {
-  const UnbreakableJoint j = pull_unbreakable_joint(0.2e-3, 0.1);
+  const UnbreakableJoint j = pull_joint(0.2e-3, 0.1, false);
   ASSERT_EQ(j.result.broken.size(), 0u);
   ASSERT_GT(j.result.peak_load, 0.0);
   // Secant stiffness (load over gauge displacement) at half and at full displacement.
@@ -89,7 +101,7 @@ TEST(LapJoint, UnbreakableJointRespondsLinearly) {
 }
 
 TEST(LapJoint, SymmetricLoadingGivesASymmetricResponse) {
-  const UnbreakableJoint j = pull_unbreakable_joint(0.1e-3, 0.05);
+  const UnbreakableJoint j = pull_joint(0.1e-3, 0.05, false);
   const double W = 0.040;
   // Every ball's mirror image about y = W/2, found by its reference position.
   std::map<std::tuple<long, long, long>, std::size_t> at;
@@ -125,6 +137,24 @@ TEST(LapJoint, SymmetricLoadingGivesASymmetricResponse) {
   // The bolt moves along the load only.
   const Vec3 c = j.model.bolt->bolt().centre - j.model.lattice.bolt_axis;
   EXPECT_LT(std::abs(c.y), 1e-4 * std::abs(c.x));
+}
+
+TEST(LapJoint, JointPulledAHundredTimesFasterStaysFinite) {
+  // 50 m/s, a hundred times the scenes' rate, with breakable bonds: the joint tears apart, the
+  // bolt is knocked about; nothing may go non-finite, and nothing may move much faster than the
+  // grip (all the energy comes from it).
+  UnbreakableJoint j;
+  ASSERT_NO_THROW(j = pull_joint(1.0, 50.0, true, 4000));
+  EXPECT_EQ(j.result.steps, 4000u);
+  EXPECT_GT(j.result.broken.size(), 0u);
+  const double v_bolt = j.model.bolt->bolt().velocity.norm();
+  std::printf("50 m/s: %zu bonds broken, peak %.3g kN, bolt at %.3g m/s, tilt %.2f deg\n",
+              j.result.broken.size(), j.result.peak_load / 1e3, v_bolt,
+              j.model.bolt->tilt() * 180.0 / M_PI);
+  EXPECT_TRUE(std::isfinite(v_bolt));
+  EXPECT_LT(v_bolt, 5.0 * 50.0);
+  for (double x : j.x)
+    ASSERT_TRUE(std::isfinite(x));
 }
 
 } // namespace
