@@ -17,7 +17,10 @@
 #
 # Usage: apps/scripts/joint_studies.sh [STUDY...]   (default: all, about an hour and a quarter on
 # two cores; a 5-layer joint runs 3 to 4 minutes, the 7-layer one about 12). Needs the build (./setup.sh) and /usr/bin/python3 with matplotlib; FDEM=path runs another
-# fdem binary. The per-run results stay under results/joint_studies/.
+# fdem binary. The per-run results stay under results/joint_studies/; a sweep reuses a run of the
+# same inputs already there (sweep.py --resume), so an interrupted study picks up where it
+# stopped, and a run that two studies share (the shipped scene: capacity, rate 0.5 m/s, 5 layers,
+# sigma_szz = 100 MPa) can be copied from one study's directory into the other's.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/../.." && pwd)"
 cd "$root"
@@ -31,7 +34,7 @@ sweep() { # study scene entry values [sweep.py options...]
   local study="$1" scene="$2" entry="$3" values="$4"
   shift 4
   /usr/bin/python3 apps/scripts/sweep.py "apps/scenes/$scene.prm" --entry "$entry" \
-    --values "$values" --output "$out/$study" --fdem "$fdem" --set "Output/snapshots=0" "$@"
+    --values "$values" --output "$out/$study" --fdem "$fdem" --set "Output/snapshots=0" --resume "$@"
   for ext in csv md png; do
     cp "$out/$study/sweep.$ext" "$keep/$study.$ext"
   done
@@ -58,11 +61,11 @@ run_study() {
         --x-label "ball layers through the thickness" ;;
     fig19_e25)
       sweep fig19_e25 joint_e25 "Bond strength/interlaminar/normal strength" \
-        10e6,20e6,40e6,60e6,100e6 --set "Bond strength/interlaminar/cohesion=1e10" \
+        10e6,20e6,40e6,100e6 --set "Bond strength/interlaminar/cohesion=1e10" \
         --x-scale 1e-6 --x-label "interlaminar normal strength sigma_nzz (MPa)" ;;
     fig20_e40)
       sweep fig20_e40 joint_e40 "Bond strength/interlaminar/cohesion" \
-        20e6,40e6,60e6,100e6,150e6 \
+        20e6,60e6,100e6,150e6 \
         --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa)" ;;
     *)
       echo "joint_studies.sh: unknown study '$1' (capacity_e25, capacity_e40, literal_e25," \

@@ -4,7 +4,7 @@
 Usage:
     /usr/bin/python3 apps/scripts/sweep.py SCENE.prm --entry "Section/entry" --values v1,v2,...
         [--set "Section/entry=value"]... [--output DIR] [--fdem build/apps/fdem]
-        [--y load|stress] [--x-scale S] [--x-label TEXT]
+        [--y load|stress] [--x-scale S] [--x-label TEXT] [--resume]
 
 For each value, runs `fdem run SCENE --set ENTRY=VALUE [--set ...] --output DIR/<k>_<value> --quiet`
 and writes
@@ -15,6 +15,8 @@ and writes
     DIR/sweep.png   peak load (or, with --y stress, peak stress) against the value times --x-scale
                     (the test's and the paper's DEM peak as lines)
 Several entries can be swept together by running the script once per combination with --set.
+--resume reuses a run directory DIR/<k>_<value> that already holds a completed summary.json whose
+inputs as read have the value and every --set (e.g. after an interrupted sweep); the rest run.
 Exit status: 0 when every run completed, 1 otherwise (the CSV still lists every run).
 """
 
@@ -48,6 +50,34 @@ def write_markdown(path, args, scene_name, header, lines):
     os.replace(path + ".tmp", path)
 
 
+def completed_with(summary_path, entry, value, sets):
+    """Whether summary_path holds a completed run whose inputs as read have `entry` = `value` and
+    every --set of this sweep (numbers compared as numbers): a run --resume may reuse."""
+    try:
+        with open(summary_path) as f:
+            s = json.load(f)
+    except (OSError, ValueError):
+        return False
+    if s.get("status") != "completed":
+        return False
+    params = s.get("parameters") or {}
+    for item in ["%s=%s" % (entry, value)] + list(sets):
+        key, _, want = item.partition("=")
+        node = params
+        for part in key.split("/"):
+            node = node.get(part) if isinstance(node, dict) else None
+        got = node.get("value") if isinstance(node, dict) else node
+        if got is None:
+            return False
+        try:
+            if float(got) != float(want):
+                return False
+        except ValueError:
+            if str(got).strip() != want.strip():
+                return False
+    return True
+
+
 def new_plot():
     import matplotlib
     matplotlib.use("Agg")
@@ -76,6 +106,8 @@ def main():
     ap.add_argument("--y", choices=["load", "stress"], default="load", help="what the plot shows")
     ap.add_argument("--x-scale", type=float, default=1.0, help="plot the value times this (e.g. 1e-6: Pa to MPa)")
     ap.add_argument("--x-label", default=None, help="x axis label (default: the entry)")
+    ap.add_argument("--resume", action="store_true",
+                    help="reuse completed runs already in the output directory")
     ap.add_argument("--fdem", default=os.path.join(os.path.dirname(__file__), "..", "..", "build", "apps", "fdem"))
     args = ap.parse_args()
 
@@ -94,9 +126,13 @@ def main():
         cmd = [args.fdem, "run", args.scene, "--quiet", "--output", run_dir, "--set", "%s=%s" % (args.entry, value)]
         for s in args.set:
             cmd += ["--set", s]
-        print("sweep: %s = %s" % (args.entry, value), flush=True)
-        proc = subprocess.run(cmd, capture_output=True, text=True)
         summary_path = os.path.join(run_dir, "summary.json")
+        if args.resume and completed_with(summary_path, args.entry, value, args.set):
+            print("sweep: %s = %s (reused: %s)" % (args.entry, value, run_dir), flush=True)
+            proc = subprocess.CompletedProcess(cmd, 0, "", "")
+        else:
+            print("sweep: %s = %s" % (args.entry, value), flush=True)
+            proc = subprocess.run(cmd, capture_output=True, text=True)
         if proc.returncode != 0 or not os.path.exists(summary_path):
             ok = False
             sys.stderr.write(proc.stdout + proc.stderr)
