@@ -10,10 +10,12 @@ error_vs_test, ...):
              interlaminar shear strength out of the way (the paper: "sufficiently big to maintain
              integrity")
   FIG20.csv  the 40 mm joint's capacity against the interlaminar shear strength sigma_szz
-and applies the paper's rule to each: the strength is the smallest one at which the capacity has
-reached its flat stage, i.e. comes within --tolerance (default 3 %, the run-to-run scatter of a
-brittle joint's peak) of the largest capacity of the sweep. The paper reads 60 MPa off its Fig. 19
-and 100 MPa off its Fig. 20 that way (16.4 kN "and maintains almost constantly afterwards").
+and applies the paper's rule to each: the strength is the one whose capacity comes closest to the
+joint's test ("comparable load capacity with the test results"). Where the whole sweep stays within
+--tolerance (default 3 %, the run-to-run scatter of a brittle joint's peak) of its mean, the
+capacity is flat in that strength and the test does not pin it: the script says so and keeps the
+paper's value (60 MPa normal, 100 MPa shear). The paper reads its values off rising curves that
+flatten (its Figs. 19 and 20); the sweeps show whether this model's curves do.
 
 Prints the two fitted strengths, the capacities there against the tests, and the --set arguments
 that run the scenes with them. Exit status 0, or 2 when a file or a column is missing or a sweep has
@@ -46,13 +48,21 @@ def read_sweep(path):
     return sorted(points)
 
 
-def onset_of_plateau(points, tolerance):
-    """The smallest strength whose capacity is within `tolerance` of the sweep's largest."""
-    top = max(p[1] for p in points)
-    for value, peak, error in points:
-        if peak >= (1.0 - tolerance) * top:
-            return value, peak, error, top
-    raise AssertionError("unreachable")
+def fit(points, tolerance, paper_value):
+    """(strength, capacity, error vs test, flat) by the rule above."""
+    peaks = [p[1] for p in points]
+    mean = sum(peaks) / len(peaks)
+    flat = all(abs(p - mean) <= tolerance * mean for p in peaks)
+    if flat:
+        near = min(points, key=lambda p: abs(p[0] - paper_value))
+        return paper_value, near[1], near[2], True
+    with_error = [p for p in points if p[2] is not None]
+    if not with_error:
+        print("fit_interlaminar.py: the sweep has no error_vs_test (no Reference/test peak load)",
+              file=sys.stderr)
+        sys.exit(2)
+    best = min(with_error, key=lambda p: abs(p[2]))
+    return best[0], best[1], best[2], False
 
 
 def main():
@@ -62,15 +72,21 @@ def main():
     ap.add_argument("--tolerance", type=float, default=0.03)
     args = ap.parse_args()
     fits = []
-    for label, path, entry in (("sigma_nzz (Fig. 19, E = 25 mm)", args.fig19,
-                                "Bond strength/interlaminar/normal strength"),
-                               ("sigma_szz (Fig. 20, E = 40 mm)", args.fig20,
-                                "Bond strength/interlaminar/cohesion")):
-        value, peak, error, top = onset_of_plateau(read_sweep(path), args.tolerance)
+    for label, path, entry, paper in (("sigma_nzz (Fig. 19, E = 25 mm)", args.fig19,
+                                       "Bond strength/interlaminar/normal strength", 60e6),
+                                      ("sigma_szz (Fig. 20, E = 40 mm)", args.fig20,
+                                       "Bond strength/interlaminar/cohesion", 100e6)):
+        points = read_sweep(path)
+        value, peak, error, flat = fit(points, args.tolerance, paper)
         fits.append((entry, value))
-        print("%s = %.0f MPa: capacity %.2f kN (%s the test), flat stage up to %.2f kN" % (
-            label, value / 1e6, peak / 1e3,
-            "%+.1f %% against" % (100 * error) if error is not None else "no", top / 1e3))
+        curve = ", ".join("%.0f MPa: %.2f kN" % (v / 1e6, p / 1e3) for v, p, _ in points)
+        print("%s: %s" % (label, curve))
+        if flat:
+            print("  flat within %.0f %%: the test does not pin it; the paper's %.0f MPa kept" % (
+                100 * args.tolerance, value / 1e6))
+        else:
+            print("  closest to the test: %.0f MPa, %.2f kN (%+.1f %%)" % (
+                value / 1e6, peak / 1e3, 100 * error))
     print("run the scenes with them:")
     print("  " + " ".join('--set "%s=%g"' % f for f in fits))
 
