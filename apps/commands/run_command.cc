@@ -47,7 +47,9 @@ Writes to DIR (default results/<Scene/name>/):
   summary.json            peak load and stress, displacement at the peak, initial stiffness, the first
                           bond to break (where, class, mode, load), broken bonds by class and mode,
                           time step, steps, wall time, the comparison with the scene's Reference, and
-                          every input entry as read
+                          every input entry as read; performance (bond and contact updates per
+                          second); lap joints add joint (the bolt's tilt, displacement and
+                          contacts, broken bonds by plate and by section)
   load_displacement.csv   step,time_s,grip_displacement_m,gauge_displacement_m,load_N,stress_Pa,
                           load_fixed_grip_N,broken_bonds
   broken_bonds.csv        every broken bond: step, midpoint, class, mode, interlaminar, load, plate

@@ -314,9 +314,11 @@ void OutputSection::parse_parameters(dealii::ParameterHandler& prm) {
 
 void JointSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Joint");
-  prm.declare_entry("lap length", "0.025", Double(1e-4, 10.0),
-                    "Overlap E of the two plates (m); the bolt sits at its middle, on the centre "
-                    "line. Each plate is Geometry/length long, so the joint is 2 length - E long.");
+  prm.declare_entry("lap length", "0.05", Double(1e-4, 10.0),
+                    "Overlap of the two plates (m); the bolt sits at its middle, on the centre "
+                    "line. Each plate is Geometry/length long, so the joint is 2 length - overlap "
+                    "long. The scenes read the paper's E as the end distance (bolt axis to plate "
+                    "end): overlap = 2E (apps/validation/joints/README.md).");
   prm.declare_entry("washer diameter", "0.02", Double(0.0, 10.0),
                     "Outer diameter of the washers under the head and the nut (m): the balls of "
                     "the outer faces within it are held against opening by the bolt (no "
