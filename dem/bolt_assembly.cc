@@ -1,34 +1,23 @@
 #include "dem/bolt_assembly.h"
 
+#include "dem/local_damping.h"
+
 #include <algorithm>
 #include <cmath>
 
 namespace fdem::dem {
 
-namespace {
-inline double sign(double v) {
-  return (v > 0.0) - (v < 0.0);
-}
-} // namespace
-
-double contact_gershgorin_row(double kn,
-                              double ks,
-                              double m_i,
-                              double I_i,
-                              double r_i,
-                              double m_j,
-                              double I_j,
-                              double r_j) {
+double contact_gershgorin_row(
+    double kn, double ks, double m_i, double I_i, double r_i, double m_j, double I_j, double r_j) {
   // A spring k along the unit vector t between the contact points moves with
   // a = [t, r_i x t, -t, -(r_j x t)] (translation and rotation of i, then of j), K = k a a^T.
   // |a_c| <= 1 for a translation, <= r for a rotation, and the three components of a vector sum
   // to at most sqrt(3) times its length.
   const double s3 = std::sqrt(3.0);
   const double k = kn + 2.0 * ks;
-  const double translation =
-      k * s3 *
-      (1.0 / m_i + r_i / std::sqrt(m_i * I_i) + 1.0 / std::sqrt(m_i * m_j) +
-       r_j / std::sqrt(m_i * I_j));
+  const double translation = k * s3 *
+                             (1.0 / m_i + r_i / std::sqrt(m_i * I_i) + 1.0 / std::sqrt(m_i * m_j) +
+                              r_j / std::sqrt(m_i * I_j));
   const double rotation = k * r_i * s3 *
                           (1.0 / std::sqrt(I_i * m_i) + r_i / I_i + 1.0 / std::sqrt(I_i * m_j) +
                            r_j / std::sqrt(I_i * I_j));
@@ -60,7 +49,8 @@ void BoltAssembly::find_candidates(const Particles& p) {
   std::size_t old = 0;
   for (std::size_t q = 0; q < p.size(); ++q) {
     const Vec3 x = Vec3::load(&p.x[3 * q]);
-    if (bolt_.radial_distance(x) > reach || std::abs(bolt_.height_of(x)) > bolt_.half_length + reach)
+    if (bolt_.radial_distance(x) > reach ||
+        std::abs(bolt_.height_of(x)) > bolt_.half_length + reach)
       continue;
     while (old < balls_.size() && balls_[old] < q)
       ++old;
@@ -101,7 +91,8 @@ void BoltAssembly::add_contact_forces(Particles& p, double dt) {
     if (bolt_.washer_radius > 0.0)
       for (int s = 0; s < 2; ++s) {
         Vec3 fw = Vec3::load(&fs_[9 * c + 3 + 3 * s]);
-        n_washer_ += apply(washer_contact(law_, bolt_, s == 0 ? 1 : -1, x, R, v, w, dt, kn, ks, fw));
+        n_washer_ +=
+            apply(washer_contact(law_, bolt_, s == 0 ? 1 : -1, x, R, v, w, dt, kn, ks, fw));
         fw.store(&fs_[9 * c + 3 + 3 * s]);
       }
   }
@@ -112,7 +103,7 @@ void BoltAssembly::advance(double dt, double alpha) {
   const double F[3] = {force_.x, force_.y, force_.z};
   double v[3] = {bolt_.velocity.x, bolt_.velocity.y, bolt_.velocity.z};
   for (int d = 0; d < 3; ++d)
-    v[d] += dt * (F[d] - alpha * std::abs(F[d]) * sign(v[d])) / inertia_.mass;
+    v[d] += dt * locally_damped(F[d], v[d], alpha) / inertia_.mass;
   bolt_.velocity = {v[0], v[1], v[2]};
   bolt_.centre += bolt_.velocity * dt;
   // Rotation: the damped moment through the inverse of the inertia tensor
@@ -125,9 +116,10 @@ void BoltAssembly::advance(double dt, double alpha) {
   Vec3 Md;
   double* md = &Md.x;
   for (int d = 0; d < 3; ++d)
-    md[d] = M[d] - alpha * std::abs(M[d]) * sign(w[d]);
+    md[d] = locally_damped(M[d], w[d], alpha);
   const Vec3 along = a * Md.dot(a);
-  bolt_.angular_velocity += ((Md - along) * (1.0 / inertia_.transverse) + along * (1.0 / inertia_.axial)) * dt;
+  bolt_.angular_velocity +=
+      ((Md - along) * (1.0 / inertia_.transverse) + along * (1.0 / inertia_.axial)) * dt;
   const Vec3 axis = a + bolt_.angular_velocity.cross(a) * dt;
   bolt_.axis = axis * (1.0 / axis.norm());
 }

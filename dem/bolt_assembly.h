@@ -20,9 +20,9 @@ namespace fdem::dem {
 class BoltAssembly : public ExternalBody {
 public:
   struct Inertia {
-    double mass = 0.0;               ///< kg
-    double axial = 0.0;              ///< moment of inertia about the axis, kg m^2
-    double transverse = 0.0;         ///< about an axis across it through the centre, kg m^2
+    double mass = 0.0;       ///< kg
+    double axial = 0.0;      ///< moment of inertia about the axis, kg m^2
+    double transverse = 0.0; ///< about an axis across it through the centre, kg m^2
   };
 
   /// `shank_reach`: per ball, how far it reaches towards the shank (the radius it meets the
@@ -81,13 +81,7 @@ private:
 /// point) in the Gershgorin bound of M^-1/2 K M^-1/2 for body i's degrees of freedom, whatever
 /// the directions: body i of mass m_i, moment of inertia I_i and lever arm r_i from its centre to
 /// the contact point, body j likewise. The larger of the translation and the rotation rows.
-double contact_gershgorin_row(double kn,
-                              double ks,
-                              double m_i,
-                              double I_i,
-                              double r_i,
-                              double m_j,
-                              double I_j,
-                              double r_j);
+double contact_gershgorin_row(
+    double kn, double ks, double m_i, double I_i, double r_i, double m_j, double I_j, double r_j);
 
 } // namespace fdem::dem

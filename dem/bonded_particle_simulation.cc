@@ -1,5 +1,7 @@
 #include "dem/bonded_particle_simulation.h"
 
+#include "dem/local_damping.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -11,10 +13,6 @@
 namespace fdem::dem {
 
 namespace {
-inline double sign(double v) {
-  return (v > 0.0) - (v < 0.0);
-}
-
 // Elastic energy of one bond's springs: normal, shear, twist, bending.
 FDEM_INLINE double
 bond_energy(const BondType& t, double fn, const Vec3& fs, double mt, const Vec3& mb) {
@@ -308,7 +306,7 @@ void BondedParticleSimulation::integrate() {
         vk = d == 0 ? gv.x : (d == 1 ? gv.y : gv.z);
       } else {
         const double F = p_.f[k];
-        vk += dt * (F - alpha * std::abs(F) * sign(vk)) * inv_m;
+        vk += dt * locally_damped(F, vk, alpha) * inv_m;
       }
       p_.x[k] += dt * vk;
       double& wk = p_.w[k];
@@ -317,7 +315,7 @@ void BondedParticleSimulation::integrate() {
         wk = d == 0 ? gw.x : (d == 1 ? gw.y : gw.z);
       } else {
         const double M = p_.t[k];
-        wk += dt * (M - alpha * std::abs(M) * sign(wk)) * inv_I;
+        wk += dt * locally_damped(M, wk, alpha) * inv_I;
       }
       finite = finite && std::isfinite(p_.x[k]) && std::isfinite(vk) && std::isfinite(wk);
     }

@@ -4,7 +4,6 @@
 #include "dem/bolt_assembly.h"
 
 #include <cmath>
-#include <limits>
 #include <sstream>
 #include <unordered_map>
 
@@ -140,25 +139,18 @@ TensionSpecimen lap_joint_specimen(const LapJointLattice& j,
     std::ostringstream msg;
     msg << "Loading/gauge length = " << gauge << " m: the joint's gauge spans the lap ("
         << g.lap_length << " m) and ends on both plates outside the grips, so it must lie in ("
-        << g.lap_length << ", " << 2.0 * std::min(j.bolt_axis.x - settings.grip_length,
-                                                  x_end - settings.grip_length - j.bolt_axis.x)
+        << g.lap_length << ", "
+        << 2.0 * std::min(j.bolt_axis.x - settings.grip_length,
+                          x_end - settings.grip_length - j.bolt_axis.x)
         << "] m";
     throw InputError(msg.str());
   }
   // Target points: the top-surface ball of each plate nearest to its target.
   for (int side = 0; side < 2; ++side) {
-    const double tx = side == 0 ? lo : hi, ty = 0.5 * j.width;
     const double top = (side + 1) * j.thickness - j.radius; // centre height of the top layer
-    double best = std::numeric_limits<double>::max();
-    for (std::size_t q = 0; q < p.size(); ++q) {
-      if (j.plate[q] != side || std::abs(p.x0[3 * q + 2] - top) > 0.5 * j.radius)
-        continue;
-      const double d2 = std::pow(p.x0[3 * q] - tx, 2) + std::pow(p.x0[3 * q + 1] - ty, 2);
-      if (d2 < best) {
-        best = d2;
-        s.gauge[side] = q;
-      }
-    }
+    s.gauge[side] = nearest_ball_in_plan(p, side == 0 ? lo : hi, 0.5 * j.width, [&](std::size_t q) {
+      return j.plate[q] == side && std::abs(p.x0[3 * q + 2] - top) <= 0.5 * j.radius;
+    });
   }
   return s;
 }

@@ -32,8 +32,8 @@ struct LapJointLattice {
   std::vector<std::uint8_t> plate; ///< per ball: 0 lower, 1 upper
   std::size_t n_lower = 0;         ///< balls of the lower plate (indices [0, n_lower))
   double radius = 0.0;
-  Vec3 bolt_axis; ///< the hole's axis at the plates' interface (z = T)
-  double upper_shift = 0.0; ///< the upper plate spans x in [shift, shift + F + E]
+  Vec3 bolt_axis;            ///< the hole's axis at the plates' interface (z = T)
+  double upper_shift = 0.0;  ///< the upper plate spans x in [shift, shift + F + E]
   double plate_length = 0.0; ///< F + E
   double thickness = 0.0;
   double width = 0.0;

@@ -2,8 +2,6 @@
 
 #include "common/errors.h"
 
-#include <cmath>
-#include <limits>
 #include <sstream>
 
 namespace fdem::dem {
@@ -39,20 +37,10 @@ TensionSpecimen plate_specimen(const PlateLattice& lattice,
   }
   // Gauge target points: top-surface balls nearest to (L/2 -+ g/2, W/2).
   const int top = lattice.cells[2] - 1;
-  for (int side = 0; side < 2; ++side) {
-    const double tx = 0.5 * geometry.length + (side == 0 ? -0.5 : 0.5) * settings.gauge_length;
-    const double ty = 0.5 * geometry.width;
-    double best = std::numeric_limits<double>::max();
-    for (std::size_t q = 0; q < p.size(); ++q) {
-      if (grid[q][2] != top)
-        continue;
-      const double d2 = std::pow(p.x0[3 * q] - tx, 2) + std::pow(p.x0[3 * q + 1] - ty, 2);
-      if (d2 < best) {
-        best = d2;
-        s.gauge[side] = q;
-      }
-    }
-  }
+  for (int side = 0; side < 2; ++side)
+    s.gauge[side] = nearest_ball_in_plan(
+        p, 0.5 * geometry.length + (side == 0 ? -0.5 : 0.5) * settings.gauge_length,
+        0.5 * geometry.width, [&](std::size_t q) { return grid[q][2] == top; });
   return s;
 }
 

@@ -58,7 +58,8 @@ struct RigidBolt {
   /// -1 at the other end). The virtual ball's radius is 10 R, so that its centre stays on the far
   /// side of the ball even for a ball pushed past the face; the overlap R - d does not depend on
   /// it.
-  PairState pair_with_washer(int side, const Vec3& x, double R, const Vec3& v, const Vec3& w) const {
+  PairState
+  pair_with_washer(int side, const Vec3& x, double R, const Vec3& v, const Vec3& w) const {
     const Vec3 s = axis * double(side);
     const double d = half_length - (x - centre).dot(s); // centre to face, >0 in front of it
     const Vec3 p = x + s * (d + 10.0 * R);

@@ -25,6 +25,24 @@ std::uint8_t grip_dofs(GripMode mode) {
   return mode == GripMode::clamped ? std::uint8_t(prescribe_all) : std::uint8_t(prescribe_vx);
 }
 
+std::size_t nearest_ball_in_plan(const Particles& p,
+                                 double x,
+                                 double y,
+                                 const std::function<bool(std::size_t)>& accept) {
+  std::size_t nearest = 0;
+  double best = std::numeric_limits<double>::max();
+  for (std::size_t q = 0; q < p.size(); ++q) {
+    if (!accept(q))
+      continue;
+    const double d2 = std::pow(p.x0[3 * q] - x, 2) + std::pow(p.x0[3 * q + 1] - y, 2);
+    if (d2 < best) {
+      best = d2;
+      nearest = q;
+    }
+  }
+  return nearest;
+}
+
 std::array<std::vector<std::uint32_t>, 2>
 end_grips(const Particles& p, double lo, double hi, double grip_length) {
   std::array<std::vector<std::uint32_t>, 2> g;
@@ -146,8 +164,8 @@ TensionTestResult TensionTest::run() {
       ++next_snapshot;
     }
     if (on_progress && (s % progress_every == 0 || last))
-      on_progress(TensionTestProgress{sim_.steps_done(), load, r.peak_load, sim_.broken_bond_count(), grip_u,
-                   max_displacement_});
+      on_progress(TensionTestProgress{sim_.steps_done(), load, r.peak_load,
+                                      sim_.broken_bond_count(), grip_u, max_displacement_});
     if (last) {
       r.stop_reason = failed     ? "failure: load fell below the stop fraction of the peak"
                       : at_limit ? "grip displacement limit reached"

@@ -85,7 +85,7 @@ struct TensionSpecimen {
   std::vector<std::uint32_t> fixed_grip, moving_grip;
   std::uint8_t grip_dofs = prescribe_vx;
   std::array<std::size_t, 2> gauge{}; ///< deformation = u_x(gauge[1]) - u_x(gauge[0])
-  double length = 0.0;      ///< end to end along x, m (for the wave transit time)
+  double length = 0.0;                ///< end to end along x, m (for the wave transit time)
   double free_length = 0.0; ///< between the grips, m (the default displacement limit: 5 %)
   double spacing = 0.0;     ///< ball spacing 2R, m
 };
@@ -95,6 +95,12 @@ struct TensionSpecimen {
 std::array<std::vector<std::uint32_t>, 2>
 end_grips(const Particles& p, double lo, double hi, double grip_length);
 std::uint8_t grip_dofs(GripMode mode);
+/// A gauge target point: of the balls `accept` admits, the one whose reference position is nearest
+/// to (x, y) in plan.
+std::size_t nearest_ball_in_plan(const Particles& p,
+                                 double x,
+                                 double y,
+                                 const std::function<bool(std::size_t)>& accept);
 
 /// A tension test: one grip held, the other moved along x at a set velocity after a smooth ramp;
 /// the load is the moving grip's reaction, the deformation the change of distance along x between

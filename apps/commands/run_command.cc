@@ -6,8 +6,8 @@
 #include "common/particle_snapshot.h"
 #include "common/results_writer.h"
 #include "common/units.h"
-#include "dem/contact_stiffness.h"
 #include "dem/bolt_assembly.h"
+#include "dem/contact_stiffness.h"
 #include "dem/lap_joint_model.h"
 #include "dem/plate_lattice.h"
 #include "dem/plate_tension_test.h"
@@ -236,8 +236,7 @@ int run_command(const std::vector<std::string>& args) {
                               : scene.solver.safety * 2.0 / std::sqrt(bounds[bounds.size() / 2]);
     n_scaled = dem::apply_density_scaling(particles, plate->bonds, types, contact_kn, contact_ks,
                                           target, scene.solver.safety);
-    stable =
-        dem::compute_stable_time_step(particles, plate->bonds, types, contact_kn, contact_ks);
+    stable = dem::compute_stable_time_step(particles, plate->bonds, types, contact_kn, contact_ks);
   }
   if (scene.solver.time_step > 0.0) {
     if (scene.solver.time_step > stable.critical) {
@@ -397,9 +396,8 @@ int run_command(const std::vector<std::string>& args) {
           ++all;
           inter += sim.bonds().interlaminar[r.bond] != 0;
         }
-      return nlohmann::json{{longitudinal ? "y_m" : "x_m", at},
-                            {"broken", all},
-                            {"interlaminar", inter}};
+      return nlohmann::json{
+          {longitudinal ? "y_m" : "x_m", at}, {"broken", all}, {"interlaminar", inter}};
     };
     nlohmann::json longitudinal = nlohmann::json::array(), transverse = nlohmann::json::array();
     for (double y : scene.output.longitudinal_sections)
@@ -470,9 +468,8 @@ int run_command(const std::vector<std::string>& args) {
         {"bond_updates", sim.bond_updates()},
         {"contact_updates", sim.contact_updates() + (bolt ? bolt->contact_updates() : 0)},
         {"bond_updates_per_s", sim.bond_updates() / std::max(loop_wall, 1e-9)},
-        {"contact_updates_per_s",
-         (sim.contact_updates() + (bolt ? bolt->contact_updates() : 0)) /
-             std::max(loop_wall, 1e-9)}}},
+        {"contact_updates_per_s", (sim.contact_updates() + (bolt ? bolt->contact_updates() : 0)) /
+                                      std::max(loop_wall, 1e-9)}}},
       {"broken_bonds",
        {{"total", result.broken.size()},
         {"by_class", by_class},
@@ -533,7 +530,8 @@ int run_command(const std::vector<std::string>& args) {
   }
   if (joint) {
     const auto& b = summary["joint"]["bolt"];
-    std::cout << "\n  joint: " << interlaminar_broken << " broken interlaminar bonds (delamination), "
+    std::cout << "\n  joint: " << interlaminar_broken
+              << " broken interlaminar bonds (delamination), "
               << "bolt tilt " << std::setprecision(3) << b["tilt_at_peak_deg"].get<double>()
               << " deg at the peak, " << b["tilt_final_deg"].get<double>() << " deg at the end"
               << std::setprecision(4);

@@ -323,8 +323,9 @@ void JointSection::declare_parameters(dealii::ParameterHandler& prm) {
                     "Outer diameter of the washers under the head and the nut (m): the balls of "
                     "the outer faces within it are held against opening by the bolt (no "
                     "pre-stress); 0: no washers. The default is an ISO 7089 washer for M10.");
-  prm.declare_entry("bolt friction", "0.5", Double(0.0, 10.0),
-                    "Coulomb coefficient of the bolt's contacts with the balls (shank and washers).");
+  prm.declare_entry(
+      "bolt friction", "0.5", Double(0.0, 10.0),
+      "Coulomb coefficient of the bolt's contacts with the balls (shank and washers).");
   prm.declare_entry("bolt mass", "0.03", Double(1e-6, 100.0),
                     "Mass of the bolt with its nut and washers (kg); raised automatically (and "
                     "reported) when the bolt would limit the stable time step.");

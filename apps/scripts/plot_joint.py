@@ -67,7 +67,7 @@ except ImportError as _e:  # main() reports it (exit status 1); plot_run.py chec
 
 from plot_run import (  # noqa: E402  (after the sys.path line)
     BOND_CLASSES, BROKEN_COLUMNS, EXIT_BAD_INPUT, EXIT_NO_MATPLOTLIB, KN, MM, MODE_COLOURS,
-    InputError, number, parse_float, read_csv, save, vector)
+    InputError, load_summary_json, number, parse_float, read_csv, save, vector)
 
 JOINT_BROKEN_COLUMNS = BROKEN_COLUMNS + ["plate"]
 PARTICLE_COLUMNS = ["x0_m", "y0_m", "z0_m", "ux_m", "uy_m", "uz_m", "plate"]
@@ -86,15 +86,7 @@ OUTPUTS = ("damage_top.png", "damage_side.png", "damage_sections.png")
 
 def read_joint_summary(path):
     """The keys of summary.json that the joint plots need; InputError naming a key otherwise."""
-    try:
-        with open(path) as f:
-            s = json.load(f)
-    except json.JSONDecodeError as e:
-        raise InputError(f"{path}: not valid JSON ({e})") from None
-    if not isinstance(s, dict):
-        raise InputError(f"{path}: expected a JSON object")
-    if not isinstance(s.get("scene"), str):
-        raise InputError(f"{path}: key 'scene' missing or not a string")
+    s = load_summary_json(path)
     if s.get("specimen") != "lap joint":
         raise InputError(f"{path}: 'specimen' = {json.dumps(s.get('specimen'))}, expected "
                          "\"lap joint\" (these plots are for lap joints)")

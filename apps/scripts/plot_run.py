@@ -138,7 +138,8 @@ def number(document, key, path, where="", allow_null=False):
     return float(value)
 
 
-def read_summary(path):
+def load_summary_json(path):
+    """summary.json as a dict with a string 'scene'; InputError naming what is wrong otherwise."""
     try:
         with open(path) as f:
             s = json.load(f)
@@ -148,6 +149,11 @@ def read_summary(path):
         raise InputError(f"{path}: expected a JSON object")
     if not isinstance(s.get("scene"), str):
         raise InputError(f"{path}: key 'scene' missing or not a string")
+    return s
+
+
+def read_summary(path):
+    s = load_summary_json(path)
     model = s.get("model")
     summary = {
         "scene": s["scene"],

@@ -70,8 +70,7 @@ TEST(BoltAssembly, GershgorinRowOfAContactBoundsTheTrueRowSums) {
     const Vec3 dirs[3] = {n, t1, t2};
     for (int s = 0; s < 3; ++s) {
       const Vec3 t = dirs[s], ri = arm_i.cross(t), rj = arm_j.cross(t);
-      const double a[12] = {t.x,  t.y,  t.z,  ri.x,  ri.y,  ri.z,
-                            -t.x, -t.y, -t.z, -rj.x, -rj.y, -rj.z};
+      const double a[12] = {t.x, t.y, t.z, ri.x, ri.y, ri.z, -t.x, -t.y, -t.z, -rj.x, -rj.y, -rj.z};
       for (int r = 0; r < 12; ++r)
         for (int c = 0; c < 12; ++c)
           K[r][c] += k[s] * a[r] * a[c];

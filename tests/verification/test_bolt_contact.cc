@@ -90,7 +90,8 @@ TEST(BoltContact, MovingShankDrivesTheBallLikeABallWould) {
 
 } // namespace
 
-// --- the washers: flat rings at the shank's ends, pushing only ------------------------------------
+// --- the washers: flat rings at the shank's ends, pushing only
+// ------------------------------------
 
 namespace {
 
@@ -123,12 +124,12 @@ TEST(WasherContact, PullsNothingAndHoldsNothingBeyondItsRim) {
   bolt.washer_radius = 10e-3;
   Vec3 fs;
   // Clear of the face by 1 micrometre: no force (no pre-stress, no adhesion).
-  EXPECT_FALSE(washer_contact(law, bolt, +1, {7e-3, 0.0, 6.4e-3 - R - 1e-6}, R, {}, {}, dt, kn,
-                              ks, fs)
-                   .ball.touching);
-  // Outside the ring, even when pushed past the face.
   EXPECT_FALSE(
-      washer_contact(law, bolt, +1, {10.5e-3, 0.0, 6.4e-3}, R, {}, {}, dt, kn, ks, fs).ball.touching);
+      washer_contact(law, bolt, +1, {7e-3, 0.0, 6.4e-3 - R - 1e-6}, R, {}, {}, dt, kn, ks, fs)
+          .ball.touching);
+  // Outside the ring, even when pushed past the face.
+  EXPECT_FALSE(washer_contact(law, bolt, +1, {10.5e-3, 0.0, 6.4e-3}, R, {}, {}, dt, kn, ks, fs)
+                   .ball.touching);
   // The bottom washer holds from below.
   const BoltContactUpdate b =
       washer_contact(law, bolt, -1, {0.0, 8e-3, R - 2e-6}, R, {}, {}, dt, kn, ks, fs);

@@ -18,20 +18,21 @@ using namespace fdem::dem;
 
 namespace {
 
-struct UnbreakableJoint {
+struct PulledJoint {
   LapJointModel model;
   TensionTestResult result;
-  std::vector<double> x, x0; ///< final positions
+  std::vector<double> x, x0; ///< final and reference positions
 };
 
-UnbreakableJoint pull_joint(double grip_displacement, double velocity, bool breakable,
-                            std::uint64_t max_steps = 0) {
+PulledJoint
+pull_joint(double grip_displacement, double velocity, bool breakable, std::uint64_t max_steps = 0) {
   const LapJointGeometry g{0.040, 0.0064, 0.010, 0.050, 0.086};
   LatticeSpec spec;
   spec.layers = 2;
   spec.laminae = 2;
   const double R = g.thickness / (2.0 * spec.layers);
-  const auto k = calibrate_contact_stiffness(test_materials::extren500(), {LatticeKind::paper, R, 1.0});
+  const auto k =
+      calibrate_contact_stiffness(test_materials::extren500(), {LatticeKind::paper, R, 1.0});
   BondStrengths s;
   for (auto& c : s.by_class)
     c = {1e15, 1e15, 0.0};
@@ -45,8 +46,8 @@ UnbreakableJoint pull_joint(double grip_displacement, double velocity, bool brea
   const auto types = make_bond_types(k, s);
   const double kn_c = types[bond_type_index(BondClass::zz, false)].kn_area;
   const LinearContactCoefficients contact{kn_c, 0.5 * kn_c, 0.5};
-  UnbreakableJoint j{build_lap_joint_model(g, spec, 1800.0, types, contact, {0.02, 0.03, 0.5}),
-                     {}, {}, {}};
+  PulledJoint j{
+      build_lap_joint_model(g, spec, 1800.0, types, contact, {0.02, 0.03, 0.5}), {}, {}, {}};
   SimulationSettings ss;
   ss.time_step = 0.8 * j.model.stable.critical;
   ss.contact = contact;
@@ -72,8 +73,8 @@ UnbreakableJoint pull_joint(double grip_displacement, double velocity, bool brea
   return j;
 }
 
-TEST(LapJoint, UnbreakableJointRespondsLinearly) {
-  const UnbreakableJoint j = pull_joint(0.2e-3, 0.1, false);
+TEST(LapJoint, PulledJointRespondsLinearly) {
+  const PulledJoint j = pull_joint(0.2e-3, 0.1, false);
   ASSERT_EQ(j.result.broken.size(), 0u);
   ASSERT_GT(j.result.peak_load, 0.0);
   // Secant stiffness (load over gauge displacement) at half and at full displacement.
@@ -90,8 +91,7 @@ TEST(LapJoint, UnbreakableJointRespondsLinearly) {
   const double k_half = half->load / half->gauge_displacement, k_end = c.back().load / u_end;
   std::printf("unbreakable joint: %.3f kN at %.4f mm, secant stiffness %.4g (half) %.4g (end) "
               "N/m, bolt tilt %.3f deg\n",
-              c.back().load / 1e3, u_end * 1e3, k_half, k_end,
-              j.model.bolt->tilt() * 180.0 / M_PI);
+              c.back().load / 1e3, u_end * 1e3, k_half, k_end, j.model.bolt->tilt() * 180.0 / M_PI);
   // Linear to 2 %: pulled at 0.1 m/s, so that the joint's bending (its slowest mode, a period of
   // a few milliseconds) keeps up with the load; at the plates' 0.5 m/s it lags, and the secant
   // stiffness at half way is 24 % above the final one.
@@ -101,7 +101,7 @@ TEST(LapJoint, UnbreakableJointRespondsLinearly) {
 }
 
 TEST(LapJoint, SymmetricLoadingGivesASymmetricResponse) {
-  const UnbreakableJoint j = pull_joint(0.1e-3, 0.05, false);
+  const PulledJoint j = pull_joint(0.1e-3, 0.05, false);
   const double W = 0.040;
   // Every ball's mirror image about y = W/2, found by its reference position.
   std::map<std::tuple<long, long, long>, std::size_t> at;
@@ -143,7 +143,7 @@ TEST(LapJoint, JointPulledAHundredTimesFasterStaysFinite) {
   // 50 m/s, a hundred times the scenes' rate, with breakable bonds: the joint tears apart, the
   // bolt is knocked about; nothing may go non-finite, and nothing may move much faster than the
   // grip (all the energy comes from it).
-  UnbreakableJoint j;
+  PulledJoint j;
   ASSERT_NO_THROW(j = pull_joint(1.0, 50.0, true, 4000));
   EXPECT_EQ(j.result.steps, 4000u);
   EXPECT_GT(j.result.broken.size(), 0u);
