@@ -63,7 +63,12 @@ function(fdem_plate_test name scene)
                    -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/validation_work/${name}
                    "-DARGS=${T_SETS}" ${T_CHECKS}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake)
-  set_tests_properties(validation.${name} PROPERTIES LABELS validation TIMEOUT 600)
+  # fdem runs two OpenMP threads (Solver/threads), so these runs take the machine to themselves
+  # (RUN_SERIAL, whatever ctest -j says). Two 2-thread runs on two cores spin in each other's
+  # barriers and slow down ten-fold or more: a CI run timed out at 600 s on the holed plate and
+  # the joint, which take 7 s and 35 s alone.
+  set_tests_properties(validation.${name} PROPERTIES LABELS validation TIMEOUT 600 PROCESSORS 2
+                       RUN_SERIAL TRUE)
 endfunction()
 # The paper's Table 3 strengths, pinned here so that the bounds above hold whatever the scenes ship.
 set(COARSE --set "Lattice/layers through thickness=3" --set Output/snapshots=2 --set Output/plots=false
