@@ -197,9 +197,12 @@ void LoadingSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("max steps", "0", Integer(0), "Stop after this many steps; 0: no limit.");
   prm.declare_entry(
       "equilibrium ratio", "1e-4", Double(0.0, 1.0),
-      "Quasi-static control once bonds break: the grip stands still while the kinetic "
-      "energy exceeds this fraction of the work done on the plate, so that each crack "
-      "advance settles before the load grows. 0: constant grip speed throughout.");
+      "Quasi-static control once bonds break: the grip slows, to a stop if need be, while "
+      "the kinetic energy (all of it, the specimen's steady motion with the grip included) "
+      "exceeds this fraction of the work done on the plate. 0: constant grip speed "
+      "throughout. At 1e-4 it hardly acts and the holed plate's peak still falls 5 % when "
+      "the speed is halved; 1e-6 is quasi-static within 0.3 % there, at six times the steps "
+      "(README, Quasi-static).");
   prm.leave_subsection();
 }
 

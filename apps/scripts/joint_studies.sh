@@ -7,7 +7,9 @@
 #                    copied as <scene>_*.png
 #   literal_e25      the paper's E read as the overlap (25 mm, end distance 12.5 mm), to show why
 #                    the scenes read it as the end distance
-#   rate_e25         quasi-static check: grip velocity 0.5 (the scene's) and 0.25 m/s
+#   rate_e25         quasi-static check: grip velocity 0.5 (the scene's), 0.25, 0.125, 0.0625 m/s
+#   rate_e25_settled the same at 3 layers, 0.5 and 0.25 m/s, with the grip held until the kinetic
+#                    energy is below 1e-6 of the work (Loading/equilibrium ratio; the scene's 1e-4)
 #   layers_e25       3, 5 and 7 ball layers: peak, error against the test, wall time
 #   fig19_e25        the paper's Fig. 19 step of its fit (Section 4.2): capacity of the 25 mm joint
 #                    against the interlaminar normal strength, the interlaminar shear strength
@@ -54,8 +56,12 @@ run_study() {
         --set "Geometry/length=0.111" --set "Loading/gauge length=0.045"
       cp "$out/literal_e25/00_0.025/damage_map.png" "$keep/literal_e25_damage_map.png" ;;
     rate_e25)
-      sweep rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25 \
+      sweep rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25,0.125,0.0625 \
         --x-label "grip velocity (m/s)" ;;
+    rate_e25_settled)
+      sweep rate_e25_settled joint_e25 "Loading/grip velocity" 0.5,0.25 \
+        --set "Lattice/layers through thickness=3" --set "Loading/equilibrium ratio=1e-6" \
+        --x-label "grip velocity (m/s), 3 layers, equilibrium ratio 1e-6" ;;
     layers_e25)
       sweep layers_e25 joint_e25 "Lattice/layers through thickness" 3,5,7 \
         --x-label "ball layers through the thickness" ;;
@@ -69,14 +75,15 @@ run_study() {
         --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa)" ;;
     *)
       echo "joint_studies.sh: unknown study '$1' (capacity_e25, capacity_e40, literal_e25," \
-        "rate_e25, layers_e25, fig19_e25, fig20_e40)" >&2
+        "rate_e25, rate_e25_settled, layers_e25, fig19_e25, fig20_e40)" >&2
       exit 2 ;;
   esac
 }
 
 studies=("$@")
 [[ ${#studies[@]} -gt 0 ]] ||
-  studies=(capacity_e25 capacity_e40 fig19_e25 fig20_e40 rate_e25 literal_e25 layers_e25)
+  studies=(capacity_e25 capacity_e40 fig19_e25 fig20_e40 rate_e25 rate_e25_settled literal_e25
+           layers_e25)
 for s in "${studies[@]}"; do
   run_study "$s"
 done

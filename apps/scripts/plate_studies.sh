@@ -11,6 +11,10 @@
 #                    (plate_hole_wide_fem) under mesh refinement, FE_Q(1) and FE_Q(2), against
 #                    Lekhnitskii's infinite-plate value
 #   fem_scf_coupon   the same for the paper's 25 mm coupon (plate_hole_fem): its finite-width value
+#   rate_hole        quasi-static check of the holed plate: grip velocity 0.5 (the scene's), 0.25,
+#                    0.125 and 0.0625 m/s
+#   rate_hole_settled  the same at 0.5 and 0.25 m/s with the grip held until the kinetic energy is
+#                    below 1e-6 of the work (Loading/equilibrium ratio; the scene's is 1e-4)
 #
 # Usage: apps/scripts/plate_studies.sh [STUDY...]   (default: all; a particle study takes 5 to 30
 # minutes on two cores). Needs the build (./setup.sh) and /usr/bin/python3 with matplotlib; FDEM=path
@@ -60,9 +64,17 @@ run_study() {
     fem_scf_coupon)
       sweep fem_scf_coupon plate_hole_fem "Mesh/element size" 0.002,0.001,0.0005 \
         --set "Mesh/degree=2" --x-scale 1e3 --x-label "element size at the hole (mm), FE_Q(2)" ;;
+    rate_hole)
+      sweep rate_hole plate_hole "Loading/grip velocity" 0.5,0.25,0.125,0.0625 \
+        --set Output/snapshots=0 --set Output/plots=false --resume --x-label "grip velocity (m/s)" ;;
+    rate_hole_settled)
+      sweep rate_hole_settled plate_hole "Loading/grip velocity" 0.5,0.25 \
+        --set "Loading/equilibrium ratio=1e-6" --set Output/snapshots=0 --set Output/plots=false \
+        --resume --x-label "grip velocity (m/s), equilibrium ratio 1e-6" ;;
     *)
       echo "plate_studies.sh: unknown study '$1' (layers_longitudinal, layers_transverse," \
-        "layers_hole, fig13_xx, fig13_yy, fig14_xy, fem_scf_p1, fem_scf_p2, fem_scf_coupon)" >&2
+        "layers_hole, fig13_xx, fig13_yy, fig14_xy, fem_scf_p1, fem_scf_p2, fem_scf_coupon," \
+        "rate_hole, rate_hole_settled)" >&2
       exit 2 ;;
   esac
 }
@@ -70,7 +82,7 @@ run_study() {
 studies=("$@")
 [[ ${#studies[@]} -gt 0 ]] ||
   studies=(layers_longitudinal layers_transverse layers_hole fig13_xx fig13_yy fig14_xy
-           fem_scf_p1 fem_scf_p2 fem_scf_coupon)
+           fem_scf_p1 fem_scf_p2 fem_scf_coupon rate_hole rate_hole_settled)
 for s in "${studies[@]}"; do
   run_study "$s"
 done
