@@ -10,6 +10,8 @@
 #   rate_e25         quasi-static check: grip velocity 0.5 (the scene's), 0.25, 0.125, 0.0625 m/s
 #   rate_e25_settled the same at 3 layers, 0.5 and 0.25 m/s, with the grip held until the kinetic
 #                    energy is below 1e-6 of the work (Loading/equilibrium ratio; the scene's 1e-4)
+#   capacity_e25_settled  the 25 mm joint at 5 layers with equilibrium ratio 1e-6 (quasi-static;
+#                    about half an hour)
 #   layers_e25       3, 5 and 7 ball layers: peak, error against the test, wall time
 #   fig19_e25        the paper's Fig. 19 step of its fit (Section 4.2): capacity of the 25 mm joint
 #                    against the interlaminar normal strength, the interlaminar shear strength
@@ -51,6 +53,8 @@ run_study() {
         cp "$out/$1/00_5/$png.png" "$keep/${scene}_$png.png"
       done
       cp "$out/$1/00_5/summary.json" "$keep/${scene}_summary.json" ;;
+    capacity_e25_settled)
+      sweep capacity_e25_settled joint_e25 "Loading/equilibrium ratio" 1e-6 ;;
     literal_e25)
       sweep literal_e25 joint_e25 "Joint/lap length" 0.025 \
         --set "Geometry/length=0.111" --set "Loading/gauge length=0.045"
@@ -75,15 +79,15 @@ run_study() {
         --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa)" ;;
     *)
       echo "joint_studies.sh: unknown study '$1' (capacity_e25, capacity_e40, literal_e25," \
-        "rate_e25, rate_e25_settled, layers_e25, fig19_e25, fig20_e40)" >&2
+        "capacity_e25_settled, rate_e25, rate_e25_settled, layers_e25, fig19_e25, fig20_e40)" >&2
       exit 2 ;;
   esac
 }
 
 studies=("$@")
 [[ ${#studies[@]} -gt 0 ]] ||
-  studies=(capacity_e25 capacity_e40 fig19_e25 fig20_e40 rate_e25 rate_e25_settled literal_e25
-           layers_e25)
+  studies=(capacity_e25 capacity_e40 capacity_e25_settled fig19_e25 fig20_e40 rate_e25
+           rate_e25_settled literal_e25 layers_e25)
 for s in "${studies[@]}"; do
   run_study "$s"
 done

@@ -15,6 +15,7 @@
 #                    0.125 and 0.0625 m/s
 #   rate_hole_settled  the same at 0.5 and 0.25 m/s with the grip held until the kinetic energy is
 #                    below 1e-6 of the work (Loading/equilibrium ratio; the scene's is 1e-4)
+#   fig14_xy_settled Fig. 14 at equilibrium ratio 1e-6 (quasi-static): 35, 44.7 and 60 MPa
 #
 # Usage: apps/scripts/plate_studies.sh [STUDY...]   (default: all; a particle study takes 5 to 30
 # minutes on two cores). Needs the build (./setup.sh) and /usr/bin/python3 with matplotlib; FDEM=path
@@ -71,10 +72,14 @@ run_study() {
       sweep rate_hole_settled plate_hole "Loading/grip velocity" 0.5,0.25 \
         --set "Loading/equilibrium ratio=1e-6" --set Output/snapshots=0 --set Output/plots=false \
         --resume --x-label "grip velocity (m/s), equilibrium ratio 1e-6" ;;
+    fig14_xy_settled)
+      sweep fig14_xy_settled plate_hole "Bond strength/xy/normal strength" 35e6,44.7e6,60e6 \
+        --set "Loading/equilibrium ratio=1e-6" --set Output/snapshots=0 --set Output/plots=false \
+        --resume --x-scale 1e-6 --x-label "sigma_nxy (MPa), equilibrium ratio 1e-6" ;;
     *)
       echo "plate_studies.sh: unknown study '$1' (layers_longitudinal, layers_transverse," \
         "layers_hole, fig13_xx, fig13_yy, fig14_xy, fem_scf_p1, fem_scf_p2, fem_scf_coupon," \
-        "rate_hole, rate_hole_settled)" >&2
+        "rate_hole, rate_hole_settled, fig14_xy_settled)" >&2
       exit 2 ;;
   esac
 }
@@ -82,7 +87,8 @@ run_study() {
 studies=("$@")
 [[ ${#studies[@]} -gt 0 ]] ||
   studies=(layers_longitudinal layers_transverse layers_hole fig13_xx fig13_yy fig14_xy
-           fem_scf_p1 fem_scf_p2 fem_scf_coupon rate_hole rate_hole_settled)
+           fem_scf_p1 fem_scf_p2 fem_scf_coupon rate_hole rate_hole_settled
+           fig14_xy_settled)
 for s in "${studies[@]}"; do
   run_study "$s"
 done
