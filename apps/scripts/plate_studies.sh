@@ -40,6 +40,11 @@ sweep() { # study scene entry values [sweep.py options...]
   done
 }
 
+# The rate studies: no snapshots or plots (only the peaks matter), runs already there reused;
+# "settled" is the quasi-static control that passes the halving check (README, Quasi-static).
+quick=(--set Output/snapshots=0 --set Output/plots=false --resume)
+settled=(--set "Loading/equilibrium ratio=1e-6")
+
 run_study() {
   case "$1" in
     layers_longitudinal | layers_transverse | layers_hole)
@@ -66,16 +71,15 @@ run_study() {
       sweep fem_scf_coupon plate_hole_fem "Mesh/element size" 0.002,0.001,0.0005 \
         --set "Mesh/degree=2" --x-scale 1e3 --x-label "element size at the hole (mm), FE_Q(2)" ;;
     rate_hole)
-      sweep rate_hole plate_hole "Loading/grip velocity" 0.5,0.25,0.125,0.0625 \
-        --set Output/snapshots=0 --set Output/plots=false --resume --x-label "grip velocity (m/s)" ;;
+      sweep rate_hole plate_hole "Loading/grip velocity" 0.5,0.25,0.125,0.0625 "${quick[@]}" \
+        --x-label "grip velocity (m/s)" ;;
     rate_hole_settled)
-      sweep rate_hole_settled plate_hole "Loading/grip velocity" 0.5,0.25 \
-        --set "Loading/equilibrium ratio=1e-6" --set Output/snapshots=0 --set Output/plots=false \
-        --resume --x-label "grip velocity (m/s), equilibrium ratio 1e-6" ;;
+      sweep rate_hole_settled plate_hole "Loading/grip velocity" 0.5,0.25 "${settled[@]}" \
+        "${quick[@]}" --x-label "grip velocity (m/s), equilibrium ratio 1e-6" ;;
     fig14_xy_settled)
       sweep fig14_xy_settled plate_hole "Bond strength/xy/normal strength" 35e6,44.7e6,60e6 \
-        --set "Loading/equilibrium ratio=1e-6" --set Output/snapshots=0 --set Output/plots=false \
-        --resume --x-scale 1e-6 --x-label "sigma_nxy (MPa), equilibrium ratio 1e-6" ;;
+        "${settled[@]}" "${quick[@]}" --x-scale 1e-6 \
+        --x-label "sigma_nxy (MPa), equilibrium ratio 1e-6" ;;
     *)
       echo "plate_studies.sh: unknown study '$1' (layers_longitudinal, layers_transverse," \
         "layers_hole, fig13_xx, fig13_yy, fig14_xy, fem_scf_p1, fem_scf_p2, fem_scf_coupon," \

@@ -90,8 +90,7 @@ TEST(BoltContact, MovingShankDrivesTheBallLikeABallWould) {
 
 } // namespace
 
-// --- the washers: flat rings at the shank's ends, pushing only
-// ------------------------------------
+// --- the washers: flat rings at the shank's ends, pushing only ----------------------------------
 
 namespace {
 

@@ -73,7 +73,7 @@ pull_joint(double grip_displacement, double velocity, bool breakable, std::uint6
   return j;
 }
 
-TEST(LapJoint, PulledJointRespondsLinearly) {
+TEST(LapJoint, UnbreakableJointRespondsLinearly) {
   const PulledJoint j = pull_joint(0.2e-3, 0.1, false);
   ASSERT_EQ(j.result.broken.size(), 0u);
   ASSERT_GT(j.result.peak_load, 0.0);
