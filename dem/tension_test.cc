@@ -112,18 +112,33 @@ TensionTestResult TensionTest::run() {
   double v = 0.0;                      // grip speed now
   double v_target = V;                 // what the quasi-static control asks for
   const double dv_max = V * dt / ramp; // no faster change of speed than the initial ramp's
+  const double hold_steps = settings_.hold_after_break * transit_ / dt;
+  double last_break_step = -1e300; // the loop's step at which a bond last broke
+  bool was_holding = false;
   for (std::uint64_t s = 0;; ++s) {
-    // The quasi-static control: once bonds break, the grip slows down (to a stop) while the
-    // kinetic energy is above `equilibrium_ratio` times the work done, and speeds up again when
-    // it has settled; speed changes are as gentle as the start-up ramp, so that the control itself
-    // sends no shock through the plate.
+    // The kinetic-energy control (off by default): once bonds break, the grip slows down (to a
+    // stop) while the kinetic energy is above `equilibrium_ratio` times the work done, and speeds
+    // up again when it has settled; speed changes are as gentle as the start-up ramp.
     if (settings_.equilibrium_ratio > 0.0 && sim_.broken_bond_count() > 0 &&
         s % settings_.check_every == 0) {
       const double excess = sim_.kinetic_energy() / (settings_.equilibrium_ratio * work);
       v_target = V * std::clamp(2.0 - excess, 0.0, 1.0);
     }
-    v += std::clamp(v_target - v, -dv_max, dv_max);
-    if (v < 0.5 * V && v_target < V)
+    // The hold after a break: the grip stops at once (the stop sends an unloading wave through
+    // the specimen, a dip in the load), stays still until no bond has broken for
+    // `hold_after_break` wave transits, then speeds up over the ramp. Stopping over a ramp instead
+    // lets the grip pull on a running crack: the holed plate then peaks 4 % higher (README,
+    // Quasi-static).
+    const bool holding = static_cast<double>(s) - last_break_step < hold_steps;
+    if (holding) {
+      v = 0.0;
+      if (!was_holding)
+        ++r.holds;
+    } else {
+      v += std::clamp(v_target - v, -dv_max, dv_max);
+    }
+    was_holding = holding;
+    if (v < 0.5 * V && (v_target < V || holding))
       ++r.held_steps;
     sim_.boundary_group(moving_group_).velocity = {v, 0.0, 0.0};
     sim_.step();
@@ -133,6 +148,8 @@ TensionTestResult TensionTest::run() {
     const double load = -sim_.internal_force_on(moving_group_).x;
     work += load * v * dt;
     const double load_fixed = sim_.internal_force_on(fixed_group_).x;
+    if (!sim_.new_breaks().empty())
+      last_break_step = static_cast<double>(s);
     for (const auto& br : sim_.new_breaks()) {
       BrokenBondRecord rec;
       rec.bond = br.bond;

@@ -29,10 +29,16 @@ struct TensionTestSettings {
   double max_grip_displacement = 0.0; ///< m; 0: 5 % of the free length
   std::uint64_t max_steps = 0;        ///< 0: no limit
   std::size_t curve_points = 2000;    ///< about this many rows in the load-displacement curve
-  /// Quasi-static control once bonds have started to break: the grip holds still while the
-  /// kinetic energy exceeds this fraction of the work done on the plate (its elastic energy), so
-  /// that each crack advance settles before the load grows again. 0: never hold.
-  double equilibrium_ratio = 1e-4;
+  /// Quasi-static control by damage events (the default): once a bond breaks the grip stops at
+  /// once and stays still until no bond has broken for this many wave transits of the specimen,
+  /// then speeds up again over the start-up ramp. Each damage event so runs its course at a fixed
+  /// grip, and a crack that runs away is not loaded further while it runs. 0: no hold.
+  double hold_after_break = 1.0;
+  /// The older control by kinetic energy, once bonds have started to break: the grip slows, to a
+  /// stop if need be, while the kinetic energy exceeds this fraction of the work done on the plate.
+  /// It counts the specimen's steady motion too, so at small ratios it acts as a speed limit
+  /// (README, Quasi-static). 0: off (the default).
+  double equilibrium_ratio = 0.0;
   std::uint64_t check_every = 10; ///< steps between checks of the kinetic energy while damaged
 };
 
@@ -64,7 +70,8 @@ struct TensionTestResult {
   std::uint64_t peak_step = 0;
   double initial_stiffness = 0.0; ///< N/m, load over gauge displacement, 10-40 % of the peak
   std::uint64_t steps = 0;
-  std::uint64_t held_steps = 0; ///< steps the grip ran below half speed for equilibrium
+  std::uint64_t held_steps = 0; ///< steps the grip stood or ran below half speed for equilibrium
+  std::uint64_t holds = 0;      ///< damage events the grip stopped for (hold_after_break)
   std::string stop_reason;
   std::array<std::size_t, 2> gauge_particles{};
 };

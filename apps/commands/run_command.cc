@@ -263,6 +263,7 @@ int run_command(const std::vector<std::string>& args) {
   test_settings.max_grip_displacement = scene.loading.max_grip_displacement;
   test_settings.max_steps = scene.loading.max_steps;
   test_settings.equilibrium_ratio = scene.loading.equilibrium_ratio;
+  test_settings.hold_after_break = scene.loading.hold_after_break;
 
   const std::size_t n_particles = particles.size(), n_bonds = bonds.size();
   // Grips and gauge are checked here, before any work.
@@ -458,6 +459,7 @@ int run_command(const std::vector<std::string>& args) {
       {"n_fe_dofs", 0},
       {"steps", result.steps},
       {"held_steps", result.held_steps},
+      {"holds", result.holds},
       {"time_step_s", settings.time_step},
       {"stable_time_step_s", stable.critical},
       {"density_scaled_particles", n_scaled},

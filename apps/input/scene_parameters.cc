@@ -196,13 +196,18 @@ void LoadingSection::declare_parameters(dealii::ParameterHandler& prm) {
                     "Stop when the grip has moved this far (m); 0: 5 % of the free length.");
   prm.declare_entry("max steps", "0", Integer(0), "Stop after this many steps; 0: no limit.");
   prm.declare_entry(
-      "equilibrium ratio", "1e-4", Double(0.0, 1.0),
-      "Quasi-static control once bonds break: the grip slows, to a stop if need be, while "
-      "the kinetic energy (all of it, the specimen's steady motion with the grip included) "
-      "exceeds this fraction of the work done on the plate. 0: constant grip speed "
-      "throughout. At 1e-4 it hardly acts and the holed plate's peak still falls 5 % when "
-      "the speed is halved; 1e-6 is quasi-static within 0.3 % there, at six times the steps "
-      "(README, Quasi-static).");
+      "hold after break", "1", Double(0.0, 1e4),
+      "Quasi-static control by damage events: once a bond breaks the grip stops at once and "
+      "stays still until no bond has broken for this many wave transits of the specimen, then "
+      "speeds up again over the ramp. 0: no hold. With 1, halving the grip speed moves the "
+      "holed plate's peak by 0.09 % and the 25 mm joint's by 0.8 % (README, Quasi-static).");
+  prm.declare_entry(
+      "equilibrium ratio", "0", Double(0.0, 1.0),
+      "The older quasi-static control, off by default (0): once bonds break, the grip slows, "
+      "to a stop if need be, while the kinetic energy (all of it, the specimen's steady motion "
+      "with the grip included) exceeds this fraction of the work done on the plate. At 1e-4 "
+      "it hardly acts (the holed plate's peak falls 5 % when the speed is halved); at 1e-6 it "
+      "acts as a speed limit, quasi-static at five to seven times the steps of the hold.");
   prm.leave_subsection();
 }
 
@@ -217,6 +222,7 @@ void LoadingSection::parse_parameters(dealii::ParameterHandler& prm) {
   max_grip_displacement = prm.get_double("max grip displacement");
   max_steps = static_cast<unsigned long>(prm.get_integer("max steps"));
   equilibrium_ratio = prm.get_double("equilibrium ratio");
+  hold_after_break = prm.get_double("hold after break");
   prm.leave_subsection();
 }
 

@@ -83,6 +83,7 @@ struct LoadingSection {
   double max_grip_displacement = 0.0;
   unsigned long max_steps = 0;
   double equilibrium_ratio = 0.0;
+  double hold_after_break = 0.0;
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);

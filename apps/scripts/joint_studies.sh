@@ -5,23 +5,28 @@
 #   capacity_e25, capacity_e40   the shipped scenes at full resolution (5 layers): capacity against
 #                    the tests and the paper's DEM, the failure mode; the run's pictures are
 #                    copied as <scene>_*.png
+#   rate_e25_hold    quasi-static check under the scenes' control (the grip holds after each
+#                    break, Loading/hold after break = 1): 5 layers, 0.5 and 0.25 m/s
+#   layers_e25       3, 5 and 7 ball layers: peak, error against the test, wall time
+#
+# Studies made under the earlier control (no hold, the kinetic-energy control at 1e-4, as the
+# scenes were until 2026-12-12), kept with that control pinned (`legacy`) so that their tables
+# stay what they say; they are not yet redone under the hold:
 #   literal_e25      the paper's E read as the overlap (25 mm, end distance 12.5 mm), to show why
 #                    the scenes read it as the end distance
-#   rate_e25         quasi-static check: grip velocity 0.5 (the scene's), 0.25, 0.125, 0.0625 m/s
-#   rate_e25_settled the same at 3 layers, 0.5 and 0.25 m/s, with the grip held until the kinetic
-#                    energy is below 1e-6 of the work (Loading/equilibrium ratio; the scene's 1e-4)
-#   capacity_e25_settled  the 25 mm joint at 5 layers with equilibrium ratio 1e-6 (quasi-static;
-#                    about half an hour)
-#   layers_e25       3, 5 and 7 ball layers: peak, error against the test, wall time
+#   rate_e25         grip velocity 0.5, 0.25, 0.125, 0.0625 m/s at equilibrium ratio 1e-4
+#   rate_e25_settled 3 layers, 0.5 and 0.25 m/s, equilibrium ratio 1e-6
+#   capacity_e25_settled  5 layers, equilibrium ratio 1e-6 (about half an hour)
 #   fig19_e25        the paper's Fig. 19 step of its fit (Section 4.2): capacity of the 25 mm joint
 #                    against the interlaminar normal strength, the interlaminar shear strength
 #                    out of the way (1e4 MPa)
 #   fig20_e40        its Fig. 20 step: capacity of the 40 mm joint against the interlaminar shear
 #                    strength (cohesion), the normal strength at 60 MPa
 #
-# Usage: apps/scripts/joint_studies.sh [STUDY...]   (default: all, about an hour and a quarter on
-# two cores; a 5-layer joint runs 3 to 4 minutes, the 7-layer one about 12). Needs the build (./setup.sh) and /usr/bin/python3 with matplotlib; FDEM=path runs another
-# fdem binary. The per-run results stay under results/joint_studies/; a sweep reuses a run of the
+# Usage: apps/scripts/joint_studies.sh [STUDY...]   (default: all, about two and a half hours on
+# two cores; a 5-layer joint runs 7 to 8 minutes under the hold, 3 to 5 under the legacy control).
+# Needs the build (./setup.sh) and /usr/bin/python3 with matplotlib; FDEM=path runs another fdem
+# binary. The per-run results stay under results/joint_studies/; a sweep reuses a run of the
 # same inputs already there (sweep.py --resume), so an interrupted study picks up where it
 # stopped, and a run that two studies share (the shipped scene: capacity, rate 0.5 m/s, 5 layers,
 # sigma_szz = 100 MPa) can be copied from one study's directory into the other's.
@@ -44,50 +49,62 @@ sweep() { # study scene entry values [sweep.py options...]
   done
 }
 
+# The scenes' control, spelled out so that --resume never takes a run made under another; the
+# control before the hold (README, Quasi-static), and its kinetic-energy setting at 1e-6.
+hold=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0")
+legacy=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-4")
+settled=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-6")
+
 run_study() {
   case "$1" in
     capacity_e25 | capacity_e40)
       local scene="joint_${1#capacity_}"
-      sweep "$1" "$scene" "Lattice/layers through thickness" 5
+      sweep "$1" "$scene" "Lattice/layers through thickness" 5 "${hold[@]}"
       for png in load_displacement damage_map damage_top damage_side damage_sections; do
         cp "$out/$1/00_5/$png.png" "$keep/${scene}_$png.png"
       done
       cp "$out/$1/00_5/summary.json" "$keep/${scene}_summary.json" ;;
     capacity_e25_settled)
-      sweep capacity_e25_settled joint_e25 "Loading/equilibrium ratio" 1e-6 ;;
+      sweep capacity_e25_settled joint_e25 "Loading/equilibrium ratio" 1e-6 \
+        --set "Loading/hold after break=0" ;;
     literal_e25)
-      sweep literal_e25 joint_e25 "Joint/lap length" 0.025 \
+      sweep literal_e25 joint_e25 "Joint/lap length" 0.025 "${legacy[@]}" \
         --set "Geometry/length=0.111" --set "Loading/gauge length=0.045"
       cp "$out/literal_e25/00_0.025/damage_map.png" "$keep/literal_e25_damage_map.png" ;;
     rate_e25)
-      sweep rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25,0.125,0.0625 \
-        --x-label "grip velocity (m/s)" ;;
+      sweep rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25,0.125,0.0625 "${legacy[@]}" \
+        --x-label "grip velocity (m/s), no hold, equilibrium ratio 1e-4" ;;
+    rate_e25_hold)
+      sweep rate_e25_hold joint_e25 "Loading/grip velocity" 0.5,0.25 "${hold[@]}" \
+        --set Output/plots=false \
+        --x-label "grip velocity (m/s), hold after break 1" ;;
     rate_e25_settled)
       sweep rate_e25_settled joint_e25 "Loading/grip velocity" 0.5,0.25 \
-        --set "Lattice/layers through thickness=3" --set "Loading/equilibrium ratio=1e-6" \
+        --set "Lattice/layers through thickness=3" "${settled[@]}" \
         --x-label "grip velocity (m/s), 3 layers, equilibrium ratio 1e-6" ;;
     layers_e25)
-      sweep layers_e25 joint_e25 "Lattice/layers through thickness" 3,5,7 \
+      sweep layers_e25 joint_e25 "Lattice/layers through thickness" 3,5,7 "${hold[@]}" \
         --x-label "ball layers through the thickness" ;;
     fig19_e25)
       sweep fig19_e25 joint_e25 "Bond strength/interlaminar/normal strength" \
-        10e6,20e6,40e6,100e6 --set "Bond strength/interlaminar/cohesion=1e10" \
+        10e6,20e6,40e6,100e6 "${hold[@]}" --set "Bond strength/interlaminar/cohesion=1e10" \
         --x-scale 1e-6 --x-label "interlaminar normal strength sigma_nzz (MPa)" ;;
     fig20_e40)
       sweep fig20_e40 joint_e40 "Bond strength/interlaminar/cohesion" \
-        20e6,60e6,100e6,150e6 \
+        20e6,60e6,100e6,150e6 "${hold[@]}" \
         --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa)" ;;
     *)
       echo "joint_studies.sh: unknown study '$1' (capacity_e25, capacity_e40, literal_e25," \
-        "capacity_e25_settled, rate_e25, rate_e25_settled, layers_e25, fig19_e25, fig20_e40)" >&2
+        "capacity_e25_settled, rate_e25_hold, rate_e25, rate_e25_settled, layers_e25, fig19_e25," \
+        "fig20_e40)" >&2
       exit 2 ;;
   esac
 }
 
 studies=("$@")
 [[ ${#studies[@]} -gt 0 ]] ||
-  studies=(capacity_e25 capacity_e40 capacity_e25_settled fig19_e25 fig20_e40 rate_e25
-           rate_e25_settled literal_e25 layers_e25)
+  studies=(capacity_e25 capacity_e40 rate_e25_hold layers_e25 capacity_e25_settled fig19_e25
+           fig20_e40 rate_e25 rate_e25_settled literal_e25)
 for s in "${studies[@]}"; do
   run_study "$s"
 done

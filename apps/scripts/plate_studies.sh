@@ -11,11 +11,17 @@
 #                    (plate_hole_wide_fem) under mesh refinement, FE_Q(1) and FE_Q(2), against
 #                    Lekhnitskii's infinite-plate value
 #   fem_scf_coupon   the same for the paper's 25 mm coupon (plate_hole_fem): its finite-width value
-#   rate_hole        quasi-static check of the holed plate: grip velocity 0.5 (the scene's), 0.25,
-#                    0.125 and 0.0625 m/s
-#   rate_hole_settled  the same at 0.5 and 0.25 m/s with the grip held until the kinetic energy is
-#                    below 1e-6 of the work (Loading/equilibrium ratio; the scene's is 1e-4)
-#   fig14_xy_settled Fig. 14 at equilibrium ratio 1e-6 (quasi-static): 35, 44.7 and 60 MPa
+#   rate_hole_hold   quasi-static check of the holed plate under the scenes' control (the grip
+#                    holds after each break, Loading/hold after break = 1): 0.5, 0.25, 0.125 m/s
+#   hold_hole        the hold's length: 1, 3 and 10 wave transits
+#
+# Studies made under the earlier control (no hold, the kinetic-energy control at 1e-4, as the
+# scenes were until 2026-12-12), kept with that control pinned (`legacy`) so that their tables
+# stay what they say: layers_* and fig13_* (the plain plates: the hold leaves their peaks as
+# they were), and the rate studies that found the problem:
+#   rate_hole        grip velocity 0.5, 0.25, 0.125 and 0.0625 m/s, equilibrium ratio 1e-4
+#   rate_hole_settled  0.5 and 0.25 m/s at equilibrium ratio 1e-6
+#   fig14_xy_settled Fig. 14 at equilibrium ratio 1e-6: 35, 44.7 and 60 MPa
 #
 # Usage: apps/scripts/plate_studies.sh [STUDY...]   (default: all; a particle study takes 5 to 30
 # minutes on two cores). Needs the build (./setup.sh) and /usr/bin/python3 with matplotlib; FDEM=path
@@ -40,27 +46,36 @@ sweep() { # study scene entry values [sweep.py options...]
   done
 }
 
-# The rate studies: no snapshots or plots (only the peaks matter), runs already there reused;
-# "settled" is the quasi-static control that passes the halving check (README, Quasi-static).
+# The rate studies: no snapshots or plots (only the peaks matter), runs already there reused.
+# "hold" is the scenes' control, spelled out so that --resume never takes a run made under
+# another; "legacy" is the control before the hold (README, Quasi-static), "settled" the
+# kinetic-energy control at 1e-6.
 quick=(--set Output/snapshots=0 --set Output/plots=false --resume)
-settled=(--set "Loading/equilibrium ratio=1e-6")
+hold=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0")
+legacy=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-4")
+settled=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-6")
 
 run_study() {
   case "$1" in
     layers_longitudinal | layers_transverse | layers_hole)
-      sweep "$1" "plate_${1#layers_}" "Lattice/layers through thickness" 3,5,7 \
-        --x-label "ball layers through the thickness"
+      local control=("${legacy[@]}")
+      [[ "$1" != layers_hole ]] || control=("${hold[@]}")
+      sweep "$1" "plate_${1#layers_}" "Lattice/layers through thickness" 3,5,7 "${control[@]}" \
+        --resume --x-label "ball layers through the thickness"
       # where the plate breaks at the calibrated resolution (5 layers: the sweep's second run)
       cp "$out/$1/01_5/damage_map.png" "$keep/damage_plate_${1#layers_}.png" ;;
     fig13_xx)
       sweep fig13_xx plate_longitudinal "Bond strength/xx/normal strength" \
-        280e6,300e6,318.6e6,340e6,360e6 --y stress --x-scale 1e-6 --x-label "sigma_nxx (MPa)" ;;
+        280e6,300e6,318.6e6,340e6,360e6 "${legacy[@]}" --resume --y stress --x-scale 1e-6 \
+        --x-label "sigma_nxx (MPa)" ;;
     fig13_yy)
       sweep fig13_yy plate_transverse "Bond strength/yy/normal strength" \
-        45e6,50e6,54.4e6,60e6,65e6 --y stress --x-scale 1e-6 --x-label "sigma_nyy (MPa)" ;;
+        45e6,50e6,54.4e6,60e6,65e6 "${legacy[@]}" --resume --y stress --x-scale 1e-6 \
+        --x-label "sigma_nyy (MPa)" ;;
     fig14_xy)
       sweep fig14_xy plate_hole "Bond strength/xy/normal strength" \
-        30e6,35e6,40e6,44.7e6,50e6,55e6,60e6,70e6 --x-scale 1e-6 --x-label "sigma_nxy (MPa)" ;;
+        30e6,35e6,40e6,44.7e6,50e6,55e6,60e6,70e6 "${hold[@]}" --resume --x-scale 1e-6 \
+        --x-label "sigma_nxy (MPa)" ;;
     fem_scf_p1)
       sweep fem_scf_p1 plate_hole_wide_fem "Mesh/element size" 0.004,0.002,0.001,0.0005 \
         --set "Mesh/degree=1" --x-scale 1e3 --x-label "element size at the hole (mm), FE_Q(1)" ;;
@@ -71,8 +86,15 @@ run_study() {
       sweep fem_scf_coupon plate_hole_fem "Mesh/element size" 0.002,0.001,0.0005 \
         --set "Mesh/degree=2" --x-scale 1e3 --x-label "element size at the hole (mm), FE_Q(2)" ;;
     rate_hole)
-      sweep rate_hole plate_hole "Loading/grip velocity" 0.5,0.25,0.125,0.0625 "${quick[@]}" \
-        --x-label "grip velocity (m/s)" ;;
+      sweep rate_hole plate_hole "Loading/grip velocity" 0.5,0.25,0.125,0.0625 "${legacy[@]}" \
+        "${quick[@]}" --x-label "grip velocity (m/s), no hold, equilibrium ratio 1e-4" ;;
+    rate_hole_hold)
+      sweep rate_hole_hold plate_hole "Loading/grip velocity" 0.5,0.25,0.125 "${hold[@]}" \
+        "${quick[@]}" --x-label "grip velocity (m/s), hold after break 1" ;;
+    hold_hole)
+      sweep hold_hole plate_hole "Loading/hold after break" 1,3,10 \
+        --set "Loading/equilibrium ratio=0" "${quick[@]}" \
+        --x-label "hold after break (wave transits)" ;;
     rate_hole_settled)
       sweep rate_hole_settled plate_hole "Loading/grip velocity" 0.5,0.25 "${settled[@]}" \
         "${quick[@]}" --x-label "grip velocity (m/s), equilibrium ratio 1e-6" ;;
@@ -83,7 +105,7 @@ run_study() {
     *)
       echo "plate_studies.sh: unknown study '$1' (layers_longitudinal, layers_transverse," \
         "layers_hole, fig13_xx, fig13_yy, fig14_xy, fem_scf_p1, fem_scf_p2, fem_scf_coupon," \
-        "rate_hole, rate_hole_settled, fig14_xy_settled)" >&2
+        "rate_hole_hold, hold_hole, rate_hole, rate_hole_settled, fig14_xy_settled)" >&2
       exit 2 ;;
   esac
 }
@@ -91,8 +113,8 @@ run_study() {
 studies=("$@")
 [[ ${#studies[@]} -gt 0 ]] ||
   studies=(layers_longitudinal layers_transverse layers_hole fig13_xx fig13_yy fig14_xy
-           fem_scf_p1 fem_scf_p2 fem_scf_coupon rate_hole rate_hole_settled
-           fig14_xy_settled)
+           fem_scf_p1 fem_scf_p2 fem_scf_coupon rate_hole_hold hold_hole rate_hole
+           rate_hole_settled fig14_xy_settled)
 for s in "${studies[@]}"; do
   run_study "$s"
 done

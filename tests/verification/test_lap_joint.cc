@@ -64,7 +64,7 @@ pull_joint(double grip_displacement, double velocity, bool breakable, std::uint6
   ts.max_steps = max_steps;
   if (max_steps > 0) { // run the full count, no quasi-static hold
     ts.stop_load_fraction = -1e30;
-    ts.equilibrium_ratio = 0.0;
+    ts.hold_after_break = 0.0;
   }
   TensionTest test(sim, lap_joint_specimen(j.model.lattice, g, ts), ts);
   j.result = test.run();

@@ -213,7 +213,7 @@ TEST(StabilityMatrix, LoadingAHundredTimesFasterStaysFinite) {
   ts.max_steps = 10000;
   ts.stop_load_fraction = -1e30; // keep pulling after failure, for the full 10^4 steps
   ts.max_grip_displacement = 1.0;
-  ts.equilibrium_ratio = 0.0; // no quasi-static control: the full rate throughout
+  ts.hold_after_break = 0.0; // no quasi-static control: the full rate throughout
   PlateTensionTest test(sim, lattice, g, ts);
   TensionTestResult r;
   ASSERT_NO_THROW(r = test.run());

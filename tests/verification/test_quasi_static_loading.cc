@@ -1,0 +1,130 @@
+// Quasi-static loading by damage events (Loading/hold after break): once a bond breaks the grip
+// stops at once and stays still until no bond has broken for the hold time, so each damage event
+// runs its course at a fixed grip. Checked on a small holed plate with the paper's strengths:
+//  - the grip does not move while a hold lasts, and moves again after it (the control does what
+//    it says);
+//  - the peak does not depend on the loading rate: halving the grip speed moves it by less than
+//    1 % (the quasi-static criterion), where a grip that keeps moving at the full rate
+//    overshoots by more.
+#include "dem/bonded_particle_simulation.h"
+#include "dem/plate_lattice.h"
+#include "dem/plate_tension_test.h"
+#include "dem/stable_time_step.h"
+#include "tests/test_materials.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+using namespace fdem;
+using namespace fdem::dem;
+
+namespace {
+
+struct PullResult {
+  TensionTestResult result;
+  double transit_steps = 0.0; // one wave transit of the specimen, in steps
+};
+
+// A 60 x 12 mm plate, 3 ball layers (R = 0.64 mm), a 4 mm central hole, the paper's Table 3
+// strengths, end-face grips: it breaks across the hole in a few hundred steps per millimetre.
+PullResult
+pull_holed_plate(double grip_velocity, double hold_after_break, double stop_load_fraction = 0.5) {
+  const auto material = test_materials::extren500();
+  const double R = 0.64e-3;
+  LatticeSpec spec;
+  spec.layers = 3;
+  spec.laminae = 3;
+  const PlateGeometry g{0.06, 0.012, 6 * R, 0.004};
+  auto lattice = build_plate_lattice(g, spec, 1800.0);
+  const auto k = calibrate_contact_stiffness(material, {LatticeKind::paper, R, 1.0});
+  BondStrengths s;
+  s.by_class[0] = {330e6, 1e10, 0.0};
+  s.by_class[1] = {55e6, 1e10, 0.0};
+  s.by_class[3] = {50e6, 1e10, 0.0};
+  s.by_class[2] = s.by_class[4] = s.by_class[5] = {1e10, 1e10, 0.0};
+  s.interlaminar = {60e6, 100e6, 0.0};
+  const auto types = make_bond_types(k, s);
+  const double kn_c = types[bond_type_index(BondClass::yy, false)].kn_area;
+  SimulationSettings ss;
+  ss.time_step =
+      0.8 *
+      compute_stable_time_step(lattice.particles, lattice.bonds, types, kn_c, 0.5 * kn_c).critical;
+  ss.contact = LinearContactCoefficients{kn_c, 0.5 * kn_c, 0.5};
+  ss.verlet_skin = 0.2 * R;
+  BondedParticleSimulation sim(lattice.particles, lattice.bonds, types, ss);
+  TensionTestSettings ts;
+  ts.grip_length = 0.0;
+  ts.grip_velocity = grip_velocity;
+  ts.gauge_length = 0.02;
+  ts.equilibrium_ratio = 0.0;
+  ts.hold_after_break = hold_after_break;
+  ts.stop_load_fraction = stop_load_fraction;
+  ts.max_steps = 60000;
+  ts.curve_points = 1000000; // every step: the holds are checked row by row
+  PlateTensionTest test(sim, lattice, g, ts);
+  PullResult run;
+  run.result = test.run();
+  run.transit_steps = test.wave_transit_time() / ss.time_step;
+  return run;
+}
+
+} // namespace
+
+TEST(QuasiStaticLoading, GripHoldsStillAfterEachBreakUntilTheDamageHasSettled) {
+  const double hold = 2.0;
+  // Pulled on until the load is down to 2 % of the peak, so that the grip has to move on after
+  // holds.
+  const PullResult run = pull_holed_plate(0.5, hold, 0.02);
+  const auto& r = run.result;
+  ASSERT_FALSE(r.broken.empty());
+  ASSERT_GT(r.curve.size(), 100u);
+  const auto hold_steps = static_cast<std::uint64_t>(hold * run.transit_steps);
+  // Each row is one step; from the first row after a break, the grip stands still for the hold.
+  std::size_t checked = 0;
+  for (const auto& br : r.broken) {
+    for (std::size_t i = 1; i < r.curve.size(); ++i) {
+      const auto& c = r.curve[i];
+      if (c.step <= br.step + 1 || c.step > br.step + hold_steps)
+        continue;
+      // A later break restarts the hold; it is covered by that break's own rows.
+      EXPECT_EQ(c.grip_displacement, r.curve[i - 1].grip_displacement)
+          << "the grip moved at step " << c.step << ", " << (c.step - br.step)
+          << " steps after a break (hold " << hold_steps << " steps)";
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, hold_steps);
+  // And it moves on once a hold is over: the test does not stall at its first break.
+  double u_first_break = 0.0;
+  for (const auto& c : r.curve)
+    if (c.step <= r.broken.front().step)
+      u_first_break = c.grip_displacement;
+  EXPECT_GT(r.curve.back().grip_displacement, u_first_break);
+  EXPECT_EQ(r.stop_reason, "failure: load fell below the stop fraction of the peak");
+  EXPECT_GT(r.held_steps, hold_steps);
+  EXPECT_GT(r.holds, 0u);
+  EXPECT_LE(r.holds, r.broken.size());
+}
+
+TEST(QuasiStaticLoading, HalvingTheGripSpeedMovesThePeakByLessThanOnePercent) {
+  const PullResult fast = pull_holed_plate(0.5, 1.0);
+  const PullResult slow = pull_holed_plate(0.25, 1.0);
+  const PullResult unheld = pull_holed_plate(0.5, 0.0);
+  const double change = slow.result.peak_load / fast.result.peak_load - 1.0;
+  std::printf("peak %.4g kN at 0.5 m/s, %.4g kN at 0.25 m/s (%+.2f %%); without the hold %.4g kN "
+              "(%+.2f %%); steps %llu, %llu, %llu\n",
+              fast.result.peak_load / 1e3, slow.result.peak_load / 1e3, 100.0 * change,
+              unheld.result.peak_load / 1e3,
+              100.0 * (unheld.result.peak_load / fast.result.peak_load - 1.0),
+              static_cast<unsigned long long>(fast.result.steps),
+              static_cast<unsigned long long>(slow.result.steps),
+              static_cast<unsigned long long>(unheld.result.steps));
+  ASSERT_FALSE(fast.result.broken.empty());
+  ASSERT_FALSE(slow.result.broken.empty());
+  EXPECT_LT(std::abs(change), 0.01);
+  // The hold only ever lowers the peak: a grip that keeps moving loads the plate further while a
+  // crack runs.
+  EXPECT_GE(unheld.result.peak_load, fast.result.peak_load * 0.999);
+}
