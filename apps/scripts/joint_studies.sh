@@ -7,11 +7,11 @@
 #                    copied as <scene>_*.png
 #   rate_e25_hold    quasi-static check under the scenes' control (the grip holds after each
 #                    break, Loading/hold after break = 1): 5 layers, 0.5 and 0.25 m/s
-#   layers_e25       3, 5 and 7 ball layers: peak, error against the test, wall time
 #
 # Studies made under the earlier control (no hold, the kinetic-energy control at 1e-4, as the
 # scenes were until 2026-12-12), kept with that control pinned (`legacy`) so that their tables
 # stay what they say; they are not yet redone under the hold:
+#   layers_e25       3, 5 and 7 ball layers: peak, error against the test, wall time
 #   literal_e25      the paper's E read as the overlap (25 mm, end distance 12.5 mm), to show why
 #                    the scenes read it as the end distance
 #   rate_e25         grip velocity 0.5, 0.25, 0.125, 0.0625 m/s at equilibrium ratio 1e-4
@@ -83,15 +83,15 @@ run_study() {
         --set "Lattice/layers through thickness=3" "${settled[@]}" \
         --x-label "grip velocity (m/s), 3 layers, equilibrium ratio 1e-6" ;;
     layers_e25)
-      sweep layers_e25 joint_e25 "Lattice/layers through thickness" 3,5,7 "${hold[@]}" \
+      sweep layers_e25 joint_e25 "Lattice/layers through thickness" 3,5,7 "${legacy[@]}" \
         --x-label "ball layers through the thickness" ;;
     fig19_e25)
       sweep fig19_e25 joint_e25 "Bond strength/interlaminar/normal strength" \
-        10e6,20e6,40e6,100e6 "${hold[@]}" --set "Bond strength/interlaminar/cohesion=1e10" \
+        10e6,20e6,40e6,100e6 "${legacy[@]}" --set "Bond strength/interlaminar/cohesion=1e10" \
         --x-scale 1e-6 --x-label "interlaminar normal strength sigma_nzz (MPa)" ;;
     fig20_e40)
       sweep fig20_e40 joint_e40 "Bond strength/interlaminar/cohesion" \
-        20e6,60e6,100e6,150e6 "${hold[@]}" \
+        20e6,60e6,100e6,150e6 "${legacy[@]}" \
         --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa)" ;;
     *)
       echo "joint_studies.sh: unknown study '$1' (capacity_e25, capacity_e40, literal_e25," \
