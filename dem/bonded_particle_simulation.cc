@@ -13,15 +13,19 @@
 namespace fdem::dem {
 
 namespace {
-// Elastic energy of one bond's springs: normal, shear, twist, bending.
-FDEM_INLINE double
-bond_energy(const BondType& t, double fn, const Vec3& fs, double mt, const Vec3& mb) {
-  double e = 0.5 * fn * fn / t.kn_area + 0.5 * fs.norm2() / t.ks_area;
+// Elastic energy of one bond's springs: normal, shear, twist, bending, from the undamaged
+// springs' forces; a softening bond (damage d) keeps (1 - d) of it, of the normal spring only in
+// tension.
+FDEM_INLINE double bond_energy(
+    const BondType& t, double fn, const Vec3& fs, double mt, const Vec3& mb, double damage) {
+  double e = 0.5 * fs.norm2() / t.ks_area;
   if (t.ks_polar > 0.0)
     e += 0.5 * mt * mt / t.ks_polar;
   if (t.kn_inertia > 0.0)
     e += 0.5 * mb.norm2() / t.kn_inertia;
-  return e;
+  const double en = 0.5 * fn * fn / t.kn_area;
+  const double q = 1.0 - damage;
+  return q * e + (fn > 0.0 ? q : 1.0) * en;
 }
 } // namespace
 
@@ -151,7 +155,9 @@ FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
                          Vec3::load(w + 3 * i),
                          Vec3::load(w + 3 * j)};
     const BondType& t = types_[b_.type[k]];
-    const BondUpdate u = bond_model_.update(t, b_.length0[k], pair, dt, fs, mt, mb);
+    // the damage is written only where it changes (a softening or breaking bond)
+    double& damage = b_.damage[k];
+    const BondUpdate u = bond_model_.update(t, b_.length0[k], pair, dt, fs, mt, mb, damage);
     fs.store(&b_.fs[3 * k]);
     mb.store(&b_.mb[3 * k]);
     b_.mt[k] = mt;
@@ -166,7 +172,7 @@ FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
       b_.break_step[k] = step_ + 1;
       broken.push_back({k, step_ + 1, u.state});
     } else if (energy) {
-      e += bond_energy(t, u.normal_force, fs, mt, mb);
+      e += bond_energy(t, u.spring_normal_force, fs, mt, mb, damage);
     }
   }
   return e;
@@ -483,6 +489,13 @@ double BondedParticleSimulation::kinetic_energy() const {
   return e;
 }
 
+std::size_t BondedParticleSimulation::softening_bond_count() const {
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < b_.size(); ++k)
+    n += b_.damage[k] > 0.0 && b_.damage[k] < 1.0;
+  return n;
+}
+
 double BondedParticleSimulation::bond_strain_energy() const {
   if (settings_.track_energy && step_ > 0) // the value at the last force evaluation
     return strain_energy_;
@@ -494,7 +507,7 @@ double BondedParticleSimulation::bond_strain_energy() const {
     const std::uint32_t i = b_.i[k], j = b_.j[k];
     const double L = (Vec3::load(&p_.x[3 * j]) - Vec3::load(&p_.x[3 * i])).norm();
     e += bond_energy(t, t.kn_area * (L - b_.length0[k]), Vec3::load(&b_.fs[3 * k]), b_.mt[k],
-                     Vec3::load(&b_.mb[3 * k]));
+                     Vec3::load(&b_.mb[3 * k]), b_.damage[k]);
   }
   return e;
 }

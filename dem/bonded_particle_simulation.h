@@ -101,6 +101,8 @@ public:
   /// Bonds broken in the last step, in bond order.
   const std::vector<BondBreak>& new_breaks() const { return new_breaks_; }
   std::size_t broken_bond_count() const { return n_broken_; }
+  /// Bonds past their strength that soften and still hold (0 < damage < 1); 0 for brittle bonds.
+  std::size_t softening_bond_count() const;
   std::size_t contact_count() const { return contacts_i_.size(); }
   /// Bond updates (intact bonds visited) and ball-ball contact-pair updates over all steps so far.
   std::uint64_t bond_updates() const { return bond_updates_; }

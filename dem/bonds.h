@@ -25,6 +25,7 @@ struct Bonds {
   std::vector<double> mt;                ///< twisting moment on i about n (M)
   std::vector<double> mb;                ///< bending moment on i (3M), normal to n
   std::vector<std::uint64_t> break_step; ///< step at which it broke (0 while intact)
+  std::vector<double> damage;            ///< 0 sound, (0, 1) softening, 1 broken
 
   std::size_t size() const { return i.size(); }
 
@@ -42,6 +43,7 @@ struct Bonds {
     permute(mt, order, 1);
     permute(mb, order, 3);
     permute(break_step, order, 1);
+    permute(damage, order, 1);
   }
 
   void add(std::uint32_t a, std::uint32_t b, std::uint8_t t, BondClass c, bool inter, double L0) {
@@ -58,6 +60,7 @@ struct Bonds {
     }
     mt.push_back(0.0);
     break_step.push_back(0);
+    damage.push_back(0.0);
   }
 
 private:

@@ -1,6 +1,9 @@
 #include "dem/parallel_bond.h"
 
+#include "common/errors.h"
+
 #include <cmath>
+#include <sstream>
 
 namespace fdem::dem {
 
@@ -20,7 +23,69 @@ BondType BondType::make(double kn_per_area, double ks_per_area, double Rb, const
   t.inv_area = 1.0 / t.area;
   t.rb_over_inertia = Rb / t.inertia;
   t.rb_over_polar = Rb / t.polar;
+  // Linear softening from the strength to zero, G = strength * final stretch / 2 per unit
+  // section: the final stretch is (1 + s) times the stretch at the strength.
+  const auto span = [](double G, double k, double strength, const char* what) {
+    if (G == 0.0)
+      return 0.0;
+    const double brittle = strength * strength / (2.0 * k);
+    if (!(G > 0.0) || !(strength > 0.0) || G < brittle) {
+      std::ostringstream msg;
+      msg << what << " = " << G << " J/m^2 is below the brittle bond's work to break, "
+          << "strength^2 / (2 k) = " << brittle << " J/m^2 (strength " << strength << " Pa, k " << k
+          << " Pa/m): a softening bond would have to snap back; use 0 for a brittle bond or at "
+             "least that value";
+      throw InputError(msg.str());
+    }
+    return G / brittle - 1.0;
+  };
+  t.softening_tension = span(s.fracture_energy, kn_per_area, s.tensile_strength, "fracture energy");
+  t.softening_shear =
+      span(s.shear_fracture_energy, ks_per_area, s.cohesion, "shear fracture energy");
+  t.softens = t.softening_tension > 0.0 || t.softening_shear > 0.0;
   return t;
+}
+
+BondUpdate ParallelBondModel::soften(const BondType& t,
+                                     const ContactKinematics& c,
+                                     double fn,
+                                     double shear_strength,
+                                     Vec3 fs,
+                                     double mt,
+                                     Vec3 mb,
+                                     double& damage) const {
+  BondUpdate u;
+  u.spring_normal_force = fn;
+  u.normal_force = fn;
+  u.shear_strength = shear_strength;
+  // The stress ratios of the undamaged springs, each against its own law.
+  const double sigma = fn * t.inv_area + beta_ * t.rb_over_inertia * std::sqrt(mb.norm2());
+  const double r_t = t.tensile_strength > 0.0 ? sigma / t.tensile_strength
+                     : sigma > 0.0            ? HUGE_VAL
+                                              : 0.0;
+  const double tau = std::sqrt(fs.norm2()) * t.inv_area + beta_ * std::abs(mt) * t.rb_over_polar;
+  const double r_s = shear_strength > 0.0 ? tau / shear_strength : HUGE_VAL;
+  const double d_t = damage_at(r_t, t.softening_tension);
+  const double d_s = damage_at(r_s, t.softening_shear);
+  damage = std::max(damage, std::max(d_t, d_s));
+  if (damage >= 1.0) {
+    damage = 1.0;
+    u.state = d_t >= 1.0 ? BondState::broken_tension : BondState::broken_shear;
+    return u; // no force from this update on
+  }
+  const double q = 1.0 - damage;
+  const double qn = fn > 0.0 ? q : 1.0; // compression passes a crack whole
+  u.intact_fraction = q;
+  u.normal_force = qn * fn;
+  const Vec3& n = c.n;
+  const Vec3 m = (n * mt + mb) * q;
+  const Vec3 fs_out = fs * q;
+  u.force_i = n * u.normal_force + fs_out;
+  // ri x F and rj x (-F) with one cross product: ri = a n, rj = (a - L) n.
+  const Vec3 n_cross_f = n.cross(fs_out);
+  u.torque_i = n_cross_f * c.a + m;
+  u.torque_j = n_cross_f * (c.L - c.a) - m;
+  return u;
 }
 
 } // namespace fdem::dem

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
 
 namespace fdem::dem {
 
@@ -12,9 +13,15 @@ std::vector<BondType> make_bond_types(const ContactStiffness& k, const BondStren
   const double Rb = k.input.radius_multiplier * k.input.radius;
   for (BondClass c : all_bond_classes) {
     const int i = static_cast<int>(c);
-    for (bool inter : {false, true})
-      types[bond_type_index(c, inter)] = BondType::make(k.normal_per_area[i], k.shear_per_area[i],
-                                                        Rb, inter ? s.interlaminar : s.by_class[i]);
+    for (bool inter : {false, true}) {
+      try {
+        types[bond_type_index(c, inter)] = BondType::make(
+            k.normal_per_area[i], k.shear_per_area[i], Rb, inter ? s.interlaminar : s.by_class[i]);
+      } catch (const InputError& e) {
+        throw InputError(std::string("Bond strength/") + (inter ? "interlaminar" : name(c)) + "/" +
+                         e.what() + (inter ? std::string(" (") + name(c) + " bonds)" : ""));
+      }
+    }
   }
   return types;
 }

@@ -45,8 +45,9 @@ of the length). `fdem template scene` prints every entry with its help.
 
 Writes to DIR (default results/<Scene/name>/):
   summary.json            peak load and stress, displacement at the peak, initial stiffness, the first
-                          bond to break (where, class, mode, load), broken bonds by class and mode,
-                          time step, steps, wall time, the comparison with the scene's Reference, and
+                          bond to break (where, class, mode, load), broken bonds by class and mode
+                          (and those still softening at the end, with a fracture energy), time
+                          step, steps, wall time, the comparison with the scene's Reference, and
                           every input entry as read; performance (bond and contact updates per
                           second); lap joints add joint (the bolt's tilt, displacement and
                           contacts, broken bonds by plate and by section)
@@ -85,7 +86,8 @@ namespace fs = std::filesystem;
 dem::BondStrengths strengths_from(const input::BondStrengthSection& s, bool turned) {
   dem::BondStrengths b;
   const auto convert = [](const input::BondStrengthSection::Strength& in) {
-    return dem::BondStrength{in.normal, in.cohesion, in.friction_angle * M_PI / 180.0};
+    return dem::BondStrength{in.normal, in.cohesion, in.friction_angle * M_PI / 180.0,
+                             in.fracture_energy, in.shear_fracture_energy};
   };
   static constexpr int swap[6] = {1, 0, 2, 3, 5, 4};
   for (int c = 0; c < 6; ++c)
@@ -476,7 +478,8 @@ int run_command(const std::vector<std::string>& args) {
        {{"total", result.broken.size()},
         {"by_class", by_class},
         {"by_mode", by_mode},
-        {"interlaminar", interlaminar_broken}}},
+        {"interlaminar", interlaminar_broken},
+        {"softening_at_end", sim.softening_bond_count()}}},
       {"first_break", first_break},
       {"reference",
        {{"test_peak_load_N", ref_or_null(scene.reference.test_peak_load)},
@@ -522,6 +525,8 @@ int run_command(const std::vector<std::string>& args) {
   std::cout << "\n  gauge modulus "
             << result.initial_stiffness * scene.loading.gauge_length / area / units::GPa << " GPa, "
             << result.broken.size() << " broken bonds";
+  if (const std::size_t n = sim.softening_bond_count())
+    std::cout << " (" << n << " more softening)";
   if (!result.broken.empty()) {
     const auto& f = first_break;
     std::cout << "; first: " << f["class"].get<std::string>() << " in "

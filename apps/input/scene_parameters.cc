@@ -140,6 +140,15 @@ void BondStrengthSection::declare_parameters(dealii::ParameterHandler& prm) {
                           "c - sigma tan(phi).");
     prm.declare_entry("friction angle", "0", Double(0.0, 89.0),
                       "Friction angle phi of the " + what + "'s shear strength, degrees.");
+    prm.declare_entry(
+        "fracture energy", "0", Double(0.0, 1e12),
+        "Work per unit bond section to break one of the " + what +
+            " in tension (J/m^2). 0: brittle, the bond breaks at its strength (PFC's bond, the "
+            "paper's). Otherwise the bond softens linearly past its strength and breaks when this "
+            "work is done; it must be at least the brittle bond's, strength^2 / (2 kn).");
+    prm.declare_entry("shear fracture energy", "0", Double(0.0, 1e12),
+                      "The same for the shear criterion of the " + what +
+                          " (J/m^2; 0: brittle, else at least cohesion^2 / (2 ks)).");
   };
   for (int c = 0; c < 6; ++c) {
     prm.enter_subsection(class_names[c]);
@@ -158,6 +167,8 @@ void BondStrengthSection::parse_parameters(dealii::ParameterHandler& prm) {
     s.normal = prm.get_double("normal strength");
     s.cohesion = prm.get_double("cohesion");
     s.friction_angle = prm.get_double("friction angle");
+    s.fracture_energy = prm.get_double("fracture energy");
+    s.shear_fracture_energy = prm.get_double("shear fracture energy");
   };
   for (int c = 0; c < 6; ++c) {
     prm.enter_subsection(class_names[c]);

@@ -16,8 +16,8 @@ namespace fdem::input {
 
 /// subsection Scene: what is run.
 struct SceneSection {
-  std::string name;  ///< results go to results/<name>/ by default
-  std::string model; ///< dem | fem | hybrid
+  std::string name;     ///< results go to results/<name>/ by default
+  std::string model;    ///< dem | fem | hybrid
   std::string specimen; ///< plate | lap joint
 
   static void declare_parameters(dealii::ParameterHandler& prm);
@@ -61,9 +61,11 @@ struct MeshSection {
 /// interlaminar bonds (those joining two laminae, whatever their class).
 struct BondStrengthSection {
   struct Strength {
-    double normal = 0.0;         ///< Pa
-    double cohesion = 0.0;       ///< Pa
-    double friction_angle = 0.0; ///< degrees as read
+    double normal = 0.0;                ///< Pa
+    double cohesion = 0.0;              ///< Pa
+    double friction_angle = 0.0;        ///< degrees as read
+    double fracture_energy = 0.0;       ///< J/m^2 per unit bond section, 0 = brittle
+    double shear_fracture_energy = 0.0; ///< J/m^2, 0 = brittle
   };
   std::array<Strength, 6> by_class{}; ///< xx yy zz xy xz yz
   Strength interlaminar{};

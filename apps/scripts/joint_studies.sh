@@ -7,6 +7,10 @@
 #                    copied as <scene>_*.png
 #   rate_e25_hold    quasi-static check under the scenes' control (the grip holds after each
 #                    break, Loading/hold after break = 1): 5 layers, 0.5 and 0.25 m/s
+#   fracture_e25, fracture_e40  the joints with softening xx bonds, fracture energy 35 kJ/m^2 (what
+#                    puts the holed plate within 1.3 % of its test; the scenes keep the brittle
+#                    bond): capacity, failure mode, pictures as fracture_e25_*.png ...; 15 and
+#                    32 minutes
 #
 # Studies made under the earlier control (no hold, the kinetic-energy control at 1e-4, as the
 # scenes were until 2026-12-12), kept with that control pinned (`legacy`) so that their tables
@@ -93,10 +97,18 @@ run_study() {
       sweep fig20_e40 joint_e40 "Bond strength/interlaminar/cohesion" \
         20e6,60e6,100e6,150e6 "${legacy[@]}" \
         --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa)" ;;
+    fracture_e25 | fracture_e40)
+      local scene="joint_${1#fracture_}"
+      sweep "$1" "$scene" "Bond strength/xx/fracture energy" 35e3 "${hold[@]}" \
+        --x-scale 1e-3 --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)"
+      for png in load_displacement damage_top damage_sections; do
+        cp "$out/$1/00_35e3/$png.png" "$keep/$1_$png.png"
+      done
+      cp "$out/$1/00_35e3/summary.json" "$keep/$1_summary.json" ;;
     *)
       echo "joint_studies.sh: unknown study '$1' (capacity_e25, capacity_e40, literal_e25," \
         "capacity_e25_settled, rate_e25_hold, rate_e25, rate_e25_settled, layers_e25, fig19_e25," \
-        "fig20_e40)" >&2
+        "fig20_e40, fracture_e25, fracture_e40)" >&2
       exit 2 ;;
   esac
 }
@@ -104,7 +116,7 @@ run_study() {
 studies=("$@")
 [[ ${#studies[@]} -gt 0 ]] ||
   studies=(capacity_e25 capacity_e40 rate_e25_hold layers_e25 capacity_e25_settled fig19_e25
-           fig20_e40 rate_e25 rate_e25_settled literal_e25)
+           fig20_e40 rate_e25 rate_e25_settled literal_e25 fracture_e25 fracture_e40)
 for s in "${studies[@]}"; do
   run_study "$s"
 done

@@ -14,6 +14,10 @@
 #   rate_hole_hold   quasi-static check of the holed plate under the scenes' control (the grip
 #                    holds after each break, Loading/hold after break = 1): 0.5, 0.25, 0.125 m/s
 #   hold_hole        the hold's length: 1, 3 and 10 wave transits
+#   fracture_hole    softening xx bonds: holed-plate capacity against the xx bonds' fracture energy
+#                    (0, the scenes' brittle bond, then 14, 35 and 70 kJ/m^2), under the hold
+#   fracture_hole_layers, fracture_hole_rate   at 35 kJ/m^2: 3, 5, 7 layers; 0.5 and 0.25 m/s
+#   fracture_longitudinal  the plain longitudinal plate at 0 and 35 kJ/m^2
 #
 # Studies made under the earlier control (no hold, the kinetic-energy control at 1e-4, as the
 # scenes were until 2026-12-12), kept with that control pinned (`legacy`) so that their tables
@@ -102,10 +106,29 @@ run_study() {
       sweep fig14_xy_settled plate_hole "Bond strength/xy/normal strength" 35e6,44.7e6,60e6 \
         "${settled[@]}" "${quick[@]}" --x-scale 1e-6 \
         --x-label "sigma_nxy (MPa), equilibrium ratio 1e-6" ;;
+    fracture_hole)
+      sweep fracture_hole plate_hole "Bond strength/xx/fracture energy" 0,14e3,35e3,70e3 \
+        "${hold[@]}" "${quick[@]}" --x-scale 1e-3 \
+        --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)"
+      /usr/bin/python3 apps/scripts/plot_run.py "$out/fracture_hole/02_35e3" > /dev/null
+      cp "$out/fracture_hole/02_35e3/damage_map.png" "$keep/damage_plate_hole_fracture.png" ;;
+    fracture_hole_layers)
+      sweep fracture_hole_layers plate_hole "Lattice/layers through thickness" 3,5,7 "${hold[@]}" \
+        --set "Bond strength/xx/fracture energy=35e3" "${quick[@]}" \
+        --x-label "ball layers through the thickness, xx fracture energy 35 kJ/m^2" ;;
+    fracture_hole_rate)
+      sweep fracture_hole_rate plate_hole "Loading/grip velocity" 0.5,0.25 "${hold[@]}" \
+        --set "Bond strength/xx/fracture energy=35e3" "${quick[@]}" \
+        --x-label "grip velocity (m/s), xx fracture energy 35 kJ/m^2" ;;
+    fracture_longitudinal)
+      sweep fracture_longitudinal plate_longitudinal "Bond strength/xx/fracture energy" 0,35e3 \
+        "${hold[@]}" "${quick[@]}" --y stress --x-scale 1e-3 \
+        --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)" ;;
     *)
       echo "plate_studies.sh: unknown study '$1' (layers_longitudinal, layers_transverse," \
         "layers_hole, fig13_xx, fig13_yy, fig14_xy, fem_scf_p1, fem_scf_p2, fem_scf_coupon," \
-        "rate_hole_hold, hold_hole, rate_hole, rate_hole_settled, fig14_xy_settled)" >&2
+        "rate_hole_hold, hold_hole, rate_hole, rate_hole_settled, fig14_xy_settled," \
+        "fracture_hole, fracture_hole_layers, fracture_hole_rate, fracture_longitudinal)" >&2
       exit 2 ;;
   esac
 }
@@ -114,7 +137,8 @@ studies=("$@")
 [[ ${#studies[@]} -gt 0 ]] ||
   studies=(layers_longitudinal layers_transverse layers_hole fig13_xx fig13_yy fig14_xy
            fem_scf_p1 fem_scf_p2 fem_scf_coupon rate_hole_hold hold_hole rate_hole
-           rate_hole_settled fig14_xy_settled)
+           rate_hole_settled fig14_xy_settled fracture_hole fracture_hole_layers fracture_hole_rate
+           fracture_longitudinal)
 for s in "${studies[@]}"; do
   run_study "$s"
 done

@@ -51,8 +51,10 @@ fdem_cli_test(bad_lattice unit 2 "lattice kind 'hex' is not known"
 #    breaks (xx: sigma_x = 330 MPa E1 / (kn_xx 2R) = 308.8 MPa; yy: 55 MPa E2 / (kn_yy 2R) =
 #    101.4 MPa; +1 % for the discrete load steps), and no lower than 85 % of it (the grips' and the
 #    edges' stress concentrations are milder than that);
-#  - the holed plate breaks across the hole (net section): most broken bonds lie within the hole's
-#    radius plus two balls of its centre line, the first is an xy bond (the paper's Section 3.4),
+#  - the holed plate breaks across the hole (net section): nine in ten broken bonds lie within the
+#    hole's radius plus two ball diameters (5 + 4.3 mm) of its centre line (the crack runs along
+#    the lattice, a row or two off the hole's axis; the grips are 50 mm away), the first is an xy
+#    bond (the paper's Section 3.4),
 #    and the capacity lies between the net section at the plain strength (15 mm x 6.4 mm x
 #    308.8 MPa = 29.6 kN) and that divided by Lekhnitskii's orthotropic concentration factor (3.98).
 function(fdem_plate_test name scene)
@@ -85,7 +87,7 @@ fdem_plate_test(plate_transverse_coarse plate_transverse
 fdem_plate_test(plate_hole_coarse plate_hole
   SETS ${COARSE}
   CHECKS -DPEAK_LOAD_MIN=7.44e3 -DPEAK_LOAD_MAX=29.6e3 -DFIRST_BREAK_CLASS=xy
-         -DBAND_LO=0.0929 -DBAND_HI=0.1071 -DBAND_PERMILLE=800)
+         -DBAND_LO=0.0907 -DBAND_HI=0.1093 -DBAND_PERMILLE=900)
 
 # fdem run refuses before any work, and writes nothing.
 # The 25 mm joint at 3 layers: it fails within 25 % of the test's 16.8 kN (a coarse lattice; the
@@ -113,6 +115,9 @@ fdem_cli_test(run_model_not_available unit 2 "Scene/model = hybrid is not availa
               run ${HOLE} --set "Scene/model=hybrid" --output out)
 fdem_cli_test(run_bad_grip_mode unit 2 "Loading/grip mode=vice.*vice"
               run ${HOLE} --set "Loading/grip mode=vice" --output out)
+fdem_cli_test(run_fracture_energy_below_brittle unit 2
+              "Bond strength/xy/fracture energy = 100 J/m\\^2 is below the brittle bond's work to break, strength\\^2 / \\(2 k\\) = [0-9.]+ J/m\\^2"
+              run ${HOLE} --set "Bond strength/xy/fracture energy=100" --output out)
 fdem_cli_test(run_grips_do_not_fit unit 2 "Loading/grip length = 0.15 m: two grips do not fit"
               run ${HOLE} --set "Loading/grip length=0.15" --output out)
 

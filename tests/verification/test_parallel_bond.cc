@@ -1,11 +1,13 @@
 // The parallel bond against its closed-form strength: a pair of balls, one bond, driven by
 // prescribed motion until the bond breaks.
+#include "common/errors.h"
 #include "dem/bonded_particle_simulation.h"
 #include "dem/stable_time_step.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 using namespace fdem::dem;
 
@@ -129,13 +131,136 @@ TEST(ParallelBond, ShearStrengthUnderTensionIsCappedAtTheTensileStrength) {
   const BondType t = BondType::make(kn, ks, R, {10e6, 40e6, 60.0 * M_PI / 180.0});
   ParallelBondModel model(1.0);
   Vec3 fs, mb;
-  double mt = 0.0;
+  double mt = 0.0, damage = 0.0;
   const double L0 = 2 * R;
   // stretch to just below sigma_c
   const double stretch = 0.999 * 10e6 / kn;
-  const auto u = model.update(
-      t, L0, PairState{{0, 0, 0}, {L0 + stretch, 0, 0}, R, R, {}, {}, {}, {}}, 1e-9, fs, mt, mb);
+  const auto u =
+      model.update(t, L0, PairState{{0, 0, 0}, {L0 + stretch, 0, 0}, R, R, {}, {}, {}, {}}, 1e-9,
+                   fs, mt, mb, damage);
   EXPECT_EQ(u.state, BondState::intact);
   EXPECT_NEAR(u.shear_strength, 40e6 - 0.999 * 10e6 * std::tan(60.0 * M_PI / 180.0), 1e-3);
   EXPECT_GT(u.shear_strength, 40e6 - 10e6 * std::tan(60.0 * M_PI / 180.0));
+}
+
+// Softening bonds (a fracture energy G): the bond reaches its strength as before, then its force
+// falls linearly with the stretch to zero, so that breaking it takes the work G per unit section.
+namespace {
+// One bond, stretched along x by prescribed distances: the quasi-static force-stretch curve.
+struct StretchedBond {
+  BondType t;
+  ParallelBondModel model{0.0};
+  Vec3 fs, mb;
+  double mt = 0.0, damage = 0.0;
+  BondUpdate at(double stretch) {
+    const double L0 = 2 * R;
+    return model.update(t, L0, PairState{{0, 0, 0}, {L0 + stretch, 0, 0}, R, R, {}, {}, {}, {}},
+                        1e-9, fs, mt, mb, damage);
+  }
+};
+} // namespace
+
+TEST(ParallelBond, SofteningBondDoesItsFractureEnergyOfWorkBeforeBreaking) {
+  const double sigma_c = 330e6, A = M_PI * R * R;
+  const double brittle = sigma_c * sigma_c / (2 * kn); // J/m^2: the brittle bond's work
+  const double G = 4 * brittle;
+  StretchedBond b;
+  b.t = BondType::make(kn, ks, R, {sigma_c, 1e12, 0.0, G, 0.0});
+  ASSERT_TRUE(b.t.softens);
+  EXPECT_DOUBLE_EQ(b.t.softening_tension, 3.0);
+  const double delta0 = sigma_c / kn, step = delta0 / 2000;
+  double work = 0.0, peak = 0.0, last = 0.0, stretch = 0.0;
+  for (int s = 1; s < 100000; ++s) {
+    stretch = s * step;
+    const BondUpdate u = b.at(stretch);
+    if (u.state != BondState::intact) {
+      EXPECT_EQ(u.state, BondState::broken_tension);
+      EXPECT_EQ(u.force_i.x, 0.0);
+      break;
+    }
+    const double F = u.force_i.x; // on i, towards j: tension positive
+    work += 0.5 * (F + last) * step;
+    peak = std::max(peak, F);
+    last = F;
+  }
+  // the peak is the brittle bond's; the bond breaks at (1 + s) times its stretch there, having
+  // taken G A of work (the last trapezoid, from the last intact force to zero, is left out:
+  // at most one step of force)
+  EXPECT_NEAR(peak, sigma_c * A, kn * A * step);
+  EXPECT_NEAR(stretch, 4 * delta0, 1.01 * step);
+  EXPECT_NEAR(work, G * A, 1e-3 * G * A);
+  EXPECT_EQ(b.damage, 1.0);
+}
+
+TEST(ParallelBond, SofteningBondUnloadsAlongTheSecantBearsInCompressionAndDoesNotHeal) {
+  const double sigma_c = 100e6, A = M_PI * R * R;
+  const double G = 3 * sigma_c * sigma_c / (2 * kn); // s = 2: breaks at three times delta0
+  StretchedBond b;
+  b.t = BondType::make(kn, ks, R, {sigma_c, 1e12, 0.0, G, 0.0});
+  const double delta0 = sigma_c / kn;
+  b.at(0.5 * delta0);
+  EXPECT_EQ(b.damage, 0.0);
+  // half way down the softening branch: force (1 - d) kn A 2 delta0 = sigma_c A / 2
+  const BondUpdate top = b.at(2 * delta0);
+  EXPECT_NEAR(top.force_i.x, 0.5 * sigma_c * A, 1e-9 * sigma_c * A);
+  const double d = b.damage;
+  EXPECT_NEAR(d, 0.75, 1e-12); // 1 - (1 + s - r) / (s r) at r = 2, s = 2
+  // unloading is secant: the force is proportional to the stretch, the damage stays
+  EXPECT_NEAR(b.at(delta0).force_i.x, (1 - d) * kn * A * delta0, 1e-9 * sigma_c * A);
+  EXPECT_EQ(b.damage, d);
+  // a crack closes: in compression the bond bears with its whole stiffness
+  EXPECT_NEAR(b.at(-0.5 * delta0).force_i.x, -kn * A * 0.5 * delta0, 1e-9 * sigma_c * A);
+  // back to the largest stretch seen: the same force, no new damage
+  EXPECT_NEAR(b.at(2 * delta0).force_i.x, top.force_i.x, 1e-9 * sigma_c * A);
+  EXPECT_EQ(b.damage, d);
+  // and on: it breaks at 3 delta0
+  EXPECT_EQ(b.at(2.999 * delta0).state, BondState::intact);
+  EXPECT_EQ(b.at(3.001 * delta0).state, BondState::broken_tension);
+}
+
+TEST(ParallelBond, ShearSofteningDoesItsShearFractureEnergyOfWork) {
+  const double c = 40e6, A = M_PI * R * R;
+  const double Gs = 5 * c * c / (2 * ks);
+  const BondType t = BondType::make(kn, ks, R, {1e12, c, 0.0, 0.0, Gs});
+  EXPECT_DOUBLE_EQ(t.softening_shear, 4.0);
+  EXPECT_DOUBLE_EQ(t.softening_tension, 0.0);
+  ParallelBondModel model(0.0);
+  Vec3 fs, mb;
+  double mt = 0.0, damage = 0.0;
+  const double L0 = 2 * R, dt = 1e-9;
+  // ball j slides along y at v: the shear spring grows by ks A v dt a step, the balls stay put
+  const double delta0 = c / ks, v = delta0 / 2000 / dt;
+  double work = 0.0, peak = 0.0, last = 0.0;
+  int steps = 0;
+  for (; steps < 100000; ++steps) {
+    const BondUpdate u =
+        model.update(t, L0, PairState{{0, 0, 0}, {L0, 0, 0}, R, R, {}, {0, v, 0}, {}, {}}, dt, fs,
+                     mt, mb, damage);
+    if (u.state != BondState::intact) {
+      EXPECT_EQ(u.state, BondState::broken_shear);
+      break;
+    }
+    const double F = std::abs(u.force_i.y);
+    work += 0.5 * (F + last) * v * dt;
+    peak = std::max(peak, F);
+    last = F;
+  }
+  EXPECT_NEAR(peak, c * A, ks * A * v * dt);
+  EXPECT_NEAR(steps, 5 * 2000, 2);
+  EXPECT_NEAR(work, Gs * A, 1e-3 * Gs * A);
+}
+
+TEST(ParallelBond, FractureEnergyBelowTheBrittleBondsWorkIsRefused) {
+  const double sigma_c = 330e6, brittle = sigma_c * sigma_c / (2 * kn);
+  try {
+    BondType::make(kn, ks, R, {sigma_c, 1e12, 0.0, 0.5 * brittle, 0.0});
+    FAIL() << "a fracture energy below the brittle bond's work was accepted";
+  } catch (const fdem::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("fracture energy"), std::string::npos) << what;
+    EXPECT_NE(what.find("snap back"), std::string::npos) << what;
+  }
+  // exactly the brittle work is the brittle bond; 0 too
+  EXPECT_FALSE(BondType::make(kn, ks, R, {sigma_c, 1e12, 0.0, brittle, 0.0}).softens);
+  EXPECT_FALSE(BondType::make(kn, ks, R, {sigma_c, 1e12, 0.0, 0.0, 0.0}).softens);
 }
