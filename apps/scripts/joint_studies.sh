@@ -11,6 +11,7 @@
 #                    puts the holed plate within 1.3 % of its test; the scenes keep the brittle
 #                    bond): capacity, failure mode, pictures as fracture_e25_*.png ...; 15 and
 #                    32 minutes
+#   fracture_rate_e25  the same 25 mm joint at 0.5 and 0.25 m/s: its halving check
 #
 # Studies made under the earlier control (no hold, the kinetic-energy control at 1e-4, as the
 # scenes were until 2026-12-12), kept with that control pinned (`legacy`) so that their tables
@@ -105,10 +106,14 @@ run_study() {
         cp "$out/$1/00_35e3/$png.png" "$keep/$1_$png.png"
       done
       cp "$out/$1/00_35e3/summary.json" "$keep/$1_summary.json" ;;
+    fracture_rate_e25)
+      sweep fracture_rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25 "${hold[@]}" \
+        --set "Bond strength/xx/fracture energy=35e3" \
+        --x-label "grip velocity (m/s), hold after break 1, xx fracture energy 35 kJ/m^2" ;;
     *)
       echo "joint_studies.sh: unknown study '$1' (capacity_e25, capacity_e40, literal_e25," \
         "capacity_e25_settled, rate_e25_hold, rate_e25, rate_e25_settled, layers_e25, fig19_e25," \
-        "fig20_e40, fracture_e25, fracture_e40)" >&2
+        "fig20_e40, fracture_e25, fracture_e40, fracture_rate_e25)" >&2
       exit 2 ;;
   esac
 }
@@ -116,7 +121,8 @@ run_study() {
 studies=("$@")
 [[ ${#studies[@]} -gt 0 ]] ||
   studies=(capacity_e25 capacity_e40 rate_e25_hold layers_e25 capacity_e25_settled fig19_e25
-           fig20_e40 rate_e25 rate_e25_settled literal_e25 fracture_e25 fracture_e40)
+           fig20_e40 rate_e25 rate_e25_settled literal_e25 fracture_e25 fracture_e40
+           fracture_rate_e25)
 for s in "${studies[@]}"; do
   run_study "$s"
 done
