@@ -74,17 +74,8 @@ BondUpdate ParallelBondModel::soften(const BondType& t,
     return u; // no force from this update on
   }
   const double q = 1.0 - damage;
-  const double qn = fn > 0.0 ? q : 1.0; // compression passes a crack whole
-  u.intact_fraction = q;
-  u.normal_force = qn * fn;
-  const Vec3& n = c.n;
-  const Vec3 m = (n * mt + mb) * q;
-  const Vec3 fs_out = fs * q;
-  u.force_i = n * u.normal_force + fs_out;
-  // ri x F and rj x (-F) with one cross product: ri = a n, rj = (a - L) n.
-  const Vec3 n_cross_f = n.cross(fs_out);
-  u.torque_i = n_cross_f * c.a + m;
-  u.torque_j = n_cross_f * (c.L - c.a) - m;
+  u.normal_force = fn > 0.0 ? q * fn : fn; // compression passes a crack whole
+  transmit(c, u.normal_force, fs * q, (c.n * mt + mb) * q, u);
   return u;
 }
 

@@ -60,7 +60,6 @@ struct BondUpdate {
   double normal_force = 0.0;           ///< Fn transmitted, tension positive
   double spring_normal_force = 0.0;    ///< kn A (L - L0), the undamaged spring's
   double shear_strength = 0.0;         ///< c - min(Fn/A, sigma_c) tan(phi)
-  double intact_fraction = 1.0;        ///< 1 - damage: what the bond transmits of its springs
   BondState state = BondState::intact; ///< broken_* if it broke in this update
 };
 
@@ -128,6 +127,17 @@ private:
                     Vec3 mb,
                     double& damage) const;
 
+  /// Fills in the forces and torques of a bond transmitting the normal force `fn` and the shear
+  /// force `fs` along c.n and the moment `m`: ri x F and rj x (-F) with one cross product
+  /// (ri = a n, rj = (a - L) n, and n x (n fn + fs) = n x fs).
+  static FDEM_INLINE void
+  transmit(const ContactKinematics& c, double fn, const Vec3& fs, const Vec3& m, BondUpdate& u) {
+    u.force_i = c.n * fn + fs;
+    const Vec3 n_cross_f = c.n.cross(fs);
+    u.torque_i = n_cross_f * c.a + m;
+    u.torque_j = n_cross_f * (c.L - c.a) - m;
+  }
+
   double beta_;
 };
 
@@ -185,12 +195,7 @@ FDEM_INLINE BondUpdate ParallelBondModel::update(const BondType& t,
   BondUpdate u;
   u.normal_force = u.spring_normal_force = fn;
   u.shear_strength = shear_strength;
-  const Vec3 m = n * mt + mb;
-  u.force_i = n * fn + fs;
-  // ri x F and rj x (-F) with one cross product: ri = a n, rj = (a - L) n.
-  const Vec3 n_cross_f = n.cross(fs); // n x (n fn + fs) = n x fs
-  u.torque_i = n_cross_f * c.a + m;
-  u.torque_j = n_cross_f * (c.L - c.a) - m;
+  transmit(c, fn, fs, n * mt + mb, u);
   return u;
 }
 

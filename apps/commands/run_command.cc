@@ -445,6 +445,7 @@ int run_command(const std::vector<std::string>& args) {
   const auto error_vs = [&](double ref) {
     return ref > 0.0 ? nlohmann::json(result.peak_load / ref - 1.0) : nlohmann::json();
   };
+  const std::size_t n_softening = sim.softening_bond_count(); // bonds past their strength, unbroken
   nlohmann::json summary = {
       {"scene", scene.scene.name},
       {"model", "dem"},
@@ -479,7 +480,7 @@ int run_command(const std::vector<std::string>& args) {
         {"by_class", by_class},
         {"by_mode", by_mode},
         {"interlaminar", interlaminar_broken},
-        {"softening_at_end", sim.softening_bond_count()}}},
+        {"softening_at_end", n_softening}}},
       {"first_break", first_break},
       {"reference",
        {{"test_peak_load_N", ref_or_null(scene.reference.test_peak_load)},
@@ -525,8 +526,8 @@ int run_command(const std::vector<std::string>& args) {
   std::cout << "\n  gauge modulus "
             << result.initial_stiffness * scene.loading.gauge_length / area / units::GPa << " GPa, "
             << result.broken.size() << " broken bonds";
-  if (const std::size_t n = sim.softening_bond_count())
-    std::cout << " (" << n << " more softening)";
+  if (n_softening > 0)
+    std::cout << " (" << n_softening << " more softening)";
   if (!result.broken.empty()) {
     const auto& f = first_break;
     std::cout << "; first: " << f["class"].get<std::string>() << " in "
