@@ -112,6 +112,12 @@ TensionTestResult TensionTest::run() {
   double v = 0.0;                      // grip speed now
   double v_target = V;                 // what the quasi-static control asks for
   const double dv_max = V * dt / ramp; // no faster change of speed than the initial ramp's
+  // After a hold the grip may speed up again over `restart_ramp` transits, a shorter ramp than
+  // the start's (at the start's rate each hold costs 2.5 transits of lost travel on top of the
+  // hold itself).
+  const double dv_restart =
+      settings_.restart_ramp > 0.0 ? V * dt / (settings_.restart_ramp * transit_) : dv_max;
+  bool restarting = false; // speeding up after a hold
   const double hold_steps = settings_.hold_after_break * transit_ / dt;
   double last_break_step = -1e300; // the loop's step at which a bond last broke
   bool was_holding = false;
@@ -132,10 +138,14 @@ TensionTestResult TensionTest::run() {
     const bool holding = static_cast<double>(s) - last_break_step < hold_steps;
     if (holding) {
       v = 0.0;
+      restarting = true;
       if (!was_holding)
         ++r.holds;
     } else {
-      v += std::clamp(v_target - v, -dv_max, dv_max);
+      const double dv = restarting && v < v_target ? std::max(dv_restart, dv_max) : dv_max;
+      v += std::clamp(v_target - v, -dv_max, dv);
+      if (v >= v_target)
+        restarting = false;
     }
     was_holding = holding;
     if (v < 0.5 * V && (v_target < V || holding))

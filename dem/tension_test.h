@@ -31,9 +31,13 @@ struct TensionTestSettings {
   std::size_t curve_points = 2000;    ///< about this many rows in the load-displacement curve
   /// Quasi-static control by damage events (the default): once a bond breaks the grip stops at
   /// once and stays still until no bond has broken for this many wave transits of the specimen,
-  /// then speeds up again over the start-up ramp. Each damage event so runs its course at a fixed
+  /// then speeds up again over `restart_ramp`. Each damage event so runs its course at a fixed
   /// grip, and a crack that runs away is not loaded further while it runs. 0: no hold.
   double hold_after_break = 1.0;
+  /// Wave transits over which the grip speeds up again after a hold (linearly, 0 to full speed);
+  /// 0 (the default): at the start-up ramp's rate. A short restart saves steps but pulls on the
+  /// damage before it has settled (README, Quasi-static).
+  double restart_ramp = 0.0;
   /// The older control by kinetic energy, once bonds have started to break: the grip slows, to a
   /// stop if need be, while the kinetic energy exceeds this fraction of the work done on the plate.
   /// It counts the specimen's steady motion too, so at small ratios it acts as a speed limit

@@ -210,8 +210,14 @@ void LoadingSection::declare_parameters(dealii::ParameterHandler& prm) {
       "hold after break", "1", Double(0.0, 1e4),
       "Quasi-static control by damage events: once a bond breaks the grip stops at once and "
       "stays still until no bond has broken for this many wave transits of the specimen, then "
-      "speeds up again over the ramp. 0: no hold. With 1, halving the grip speed moves the "
+      "speeds up again over the restart ramp. 0: no hold. With 1, halving the grip speed moves the "
       "holed plate's peak by 0.09 % and the 25 mm joint's by 0.8 % (README, Quasi-static).");
+  prm.declare_entry(
+      "restart ramp", "0", Double(0.0, 1e4),
+      "Wave transits of the specimen over which the grip speeds up again (linearly, from rest to "
+      "the grip velocity) after a hold; 0: at the start-up ramp's rate (five transits by "
+      "default). Shorter restarts save steps but are not rate-neutral: at 1 the 25 mm joint with "
+      "softening xx bonds peaks 3 % higher in 58 % of the steps (README, Quasi-static).");
   prm.declare_entry(
       "equilibrium ratio", "0", Double(0.0, 1.0),
       "The older quasi-static control, off by default (0): once bonds break, the grip slows, "
@@ -234,6 +240,7 @@ void LoadingSection::parse_parameters(dealii::ParameterHandler& prm) {
   max_steps = static_cast<unsigned long>(prm.get_integer("max steps"));
   equilibrium_ratio = prm.get_double("equilibrium ratio");
   hold_after_break = prm.get_double("hold after break");
+  restart_ramp = prm.get_double("restart ramp");
   prm.leave_subsection();
 }
 

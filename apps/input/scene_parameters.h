@@ -86,6 +86,7 @@ struct LoadingSection {
   unsigned long max_steps = 0;
   double equilibrium_ratio = 0.0;
   double hold_after_break = 0.0;
+  double restart_ramp = 0.0;
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);

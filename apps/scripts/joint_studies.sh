@@ -12,6 +12,8 @@
 #                    bond): capacity, failure mode, pictures as fracture_e25_*.png ...; 15 and
 #                    32 minutes
 #   fracture_rate_e25  the same 25 mm joint at 0.5 and 0.25 m/s: its halving check
+#   fig19_e25_fracture  the paper's Fig. 19 step with those softening xx bonds: the 25 mm joint
+#                    against sigma_nzz (20, 40, 60 MPa), sigma_szz out of the way (1e4 MPa)
 #
 # Studies made under the earlier control (no hold, the kinetic-energy control at 1e-4, as the
 # scenes were until 2026-12-12), kept with that control pinned (`legacy`) so that their tables
@@ -56,7 +58,8 @@ sweep() { # study scene entry values [sweep.py options...]
 
 # The scenes' control, spelled out so that --resume never takes a run made under another; the
 # control before the hold (README, Quasi-static), and its kinetic-energy setting at 1e-6.
-hold=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0")
+hold=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
+      --set "Loading/restart ramp=0")
 legacy=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-4")
 settled=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-6")
 
@@ -106,6 +109,11 @@ run_study() {
         cp "$out/$1/00_35e3/$png.png" "$keep/$1_$png.png"
       done
       cp "$out/$1/00_35e3/summary.json" "$keep/$1_summary.json" ;;
+    fig19_e25_fracture)
+      sweep fig19_e25_fracture joint_e25 "Bond strength/interlaminar/normal strength" \
+        20e6,40e6,60e6 "${hold[@]}" --set "Bond strength/interlaminar/cohesion=1e10" \
+        --set "Bond strength/xx/fracture energy=35e3" \
+        --x-scale 1e-6 --x-label "interlaminar normal strength sigma_nzz (MPa), xx fracture energy 35 kJ/m^2" ;;
     fracture_rate_e25)
       sweep fracture_rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25 "${hold[@]}" \
         --set "Bond strength/xx/fracture energy=35e3" \
@@ -113,7 +121,7 @@ run_study() {
     *)
       echo "joint_studies.sh: unknown study '$1' (capacity_e25, capacity_e40, literal_e25," \
         "capacity_e25_settled, rate_e25_hold, rate_e25, rate_e25_settled, layers_e25, fig19_e25," \
-        "fig20_e40, fracture_e25, fracture_e40, fracture_rate_e25)" >&2
+        "fig20_e40, fracture_e25, fracture_e40, fracture_rate_e25, fig19_e25_fracture)" >&2
       exit 2 ;;
   esac
 }
@@ -122,7 +130,7 @@ studies=("$@")
 [[ ${#studies[@]} -gt 0 ]] ||
   studies=(capacity_e25 capacity_e40 rate_e25_hold layers_e25 capacity_e25_settled fig19_e25
            fig20_e40 rate_e25 rate_e25_settled literal_e25 fracture_e25 fracture_e40
-           fracture_rate_e25)
+           fracture_rate_e25 fig19_e25_fracture)
 for s in "${studies[@]}"; do
   run_study "$s"
 done

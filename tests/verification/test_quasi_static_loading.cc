@@ -3,6 +3,7 @@
 // runs its course at a fixed grip. Checked on a small holed plate with the paper's strengths:
 //  - the grip does not move while a hold lasts, and moves again after it (the control does what
 //    it says);
+//  - after a hold the grip speeds up linearly to full speed over the restart ramp;
 //  - the peak does not depend on the loading rate: halving the grip speed moves it by less than
 //    1 % (the quasi-static criterion), where a grip that keeps moving at the full rate
 //    overshoots by more.
@@ -29,8 +30,10 @@ struct PullResult {
 
 // A 60 x 12 mm plate, 3 ball layers (R = 0.64 mm), a 4 mm central hole, the paper's Table 3
 // strengths, end-face grips: it breaks across the hole in a few hundred steps per millimetre.
-PullResult
-pull_holed_plate(double grip_velocity, double hold_after_break, double stop_load_fraction = 0.5) {
+PullResult pull_holed_plate(double grip_velocity,
+                            double hold_after_break,
+                            double stop_load_fraction = 0.5,
+                            double restart_ramp = 0.0) {
   const auto material = test_materials::extren500();
   const double R = 0.64e-3;
   LatticeSpec spec;
@@ -60,6 +63,7 @@ pull_holed_plate(double grip_velocity, double hold_after_break, double stop_load
   ts.gauge_length = 0.02;
   ts.equilibrium_ratio = 0.0;
   ts.hold_after_break = hold_after_break;
+  ts.restart_ramp = restart_ramp;
   ts.stop_load_fraction = stop_load_fraction;
   ts.max_steps = 60000;
   ts.curve_points = 1000000; // every step: the holds are checked row by row
@@ -127,4 +131,37 @@ TEST(QuasiStaticLoading, HalvingTheGripSpeedMovesThePeakByLessThanOnePercent) {
   // The hold only ever lowers the peak: a grip that keeps moving loads the plate further while a
   // crack runs.
   EXPECT_GE(unheld.result.peak_load, fast.result.peak_load * 0.999);
+}
+
+TEST(QuasiStaticLoading, GripSpeedsUpOverTheRestartRampAfterAHold) {
+  const double restart = 2.0;
+  const double V = 0.5;
+  const PullResult run = pull_holed_plate(V, 1.0, 0.02, restart);
+  const auto& r = run.result;
+  ASSERT_FALSE(r.broken.empty());
+  const double dt = r.curve[2].time - r.curve[1].time;
+  const double ramp_steps = restart * run.transit_steps;
+  // Every restart not cut short by a break: the grip's step rises by V dt / ramp_steps per step,
+  // from rest to V dt, and is reached after ramp_steps steps.
+  std::size_t restarts = 0;
+  for (std::size_t i = 2; i + 1 < r.curve.size(); ++i) {
+    const double du_prev = r.curve[i - 1].grip_displacement - r.curve[i - 2].grip_displacement;
+    const double du = r.curve[i].grip_displacement - r.curve[i - 1].grip_displacement;
+    if (!(du_prev == 0.0 && du > 0.0))
+      continue; // not the first step after a hold
+    std::size_t k = i;
+    bool broke = false;
+    while (k + 1 < r.curve.size() &&
+           r.curve[k].grip_displacement - r.curve[k - 1].grip_displacement < V * dt * (1 - 1e-9)) {
+      broke = broke || r.curve[k].broken_bonds != r.curve[k - 1].broken_bonds;
+      ++k;
+    }
+    if (broke || k + 1 == r.curve.size())
+      continue;
+    ++restarts;
+    const double steps_to_full_speed = static_cast<double>(r.curve[k].step - r.curve[i].step) + 1;
+    EXPECT_NEAR(steps_to_full_speed, ramp_steps, 2.0) << "restart at step " << r.curve[i].step;
+    EXPECT_NEAR(du, V * dt / ramp_steps, 1e-6 * V * dt) << "restart at step " << r.curve[i].step;
+  }
+  EXPECT_GT(restarts, 0u);
 }
