@@ -181,7 +181,9 @@ TensionTestResult TensionTest::run() {
         !r.broken.empty() && r.peak_load > 0.0 && load < settings_.stop_load_fraction * r.peak_load;
     const bool at_limit = grip_u >= max_displacement_;
     const bool out_of_steps = settings_.max_steps > 0 && sim_.steps_done() >= settings_.max_steps;
-    const bool last = failed || at_limit || out_of_steps;
+    const bool past_peak = settings_.stop_travel_after_peak > 0.0 && !r.broken.empty() &&
+                           grip_u - r.grip_displacement_at_peak > settings_.stop_travel_after_peak;
+    const bool last = failed || at_limit || out_of_steps || past_peak;
     if (s % record_every == 0 || last || !sim_.new_breaks().empty())
       r.curve.push_back({sim_.steps_done(), sim_.time(), grip_u, gauge(), load, load_fixed,
                          sim_.broken_bond_count()});
@@ -194,9 +196,10 @@ TensionTestResult TensionTest::run() {
       on_progress(TensionTestProgress{sim_.steps_done(), load, r.peak_load,
                                       sim_.broken_bond_count(), grip_u, max_displacement_});
     if (last) {
-      r.stop_reason = failed     ? "failure: load fell below the stop fraction of the peak"
-                      : at_limit ? "grip displacement limit reached"
-                                 : "step limit reached";
+      r.stop_reason = failed      ? "failure: load fell below the stop fraction of the peak"
+                      : past_peak ? "the grip moved the stop travel past the peak without a new one"
+                      : at_limit  ? "grip displacement limit reached"
+                                  : "step limit reached";
       break;
     }
   }

@@ -27,8 +27,11 @@ struct TensionTestSettings {
   double gauge_length = 0.05;      ///< m between the two surface target points, centred
   double stop_load_fraction = 0.5; ///< stop once the load falls below this fraction of the peak
   double max_grip_displacement = 0.0; ///< m; 0: 5 % of the free length
-  std::uint64_t max_steps = 0;        ///< 0: no limit
-  std::size_t curve_points = 2000;    ///< about this many rows in the load-displacement curve
+  /// Stop once bonds have broken and the grip has moved this far (m) past the peak without a new
+  /// one; 0: off. Ends a joint whose load levels off after its peak instead of falling.
+  double stop_travel_after_peak = 0.0;
+  std::uint64_t max_steps = 0;     ///< 0: no limit
+  std::size_t curve_points = 2000; ///< about this many rows in the load-displacement curve
   /// Quasi-static control by damage events (the default): once a bond breaks the grip stops at
   /// once and stays still until no bond has broken for this many wave transits of the specimen,
   /// then speeds up again over `restart_ramp`. Each damage event so runs its course at a fixed

@@ -267,6 +267,7 @@ int run_command(const std::vector<std::string>& args) {
   test_settings.equilibrium_ratio = scene.loading.equilibrium_ratio;
   test_settings.hold_after_break = scene.loading.hold_after_break;
   test_settings.restart_ramp = scene.loading.restart_ramp;
+  test_settings.stop_travel_after_peak = scene.loading.stop_travel_after_peak;
 
   const std::size_t n_particles = particles.size(), n_bonds = bonds.size();
   // Grips and gauge are checked here, before any work.

@@ -205,6 +205,10 @@ void LoadingSection::declare_parameters(dealii::ParameterHandler& prm) {
                     "fraction of its peak.");
   prm.declare_entry("max grip displacement", "0", Double(0.0, 10.0),
                     "Stop when the grip has moved this far (m); 0: 5 % of the free length.");
+  prm.declare_entry("stop travel after peak", "0", Double(0.0, 10.0),
+                    "Stop once bonds have broken and the grip has moved this far past the peak "
+                    "without a new one (m); 0: off. For a joint whose load levels off after its "
+                    "peak instead of falling below the stop fraction.");
   prm.declare_entry("max steps", "0", Integer(0), "Stop after this many steps; 0: no limit.");
   prm.declare_entry(
       "hold after break", "1", Double(0.0, 1e4),
@@ -237,6 +241,7 @@ void LoadingSection::parse_parameters(dealii::ParameterHandler& prm) {
   gauge_length = prm.get_double("gauge length");
   stop_load_fraction = prm.get_double("stop load fraction");
   max_grip_displacement = prm.get_double("max grip displacement");
+  stop_travel_after_peak = prm.get_double("stop travel after peak");
   max_steps = static_cast<unsigned long>(prm.get_integer("max steps"));
   equilibrium_ratio = prm.get_double("equilibrium ratio");
   hold_after_break = prm.get_double("hold after break");

@@ -87,6 +87,7 @@ struct LoadingSection {
   double equilibrium_ratio = 0.0;
   double hold_after_break = 0.0;
   double restart_ramp = 0.0;
+  double stop_travel_after_peak = 0.0;
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);

@@ -12,8 +12,15 @@
 #                    bond): capacity, failure mode, pictures as fracture_e25_*.png ...; 15 and
 #                    32 minutes
 #   fracture_rate_e25  the same 25 mm joint at 0.5 and 0.25 m/s: its halving check
+#   plates_fit_e25, plates_fit_e40  the joints with the plates' whole calibration: their fitted
+#                    in-plane strengths (318.6 / 54.4 / 44.7 MPa) and the xx fracture energy
+#                    35 kJ/m^2; interlaminar 60 / 100 MPa
+#   fig20_e40_fracture  the paper's Fig. 20 step with the plates' calibration: the 40 mm joint
+#                    against sigma_szz (30, 60 MPa; 100 MPa is plates_fit_e40), stopped 0.4 mm of
+#                    grip travel past the peak
 #   fig19_e25_fracture  the paper's Fig. 19 step with those softening xx bonds: the 25 mm joint
-#                    against sigma_nzz (20, 40, 60 MPa), sigma_szz out of the way (1e4 MPa)
+#                    against sigma_nzz (20, 40 MPa), sigma_szz out of the way (1e4 MPa); the
+#                    60 MPa point, at sigma_szz 100 MPa, is fracture_e25
 #
 # Studies made under the earlier control (no hold, the kinetic-energy control at 1e-4, as the
 # scenes were until 2026-12-12), kept with that control pinned (`legacy`) so that their tables
@@ -62,6 +69,11 @@ hold=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
       --set "Loading/restart ramp=0")
 legacy=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-4")
 settled=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-6")
+# The plate scenes' in-plane strengths (fitted to the three plate tests, apps/scenes/plate_hole.prm)
+# in place of Table 3's, the calibration that the xx fracture energy was fitted with.
+plates_fit=(--set "Bond strength/xx/normal strength=318.6e6"
+            --set "Bond strength/yy/normal strength=54.4e6"
+            --set "Bond strength/xy/normal strength=44.7e6")
 
 run_study() {
   case "$1" in
@@ -111,9 +123,22 @@ run_study() {
       cp "$out/$1/00_35e3/summary.json" "$keep/$1_summary.json" ;;
     fig19_e25_fracture)
       sweep fig19_e25_fracture joint_e25 "Bond strength/interlaminar/normal strength" \
-        20e6,40e6,60e6 "${hold[@]}" --set "Bond strength/interlaminar/cohesion=1e10" \
+        20e6,40e6 "${hold[@]}" --set "Bond strength/interlaminar/cohesion=1e10" \
         --set "Bond strength/xx/fracture energy=35e3" \
         --x-scale 1e-6 --x-label "interlaminar normal strength sigma_nzz (MPa), xx fracture energy 35 kJ/m^2" ;;
+    plates_fit_e25 | plates_fit_e40)
+      local scene="joint_${1#plates_fit_}"
+      sweep "$1" "$scene" "Bond strength/xx/fracture energy" 35e3 "${hold[@]}" "${plates_fit[@]}" \
+        --x-scale 1e-3 --x-label "fracture energy of the xx bonds (kJ/m^2), the plates' strengths"
+      for png in load_displacement damage_top damage_side damage_sections; do
+        cp "$out/$1/00_35e3/$png.png" "$keep/$1_$png.png"
+      done
+      cp "$out/$1/00_35e3/summary.json" "$keep/$1_summary.json" ;;
+    fig20_e40_fracture)
+      sweep fig20_e40_fracture joint_e40 "Bond strength/interlaminar/cohesion" 30e6,60e6 \
+        "${hold[@]}" "${plates_fit[@]}" --set "Bond strength/xx/fracture energy=35e3" \
+        --set "Loading/stop travel after peak=0.4e-3" \
+        --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa), the plates' calibration" ;;
     fracture_rate_e25)
       sweep fracture_rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25 "${hold[@]}" \
         --set "Bond strength/xx/fracture energy=35e3" \
@@ -121,7 +146,8 @@ run_study() {
     *)
       echo "joint_studies.sh: unknown study '$1' (capacity_e25, capacity_e40, literal_e25," \
         "capacity_e25_settled, rate_e25_hold, rate_e25, rate_e25_settled, layers_e25, fig19_e25," \
-        "fig20_e40, fracture_e25, fracture_e40, fracture_rate_e25, fig19_e25_fracture)" >&2
+        "fig20_e40, fracture_e25, fracture_e40, fracture_rate_e25, fig19_e25_fracture," \
+        "plates_fit_e25, plates_fit_e40, fig20_e40_fracture)" >&2
       exit 2 ;;
   esac
 }
@@ -130,7 +156,8 @@ studies=("$@")
 [[ ${#studies[@]} -gt 0 ]] ||
   studies=(capacity_e25 capacity_e40 rate_e25_hold layers_e25 capacity_e25_settled fig19_e25
            fig20_e40 rate_e25 rate_e25_settled literal_e25 fracture_e25 fracture_e40
-           fracture_rate_e25 fig19_e25_fracture)
+           fracture_rate_e25 fig19_e25_fracture plates_fit_e25 plates_fit_e40
+           fig20_e40_fracture)
 for s in "${studies[@]}"; do
   run_study "$s"
 done

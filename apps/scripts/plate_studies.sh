@@ -55,7 +55,8 @@ sweep() { # study scene entry values [sweep.py options...]
 # another; "legacy" is the control before the hold (README, Quasi-static), "settled" the
 # kinetic-energy control at 1e-6.
 quick=(--set Output/snapshots=0 --set Output/plots=false --resume)
-hold=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0")
+hold=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
+      --set "Loading/restart ramp=0")
 legacy=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-4")
 settled=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-6")
 

@@ -33,7 +33,8 @@ struct PullResult {
 PullResult pull_holed_plate(double grip_velocity,
                             double hold_after_break,
                             double stop_load_fraction = 0.5,
-                            double restart_ramp = 0.0) {
+                            double restart_ramp = 0.0,
+                            double stop_travel_after_peak = 0.0) {
   const auto material = test_materials::extren500();
   const double R = 0.64e-3;
   LatticeSpec spec;
@@ -64,6 +65,7 @@ PullResult pull_holed_plate(double grip_velocity,
   ts.equilibrium_ratio = 0.0;
   ts.hold_after_break = hold_after_break;
   ts.restart_ramp = restart_ramp;
+  ts.stop_travel_after_peak = stop_travel_after_peak;
   ts.stop_load_fraction = stop_load_fraction;
   ts.max_steps = 60000;
   ts.curve_points = 1000000; // every step: the holds are checked row by row
@@ -164,4 +166,20 @@ TEST(QuasiStaticLoading, GripSpeedsUpOverTheRestartRampAfterAHold) {
     EXPECT_NEAR(du, V * dt / ramp_steps, 1e-6 * V * dt) << "restart at step " << r.curve[i].step;
   }
   EXPECT_GT(restarts, 0u);
+}
+
+TEST(QuasiStaticLoading, StopsOnceTheGripHasMovedTheStopTravelPastThePeak) {
+  const double travel = 0.02e-3;
+  // No stop by the load (fraction 0): only the travel past the peak ends the test.
+  const PullResult run = pull_holed_plate(0.5, 1.0, 0.0, 0.0, travel);
+  const auto& r = run.result;
+  ASSERT_FALSE(r.broken.empty());
+  EXPECT_EQ(r.stop_reason, "the grip moved the stop travel past the peak without a new one");
+  const auto& last = r.curve.back();
+  const double dt = r.curve[2].time - r.curve[1].time;
+  EXPECT_GT(last.grip_displacement - r.grip_displacement_at_peak, travel);
+  EXPECT_LE(last.grip_displacement - r.grip_displacement_at_peak, travel + 0.5 * dt * 1.000001);
+  // The peak is the whole run's: no row after it carries more.
+  for (const auto& c : r.curve)
+    EXPECT_LE(c.load, r.peak_load);
 }
