@@ -112,9 +112,8 @@ TensionTestResult TensionTest::run() {
   double v = 0.0;                      // grip speed now
   double v_target = V;                 // what the quasi-static control asks for
   const double dv_max = V * dt / ramp; // no faster change of speed than the initial ramp's
-  // After a hold the grip may speed up again over `restart_ramp` transits, a shorter ramp than
-  // the start's (at the start's rate each hold costs 2.5 transits of lost travel on top of the
-  // hold itself).
+  // After a hold the grip speeds up again over `restart_ramp` transits (0: at the start's rate,
+  // which costs each hold 2.5 transits of lost travel on top of the hold itself).
   const double dv_restart =
       settings_.restart_ramp > 0.0 ? V * dt / (settings_.restart_ramp * transit_) : dv_max;
   bool restarting = false; // speeding up after a hold
@@ -142,7 +141,7 @@ TensionTestResult TensionTest::run() {
       if (!was_holding)
         ++r.holds;
     } else {
-      const double dv = restarting && v < v_target ? std::max(dv_restart, dv_max) : dv_max;
+      const double dv = restarting && v < v_target ? dv_restart : dv_max;
       v += std::clamp(v_target - v, -dv_max, dv);
       if (v >= v_target)
         restarting = false;

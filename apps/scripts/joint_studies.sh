@@ -17,7 +17,7 @@
 #                    35 kJ/m^2; interlaminar 60 / 100 MPa
 #   fig20_e40_fracture  the paper's Fig. 20 step with the plates' calibration: the 40 mm joint
 #                    against sigma_szz (30, 60 MPa; 100 MPa is plates_fit_e40), stopped 0.4 mm of
-#                    grip travel past the peak
+#                    grip travel past the peak (not yet run to its end: about an hour a run)
 #   fig19_e25_fracture  the paper's Fig. 19 step with those softening xx bonds: the 25 mm joint
 #                    against sigma_nzz (20, 40 MPa), sigma_szz out of the way (1e4 MPa); the
 #                    60 MPa point, at sigma_szz 100 MPa, is fracture_e25
