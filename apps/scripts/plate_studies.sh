@@ -18,6 +18,7 @@
 #                    (0, the scenes' brittle bond, then 14, 35 and 70 kJ/m^2), under the hold
 #   fracture_hole_layers, fracture_hole_rate   at 35 kJ/m^2: 3, 5, 7 layers; 0.5 and 0.25 m/s
 #   fracture_longitudinal  the plain longitudinal plate at 0 and 35 kJ/m^2
+#   fracture_hole_xy  at 35 kJ/m^2: the holed plate against sigma_nxy (30, 40, 50 MPa)
 #
 # Studies made under the earlier control (no hold, the kinetic-energy control at 1e-4, as the
 # scenes were until 2026-12-12), kept with that control pinned (`legacy`) so that their tables
@@ -113,6 +114,10 @@ run_study() {
         --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)"
       /usr/bin/python3 apps/scripts/plot_run.py "$out/fracture_hole/02_35e3" > /dev/null
       cp "$out/fracture_hole/02_35e3/damage_map.png" "$keep/damage_plate_hole_fracture.png" ;;
+    fracture_hole_xy)
+      sweep fracture_hole_xy plate_hole "Bond strength/xy/normal strength" 30e6,40e6,50e6 \
+        "${hold[@]}" --set "Bond strength/xx/fracture energy=35e3" "${quick[@]}" --x-scale 1e-6 \
+        --x-label "sigma_nxy (MPa), xx fracture energy 35 kJ/m^2" ;;
     fracture_hole_layers)
       sweep fracture_hole_layers plate_hole "Lattice/layers through thickness" 3,5,7 "${hold[@]}" \
         --set "Bond strength/xx/fracture energy=35e3" "${quick[@]}" \
@@ -129,7 +134,8 @@ run_study() {
       echo "plate_studies.sh: unknown study '$1' (layers_longitudinal, layers_transverse," \
         "layers_hole, fig13_xx, fig13_yy, fig14_xy, fem_scf_p1, fem_scf_p2, fem_scf_coupon," \
         "rate_hole_hold, hold_hole, rate_hole, rate_hole_settled, fig14_xy_settled," \
-        "fracture_hole, fracture_hole_layers, fracture_hole_rate, fracture_longitudinal)" >&2
+        "fracture_hole, fracture_hole_layers, fracture_hole_rate, fracture_longitudinal," \
+        "fracture_hole_xy)" >&2
       exit 2 ;;
   esac
 }
@@ -139,7 +145,7 @@ studies=("$@")
   studies=(layers_longitudinal layers_transverse layers_hole fig13_xx fig13_yy fig14_xy
            fem_scf_p1 fem_scf_p2 fem_scf_coupon rate_hole_hold hold_hole rate_hole
            rate_hole_settled fig14_xy_settled fracture_hole fracture_hole_layers fracture_hole_rate
-           fracture_longitudinal)
+           fracture_longitudinal fracture_hole_xy)
 for s in "${studies[@]}"; do
   run_study "$s"
 done
