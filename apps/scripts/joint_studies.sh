@@ -75,15 +75,22 @@ plates_fit=(--set "Bond strength/xx/normal strength=318.6e6"
             --set "Bond strength/yy/normal strength=54.4e6"
             --set "Bond strength/xy/normal strength=44.7e6")
 
+keep_run() { # run_dir name pictures...: a run's pictures and summary as apps/validation/joints/<name>_*
+  local run_dir="$1" name="$2"
+  shift 2
+  for png in "$@"; do
+    cp "$run_dir/$png.png" "$keep/${name}_$png.png"
+  done
+  cp "$run_dir/summary.json" "$keep/${name}_summary.json"
+}
+
 run_study() {
   case "$1" in
     capacity_e25 | capacity_e40)
       local scene="joint_${1#capacity_}"
       sweep "$1" "$scene" "Lattice/layers through thickness" 5 "${hold[@]}"
-      for png in load_displacement damage_map damage_top damage_side damage_sections; do
-        cp "$out/$1/00_5/$png.png" "$keep/${scene}_$png.png"
-      done
-      cp "$out/$1/00_5/summary.json" "$keep/${scene}_summary.json" ;;
+      keep_run "$out/$1/00_5" "$scene" load_displacement damage_map damage_top damage_side \
+        damage_sections ;;
     capacity_e25_settled)
       sweep capacity_e25_settled joint_e25 "Loading/equilibrium ratio" 1e-6 \
         --set "Loading/hold after break=0" ;;
@@ -117,10 +124,7 @@ run_study() {
       local scene="joint_${1#fracture_}"
       sweep "$1" "$scene" "Bond strength/xx/fracture energy" 35e3 "${hold[@]}" \
         --x-scale 1e-3 --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)"
-      for png in load_displacement damage_top damage_sections; do
-        cp "$out/$1/00_35e3/$png.png" "$keep/$1_$png.png"
-      done
-      cp "$out/$1/00_35e3/summary.json" "$keep/$1_summary.json" ;;
+      keep_run "$out/$1/00_35e3" "$1" load_displacement damage_top damage_sections ;;
     fig19_e25_fracture)
       sweep fig19_e25_fracture joint_e25 "Bond strength/interlaminar/normal strength" \
         20e6,40e6 "${hold[@]}" --set "Bond strength/interlaminar/cohesion=1e10" \
@@ -130,10 +134,7 @@ run_study() {
       local scene="joint_${1#plates_fit_}"
       sweep "$1" "$scene" "Bond strength/xx/fracture energy" 35e3 "${hold[@]}" "${plates_fit[@]}" \
         --x-scale 1e-3 --x-label "fracture energy of the xx bonds (kJ/m^2), the plates' strengths"
-      for png in load_displacement damage_top damage_side damage_sections; do
-        cp "$out/$1/00_35e3/$png.png" "$keep/$1_$png.png"
-      done
-      cp "$out/$1/00_35e3/summary.json" "$keep/$1_summary.json" ;;
+      keep_run "$out/$1/00_35e3" "$1" load_displacement damage_top damage_side damage_sections ;;
     fig20_e40_fracture)
       sweep fig20_e40_fracture joint_e40 "Bond strength/interlaminar/cohesion" 30e6,60e6 \
         "${hold[@]}" "${plates_fit[@]}" --set "Bond strength/xx/fracture energy=35e3" \

@@ -26,6 +26,7 @@ namespace {
 struct PullResult {
   TensionTestResult result;
   double transit_steps = 0.0; // one wave transit of the specimen, in steps
+  double dt = 0.0;            // the time step
 };
 
 // A 60 x 12 mm plate, 3 ball layers (R = 0.64 mm), a 4 mm central hole, the paper's Table 3
@@ -73,6 +74,7 @@ PullResult pull_holed_plate(double grip_velocity,
   PullResult run;
   run.result = test.run();
   run.transit_steps = test.wave_transit_time() / ss.time_step;
+  run.dt = ss.time_step;
   return run;
 }
 
@@ -141,7 +143,7 @@ TEST(QuasiStaticLoading, GripSpeedsUpOverTheRestartRampAfterAHold) {
   const PullResult run = pull_holed_plate(V, 1.0, 0.02, restart);
   const auto& r = run.result;
   ASSERT_FALSE(r.broken.empty());
-  const double dt = r.curve[2].time - r.curve[1].time;
+  const double dt = run.dt;
   const double ramp_steps = restart * run.transit_steps;
   // Every restart not cut short by a break: the grip's step rises by V dt / ramp_steps per step,
   // from rest to V dt, and is reached after ramp_steps steps.
@@ -176,7 +178,7 @@ TEST(QuasiStaticLoading, StopsOnceTheGripHasMovedTheStopTravelPastThePeak) {
   ASSERT_FALSE(r.broken.empty());
   EXPECT_EQ(r.stop_reason, "the grip moved the stop travel past the peak without a new one");
   const auto& last = r.curve.back();
-  const double dt = r.curve[2].time - r.curve[1].time;
+  const double dt = run.dt;
   EXPECT_GT(last.grip_displacement - r.grip_displacement_at_peak, travel);
   EXPECT_LE(last.grip_displacement - r.grip_displacement_at_peak, travel + 0.5 * dt * 1.000001);
   // The peak is the whole run's: no row after it carries more.
