@@ -2,16 +2,20 @@
 # The lap-joint studies of issue 5, each a sweep (apps/scripts/sweep.py) whose table (CSV,
 # Markdown) and plot (PNG) are copied to apps/validation/joints/<study>.*:
 #
-#   capacity_e25, capacity_e40   the shipped scenes at full resolution (5 layers): capacity against
-#                    the tests and the paper's DEM, the failure mode; the run's pictures are
-#                    copied as <scene>_*.png
+#   capacity_e25, capacity_e40   the shipped scenes at full resolution (5 layers; softening xx
+#                    bonds, 20 kJ/m^2): capacity against the tests and the paper's DEM, the
+#                    failure mode; the run's pictures are copied as <scene>_*.png
 #   rate_e25_hold    quasi-static check under the scenes' control (the grip holds after each
 #                    break, Loading/hold after break = 1): 5 layers, 0.5 and 0.25 m/s
 #   fracture_e25, fracture_e40  the joints with softening xx bonds, fracture energy 35 kJ/m^2 (what
-#                    puts the holed plate within 1.3 % of its test; the scenes keep the brittle
-#                    bond): capacity, failure mode, pictures as fracture_e25_*.png ...; 15 and
+#                    puts the holed plate within 1.3 % of its test with the plates' strengths):
+#                    capacity, failure mode, pictures as fracture_e25_*.png ...; 15 and
 #                    32 minutes
 #   fracture_rate_e25  the same 25 mm joint at 0.5 and 0.25 m/s: its halving check
+#   fracture_energy_e25, fracture_energy_e40  the fit of the scenes' xx fracture energy: the
+#                    joints (Table 3's in-plane strengths) at 20 kJ/m^2 (the scenes' value) and
+#                    23.5 kJ/m^2, the 25 mm one also at 27 kJ/m^2, where it cleaves; 25-40 min a
+#                    run at one thread
 #   plates_fit_e25, plates_fit_e40  the joints with the plates' whole calibration: their fitted
 #                    in-plane strengths (318.6 / 54.4 / 44.7 MPa) and the xx fracture energy
 #                    35 kJ/m^2; interlaminar 60 / 100 MPa
@@ -23,8 +27,8 @@
 #                    60 MPa point, at sigma_szz 100 MPa, is fracture_e25
 #
 # Studies made under the earlier control (no hold, the kinetic-energy control at 1e-4, as the
-# scenes were until 2026-12-12), kept with that control pinned (`legacy`) so that their tables
-# stay what they say; they are not yet redone under the hold:
+# scenes were until 2026-12-12) and with the brittle bond (the scenes' until 2026-12-16), kept with
+# both pinned (`legacy`) so that their tables stay what they say; not yet redone:
 #   layers_e25       3, 5 and 7 ball layers: peak, error against the test, wall time
 #   literal_e25      the paper's E read as the overlap (25 mm, end distance 12.5 mm), to show why
 #                    the scenes read it as the end distance
@@ -67,8 +71,10 @@ sweep() { # study scene entry values [sweep.py options...]
 # control before the hold (README, Quasi-static), and its kinetic-energy setting at 1e-6.
 hold=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
       --set "Loading/restart ramp=0")
-legacy=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-4")
-settled=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-6")
+# Those studies were made with the brittle bond, which the scenes had until 2026-12-16: they pin it.
+brittle=(--set "Bond strength/xx/fracture energy=0")
+legacy=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-4" "${brittle[@]}")
+settled=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-6" "${brittle[@]}")
 # The plate scenes' in-plane strengths (fitted to the three plate tests, apps/scenes/plate_hole.prm)
 # in place of Table 3's, the calibration that the xx fracture energy was fitted with.
 plates_fit=(--set "Bond strength/xx/normal strength=318.6e6"
@@ -93,7 +99,7 @@ run_study() {
         damage_sections ;;
     capacity_e25_settled)
       sweep capacity_e25_settled joint_e25 "Loading/equilibrium ratio" 1e-6 \
-        --set "Loading/hold after break=0" ;;
+        --set "Loading/hold after break=0" "${brittle[@]}" ;;
     literal_e25)
       sweep literal_e25 joint_e25 "Joint/lap length" 0.025 "${legacy[@]}" \
         --set "Geometry/length=0.111" --set "Loading/gauge length=0.045"
@@ -103,7 +109,6 @@ run_study() {
         --x-label "grip velocity (m/s), no hold, equilibrium ratio 1e-4" ;;
     rate_e25_hold)
       sweep rate_e25_hold joint_e25 "Loading/grip velocity" 0.5,0.25 "${hold[@]}" \
-        --set Output/plots=false \
         --x-label "grip velocity (m/s), hold after break 1" ;;
     rate_e25_settled)
       sweep rate_e25_settled joint_e25 "Loading/grip velocity" 0.5,0.25 \
@@ -125,6 +130,11 @@ run_study() {
       sweep "$1" "$scene" "Bond strength/xx/fracture energy" 35e3 "${hold[@]}" \
         --x-scale 1e-3 --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)"
       keep_run "$out/$1/00_35e3" "$1" load_displacement damage_top damage_sections ;;
+    fracture_energy_e25 | fracture_energy_e40)
+      local values=20e3,23.5e3
+      [[ $1 == fracture_energy_e25 ]] && values=20e3,23.5e3,27e3
+      sweep "$1" "joint_${1#fracture_energy_}" "Bond strength/xx/fracture energy" "$values" "${hold[@]}" \
+        --x-scale 1e-3 --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)" ;;
     fig19_e25_fracture)
       sweep fig19_e25_fracture joint_e25 "Bond strength/interlaminar/normal strength" \
         20e6,40e6 "${hold[@]}" --set "Bond strength/interlaminar/cohesion=1e10" \
@@ -148,7 +158,8 @@ run_study() {
       echo "joint_studies.sh: unknown study '$1' (capacity_e25, capacity_e40, literal_e25," \
         "capacity_e25_settled, rate_e25_hold, rate_e25, rate_e25_settled, layers_e25, fig19_e25," \
         "fig20_e40, fracture_e25, fracture_e40, fracture_rate_e25, fig19_e25_fracture," \
-        "plates_fit_e25, plates_fit_e40, fig20_e40_fracture)" >&2
+        "plates_fit_e25, plates_fit_e40, fig20_e40_fracture, fracture_energy_e25," \
+        "fracture_energy_e40)" >&2
       exit 2 ;;
   esac
 }
@@ -158,7 +169,7 @@ studies=("$@")
   studies=(capacity_e25 capacity_e40 rate_e25_hold layers_e25 capacity_e25_settled fig19_e25
            fig20_e40 rate_e25 rate_e25_settled literal_e25 fracture_e25 fracture_e40
            fracture_rate_e25 fig19_e25_fracture plates_fit_e25 plates_fit_e40
-           fig20_e40_fracture)
+           fig20_e40_fracture fracture_energy_e25 fracture_energy_e40)
 for s in "${studies[@]}"; do
   run_study "$s"
 done
