@@ -41,8 +41,9 @@
 #   fig20_e40        its Fig. 20 step: capacity of the 40 mm joint against the interlaminar shear
 #                    strength (cohesion), the normal strength at 60 MPa
 #
-# Usage: apps/scripts/joint_studies.sh [STUDY...]   (default: all, about two and a half hours on
-# two cores; a 5-layer joint runs 7 to 8 minutes under the hold, 3 to 5 under the legacy control).
+# Usage: apps/scripts/joint_studies.sh [STUDY...]   (default: all, about nine hours on two cores;
+# a 5-layer joint runs 14 to 35 minutes under the hold with softening xx bonds, 7 to 10 with the
+# brittle bond, 3 to 5 under the legacy control).
 # Needs the build (./setup.sh) and /usr/bin/python3 with matplotlib; FDEM=path runs another fdem
 # binary. The per-run results stay under results/joint_studies/; a sweep reuses a run of the
 # same inputs already there (sweep.py --resume), so an interrupted study picks up where it
