@@ -6,6 +6,7 @@ add_library(fdem_dem
   parallel_bond.cc
   plate_lattice.cc
   stable_time_step.cc
+  spectral_time_step.cc
   bonded_particle_simulation.cc
   virtual_material_test.cc
   tension_test.cc

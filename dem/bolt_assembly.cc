@@ -141,6 +141,52 @@ double BoltAssembly::tilt() const {
   return std::acos(std::clamp(bolt_.axis.dot(axis0_), -1.0, 1.0));
 }
 
+namespace {
+// The contacts a ball can have at the start: the shank if it stands within R of touching it, a
+// washer if it stands within R of touching its face (the outer layers under the rings).
+struct PossibleContacts {
+  bool shank = false;
+  int washer_side = 0; ///< +1, -1, or 0 for none
+};
+PossibleContacts
+possible_contacts(const RigidBolt& bolt, const Vec3& x, double radius, double reach) {
+  const double R = std::max(radius, reach);
+  const double r = bolt.radial_distance(x), h = bolt.height_of(x);
+  PossibleContacts c;
+  c.shank = r < bolt.radius + reach + radius;
+  if (bolt.washer_radius > 0.0 && r <= bolt.washer_radius + R &&
+      std::abs(h) > bolt.half_length - 2.0 * R)
+    c.washer_side = h > 0.0 ? 1 : -1;
+  return c;
+}
+} // namespace
+
+std::size_t BoltAssembly::add_contact_springs(const Particles& p, MassScaledStiffness& A) const {
+  const double kn = law_.coefficients().kn, ks = law_.coefficients().ks;
+  const std::size_t bolt =
+      A.add_rigid_body(inertia_.mass, inertia_.axial, inertia_.transverse, bolt_.axis);
+  for (auto q : balls_) {
+    const Vec3 x = Vec3::load(&p.x[3 * q]);
+    const PossibleContacts c = possible_contacts(bolt_, x, p.radius[q], reach_[q]);
+    if (c.shank) {
+      // As bolt_contact: the ball (its reach towards the shank) against a ball of the shank's
+      // radius on the axis, the contact point between them.
+      const Vec3 d = bolt_.axis_point_near(x) - x;
+      const double L = d.norm();
+      const Vec3 n = d * (1.0 / L);
+      const double a = 0.5 * (L + reach_[q] - bolt_.radius);
+      A.add_springs(q, bolt, n, n * a, x + n * a - bolt_.centre, kn, ks);
+    }
+    if (c.washer_side != 0) {
+      // Normal along the axis, towards the face; the contact point a radius in front of the ball.
+      const Vec3 n = bolt_.axis * double(c.washer_side);
+      const Vec3 ra = n * p.radius[q];
+      A.add_springs(q, bolt, n, ra, x + ra - bolt_.centre, kn, ks);
+    }
+  }
+  return bolt;
+}
+
 double BoltAssembly::add_gershgorin_rows(const Particles& p, std::vector<double>& ball_rows) const {
   const double kn = law_.coefficients().kn, ks = law_.coefficients().ks;
   const double m_b = inertia_.mass, I_b = std::min(inertia_.axial, inertia_.transverse);
@@ -148,13 +194,9 @@ double BoltAssembly::add_gershgorin_rows(const Particles& p, std::vector<double>
   double bolt_row = 0.0;
   for (auto q : balls_) {
     const double m = p.mass[q], I = p.inertia[q], R = std::max(p.radius[q], reach_[q]);
-    // The contacts a ball can have: the shank if it stands within R of touching it, a washer if
-    // it stands within R of touching its face (the outer layers under the rings).
-    const Vec3 x = Vec3::load(&p.x[3 * q]);
-    const double r = bolt_.radial_distance(x);
-    const int n = (r < bolt_.radius + reach_[q] + p.radius[q]) +
-                  (bolt_.washer_radius > 0.0 && r <= bolt_.washer_radius + R &&
-                   std::abs(bolt_.height_of(x)) > bolt_.half_length - 2.0 * R);
+    const PossibleContacts c =
+        possible_contacts(bolt_, Vec3::load(&p.x[3 * q]), p.radius[q], reach_[q]);
+    const int n = int(c.shank) + int(c.washer_side != 0);
     if (n == 0)
       continue;
     ball_rows[q] += n * contact_gershgorin_row(kn, ks, m, I, R, m_b, I_b, r_b);

@@ -3,6 +3,7 @@
 #include "dem/external_body.h"
 #include "dem/linear_contact.h"
 #include "dem/rigid_bolt.h"
+#include "dem/spectral_time_step.h"
 
 #include <cstdint>
 #include <vector>
@@ -58,6 +59,11 @@ public:
   /// bolt's own largest row, as if every ball within R of touching the shank or a washer at the
   /// start touched it.
   double add_gershgorin_rows(const Particles& p, std::vector<double>& ball_rows) const;
+
+  /// The same contacts as springs of the mass-scaled stiffness (spectral_time_step.h): adds the
+  /// bolt as a rigid body and a spring set (kn, ks at the contact point) for every contact the
+  /// Gershgorin rows count. Returns the bolt's node.
+  std::size_t add_contact_springs(const Particles& p, MassScaledStiffness& A) const;
 
   unsigned rebuild_every = 100;
 

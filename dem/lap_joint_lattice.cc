@@ -83,10 +83,8 @@ std::vector<double> hole_wall_reach(const LapJointLattice& j, double hole_diamet
   return reach;
 }
 
-void add_interface_gershgorin_rows(const LapJointLattice& j,
-                                   double kn,
-                                   double ks,
-                                   std::vector<double>& rows) {
+std::vector<std::pair<std::uint32_t, std::uint32_t>>
+interface_contact_pairs(const LapJointLattice& j) {
   // The two plates' balls stand in columns across the lap: the lower plate's top-layer ball at
   // (x, y) faces the upper plate's bottom-layer ball at the same (x, y).
   const auto& p = j.particles;
@@ -97,17 +95,27 @@ void add_interface_gershgorin_rows(const LapJointLattice& j,
     return (ix << 32) ^ iy;
   };
   const double top = j.thickness - j.radius, bottom = j.thickness + j.radius;
-  std::unordered_map<std::int64_t, std::size_t> lower_top;
+  std::unordered_map<std::int64_t, std::uint32_t> lower_top;
   for (std::size_t q = 0; q < j.n_lower; ++q)
     if (std::abs(p.x0[3 * q + 2] - top) < 0.5 * j.radius)
-      lower_top.emplace(key(q), q);
+      lower_top.emplace(key(q), static_cast<std::uint32_t>(q));
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   for (std::size_t q = j.n_lower; q < p.size(); ++q) {
     if (std::abs(p.x0[3 * q + 2] - bottom) > 0.5 * j.radius)
       continue;
     const auto it = lower_top.find(key(q));
-    if (it == lower_top.end())
-      continue;
-    const std::size_t o = it->second;
+    if (it != lower_top.end())
+      pairs.emplace_back(it->second, static_cast<std::uint32_t>(q));
+  }
+  return pairs;
+}
+
+void add_interface_gershgorin_rows(const LapJointLattice& j,
+                                   double kn,
+                                   double ks,
+                                   std::vector<double>& rows) {
+  const auto& p = j.particles;
+  for (const auto& [o, q] : interface_contact_pairs(j)) {
     rows[q] += contact_gershgorin_row(kn, ks, p.mass[q], p.inertia[q], p.radius[q], p.mass[o],
                                       p.inertia[o], p.radius[o]);
     rows[o] += contact_gershgorin_row(kn, ks, p.mass[o], p.inertia[o], p.radius[o], p.mass[q],

@@ -5,6 +5,7 @@
 #include "dem/vec3.h"
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace fdem::dem {
@@ -55,9 +56,15 @@ build_lap_joint_lattice(const LapJointGeometry& g, const LatticeSpec& spec, doub
 /// balls that stand furthest in.
 std::vector<double> hole_wall_reach(const LapJointLattice& lattice, double hole_diameter);
 
+/// The pairs of balls that can meet across the lap, (lower plate's ball, upper plate's ball): each
+/// ball of the lower plate's top layer in the lap and the upper plate's bottom-layer ball standing
+/// on it (centre distance 2R, along z).
+std::vector<std::pair<std::uint32_t, std::uint32_t>>
+interface_contact_pairs(const LapJointLattice& lattice);
+
 /// Adds to `rows` (per ball, see stable_time_step.h) the Gershgorin row sums of the plate-on-plate
 /// contacts in the lap: each ball facing a ball of the other plate at a centre distance of 2R
-/// gets one contact with stiffness kn, ks.
+/// gets one contact with stiffness kn, ks (the pairs of interface_contact_pairs).
 void add_interface_gershgorin_rows(const LapJointLattice& lattice,
                                    double kn,
                                    double ks,

@@ -1,5 +1,7 @@
 #include "dem/lap_joint_model.h"
 
+#include "dem/spectral_time_step.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -10,7 +12,9 @@ LapJointModel build_lap_joint_model(const LapJointGeometry& g,
                                     double density,
                                     const std::vector<BondType>& types,
                                     const LinearContactCoefficients& contact,
-                                    const BoltSpec& b) {
+                                    const BoltSpec& b,
+                                    StableStepMethod method,
+                                    double local_damping) {
   LapJointModel m;
   m.lattice = build_lap_joint_lattice(g, spec, density);
   const Particles& p = m.lattice.particles;
@@ -31,6 +35,22 @@ LapJointModel build_lap_joint_model(const LapJointGeometry& g,
   add_interface_gershgorin_rows(m.lattice, contact.kn, contact.ks, m.stable.bound);
   double bolt_row = m.bolt->add_gershgorin_rows(p, m.stable.bound);
   const auto worst = std::max_element(m.stable.bound.begin(), m.stable.bound.end());
+  m.stable.limiting_particle = static_cast<std::size_t>(worst - m.stable.bound.begin());
+  // The whole joint's mass-scaled stiffness: bonds, plate on plate, the bolt and its contacts.
+  const auto joint_operator = [&] {
+    MassScaledStiffness A(p);
+    A.add_bonds(p, m.lattice.bonds, types, contact.kn, contact.ks);
+    for (const auto& [lower, upper] : interface_contact_pairs(m.lattice))
+      A.add_springs(lower, upper, Vec3{0.0, 0.0, 1.0}, Vec3{0.0, 0.0, p.radius[lower]},
+                    Vec3{0.0, 0.0, -p.radius[upper]}, contact.kn, contact.ks);
+    m.bolt->add_contact_springs(p, A);
+    return A;
+  };
+  if (method == StableStepMethod::lanczos) {
+    m.stable.critical = 2.0 / std::sqrt(std::max(*worst, bolt_row));
+    refine_with_lanczos(m.stable, joint_operator(), local_damping);
+    return m;
+  }
   if (bolt_row > *worst) {
     // The bolt's row falls at least as 1 / sqrt(mass) (every term has the bolt's mass or moment
     // of inertia under a root or alone).
@@ -39,8 +59,8 @@ LapJointModel build_lap_joint_model(const LapJointGeometry& g,
     std::vector<double> scratch(p.size(), 0.0);
     bolt_row = m.bolt->add_gershgorin_rows(p, scratch);
   }
-  m.stable.limiting_particle = static_cast<std::size_t>(worst - m.stable.bound.begin());
-  m.stable.critical = 2.0 / std::sqrt(std::max(*worst, bolt_row));
+  m.stable.critical = m.stable.gershgorin_critical = 2.0 / std::sqrt(std::max(*worst, bolt_row));
+  find_damped_limit(m.stable, joint_operator(), local_damping);
   return m;
 }
 

@@ -20,7 +20,11 @@ struct BoltSpec {
 /// rigid body fitted to the hole as drilled, see hole_wall_reach) and the stable time step with
 /// the joint's own contacts (plate on plate, balls on the bolt) in its Gershgorin bound. The
 /// bolt's mass is raised when its own row would limit the step (its inertia plays no part in a
-/// quasi-static test): bolt_mass_scale says by how much.
+/// quasi-static test): bolt_mass_scale says by how much. With StableStepMethod::lanczos the step
+/// comes instead from the largest eigenvalue of the whole joint's mass-scaled stiffness (bonds,
+/// the plate-on-plate contacts and the bolt with its contacts, spectral_time_step.h), and the
+/// bolt keeps its mass. Either way stable.damped_limit is the Lanczos limit under the run's local
+/// damping `local_damping` (find_damped_limit).
 struct LapJointModel {
   LapJointLattice lattice;
   std::unique_ptr<BoltAssembly> bolt;
@@ -35,6 +39,8 @@ LapJointModel build_lap_joint_model(const LapJointGeometry& geometry,
                                     double density,
                                     const std::vector<BondType>& types,
                                     const LinearContactCoefficients& contact,
-                                    const BoltSpec& bolt);
+                                    const BoltSpec& bolt,
+                                    StableStepMethod method = StableStepMethod::gershgorin,
+                                    double local_damping = 0.7);
 
 } // namespace fdem::dem

@@ -28,6 +28,21 @@ void tangents(const Eigen::Vector3d& n, Eigen::Vector3d& t1, Eigen::Vector3d& t2
 
 } // namespace
 
+double automatic_time_step(const StableTimeStep& s, double safety, bool* reduced) {
+  const bool over = s.damped_limit > 0.0 && safety * s.critical > s.damped_limit;
+  if (reduced)
+    *reduced = over;
+  return safety * (over ? s.damped_limit : s.critical);
+}
+
+StableStepMethod stable_step_method_from_string(const std::string& s) {
+  if (s == "gershgorin")
+    return StableStepMethod::gershgorin;
+  if (s == "lanczos")
+    return StableStepMethod::lanczos;
+  throw std::invalid_argument("unknown stable step method '" + s + "' (gershgorin, lanczos)");
+}
+
 StableTimeStep compute_stable_time_step(const Particles& p,
                                         const Bonds& b,
                                         const std::vector<BondType>& types,
@@ -108,6 +123,7 @@ StableTimeStep compute_stable_time_step(const Particles& p,
     }
   }
   s.critical = lambda_max > 0.0 ? 2.0 / std::sqrt(lambda_max) : 1e30;
+  s.gershgorin_critical = s.critical;
   return s;
 }
 

@@ -5,6 +5,7 @@
 #include "dem/particles.h"
 
 #include <cstddef>
+#include <string>
 #include <vector>
 
 namespace fdem::dem {
@@ -22,12 +23,32 @@ namespace fdem::dem {
 /// face neighbours (distance 2R) may also touch as a plain contact with the default coefficients,
 /// so for face bonds the larger of the bond's and the contact's stiffness is taken.
 struct StableTimeStep {
-  double critical = 0.0; ///< 2 / sqrt(bound on omega_max^2), s
-  std::size_t limiting_particle = 0;
-  bool limited_by_rotation = false;
+  double critical = 0.0;             ///< 2 / sqrt(bound on omega_max^2), s
+  std::size_t limiting_particle = 0; ///< of the Gershgorin bound
+  bool limited_by_rotation = false;  ///< of the Gershgorin bound
+  /// How `critical` was found: the Gershgorin bound, or Lanczos iteration on the assembly's
+  /// mass-scaled stiffness (spectral_time_step.h, refine_with_lanczos).
+  bool lanczos = false;
+  double gershgorin_critical = 0.0; ///< the Gershgorin bound's step (= critical unless lanczos)
+  /// The step central differences with local damping alpha must stay below whatever the method,
+  /// 2 / sqrt((1 + alpha) lambda_max) with lambda_max by Lanczos (find_damped_limit); 0: not
+  /// computed. The Gershgorin bound leaves the factor 1 + alpha out (see automatic_time_step).
+  double damped_limit = 0.0;
+  unsigned lanczos_iterations = 0;
   /// Per particle: the largest Gershgorin row sum (1/s^2) over its degrees of freedom.
   std::vector<double> bound;
 };
+
+/// The automatic step: `safety` times the stable step, or, where that would exceed the damped
+/// limit (known), `safety` times the limit. Under the Gershgorin bound with local damping alpha
+/// that happens where the bound overestimates lambda_max by less than (1 + alpha) safety^2:
+/// never in the EXTREN 500 lattices (1.3-1.8 x against 1.088 at alpha 0.7 and safety 0.8), at
+/// E1 / E2 = 50 (1.087 x). `reduced` (optional) says whether it did.
+double automatic_time_step(const StableTimeStep& s, double safety, bool* reduced = nullptr);
+
+/// How a run finds its stable step (Solver/time step bound).
+enum class StableStepMethod { gershgorin, lanczos };
+StableStepMethod stable_step_method_from_string(const std::string& s);
 
 StableTimeStep compute_stable_time_step(const Particles& p,
                                         const Bonds& b,

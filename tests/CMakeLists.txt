@@ -35,6 +35,7 @@ fdem_test_executable(fdem_verification_tests verification
   verification/test_lap_joint.cc
   verification/test_lattice_elastic_constants.cc
   verification/test_stability_matrix.cc
+  verification/test_spectral_time_step.cc
   verification/test_quasi_static_loading.cc
 )
 target_link_libraries(fdem_verification_tests PRIVATE fdem_dem)

@@ -5,7 +5,9 @@
 //
 //   plate_step/T        one BondedParticleSimulation::step() per iteration on T threads;
 //                       counters: bond_updates_per_second, particles, bonds, bytes_per_particle
-//   stable_time_step    one compute_stable_time_step() per iteration
+//   stable_time_step    one compute_stable_time_step() per iteration (the Gershgorin bound)
+//   lanczos_time_step   one Lanczos estimate of lambda_max per iteration (the operator built
+//                       once); counter: iterations
 //
 // On a shared machine run it as
 //   dem_bench --benchmark_filter=plate_step --benchmark_repetitions=5
@@ -14,6 +16,7 @@
 #include "dem/bonded_particle_simulation.h"
 #include "dem/contact_stiffness.h"
 #include "dem/plate_lattice.h"
+#include "dem/spectral_time_step.h"
 #include "dem/stable_time_step.h"
 #include "tests/test_materials.h" // EXTREN 500, as in apps/scenes/materials/extren500.prm
 
@@ -151,6 +154,20 @@ void stable_time_step(benchmark::State& state) {
   state.counters["bonds"] = static_cast<double>(pl.lattice.bonds.size());
 }
 BENCHMARK(stable_time_step)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+void lanczos_time_step(benchmark::State& state) {
+  const Plate& pl = plate();
+  MassScaledStiffness A(pl.lattice.particles);
+  A.add_bonds(pl.lattice.particles, pl.lattice.bonds, pl.types, 0, 0);
+  EigenvalueEstimate e;
+  for (auto _ : state) {
+    e = largest_eigenvalue(A);
+    benchmark::DoNotOptimize(e.ritz);
+  }
+  state.counters["iterations"] = e.iterations;
+  state.counters["bonds"] = static_cast<double>(pl.lattice.bonds.size());
+}
+BENCHMARK(lanczos_time_step)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 } // namespace
 

@@ -11,6 +11,7 @@
 #include "dem/lap_joint_model.h"
 #include "dem/plate_lattice.h"
 #include "dem/plate_tension_test.h"
+#include "dem/spectral_time_step.h"
 #include "dem/stable_time_step.h"
 
 #include <nlohmann/json.hpp>
@@ -213,10 +214,12 @@ int run_command(const std::vector<std::string>& args) {
   std::unique_ptr<dem::BoltAssembly> bolt;
   double bolt_mass_scale = 1.0;
   dem::StableTimeStep stable;
+  const auto step_method = dem::stable_step_method_from_string(scene.solver.time_step_bound);
   if (joint) {
     joint_model = dem::build_lap_joint_model(
         joint_geometry, spec, scene.material.density, types, *settings.contact,
-        {scene.joint.washer_diameter, scene.joint.bolt_mass, scene.joint.bolt_friction});
+        {scene.joint.washer_diameter, scene.joint.bolt_mass, scene.joint.bolt_friction},
+        step_method, scene.solver.local_damping);
     lap = &joint_model->lattice;
     bolt = std::move(joint_model->bolt);
     bolt_mass_scale = joint_model->bolt_mass_scale;
@@ -240,19 +243,40 @@ int run_command(const std::vector<std::string>& args) {
                                           target, scene.solver.safety);
     stable = dem::compute_stable_time_step(particles, plate->bonds, types, contact_kn, contact_ks);
   }
+  if (!joint) {
+    // The damped limit, whichever method (a joint's model has found it already).
+    dem::MassScaledStiffness A(particles);
+    A.add_bonds(particles, plate->bonds, types, contact_kn, contact_ks);
+    if (step_method == dem::StableStepMethod::lanczos)
+      dem::refine_with_lanczos(stable, A, scene.solver.local_damping);
+    else
+      dem::find_damped_limit(stable, A, scene.solver.local_damping);
+  }
+  bool step_reduced = false;
   if (scene.solver.time_step > 0.0) {
     if (scene.solver.time_step > stable.critical) {
       std::ostringstream msg;
       msg << "Solver/time step = " << scene.solver.time_step << " s is above the stable step "
-          << stable.critical << " s (limited by the "
-          << (stable.limited_by_rotation ? "rotation" : "translation") << " of particle "
-          << stable.limiting_particle << "): refused. Use at most " << stable.critical
-          << " s, or 0 for the automatic step";
+          << stable.critical << " s ("
+          << (stable.lanczos ? std::string("Lanczos: the assembly's largest eigenfrequency")
+                             : std::string("Gershgorin bound, limited by the ") +
+                                   (stable.limited_by_rotation ? "rotation" : "translation") +
+                                   " of particle " + std::to_string(stable.limiting_particle))
+          << "): refused. Use at most " << stable.critical << " s, or 0 for the automatic step";
+      throw InputError(msg.str());
+    }
+    if (scene.solver.time_step > stable.damped_limit) {
+      std::ostringstream msg;
+      msg << "Solver/time step = " << scene.solver.time_step << " s is above "
+          << stable.damped_limit
+          << " s, the stable step under Solver/local damping = " << scene.solver.local_damping
+          << " (2 / sqrt((1 + alpha) lambda_max), lambda_max by Lanczos): refused. Use at most "
+          << stable.damped_limit << " s, or 0 for the automatic step";
       throw InputError(msg.str());
     }
     settings.time_step = scene.solver.time_step;
   } else {
-    settings.time_step = scene.solver.safety * stable.critical;
+    settings.time_step = dem::automatic_time_step(stable, scene.solver.safety, &step_reduced);
   }
 
   dem::TensionTestSettings test_settings;
@@ -290,13 +314,24 @@ int run_command(const std::vector<std::string>& args) {
   // --- work ------------------------------------------------------------------------------------
   fs::create_directories(out);
   fs::remove_all(out / "snapshots");
-  if (!quiet)
+  if (!quiet) {
     std::cerr << "fdem run " << scene.scene.name << ": " << n_particles << " particles, " << n_bonds
               << " bonds (" << dem::name(kind) << " lattice, R = " << R / units::mm
               << " mm), time step " << settings.time_step << " s (stable " << stable.critical
-              << " s), " << settings.threads << " thread(s)"
+              << " s, "
+              << (stable.lanczos ? "Lanczos, " + std::to_string(stable.lanczos_iterations) +
+                                       " iterations; Gershgorin bound "
+                                 : std::string("Gershgorin bound"));
+    if (stable.lanczos)
+      std::cerr << stable.gershgorin_critical << " s";
+    std::cerr << "), " << settings.threads << " thread(s)"
               << (n_scaled ? ", " + std::to_string(n_scaled) + " balls density-scaled" : "")
               << "\n";
+    if (step_reduced)
+      std::cerr << "  time step reduced to the safety times " << stable.damped_limit
+                << " s, the stable step under local damping " << scene.solver.local_damping
+                << ": the Gershgorin bound's would have exceeded it\n";
+  }
   std::unique_ptr<ParticleSnapshotSeries> series;
   if (scene.output.snapshots > 0) {
     series = std::make_unique<ParticleSnapshotSeries>(out);
@@ -467,6 +502,10 @@ int run_command(const std::vector<std::string>& args) {
       {"holds", result.holds},
       {"time_step_s", settings.time_step},
       {"stable_time_step_s", stable.critical},
+      {"stable_time_step_bound", stable.lanczos ? "lanczos" : "gershgorin"},
+      {"gershgorin_time_step_s", stable.gershgorin_critical},
+      {"damped_limit_time_step_s", stable.damped_limit},
+      {"time_step_reduced_to_damped_limit", step_reduced},
       {"density_scaled_particles", n_scaled},
       {"threads", settings.threads},
       {"wall_time_s", wall},

@@ -252,12 +252,23 @@ void LoadingSection::parse_parameters(dealii::ParameterHandler& prm) {
 void SolverSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Solver");
   prm.declare_entry("time step", "0", Double(0.0, 1.0),
-                    "Time step (s); 0: the safety factor times the stable step. A step above the "
-                    "stable one is refused.");
+                    "Time step (s); 0: the safety factor times the stable step (or times the "
+                    "limit under the local damping, where that is lower). A step above either "
+                    "is refused.");
   prm.declare_entry(
       "time step safety", "0.8", Double(0.01, 1.0),
-      "Fraction of the stable step (a rigorous Gershgorin bound covering translation, "
-      "rotation, bending and twist) used by the automatic step.");
+      "Fraction of the stable step (see time step bound) used by the automatic step.");
+  prm.declare_entry(
+      "time step bound", "gershgorin", dealii::Patterns::Selection("gershgorin|lanczos"),
+      "How the stable step is found. gershgorin: a bound from the row sums of the "
+      "mass-scaled stiffness (translation, rotation, bending, twist, and a joint's contacts), "
+      "rigorous without damping; "
+      "cheap, and 1.7 x too high an eigenvalue in the 19-ball lattice, 3 x in a joint, whose "
+      "bolt contacts it counts conservatively. lanczos: the largest eigenvalue itself, by "
+      "Lanczos iteration on the same stiffness with every contact the bound counts (a second "
+      "at setup), and the step 2 / sqrt((1 + local damping) lambda_max) that central "
+      "differences with local damping need: 1.40 x the Gershgorin step in a joint, 0.99 x in a "
+      "plate. Either way that damped limit is found and never exceeded (README, Time step).");
   prm.declare_entry(
       "local damping", "0.7", Double(0.0, 0.99),
       "PFC's local damping alpha: F_d = -alpha |F| sign(v) per degree of freedom; 0.7 "
@@ -281,6 +292,7 @@ void SolverSection::parse_parameters(dealii::ParameterHandler& prm) {
   beta = prm.get_double("moment contribution factor");
   threads = static_cast<unsigned>(prm.get_integer("threads"));
   density_scaling = prm.get_bool("density scaling");
+  time_step_bound = prm.get("time step bound");
   prm.leave_subsection();
 }
 

@@ -101,6 +101,7 @@ struct SolverSection {
   double beta = 1.0;
   unsigned threads = 2;
   bool density_scaling = false;
+  std::string time_step_bound = "gershgorin"; ///< gershgorin or lanczos
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);

@@ -111,6 +111,11 @@ set(HOLE ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole.prm)
 fdem_cli_test(run_help unit 0 "fdem run SCENE.prm" run --help)
 fdem_cli_test(run_unstable_step unit 2 "Solver/time step = 1e-06 s is above the stable step [0-9.e-]+ s.*refused"
               run ${HOLE} --set "Solver/time step=1e-6" --output out)
+# Below the Gershgorin bound (2.206e-7 s) but above the limit under the local damping 0.7
+# (2.183e-7 s): refused too.
+fdem_cli_test(run_step_above_the_damped_limit unit 2
+              "Solver/time step = 2.195e-07 s is above [0-9.e-]+ s, the stable step under Solver/local damping = 0.7.*refused"
+              run ${HOLE} --set "Solver/time step=2.195e-7" --output out)
 fdem_cli_test(run_model_not_available unit 2 "Scene/model = hybrid is not available yet"
               run ${HOLE} --set "Scene/model=hybrid" --output out)
 fdem_cli_test(run_bad_grip_mode unit 2 "Loading/grip mode=vice.*vice"
