@@ -371,8 +371,11 @@ void JointSection::declare_parameters(dealii::ParameterHandler& prm) {
       "bolt friction", "0.5", Double(0.0, 10.0),
       "Coulomb coefficient of the bolt's contacts with the balls (shank and washers).");
   prm.declare_entry("bolt mass", "0.03", Double(1e-6, 100.0),
-                    "Mass of the bolt with its nut and washers (kg); raised automatically (and "
-                    "reported) when the bolt would limit the stable time step.");
+                    "Mass of the bolt with its nut and washers (kg). Under Solver/time step "
+                    "bound = gershgorin it is raised automatically (and reported) when the "
+                    "bolt's row would limit the stable step; under lanczos it stays as given. "
+                    "Not inert: the 40 mm joint carries 3.6 % less with 3.06 x the mass "
+                    "(apps/validation/joints/README.md).");
   prm.leave_subsection();
 }
 

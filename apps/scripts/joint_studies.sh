@@ -3,10 +3,15 @@
 # Markdown) and plot (PNG) are copied to apps/validation/joints/<study>.*:
 #
 #   capacity_e25, capacity_e40   the shipped scenes at full resolution (5 layers; softening xx
-#                    bonds, 20 kJ/m^2): capacity against the tests and the paper's DEM, the
-#                    failure mode; the run's pictures are copied as <scene>_*.png
+#                    bonds, 20 kJ/m^2; the Lanczos step at 0.9): capacity against the tests and
+#                    the paper's DEM, the failure mode; the run's pictures are copied as
+#                    <scene>_*.png
 #   rate_e25_hold    quasi-static check under the scenes' control (the grip holds after each
 #                    break, Loading/hold after break = 1): 5 layers, 0.5 and 0.25 m/s
+#   rate_e40_hold    the same for the 40 mm joint
+#   bolt_mass_e40, time_step_e40  the 40 mm joint's capacity against the bolt's mass (0.03 kg,
+#                    and the 3.06 x the Gershgorin step gave it) and against the time step (the
+#                    scene's Lanczos step and the Gershgorin one)
 #   fracture_e25, fracture_e40  the joints with softening xx bonds, fracture energy 35 kJ/m^2 (what
 #                    puts the holed plate within 1.3 % of its test with the plates' strengths):
 #                    capacity, failure mode, pictures as fracture_e25_*.png ...; 15 and
@@ -42,8 +47,9 @@
 #                    strength (cohesion), the normal strength at 60 MPa
 #
 # Usage: apps/scripts/joint_studies.sh [STUDY...]   (default: all, about nine hours on two cores;
-# a 5-layer joint runs 14 to 35 minutes under the hold with softening xx bonds, 7 to 10 with the
-# brittle bond, 3 to 5 under the legacy control).
+# a 5-layer joint runs 11 (25 mm) and 18 (40 mm) minutes at two threads under the hold with the
+# scenes' Lanczos step, 14 to 35 minutes with softening xx bonds and the Gershgorin step, 7 to 10
+# with the brittle bond, 3 to 5 under the legacy control).
 # Needs the build (./setup.sh) and /usr/bin/python3 with matplotlib; FDEM=path runs another fdem
 # binary. The per-run results stay under results/joint_studies/; a sweep reuses a run of the
 # same inputs already there (sweep.py --resume), so an interrupted study picks up where it
@@ -72,8 +78,12 @@ sweep() { # study scene entry values [sweep.py options...]
 # control before the hold (README, Quasi-static), and its kinetic-energy setting at 1e-6.
 hold=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
       --set "Loading/restart ramp=0")
+# Every study but the scenes' own checks (capacity_*, rate_e25_hold) was made with the Gershgorin
+# step, the scenes' until they took the Lanczos one (2026-12-16, README, Time step): they pin it.
+gershgorin=(--set "Solver/time step bound=gershgorin")
+hold_gershgorin=("${hold[@]}" "${gershgorin[@]}")
 # Those studies were made with the brittle bond, which the scenes had until 2026-12-16: they pin it.
-brittle=(--set "Bond strength/xx/fracture energy=0")
+brittle=(--set "Bond strength/xx/fracture energy=0" "${gershgorin[@]}")
 legacy=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-4" "${brittle[@]}")
 settled=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-6" "${brittle[@]}")
 # The plate scenes' in-plane strengths (fitted to the three plate tests, apps/scenes/plate_hole.prm)
@@ -109,8 +119,20 @@ run_study() {
       sweep rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25,0.125,0.0625 "${legacy[@]}" \
         --x-label "grip velocity (m/s), no hold, equilibrium ratio 1e-4" ;;
     rate_e25_hold)
-      sweep rate_e25_hold joint_e25 "Loading/grip velocity" 0.5,0.25 "${hold[@]}" \
+      sweep rate_e25_hold joint_e25 "Loading/grip velocity" 0.5,0.25 "${hold_gershgorin[@]}" \
         --x-label "grip velocity (m/s), hold after break 1" ;;
+    rate_e40_hold)
+      sweep rate_e40_hold joint_e40 "Loading/grip velocity" 0.5,0.25 "${hold[@]}" \
+        --x-label "grip velocity (m/s), hold after break 1" ;;
+    bolt_mass_e40)
+      # 0.0918884 kg: the mass the Gershgorin step gave the bolt (3.06 x), the scenes' until
+      # 2026-12-16
+      sweep bolt_mass_e40 joint_e40 "Joint/bolt mass" 0.03,0.0918884 "${hold[@]}" \
+        --x-label "bolt mass (kg), the scene's Lanczos step" ;;
+    time_step_e40)
+      # 0: the scene's automatic step (1.964e-7 s); 1.6527e-7 s: the Gershgorin step's
+      sweep time_step_e40 joint_e40 "Solver/time step" 0,1.6527204851045865e-07 "${hold[@]}" \
+        --x-scale 1e9 --x-label "time step (ns; 0: automatic, 196 ns), bolt 0.03 kg" ;;
     rate_e25_settled)
       sweep rate_e25_settled joint_e25 "Loading/grip velocity" 0.5,0.25 \
         --set "Lattice/layers through thickness=3" "${settled[@]}" \
@@ -128,31 +150,31 @@ run_study() {
         --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa)" ;;
     fracture_e25 | fracture_e40)
       local scene="joint_${1#fracture_}"
-      sweep "$1" "$scene" "Bond strength/xx/fracture energy" 35e3 "${hold[@]}" \
+      sweep "$1" "$scene" "Bond strength/xx/fracture energy" 35e3 "${hold_gershgorin[@]}" \
         --x-scale 1e-3 --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)"
       keep_run "$out/$1/00_35e3" "$1" load_displacement damage_top damage_sections ;;
     fracture_energy_e25 | fracture_energy_e40)
       local values=20e3,23.5e3
       [[ $1 == fracture_energy_e25 ]] && values=20e3,23.5e3,27e3
-      sweep "$1" "joint_${1#fracture_energy_}" "Bond strength/xx/fracture energy" "$values" "${hold[@]}" \
+      sweep "$1" "joint_${1#fracture_energy_}" "Bond strength/xx/fracture energy" "$values" "${hold_gershgorin[@]}" \
         --x-scale 1e-3 --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)" ;;
     fig19_e25_fracture)
       sweep fig19_e25_fracture joint_e25 "Bond strength/interlaminar/normal strength" \
-        20e6,40e6 "${hold[@]}" --set "Bond strength/interlaminar/cohesion=1e10" \
+        20e6,40e6 "${hold_gershgorin[@]}" --set "Bond strength/interlaminar/cohesion=1e10" \
         --set "Bond strength/xx/fracture energy=35e3" \
         --x-scale 1e-6 --x-label "interlaminar normal strength sigma_nzz (MPa), xx fracture energy 35 kJ/m^2" ;;
     plates_fit_e25 | plates_fit_e40)
       local scene="joint_${1#plates_fit_}"
-      sweep "$1" "$scene" "Bond strength/xx/fracture energy" 35e3 "${hold[@]}" "${plates_fit[@]}" \
+      sweep "$1" "$scene" "Bond strength/xx/fracture energy" 35e3 "${hold_gershgorin[@]}" "${plates_fit[@]}" \
         --x-scale 1e-3 --x-label "fracture energy of the xx bonds (kJ/m^2), the plates' strengths"
       keep_run "$out/$1/00_35e3" "$1" load_displacement damage_top damage_side damage_sections ;;
     fig20_e40_fracture)
       sweep fig20_e40_fracture joint_e40 "Bond strength/interlaminar/cohesion" 30e6,60e6 \
-        "${hold[@]}" "${plates_fit[@]}" --set "Bond strength/xx/fracture energy=35e3" \
+        "${hold_gershgorin[@]}" "${plates_fit[@]}" --set "Bond strength/xx/fracture energy=35e3" \
         --set "Loading/stop travel after peak=0.4e-3" \
         --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa), the plates' calibration" ;;
     fracture_rate_e25)
-      sweep fracture_rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25 "${hold[@]}" \
+      sweep fracture_rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25 "${hold_gershgorin[@]}" \
         --set "Bond strength/xx/fracture energy=35e3" \
         --x-label "grip velocity (m/s), hold after break 1, xx fracture energy 35 kJ/m^2" ;;
     *)
@@ -160,7 +182,7 @@ run_study() {
         "capacity_e25_settled, rate_e25_hold, rate_e25, rate_e25_settled, layers_e25, fig19_e25," \
         "fig20_e40, fracture_e25, fracture_e40, fracture_rate_e25, fig19_e25_fracture," \
         "plates_fit_e25, plates_fit_e40, fig20_e40_fracture, fracture_energy_e25," \
-        "fracture_energy_e40)" >&2
+        "fracture_energy_e40, rate_e40_hold, bolt_mass_e40, time_step_e40)" >&2
       exit 2 ;;
   esac
 }
@@ -170,7 +192,8 @@ studies=("$@")
   studies=(capacity_e25 capacity_e40 rate_e25_hold layers_e25 capacity_e25_settled fig19_e25
            fig20_e40 rate_e25 rate_e25_settled literal_e25 fracture_e25 fracture_e40
            fracture_rate_e25 fig19_e25_fracture plates_fit_e25 plates_fit_e40
-           fig20_e40_fracture fracture_energy_e25 fracture_energy_e40)
+           fig20_e40_fracture fracture_energy_e25 fracture_energy_e40 rate_e40_hold
+           bolt_mass_e40 time_step_e40)
 for s in "${studies[@]}"; do
   run_study "$s"
 done

@@ -189,8 +189,9 @@ TEST(LanczosStableStep, TheEngineIsStableJustBelowItAndUnstableJustAbove) {
     A.add_bonds(p, b.lattice.bonds, b.types, 0.0, 0.0);
     refine_with_lanczos(s, A, alpha);
     EXPECT_TRUE(s.lanczos);
-    if (alpha == 0.0) // the Gershgorin bound overestimates lambda_max (1.4 x in this small block)
+    if (alpha == 0.0) { // the Gershgorin bound overestimates lambda_max (1.4 x in this block)
       EXPECT_GT(s.critical, 1.1 * s.gershgorin_critical);
+    }
     randomise(p, R);
     for (const double f : {0.97, 1.03}) {
       SimulationSettings ss;
@@ -235,77 +236,5 @@ TEST(LanczosStableStep, AJointWithItsBoltAndContactsIsStableJustBelowIt) {
     BondedParticleSimulation sim(p, m.lattice.bonds, types, ss);
     sim.add_body(m.bolt.get());
     EXPECT_EQ(grows(sim, p, 4000), f > 1.0) << f << " x the Lanczos step";
-  }
-}
-
-TEST(LanczosStableStep, TheAutomaticGershgorinStepStaysBelowTheDampedLimit) {
-  // The Gershgorin bound leaves out the factor 1 + alpha that local damping needs: at the
-  // default safety 0.8 it is stable under PFC's alpha = 0.7 only where it overestimates
-  // lambda_max by at least 0.8^2 x 1.7 = 1.088. In the cases of the stability matrix
-  // (test_stability_matrix.cc) it does by 1.17-1.76, except at E1/E2 = 50 (1.087): there the
-  // automatic step (automatic_time_step) falls back to the safety times the damped limit, and
-  // everywhere it stays below that limit.
-  struct Variant {
-    const char* what;
-    unsigned layers;
-    double anisotropy; // E1 / E2 (1: EXTREN 500 as it is)
-    double shear_scale;
-    double light_ball_mass;
-    bool density_scaling;
-  };
-  const Variant variants[] = {{"EXTREN 500, 3 layers", 3, 1.0, 1.0, 1.0, false},
-                              {"E1/E2 = 50", 3, 50.0, 1.0, 1.0, false},
-                              {"shear springs 1e4 x softer", 3, 1.0, 1e-4, 1.0, false},
-                              {"2 layers", 2, 1.0, 1.0, 1.0, false},
-                              {"10 layers", 10, 1.0, 1.0, 1.0, false},
-                              {"every other ball 1000 x lighter", 3, 1.0, 1.0, 1e-3, false},
-                              {"the same, density-scaled", 3, 1.0, 1.0, 1e-3, true}};
-  const double R = 0.5e-3, alpha = 0.7, safety = 0.8;
-  for (const Variant& v : variants) {
-    OrthotropicElasticConstants mat = test_materials::extren500();
-    if (v.anisotropy != 1.0) {
-      mat.E1 = 50e9;
-      mat.E2 = mat.E3 = 1e9;
-      mat.G12 = mat.G13 = mat.G23 = 0.5e9;
-      mat.nu12 = 0.3;
-    }
-    LatticeSpec spec;
-    spec.layers = v.layers;
-    spec.laminae = 1;
-    auto lattice =
-        build_plate_lattice({16 * 2 * R, 6 * 2 * R, 2.0 * R * v.layers, 0.0}, spec, 1800.0);
-    const auto k = calibrate_contact_stiffness(mat, {LatticeKind::paper, R, 1.0});
-    auto types = make_bond_types(k, unbreakable());
-    for (auto& bt : types) {
-      bt.ks_area *= v.shear_scale;
-      bt.ks_polar *= v.shear_scale;
-    }
-    auto& p = lattice.particles;
-    for (std::size_t q = 0; q < p.size(); q += 2) {
-      p.mass[q] *= v.light_ball_mass;
-      p.inertia[q] *= v.light_ball_mass;
-    }
-    StableTimeStep s = compute_stable_time_step(p, lattice.bonds, types, 0.0, 0.0);
-    if (v.density_scaling) {
-      const double target = safety * s.critical * std::sqrt(1.0 / v.light_ball_mass);
-      apply_density_scaling(p, lattice.bonds, types, 0.0, 0.0, target, safety);
-      s = compute_stable_time_step(p, lattice.bonds, types, 0.0, 0.0);
-    }
-    const double gershgorin_lambda = 4.0 / (s.critical * s.critical);
-    MassScaledStiffness A(p);
-    A.add_bonds(p, lattice.bonds, types, 0.0, 0.0);
-    const double lambda = largest_eigenvalue(A).upper();
-    find_damped_limit(s, A, alpha);
-    EXPECT_NEAR(s.damped_limit, 2.0 / std::sqrt((1.0 + alpha) * lambda), 1e-12 * s.damped_limit);
-    bool reduced = true;
-    const double dt = automatic_time_step(s, safety, &reduced);
-    const bool enough = gershgorin_lambda / lambda >= (1.0 + alpha) * safety * safety;
-    std::printf("%-34s Gershgorin / lambda_max = %.3f (%s)\n", v.what, gershgorin_lambda / lambda,
-                enough ? "the bound's step" : "reduced to 0.8 x the damped limit");
-    EXPECT_EQ(reduced, !enough) << v.what;
-    EXPECT_EQ(dt, safety * (enough ? s.critical : s.damped_limit)) << v.what;
-    EXPECT_LT(dt, s.damped_limit) << v.what;
-    if (v.anisotropy != 1.0)
-      EXPECT_TRUE(reduced) << "E1/E2 = 50 is the case the bound does not cover";
   }
 }

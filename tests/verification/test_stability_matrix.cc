@@ -5,6 +5,7 @@
 #include "dem/bonded_particle_simulation.h"
 #include "dem/plate_lattice.h"
 #include "dem/plate_tension_test.h"
+#include "dem/spectral_time_step.h"
 #include "dem/stable_time_step.h"
 #include "tests/test_materials.h"
 
@@ -34,7 +35,15 @@ struct Outcome {
   std::size_t scaled = 0;
 };
 
-Outcome run(const Case& c, std::size_t steps = 10000) {
+struct Assembly {
+  PlateLattice lattice;
+  std::vector<BondType> types;
+  StableTimeStep stable; ///< the Gershgorin bound, after density scaling where the case asks
+  std::size_t scaled = 0;
+};
+
+// A 16 x 6 x (layers) block of the case, unbreakable.
+Assembly build(const Case& c) {
   const double R = 0.5e-3;
   const double t = 2.0 * R * c.layers;
   LatticeSpec spec;
@@ -56,14 +65,26 @@ Outcome run(const Case& c, std::size_t steps = 10000) {
     p.mass[q] *= c.light_ball_mass;
     p.inertia[q] *= c.light_ball_mass;
   }
-  Outcome o;
   auto stable = compute_stable_time_step(p, lattice.bonds, types, 0.0, 0.0);
+  std::size_t scaled = 0;
   if (c.density_scaling) {
     // target: the step the unscaled (heavy) balls allow
     const double target = 0.8 * stable.critical * std::sqrt(1.0 / c.light_ball_mass);
-    o.scaled = apply_density_scaling(p, lattice.bonds, types, 0.0, 0.0, target, 0.8);
+    scaled = apply_density_scaling(p, lattice.bonds, types, 0.0, 0.0, target, 0.8);
     stable = compute_stable_time_step(p, lattice.bonds, types, 0.0, 0.0);
   }
+  return {std::move(lattice), std::move(types), std::move(stable), scaled};
+}
+
+Outcome run(const Case& c, std::size_t steps = 10000) {
+  const double R = 0.5e-3;
+  Assembly a = build(c);
+  auto& lattice = a.lattice;
+  auto& types = a.types;
+  auto& p = lattice.particles;
+  const StableTimeStep& stable = a.stable;
+  Outcome o;
+  o.scaled = a.scaled;
   SimulationSettings s;
   s.time_step = o.dt = 0.8 * stable.critical;
   s.local_damping = 0.0;
@@ -225,4 +246,59 @@ TEST(StabilityMatrix, LoadingAHundredTimesFasterStaysFinite) {
   std::printf("50 m/s: %zu bonds broken, peak %.3g kN, fastest ball %.3g m/s\n", r.broken.size(),
               r.peak_load / 1e3, vmax);
   EXPECT_LT(vmax, 5.0 * ts.grip_velocity);
+}
+
+TEST(StabilityMatrix, TheAutomaticStepStaysBelowTheLimitUnderLocalDamping) {
+  // The Gershgorin bound leaves out the factor 1 + alpha that local damping needs
+  // (spectral_time_step.h): at the default safety 0.8 its step is stable under PFC's alpha = 0.7
+  // only where it overestimates lambda_max by at least 0.8^2 x 1.7 = 1.088. In these cases it
+  // does by 1.17-1.76, except at E1/E2 = 50 (1.087): there the automatic step
+  // (automatic_time_step) falls back to the safety times the damped limit, and everywhere it
+  // stays below that limit.
+  struct Variant {
+    const char* what;
+    Case c;
+  };
+  std::vector<Variant> variants(7);
+  variants[0].what = "EXTREN 500, 3 layers";
+  variants[1].what = "E1/E2 = 50";
+  auto& m = variants[1].c.material;
+  m.E1 = 50e9;
+  m.E2 = m.E3 = 1e9;
+  m.G12 = m.G13 = m.G23 = 0.5e9;
+  m.nu12 = 0.3;
+  variants[2].what = "shear springs 1e4 x softer";
+  variants[2].c.shear_scale = 1e-4;
+  variants[3].what = "2 layers";
+  variants[3].c.layers = 2;
+  variants[4].what = "10 layers";
+  variants[4].c.layers = 10;
+  variants[5].what = "every other ball 1000 x lighter";
+  variants[5].c.light_ball_mass = 1e-3;
+  variants[6].what = "the same, density-scaled";
+  variants[6].c.light_ball_mass = 1e-3;
+  variants[6].c.density_scaling = true;
+  const double alpha = 0.7, safety = 0.8;
+  for (const Variant& v : variants) {
+    Assembly a = build(v.c);
+    const auto& p = a.lattice.particles;
+    StableTimeStep s = a.stable;
+    const double gershgorin_lambda = 4.0 / (s.critical * s.critical);
+    MassScaledStiffness A(p);
+    A.add_bonds(p, a.lattice.bonds, a.types, 0.0, 0.0);
+    const double lambda = largest_eigenvalue(A).upper();
+    find_damped_limit(s, A, alpha);
+    EXPECT_NEAR(s.damped_limit, 2.0 / std::sqrt((1.0 + alpha) * lambda), 1e-12 * s.damped_limit);
+    bool reduced = true;
+    const double dt = automatic_time_step(s, safety, &reduced);
+    const bool enough = gershgorin_lambda / lambda >= (1.0 + alpha) * safety * safety;
+    std::printf("%-34s Gershgorin / lambda_max = %.3f (%s)\n", v.what, gershgorin_lambda / lambda,
+                enough ? "the bound's step" : "reduced to 0.8 x the damped limit");
+    EXPECT_EQ(reduced, !enough) << v.what;
+    EXPECT_EQ(dt, safety * (enough ? s.critical : s.damped_limit)) << v.what;
+    EXPECT_LT(dt, s.damped_limit) << v.what;
+    if (&v == &variants[1]) {
+      EXPECT_TRUE(reduced) << "E1/E2 = 50 is the case the bound does not cover";
+    }
+  }
 }
