@@ -74,8 +74,10 @@ options:
   --quiet        no progress lines on stderr
   -h, --help     this text
 
-A requested time step above the stable one is refused with both numbers; a non-finite value stops
-the run naming the step and the particle (exit status 1, summary.json says "status": "aborted").
+A requested time step above the stable one, or above the limit under the local damping (found by
+Lanczos iteration in every run), is refused with both numbers; an automatic Gershgorin step above
+that limit falls back to the safety times it (said on stderr). A non-finite value stops the run
+naming the step and the particle (exit status 1, summary.json says "status": "aborted").
 )";
 
 namespace {
