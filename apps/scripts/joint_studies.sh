@@ -78,8 +78,9 @@ sweep() { # study scene entry values [sweep.py options...]
 # control before the hold (README, Quasi-static), and its kinetic-energy setting at 1e-6.
 hold=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
       --set "Loading/restart ramp=0")
-# Every study but the scenes' own checks (capacity_*, rate_e25_hold) was made with the Gershgorin
-# step, the scenes' until they took the Lanczos one (2026-12-16, README, Time step): they pin it.
+# Every study but the scenes' own checks (capacity_*, rate_e2*_hold, bolt_mass_e40,
+# time_step_e40) was made with the Gershgorin step, the scenes' until they took the Lanczos one
+# (2026-12-16, README, Time step): they pin it.
 gershgorin=(--set "Solver/time step bound=gershgorin")
 hold_gershgorin=("${hold[@]}" "${gershgorin[@]}")
 # Those studies were made with the brittle bond, which the scenes had until 2026-12-16: they pin it.
@@ -119,7 +120,7 @@ run_study() {
       sweep rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25,0.125,0.0625 "${legacy[@]}" \
         --x-label "grip velocity (m/s), no hold, equilibrium ratio 1e-4" ;;
     rate_e25_hold)
-      sweep rate_e25_hold joint_e25 "Loading/grip velocity" 0.5,0.25 "${hold_gershgorin[@]}" \
+      sweep rate_e25_hold joint_e25 "Loading/grip velocity" 0.5,0.25 "${hold[@]}" \
         --x-label "grip velocity (m/s), hold after break 1" ;;
     rate_e40_hold)
       sweep rate_e40_hold joint_e40 "Loading/grip velocity" 0.5,0.25 "${hold[@]}" \
