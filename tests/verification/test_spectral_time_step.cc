@@ -72,8 +72,7 @@ Block plate_block(double Lx, double Ly, unsigned layers) {
 
 // Random velocities and spins, then `steps` steps at dt: true if the kinetic energy ever exceeds
 // 10^3 times its start (or a value goes non-finite).
-bool grows(BondedParticleSimulation& sim, Particles& p, std::size_t steps) {
-  (void)p;
+bool grows(BondedParticleSimulation& sim, std::size_t steps) {
   const double e0 = sim.kinetic_energy();
   try {
     for (std::size_t n = 0; n < steps; ++n) {
@@ -198,7 +197,7 @@ TEST(LanczosStableStep, TheEngineIsStableJustBelowItAndUnstableJustAbove) {
       ss.time_step = f * s.critical;
       ss.local_damping = alpha;
       BondedParticleSimulation sim(p, b.lattice.bonds, b.types, ss);
-      const bool unstable = grows(sim, p, 10000);
+      const bool unstable = grows(sim, 10000);
       EXPECT_EQ(unstable, f > 1.0) << "alpha " << alpha << ", " << f << " x the Lanczos step";
     }
   }
@@ -235,6 +234,6 @@ TEST(LanczosStableStep, AJointWithItsBoltAndContactsIsStableJustBelowIt) {
     ss.verlet_skin = 0.2 * R;
     BondedParticleSimulation sim(p, m.lattice.bonds, types, ss);
     sim.add_body(m.bolt.get());
-    EXPECT_EQ(grows(sim, p, 4000), f > 1.0) << f << " x the Lanczos step";
+    EXPECT_EQ(grows(sim, 4000), f > 1.0) << f << " x the Lanczos step";
   }
 }
