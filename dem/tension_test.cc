@@ -120,6 +120,15 @@ TensionTestResult TensionTest::run() {
   const double hold_steps = settings_.hold_after_break * transit_ / dt;
   double last_break_step = -1e300; // the loop's step at which a bond last broke
   bool was_holding = false;
+  // The equilibrium reading (TensionTestResult::equilibrium_peak_load): a ring of the last
+  // `window` steps' mean grip reaction and displacements, and their running sum.
+  struct Reading {
+    double mean_load, grip_u, gauge;
+  };
+  const auto window = static_cast<std::size_t>(std::max(1.0, std::round(transit_ / dt)));
+  r.equilibrium_window_steps = window;
+  std::vector<Reading> ring(window);
+  double ring_sum = 0.0;
   for (std::uint64_t s = 0;; ++s) {
     // The kinetic-energy control (off by default): once bonds break, the grip slows down (to a
     // stop) while the kinetic energy is above `equilibrium_ratio` times the work done, and speeds
@@ -168,8 +177,22 @@ TensionTestResult TensionTest::run() {
       bond_midpoint(br.bond, rec);
       r.broken.push_back(rec);
     }
+    {
+      Reading& slot = ring[s % window];
+      ring_sum -= s >= window ? slot.mean_load : 0.0;
+      slot = {0.5 * (load + load_fixed), grip_u, gauge()};
+      ring_sum += slot.mean_load;
+      // Once full, the ring's mean is the reading centred on its middle step.
+      if (s + 1 >= window && ring_sum / static_cast<double>(window) > r.equilibrium_peak_load) {
+        const Reading& centre = ring[(s + window - window / 2) % window];
+        r.equilibrium_peak_load = ring_sum / static_cast<double>(window);
+        r.grip_displacement_at_equilibrium_peak = centre.grip_u;
+        r.gauge_displacement_at_equilibrium_peak = centre.gauge;
+      }
+    }
     if (load > r.peak_load) {
       r.peak_load = load;
+      r.grip_imbalance_at_peak = (load - load_fixed) / load;
       r.peak_step = sim_.steps_done();
       r.gauge_displacement_at_peak = gauge();
       r.grip_displacement_at_peak = grip_u;

@@ -76,6 +76,19 @@ struct TensionTestResult {
   double grip_displacement_at_peak = 0.0;
   std::uint64_t peak_step = 0;
   double initial_stiffness = 0.0; ///< N/m, load over gauge displacement, 10-40 % of the peak
+  /// The equilibrium reading: the mean of the two grips' reactions averaged over a window of one
+  /// wave transit (`equilibrium_window_steps`) centred on each step, its largest value and the
+  /// displacements at the centre of that window. For an elastic bar held at both ends it removes
+  /// every free vibration mode: the mean of the two ends cancels the odd modes, whose end forces
+  /// are opposite, and a window of one transit holds whole periods of the even ones. What is left
+  /// is the load the specimen carries in equilibrium, the reading of a load cell slower than the
+  /// specimen (README, Quasi-static). 0 if the run ended within one window.
+  double equilibrium_peak_load = 0.0;
+  double grip_displacement_at_equilibrium_peak = 0.0;
+  double gauge_displacement_at_equilibrium_peak = 0.0;
+  std::uint64_t equilibrium_window_steps = 0;
+  /// (moving - held grip's reaction) / moving grip's reaction at the peak: 0 in equilibrium.
+  double grip_imbalance_at_peak = 0.0;
   std::uint64_t steps = 0;
   std::uint64_t held_steps = 0; ///< steps the grip stood or ran below half speed for equilibrium
   std::uint64_t holds = 0;      ///< damage events the grip stopped for (hold_after_break)

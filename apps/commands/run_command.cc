@@ -45,7 +45,10 @@ element degree, the grip mode and the end displacement (Loading/max grip displac
 of the length). `fdem template scene` prints every entry with its help.
 
 Writes to DIR (default results/<Scene/name>/):
-  summary.json            peak load and stress, displacement at the peak, initial stiffness, the first
+  summary.json            peak load and stress (the moving grip's reaction), displacement at the
+                          peak, the equilibrium peak (the mean of both grips' reactions over one
+                          wave transit: the load carried in equilibrium) and the grips' imbalance
+                          at the peak, initial stiffness, the first
                           bond to break (where, class, mode, load), broken bonds by class and mode
                           (and those still softening at the end, with a fracture energy), time
                           step, steps, wall time, the comparison with the scene's Reference, and
@@ -484,6 +487,10 @@ int run_command(const std::vector<std::string>& args) {
   const auto error_vs = [&](double ref) {
     return ref > 0.0 ? nlohmann::json(result.peak_load / ref - 1.0) : nlohmann::json();
   };
+  const double eq_peak = result.equilibrium_peak_load;
+  const auto eq_error_vs = [&](double ref) {
+    return ref > 0.0 && eq_peak > 0.0 ? nlohmann::json(eq_peak / ref - 1.0) : nlohmann::json();
+  };
   const std::size_t n_softening = sim.softening_bond_count(); // bonds past their strength, unbroken
   nlohmann::json summary = {
       {"scene", scene.scene.name},
@@ -494,6 +501,15 @@ int run_command(const std::vector<std::string>& args) {
       {"peak_stress_Pa", result.peak_load / area},
       {"displacement_at_peak_m", result.gauge_displacement_at_peak},
       {"grip_displacement_at_peak_m", result.grip_displacement_at_peak},
+      {"equilibrium_peak_load_N", ref_or_null(eq_peak)},
+      {"grip_displacement_at_equilibrium_peak_m",
+       eq_peak > 0.0 ? nlohmann::json(result.grip_displacement_at_equilibrium_peak)
+                     : nlohmann::json()},
+      {"displacement_at_equilibrium_peak_m",
+       eq_peak > 0.0 ? nlohmann::json(result.gauge_displacement_at_equilibrium_peak)
+                     : nlohmann::json()},
+      {"equilibrium_window_steps", result.equilibrium_window_steps},
+      {"grip_imbalance_at_peak", result.grip_imbalance_at_peak},
       {"initial_stiffness_N_per_m", result.initial_stiffness},
       {"gauge_modulus_Pa", result.initial_stiffness * scene.loading.gauge_length / area},
       {"n_particles", n_particles},
@@ -530,6 +546,8 @@ int run_command(const std::vector<std::string>& args) {
         {"paper_dem_peak_load_N", ref_or_null(scene.reference.paper_dem_peak_load)},
         {"error_vs_test", error_vs(scene.reference.test_peak_load)},
         {"error_vs_paper_dem", error_vs(scene.reference.paper_dem_peak_load)},
+        {"equilibrium_error_vs_test", eq_error_vs(scene.reference.test_peak_load)},
+        {"equilibrium_error_vs_paper_dem", eq_error_vs(scene.reference.paper_dem_peak_load)},
         {"source", scene.reference.source}}},
       {"geometry", geometry_json},
       {"lattice",
@@ -566,6 +584,14 @@ int run_command(const std::vector<std::string>& args) {
     std::cout << " (test " << scene.reference.test_peak_load / units::kN << " kN: " << std::showpos
               << 100 * (result.peak_load / scene.reference.test_peak_load - 1) << std::noshowpos
               << " %)";
+  if (eq_peak > 0.0) {
+    std::cout << "\n  equilibrium peak " << eq_peak / units::kN << " kN";
+    if (scene.reference.test_peak_load > 0.0)
+      std::cout << " (" << std::showpos << 100 * (eq_peak / scene.reference.test_peak_load - 1)
+                << std::noshowpos << " %)";
+    std::cout << ", grips differ by " << std::setprecision(2)
+              << 100 * result.grip_imbalance_at_peak << " % at the peak" << std::setprecision(4);
+  }
   std::cout << "\n  gauge modulus "
             << result.initial_stiffness * scene.loading.gauge_length / area / units::GPa << " GPa, "
             << result.broken.size() << " broken bonds";

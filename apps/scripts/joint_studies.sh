@@ -9,6 +9,9 @@
 #   rate_e25_hold    quasi-static check under the scenes' control (the grip holds after each
 #                    break, Loading/hold after break = 1): 5 layers, 0.5 and 0.25 m/s
 #   rate_e40_hold    the same for the 40 mm joint
+#   restart_e25, restart_e40  the halving check with the grip restarting over one wave transit
+#                    after a hold (Loading/restart ramp = 1) instead of the start-up ramp's five
+#                    transits (42 % fewer steps before, when it was checked on the raw peak)
 #   bolt_mass_e40, time_step_e40  the 40 mm joint's capacity against the bolt's mass (0.03 kg,
 #                    and the 3.06 x the Gershgorin step gave it) and against the time step (the
 #                    scene's Lanczos step and the Gershgorin one)
@@ -83,6 +86,8 @@ hold=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
 # (2026-12-16, README, Time step): they pin it.
 gershgorin=(--set "Solver/time step bound=gershgorin")
 hold_gershgorin=("${hold[@]}" "${gershgorin[@]}")
+hold_restart1=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
+               --set "Loading/restart ramp=1")
 # Those studies were made with the brittle bond, which the scenes had until 2026-12-16: they pin it.
 brittle=(--set "Bond strength/xx/fracture energy=0" "${gershgorin[@]}")
 legacy=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-4" "${brittle[@]}")
@@ -125,6 +130,9 @@ run_study() {
     rate_e40_hold)
       sweep rate_e40_hold joint_e40 "Loading/grip velocity" 0.5,0.25 "${hold[@]}" \
         --x-label "grip velocity (m/s), hold after break 1" ;;
+    restart_e25 | restart_e40)
+      sweep "$1" "joint_${1#restart_}" "Loading/grip velocity" 0.5,0.25 "${hold_restart1[@]}" \
+        --x-label "grip velocity (m/s), hold after break 1, restart ramp 1" ;;
     bolt_mass_e40)
       # 0.0918884 kg: the mass the Gershgorin step gave the bolt (3.06 x), the scenes' until
       # 2026-12-16
@@ -183,7 +191,8 @@ run_study() {
         "capacity_e25_settled, rate_e25_hold, rate_e25, rate_e25_settled, layers_e25, fig19_e25," \
         "fig20_e40, fracture_e25, fracture_e40, fracture_rate_e25, fig19_e25_fracture," \
         "plates_fit_e25, plates_fit_e40, fig20_e40_fracture, fracture_energy_e25," \
-        "fracture_energy_e40, rate_e40_hold, bolt_mass_e40, time_step_e40)" >&2
+        "fracture_energy_e40, rate_e40_hold, restart_e25, restart_e40, bolt_mass_e40," \
+        "time_step_e40)" >&2
       exit 2 ;;
   esac
 }
@@ -194,7 +203,7 @@ studies=("$@")
            fig20_e40 rate_e25 rate_e25_settled literal_e25 fracture_e25 fracture_e40
            fracture_rate_e25 fig19_e25_fracture plates_fit_e25 plates_fit_e40
            fig20_e40_fracture fracture_energy_e25 fracture_energy_e40 rate_e40_hold
-           bolt_mass_e40 time_step_e40)
+           restart_e25 restart_e40 bolt_mass_e40 time_step_e40)
 for s in "${studies[@]}"; do
   run_study "$s"
 done

@@ -160,6 +160,12 @@ def read_summary(path):
         "model": model if isinstance(model, str) else None,
         "peak_load_N": number(s, "peak_load_N", path),
         "displacement_at_peak_m": number(s, "displacement_at_peak_m", path),
+        # the mean of both grips over one transit (runs before it was written lack it)
+        "equilibrium_peak_load_N": (number(s, "equilibrium_peak_load_N", path, "", True)
+                                    if "equilibrium_peak_load_N" in s else None),
+        "displacement_at_equilibrium_peak_m": (
+            number(s, "displacement_at_equilibrium_peak_m", path, "", True)
+            if "displacement_at_equilibrium_peak_m" in s else None),
     }
 
     geometry = s.get("geometry")
@@ -249,6 +255,10 @@ def plot_load_displacement(plt, summary, curve, path):
     u_peak = summary["displacement_at_peak_m"] * MM
     ax.plot([u_peak], [peak], "o", ms=9, mfc="none", mec="#d62728", mew=2,
             label=f"model peak {peak:.2f} kN at {u_peak:.3f} mm")
+    eq, u_eq = summary["equilibrium_peak_load_N"], summary["displacement_at_equilibrium_peak_m"]
+    if eq is not None and u_eq is not None:
+        ax.plot([u_eq * MM], [eq * KN], "s", ms=8, mfc="none", mec="#ff7f0e", mew=2,
+                label=f"equilibrium peak {eq * KN:.2f} kN (both grips, one transit)")
     top = max(max(load), peak)
     for key, colour, text in (("test_peak_load_N", "black", "test peak"),
                               ("paper_dem_peak_load_N", "#2ca02c", "paper's DEM peak")):

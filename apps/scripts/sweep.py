@@ -9,11 +9,14 @@ Usage:
 For each value, runs `fdem run SCENE --set ENTRY=VALUE [--set ...] --output DIR/<k>_<value> --quiet`
 and writes
     DIR/sweep.csv   value, peak_load_N, peak_stress_Pa, displacement_at_peak_m, error_vs_test,
-                    error_vs_paper_dem, first_break_class, first_break_mode, first_break_load_N,
-                    broken_bonds, steps, wall_time_s, status
+                    error_vs_paper_dem, equilibrium_peak_load_N, equilibrium_error_vs_test,
+                    grip_imbalance_at_peak, first_break_class, first_break_mode,
+                    first_break_load_N, broken_bonds, steps, wall_time_s, status (the
+                    equilibrium columns are empty for runs made before fdem wrote them)
     DIR/sweep.md    the same as a Markdown table (kN, MPa, per cent, seconds)
-    DIR/sweep.png   peak load (or, with --y stress, peak stress) against the value times --x-scale
-                    (the test's and the paper's DEM peak as lines)
+    DIR/sweep.png   peak load (or, with --y stress, peak stress) against the value times --x-scale,
+                    and the equilibrium peak where the runs have it (the test's and the paper's
+                    DEM peak as lines)
 Several entries can be swept together by running the script once per combination with --set.
 --resume reuses a run directory DIR/<k>_<value> that already holds a completed summary.json whose
 inputs as read have the value and every --set (e.g. after an interrupted sweep); the rest run.
@@ -163,6 +166,9 @@ def main():
             "displacement_at_peak_m": s["displacement_at_peak_m"],
             "error_vs_test": ref.get("error_vs_test"),
             "error_vs_paper_dem": ref.get("error_vs_paper_dem"),
+            "equilibrium_peak_load_N": s.get("equilibrium_peak_load_N"),
+            "equilibrium_error_vs_test": ref.get("equilibrium_error_vs_test"),
+            "grip_imbalance_at_peak": s.get("grip_imbalance_at_peak"),
             "first_break_class": fb.get("class"),
             "first_break_mode": fb.get("mode"),
             "first_break_load_N": fb.get("load_N"),
@@ -180,7 +186,8 @@ def main():
     if fem:
         return write_fem_tables(args, out, scene_name, rows, ok)
     fields = ["value", "peak_load_N", "peak_stress_Pa", "displacement_at_peak_m", "error_vs_test",
-              "error_vs_paper_dem", "first_break_class", "first_break_mode", "first_break_load_N",
+              "error_vs_paper_dem", "equilibrium_peak_load_N", "equilibrium_error_vs_test",
+              "grip_imbalance_at_peak", "first_break_class", "first_break_mode", "first_break_load_N",
               "broken_bonds", "steps", "wall_time_s", "status"]
     csv_path = os.path.join(out, "sweep.csv")
     write_csv(csv_path, fields, rows)
@@ -193,17 +200,21 @@ def main():
     lines = []
     for r in rows:
         if "peak_load_N" not in r:
-            lines.append([r["value"]] + [""] * 8 + [r["status"]])
+            lines.append([r["value"]] + [""] * 10 + [r["status"]])
             continue
         fb = ("%s %s at %.4g kN" % (r["first_break_class"], r["first_break_mode"],
                                      r["first_break_load_N"] / 1e3)
               if r["first_break_load_N"] is not None else "none")
         lines.append([r["value"], "%.4g" % (r["peak_load_N"] / 1e3), "%.4g" % (r["peak_stress_Pa"] / 1e6),
-                      pct(r["error_vs_test"]), pct(r["error_vs_paper_dem"]), fb, "%d" % r["broken_bonds"],
+                      pct(r["error_vs_test"]), pct(r["error_vs_paper_dem"]),
+                      ("%.4g" % (r["equilibrium_peak_load_N"] / 1e3)
+                       if r["equilibrium_peak_load_N"] is not None else ""),
+                      pct(r["equilibrium_error_vs_test"]), fb, "%d" % r["broken_bonds"],
                       "%d" % r["steps"], "%.0f" % r["wall_time_s"], r["status"]])
     write_markdown(md_path, args, scene_name,
                    ["value", "peak load (kN)", "peak stress (MPa)", "vs test", "vs paper DEM",
-                    "first break", "broken bonds", "steps", "wall time (s)", "status"], lines)
+                    "equilibrium peak (kN)", "eq. vs test", "first break", "broken bonds", "steps",
+                    "wall time (s)", "status"], lines)
     print("sweep: wrote", md_path)
 
     done = [r for r in rows if "peak_load_N" in r]
@@ -220,6 +231,11 @@ def main():
                 (lambda load: load * done[0]["peak_stress_Pa"] / done[0]["peak_load_N"] / 1e6))
         unit = "kN" if args.y == "load" else "MPa"
         ax.plot(x, [to_y(r["peak_load_N"]) for r in done], "o-", label="model peak")
+        eq = [(xi, r["equilibrium_peak_load_N"]) for xi, r in zip(x, done)
+              if r.get("equilibrium_peak_load_N") is not None]
+        if eq:
+            ax.plot([e[0] for e in eq], [to_y(e[1]) for e in eq], "s--", color="tab:orange",
+                    label="model equilibrium peak")
         if test_ref:
             ax.axhline(to_y(test_ref), ls="--", color="k", label="test %.4g %s" % (to_y(test_ref), unit))
         if paper_ref:

@@ -29,13 +29,23 @@ struct PullResult {
   double dt = 0.0;            // the time step
 };
 
+// How a plate is pulled: the grip's speed and control, and (for the equilibrium reading) a plate
+// that cannot break, the local damping and the start-up ramp.
+struct Pull {
+  double grip_velocity = 0.5;
+  double hold_after_break = 1.0;
+  double stop_load_fraction = 0.5;
+  double restart_ramp = 0.0;
+  double stop_travel_after_peak = 0.0;
+  bool breakable = true;          // false: every strength 1e10 Pa
+  double local_damping = 0.7;     // PFC's alpha
+  double ramp_time = 0.0;         // s; 0: five wave transits
+  double max_grip_displacement = 0.0; // m; 0: 5 % of the free length
+};
+
 // A 60 x 12 mm plate, 3 ball layers (R = 0.64 mm), a 4 mm central hole, the paper's Table 3
 // strengths, end-face grips: it breaks across the hole in a few hundred steps per millimetre.
-PullResult pull_holed_plate(double grip_velocity,
-                            double hold_after_break,
-                            double stop_load_fraction = 0.5,
-                            double restart_ramp = 0.0,
-                            double stop_travel_after_peak = 0.0) {
+PullResult pull(const Pull& how) {
   const auto material = test_materials::extren500();
   const double R = 0.64e-3;
   LatticeSpec spec;
@@ -50,6 +60,11 @@ PullResult pull_holed_plate(double grip_velocity,
   s.by_class[3] = {50e6, 1e10, 0.0};
   s.by_class[2] = s.by_class[4] = s.by_class[5] = {1e10, 1e10, 0.0};
   s.interlaminar = {60e6, 100e6, 0.0};
+  if (!how.breakable) {
+    for (auto& c : s.by_class)
+      c = {1e10, 1e10, 0.0};
+    s.interlaminar = {1e10, 1e10, 0.0};
+  }
   const auto types = make_bond_types(k, s);
   const double kn_c = types[bond_type_index(BondClass::yy, false)].kn_area;
   SimulationSettings ss;
@@ -58,16 +73,19 @@ PullResult pull_holed_plate(double grip_velocity,
       compute_stable_time_step(lattice.particles, lattice.bonds, types, kn_c, 0.5 * kn_c).critical;
   ss.contact = LinearContactCoefficients{kn_c, 0.5 * kn_c, 0.5};
   ss.verlet_skin = 0.2 * R;
+  ss.local_damping = how.local_damping;
   BondedParticleSimulation sim(lattice.particles, lattice.bonds, types, ss);
   TensionTestSettings ts;
   ts.grip_length = 0.0;
-  ts.grip_velocity = grip_velocity;
+  ts.grip_velocity = how.grip_velocity;
+  ts.ramp_time = how.ramp_time;
   ts.gauge_length = 0.02;
+  ts.max_grip_displacement = how.max_grip_displacement;
   ts.equilibrium_ratio = 0.0;
-  ts.hold_after_break = hold_after_break;
-  ts.restart_ramp = restart_ramp;
-  ts.stop_travel_after_peak = stop_travel_after_peak;
-  ts.stop_load_fraction = stop_load_fraction;
+  ts.hold_after_break = how.hold_after_break;
+  ts.restart_ramp = how.restart_ramp;
+  ts.stop_travel_after_peak = how.stop_travel_after_peak;
+  ts.stop_load_fraction = how.stop_load_fraction;
   ts.max_steps = 60000;
   ts.curve_points = 1000000; // every step: the holds are checked row by row
   PlateTensionTest test(sim, lattice, g, ts);
@@ -76,6 +94,20 @@ PullResult pull_holed_plate(double grip_velocity,
   run.transit_steps = test.wave_transit_time() / ss.time_step;
   run.dt = ss.time_step;
   return run;
+}
+
+PullResult pull_holed_plate(double grip_velocity,
+                            double hold_after_break,
+                            double stop_load_fraction = 0.5,
+                            double restart_ramp = 0.0,
+                            double stop_travel_after_peak = 0.0) {
+  Pull how;
+  how.grip_velocity = grip_velocity;
+  how.hold_after_break = hold_after_break;
+  how.stop_load_fraction = stop_load_fraction;
+  how.restart_ramp = restart_ramp;
+  how.stop_travel_after_peak = stop_travel_after_peak;
+  return pull(how);
 }
 
 } // namespace
@@ -132,6 +164,15 @@ TEST(QuasiStaticLoading, HalvingTheGripSpeedMovesThePeakByLessThanOnePercent) {
   ASSERT_FALSE(fast.result.broken.empty());
   ASSERT_FALSE(slow.result.broken.empty());
   EXPECT_LT(std::abs(change), 0.01);
+  // And so is the equilibrium reading, which stays within the hold's own error of the peak (it
+  // averages over one transit, across the drop at the break).
+  const double eq_change =
+      slow.result.equilibrium_peak_load / fast.result.equilibrium_peak_load - 1.0;
+  std::printf("equilibrium peak %.4g kN at 0.5 m/s, %.4g kN at 0.25 m/s (%+.2f %%)\n",
+              fast.result.equilibrium_peak_load / 1e3, slow.result.equilibrium_peak_load / 1e3,
+              100.0 * eq_change);
+  EXPECT_LT(std::abs(eq_change), 0.01);
+  EXPECT_NEAR(fast.result.equilibrium_peak_load / fast.result.peak_load, 1.0, 0.02);
   // The hold only ever lowers the peak: a grip that keeps moving loads the plate further while a
   // crack runs.
   EXPECT_GE(unheld.result.peak_load, fast.result.peak_load * 0.999);
@@ -184,4 +225,49 @@ TEST(QuasiStaticLoading, StopsOnceTheGripHasMovedTheStopTravelPastThePeak) {
   // The peak is the whole run's: no row after it carries more.
   for (const auto& c : r.curve)
     EXPECT_LE(c.load, r.peak_load);
+}
+
+// The equilibrium reading (TensionTestResult::equilibrium_peak_load). A plate that cannot break,
+// without damping, started abruptly (a ramp of a fifth of a transit): its grips' reactions carry
+// the plate's free vibration on top of the static load K u, for good, as nothing damps it. For a
+// grip at constant speed that static load is the whole forced response (u = V t x / L has no
+// acceleration), so the reading, the mean of both grips over one transit, must give K u at the
+// centre of its window while the moving grip alone does not. K: the same plate pulled slowly
+// with PFC's damping, where both grips agree.
+TEST(EquilibriumReading, RemovesThePlatesFreeVibrationAndKeepsItsStaticLoad) {
+  const double u_max = 0.03e-3;
+  Pull slow;
+  slow.breakable = false;
+  slow.grip_velocity = 0.05;
+  slow.max_grip_displacement = u_max;
+  const PullResult reference = pull(slow);
+  const auto& rs = reference.result;
+  ASSERT_TRUE(rs.broken.empty());
+  const auto& end = rs.curve.back();
+  const double K = end.load / end.grip_displacement;
+  // Quasi-static: the two grips agree, and the reading is K u.
+  EXPECT_NEAR(end.load_fixed_grip / end.load, 1.0, 0.002);
+  EXPECT_NEAR(rs.equilibrium_peak_load / (K * rs.grip_displacement_at_equilibrium_peak), 1.0,
+              0.002);
+
+  Pull fast = slow;
+  fast.grip_velocity = 0.5;
+  fast.local_damping = 0.0;
+  fast.ramp_time = 0.2 * reference.transit_steps * reference.dt;
+  const PullResult shaken = pull(fast);
+  const auto& r = shaken.result;
+  ASSERT_TRUE(r.broken.empty());
+  EXPECT_NEAR(static_cast<double>(r.equilibrium_window_steps), shaken.transit_steps, 1.0);
+  // The moving grip's reaction swings about K u: by more than 5 % somewhere past the ramp.
+  double swing = 0.0;
+  for (const auto& c : r.curve)
+    if (c.grip_displacement > 0.3 * u_max)
+      swing = std::max(swing, std::abs(c.load / (K * c.grip_displacement) - 1.0));
+  const double reading = r.equilibrium_peak_load / (K * r.grip_displacement_at_equilibrium_peak);
+  std::printf("undamped at 0.5 m/s: the moving grip swings %.1f %% about K u, the reading is "
+              "%+.2f %% off K u; grips differ by %.1f %% at the last step\n",
+              100 * swing, 100 * (reading - 1.0),
+              100 * (r.curve.back().load / r.curve.back().load_fixed_grip - 1.0));
+  EXPECT_GT(swing, 0.05);
+  EXPECT_NEAR(reading, 1.0, 0.01);
 }
