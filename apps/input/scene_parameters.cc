@@ -215,13 +215,16 @@ void LoadingSection::declare_parameters(dealii::ParameterHandler& prm) {
       "Quasi-static control by damage events: once a bond breaks the grip stops at once and "
       "stays still until no bond has broken for this many wave transits of the specimen, then "
       "speeds up again over the restart ramp. 0: no hold. With 1, halving the grip speed moves the "
-      "holed plate's peak by 0.09 % and the 25 mm joint's by 0.8 % (README, Quasi-static).");
+      "holed plate's peak by 0.09 % and the joints' equilibrium peaks by 0.4-0.6 % (README, "
+      "Quasi-static).");
   prm.declare_entry(
       "restart ramp", "0", Double(0.0, 1e4),
       "Wave transits of the specimen over which the grip speeds up again (linearly, from rest to "
       "the grip velocity) after a hold; 0: at the start-up ramp's rate (five transits by "
-      "default). Shorter restarts save steps but are not rate-neutral: at 1 the 25 mm joint with "
-      "softening xx bonds peaks 3 % higher in 58 % of the steps (README, Quasi-static).");
+      "default). Shorter restarts save steps; they raise the moving grip's peak (at 1 the 25 mm "
+      "joint's by 5 %: the grips are out of balance), not the equilibrium peak, the mean of both "
+      "grips over a transit (within 0.3 % at 1, in 35-43 % fewer steps; README, Quasi-static). "
+      "The joint scenes use 1.");
   prm.declare_entry(
       "equilibrium ratio", "0", Double(0.0, 1.0),
       "The older quasi-static control, off by default (0): once bonds break, the grip slows, "

@@ -3,15 +3,15 @@
 # Markdown) and plot (PNG) are copied to apps/validation/joints/<study>.*:
 #
 #   capacity_e25, capacity_e40   the shipped scenes at full resolution (5 layers; softening xx
-#                    bonds, 20 kJ/m^2; the Lanczos step at 0.9): capacity against the tests and
-#                    the paper's DEM, the failure mode; the run's pictures are copied as
-#                    <scene>_*.png
-#   rate_e25_hold    quasi-static check under the scenes' control (the grip holds after each
-#                    break, Loading/hold after break = 1): 5 layers, 0.5 and 0.25 m/s
+#                    bonds, 20 kJ/m^2; the Lanczos step at 0.9; the restart over one transit):
+#                    capacity against the tests and the paper's DEM, the failure mode; the run's
+#                    pictures are copied as <scene>_*.png
+#   restart_e25, restart_e40  the scenes' quasi-static check: the grip holds after each break
+#                    (Loading/hold after break = 1) and restarts over one wave transit
+#                    (Loading/restart ramp = 1); 5 layers, 0.5 and 0.25 m/s
+#   rate_e25_hold    the same check with the restart at the start-up ramp's rate (five
+#                    transits, restart ramp 0), the scenes' until 2026-12-16
 #   rate_e40_hold    the same for the 40 mm joint
-#   restart_e25, restart_e40  the halving check with the grip restarting over one wave transit
-#                    after a hold (Loading/restart ramp = 1) instead of the start-up ramp's five
-#                    transits (42 % fewer steps before, when it was checked on the raw peak)
 #   bolt_mass_e40, time_step_e40  the 40 mm joint's capacity against the bolt's mass (0.03 kg,
 #                    and the 3.06 x the Gershgorin step gave it) and against the time step (the
 #                    scene's Lanczos step and the Gershgorin one)
@@ -77,17 +77,19 @@ sweep() { # study scene entry values [sweep.py options...]
   done
 }
 
-# The scenes' control, spelled out so that --resume never takes a run made under another; the
-# control before the hold (README, Quasi-static), and its kinetic-energy setting at 1e-6.
+# The hold with the restart at the start-up ramp's rate (the scenes' control until 2026-12-16),
+# spelled out so that --resume never takes a run made under another; below it the control before
+# the hold (README, Quasi-static), and its kinetic-energy setting at 1e-6.
 hold=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
       --set "Loading/restart ramp=0")
-# Every study but the scenes' own checks (capacity_*, rate_e2*_hold, bolt_mass_e40,
+# The scenes' control since 2026-12-16: the restart over one transit.
+hold_restart1=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
+               --set "Loading/restart ramp=1")
+# Every study but the scenes' own checks (capacity_*, restart_*, rate_e*_hold, bolt_mass_e40,
 # time_step_e40) was made with the Gershgorin step, the scenes' until they took the Lanczos one
 # (2026-12-16, README, Time step): they pin it.
 gershgorin=(--set "Solver/time step bound=gershgorin")
 hold_gershgorin=("${hold[@]}" "${gershgorin[@]}")
-hold_restart1=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
-               --set "Loading/restart ramp=1")
 # Those studies were made with the brittle bond, which the scenes had until 2026-12-16: they pin it.
 brittle=(--set "Bond strength/xx/fracture energy=0" "${gershgorin[@]}")
 legacy=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-4" "${brittle[@]}")
@@ -111,7 +113,7 @@ run_study() {
   case "$1" in
     capacity_e25 | capacity_e40)
       local scene="joint_${1#capacity_}"
-      sweep "$1" "$scene" "Lattice/layers through thickness" 5 "${hold[@]}"
+      sweep "$1" "$scene" "Lattice/layers through thickness" 5 "${hold_restart1[@]}"
       keep_run "$out/$1/00_5" "$scene" load_displacement damage_map damage_top damage_side \
         damage_sections ;;
     capacity_e25_settled)

@@ -90,7 +90,9 @@ def read_joint_summary(path):
     if s.get("specimen") != "lap joint":
         raise InputError(f"{path}: 'specimen' = {json.dumps(s.get('specimen'))}, expected "
                          "\"lap joint\" (these plots are for lap joints)")
-    out = {"scene": s["scene"], "peak_load_N": number(s, "peak_load_N", path)}
+    out = {"scene": s["scene"], "peak_load_N": number(s, "peak_load_N", path),
+           "equilibrium_peak_load_N": (number(s, "equilibrium_peak_load_N", path, "", True)
+                                       if "equilibrium_peak_load_N" in s else None)}
 
     lattice = s.get("lattice")
     if not isinstance(lattice, dict):
@@ -385,7 +387,9 @@ def plot_damage_top(plt, data, path):
                    ncol=4, frameon=False, fontsize=9)
     n = len(bonds["mode"])
     fig.suptitle(f"{s['scene']}: {n} broken bonds seen from the top (undeformed positions), "
-                 f"peak {s['peak_load_N'] * KN:.2f} kN")
+                 f"peak {s['peak_load_N'] * KN:.2f} kN"
+                 + (f" (equilibrium {s['equilibrium_peak_load_N'] * KN:.2f} kN)"
+                    if s["equilibrium_peak_load_N"] is not None else ""))
     save(fig, path)
     plt.close(fig)
 

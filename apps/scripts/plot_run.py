@@ -41,6 +41,7 @@ matplotlib is run with the Agg backend (no display needed). Debian's /usr/bin/py
 """
 
 import argparse
+import bisect
 import csv
 import json
 import math
@@ -99,10 +100,39 @@ def read_load_displacement(path):
     if not rows:
         raise InputError(f"{path}: no data rows, only the header")
     data = {"gauge_displacement_m": [], "load_N": [], "broken_bonds": []}
+    # the held grip's reaction and the time, for the equilibrium curve (older runs lack them)
+    for c in ("time_s", "load_fixed_grip_N"):
+        if c in rows[0][1]:
+            data[c] = []
     for line, row in rows:
         for c in data:
             data[c].append(parse_float(row[c], f"{path}, line {line}, column {c}"))
     return data
+
+
+def equilibrium_curve(curve, window_s):
+    """The equilibrium reading along the curve: the mean of both grips' reactions averaged over
+    `window_s` centred on each row, integrated between the rows as straight lines (the rows are
+    a sample of the steps, so this approximates fdem's step-by-step reading). Returns the gauge
+    displacements and loads of the rows whose window lies inside the run."""
+    t = curve["time_s"]
+    mean = [0.5 * (a + b) for a, b in zip(curve["load_N"], curve["load_fixed_grip_N"])]
+    cum = [0.0]
+    for i in range(1, len(t)):
+        cum.append(cum[-1] + 0.5 * (mean[i] + mean[i - 1]) * (t[i] - t[i - 1]))
+
+    def integral(x):  # of the mean from t[0] to x
+        i = max(0, min(bisect.bisect_right(t, x) - 1, len(t) - 2))
+        a = x - t[i]
+        slope = (mean[i + 1] - mean[i]) / (t[i + 1] - t[i]) if t[i + 1] > t[i] else 0.0
+        return cum[i] + mean[i] * a + 0.5 * slope * a * a
+
+    u, load = [], []
+    for i, ti in enumerate(t):
+        if ti - window_s / 2 >= t[0] and ti + window_s / 2 <= t[-1]:
+            u.append(curve["gauge_displacement_m"][i])
+            load.append((integral(ti + window_s / 2) - integral(ti - window_s / 2)) / window_s)
+    return u, load
 
 
 def read_broken_bonds(path):
@@ -163,6 +193,10 @@ def read_summary(path):
         # the mean of both grips over one transit (runs before it was written lack it)
         "equilibrium_peak_load_N": (number(s, "equilibrium_peak_load_N", path, "", True)
                                     if "equilibrium_peak_load_N" in s else None),
+        "equilibrium_window_s": (
+            s["equilibrium_window_steps"] * s["time_step_s"]
+            if isinstance(s.get("equilibrium_window_steps"), (int, float))
+            and isinstance(s.get("time_step_s"), (int, float)) else None),
         "displacement_at_equilibrium_peak_m": (
             number(s, "displacement_at_equilibrium_peak_m", path, "", True)
             if "displacement_at_equilibrium_peak_m" in s else None),
@@ -249,12 +283,20 @@ def plot_load_displacement(plt, summary, curve, path):
     u = [v * MM for v in curve["gauge_displacement_m"]]
     load = [v * KN for v in curve["load_N"]]
     model = summary["model"]
-    ax.plot(u, load, color="#1f77b4", lw=1.8, label=f"{model} model" if model else "model")
+    ax.plot(u, load, color="#1f77b4", lw=1.8, label=(f"{model} model" if model else "model") + ": moving grip's reaction")
+    window = summary["equilibrium_window_s"]
+    if window and len(curve["load_N"]) > 1 and "load_fixed_grip_N" in curve and "time_s" in curve:
+        ax.plot(u, [v * KN for v in curve["load_fixed_grip_N"]], color="#9467bd", lw=0.8,
+                alpha=0.7, label="held grip's reaction")
+        ue, le = equilibrium_curve(curve, window)
+        if ue:
+            ax.plot([v * MM for v in ue], [v * KN for v in le], color="black", lw=1.3,
+                    label="equilibrium reading (both grips, one transit)")
 
     peak = summary["peak_load_N"] * KN
     u_peak = summary["displacement_at_peak_m"] * MM
     ax.plot([u_peak], [peak], "o", ms=9, mfc="none", mec="#d62728", mew=2,
-            label=f"model peak {peak:.2f} kN at {u_peak:.3f} mm")
+            label=f"peak {peak:.2f} kN at {u_peak:.3f} mm")
     eq, u_eq = summary["equilibrium_peak_load_N"], summary["displacement_at_equilibrium_peak_m"]
     if eq is not None and u_eq is not None:
         ax.plot([u_eq * MM], [eq * KN], "s", ms=8, mfc="none", mec="#ff7f0e", mew=2,
