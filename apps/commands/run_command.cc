@@ -589,8 +589,8 @@ int run_command(const std::vector<std::string>& args) {
     if (scene.reference.test_peak_load > 0.0)
       std::cout << " (" << std::showpos << 100 * (eq_peak / scene.reference.test_peak_load - 1)
                 << std::noshowpos << " %)";
-    std::cout << ", grips differ by " << std::setprecision(2)
-              << 100 * result.grip_imbalance_at_peak << " % at the peak" << std::setprecision(4);
+    std::cout << ", grips differ by " << std::setprecision(2) << 100 * result.grip_imbalance_at_peak
+              << " % at the peak" << std::setprecision(4);
   }
   std::cout << "\n  gauge modulus "
             << result.initial_stiffness * scene.loading.gauge_length / area / units::GPa << " GPa, "

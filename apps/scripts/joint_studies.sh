@@ -50,9 +50,10 @@
 #                    strength (cohesion), the normal strength at 60 MPa
 #
 # Usage: apps/scripts/joint_studies.sh [STUDY...]   (default: all, about nine hours on two cores;
-# a 5-layer joint runs 11 (25 mm) and 18 (40 mm) minutes at two threads under the hold with the
-# scenes' Lanczos step, 14 to 35 minutes with softening xx bonds and the Gershgorin step, 7 to 10
-# with the brittle bond, 3 to 5 under the legacy control).
+# a 5-layer joint runs 7 (25 mm) and 9 (40 mm) minutes at two threads as the scenes run it (the
+# Lanczos step, the restart over one transit), 11 and 18 with the old restart, 14 to 35 minutes
+# with softening xx bonds and the Gershgorin step, 7 to 10 with the brittle bond, 3 to 5 under the
+# legacy control).
 # Needs the build (./setup.sh) and /usr/bin/python3 with matplotlib; FDEM=path runs another fdem
 # binary. The per-run results stay under results/joint_studies/; a sweep reuses a run of the
 # same inputs already there (sweep.py --resume), so an interrupted study picks up where it

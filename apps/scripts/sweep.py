@@ -230,12 +230,12 @@ def main():
         to_y = ((lambda load: load / 1e3) if args.y == "load" else
                 (lambda load: load * done[0]["peak_stress_Pa"] / done[0]["peak_load_N"] / 1e6))
         unit = "kN" if args.y == "load" else "MPa"
-        ax.plot(x, [to_y(r["peak_load_N"]) for r in done], "o-", label="model peak")
+        ax.plot(x, [to_y(r["peak_load_N"]) for r in done], "o-", label="model: moving grip's peak")
         eq = [(xi, r["equilibrium_peak_load_N"]) for xi, r in zip(x, done)
               if r.get("equilibrium_peak_load_N") is not None]
         if eq:
             ax.plot([e[0] for e in eq], [to_y(e[1]) for e in eq], "s--", color="tab:orange",
-                    label="model equilibrium peak")
+                    label="model: equilibrium peak (both grips, one transit)")
         if test_ref:
             ax.axhline(to_y(test_ref), ls="--", color="k", label="test %.4g %s" % (to_y(test_ref), unit))
         if paper_ref:

@@ -37,9 +37,9 @@ struct Pull {
   double stop_load_fraction = 0.5;
   double restart_ramp = 0.0;
   double stop_travel_after_peak = 0.0;
-  bool breakable = true;          // false: every strength 1e10 Pa
-  double local_damping = 0.7;     // PFC's alpha
-  double ramp_time = 0.0;         // s; 0: five wave transits
+  bool breakable = true;              // false: every strength 1e10 Pa
+  double local_damping = 0.7;         // PFC's alpha
+  double ramp_time = 0.0;             // s; 0: five wave transits
   double max_grip_displacement = 0.0; // m; 0: 5 % of the free length
 };
 
