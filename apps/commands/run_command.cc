@@ -484,12 +484,13 @@ int run_command(const std::vector<std::string>& args) {
     write_file_atomically(out / "particles_final.csv", csv.str());
   }
   const auto ref_or_null = [](double v) { return v > 0.0 ? nlohmann::json(v) : nlohmann::json(); };
-  const auto error_vs = [&](double ref) {
-    return ref > 0.0 ? nlohmann::json(result.peak_load / ref - 1.0) : nlohmann::json();
+  const auto error_vs = [](double load, double ref) {
+    return ref > 0.0 ? nlohmann::json(load / ref - 1.0) : nlohmann::json();
   };
+  // The equilibrium reading's entries, null for a run shorter than its window (no reading).
   const double eq_peak = result.equilibrium_peak_load;
-  const auto eq_error_vs = [&](double ref) {
-    return ref > 0.0 && eq_peak > 0.0 ? nlohmann::json(eq_peak / ref - 1.0) : nlohmann::json();
+  const auto if_read = [&](const nlohmann::json& v) {
+    return eq_peak > 0.0 ? v : nlohmann::json();
   };
   const std::size_t n_softening = sim.softening_bond_count(); // bonds past their strength, unbroken
   nlohmann::json summary = {
@@ -501,13 +502,11 @@ int run_command(const std::vector<std::string>& args) {
       {"peak_stress_Pa", result.peak_load / area},
       {"displacement_at_peak_m", result.gauge_displacement_at_peak},
       {"grip_displacement_at_peak_m", result.grip_displacement_at_peak},
-      {"equilibrium_peak_load_N", ref_or_null(eq_peak)},
+      {"equilibrium_peak_load_N", if_read(eq_peak)},
       {"grip_displacement_at_equilibrium_peak_m",
-       eq_peak > 0.0 ? nlohmann::json(result.grip_displacement_at_equilibrium_peak)
-                     : nlohmann::json()},
+       if_read(result.grip_displacement_at_equilibrium_peak)},
       {"displacement_at_equilibrium_peak_m",
-       eq_peak > 0.0 ? nlohmann::json(result.gauge_displacement_at_equilibrium_peak)
-                     : nlohmann::json()},
+       if_read(result.gauge_displacement_at_equilibrium_peak)},
       {"equilibrium_window_steps", result.equilibrium_window_steps},
       {"grip_imbalance_at_peak", result.grip_imbalance_at_peak},
       {"initial_stiffness_N_per_m", result.initial_stiffness},
@@ -544,10 +543,11 @@ int run_command(const std::vector<std::string>& args) {
       {"reference",
        {{"test_peak_load_N", ref_or_null(scene.reference.test_peak_load)},
         {"paper_dem_peak_load_N", ref_or_null(scene.reference.paper_dem_peak_load)},
-        {"error_vs_test", error_vs(scene.reference.test_peak_load)},
-        {"error_vs_paper_dem", error_vs(scene.reference.paper_dem_peak_load)},
-        {"equilibrium_error_vs_test", eq_error_vs(scene.reference.test_peak_load)},
-        {"equilibrium_error_vs_paper_dem", eq_error_vs(scene.reference.paper_dem_peak_load)},
+        {"error_vs_test", error_vs(result.peak_load, scene.reference.test_peak_load)},
+        {"error_vs_paper_dem", error_vs(result.peak_load, scene.reference.paper_dem_peak_load)},
+        {"equilibrium_error_vs_test", if_read(error_vs(eq_peak, scene.reference.test_peak_load))},
+        {"equilibrium_error_vs_paper_dem",
+         if_read(error_vs(eq_peak, scene.reference.paper_dem_peak_load))},
         {"source", scene.reference.source}}},
       {"geometry", geometry_json},
       {"lattice",

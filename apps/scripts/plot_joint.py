@@ -67,7 +67,7 @@ except ImportError as _e:  # main() reports it (exit status 1); plot_run.py chec
 
 from plot_run import (  # noqa: E402  (after the sys.path line)
     BOND_CLASSES, BROKEN_COLUMNS, EXIT_BAD_INPUT, EXIT_NO_MATPLOTLIB, KN, MM, MODE_COLOURS,
-    InputError, load_summary_json, number, parse_float, read_csv, save, vector)
+    InputError, load_summary_json, number, optional_number, parse_float, read_csv, save, vector)
 
 JOINT_BROKEN_COLUMNS = BROKEN_COLUMNS + ["plate"]
 PARTICLE_COLUMNS = ["x0_m", "y0_m", "z0_m", "ux_m", "uy_m", "uz_m", "plate"]
@@ -91,8 +91,7 @@ def read_joint_summary(path):
         raise InputError(f"{path}: 'specimen' = {json.dumps(s.get('specimen'))}, expected "
                          "\"lap joint\" (these plots are for lap joints)")
     out = {"scene": s["scene"], "peak_load_N": number(s, "peak_load_N", path),
-           "equilibrium_peak_load_N": (number(s, "equilibrium_peak_load_N", path, "", True)
-                                       if "equilibrium_peak_load_N" in s else None)}
+           "equilibrium_peak_load_N": optional_number(s, "equilibrium_peak_load_N", path)}
 
     lattice = s.get("lattice")
     if not isinstance(lattice, dict):

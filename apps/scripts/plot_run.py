@@ -168,6 +168,11 @@ def number(document, key, path, where="", allow_null=False):
     return float(value)
 
 
+def optional_number(document, key, path):
+    """document[key] as a float, None if absent or null (keys older runs lack)."""
+    return number(document, key, path, "", True) if key in document else None
+
+
 def load_summary_json(path):
     """summary.json as a dict with a string 'scene'; InputError naming what is wrong otherwise."""
     try:
@@ -191,16 +196,12 @@ def read_summary(path):
         "peak_load_N": number(s, "peak_load_N", path),
         "displacement_at_peak_m": number(s, "displacement_at_peak_m", path),
         # the mean of both grips over one transit (runs before it was written lack it)
-        "equilibrium_peak_load_N": (number(s, "equilibrium_peak_load_N", path, "", True)
-                                    if "equilibrium_peak_load_N" in s else None),
-        "equilibrium_window_s": (
-            s["equilibrium_window_steps"] * s["time_step_s"]
-            if isinstance(s.get("equilibrium_window_steps"), (int, float))
-            and isinstance(s.get("time_step_s"), (int, float)) else None),
-        "displacement_at_equilibrium_peak_m": (
-            number(s, "displacement_at_equilibrium_peak_m", path, "", True)
-            if "displacement_at_equilibrium_peak_m" in s else None),
+        "equilibrium_peak_load_N": optional_number(s, "equilibrium_peak_load_N", path),
+        "displacement_at_equilibrium_peak_m":
+            optional_number(s, "displacement_at_equilibrium_peak_m", path),
     }
+    window, dt = (optional_number(s, k, path) for k in ("equilibrium_window_steps", "time_step_s"))
+    summary["equilibrium_window_s"] = window * dt if window is not None and dt is not None else None
 
     geometry = s.get("geometry")
     if not isinstance(geometry, dict):
@@ -283,7 +284,8 @@ def plot_load_displacement(plt, summary, curve, path):
     u = [v * MM for v in curve["gauge_displacement_m"]]
     load = [v * KN for v in curve["load_N"]]
     model = summary["model"]
-    ax.plot(u, load, color="#1f77b4", lw=1.8, label=(f"{model} model" if model else "model") + ": moving grip's reaction")
+    ax.plot(u, load, color="#1f77b4", lw=1.8,
+            label=(f"{model} model" if model else "model") + ": moving grip's reaction")
     window = summary["equilibrium_window_s"]
     if window and len(curve["load_N"]) > 1 and "load_fixed_grip_N" in curve and "time_s" in curve:
         ax.plot(u, [v * KN for v in curve["load_fixed_grip_N"]], color="#9467bd", lw=0.8,
