@@ -72,6 +72,13 @@ include(cli/cli_tests.cmake)
 # Particle snapshots (HDF5 + XDMF) and the result plots.
 include(snapshot_tests.cmake OPTIONAL)
 
+# The study scripts' own logic (apps/scripts): the interlaminar fit's rule on made-up sweeps whose
+# answer is known by construction, and its errors on bad input. Debian's python3 (as the plots).
+set(FDEM_SCRIPT_PYTHON /usr/bin/python3 CACHE FILEPATH "Python for the tests of apps/scripts")
+add_test(NAME scripts.fit_interlaminar
+         COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_fit_interlaminar.py)
+set_tests_properties(scripts.fit_interlaminar PROPERTIES LABELS unit)
+
 # Engine dynamics: wave speed, energy conservation.
 include(engine_tests.cmake OPTIONAL)
 

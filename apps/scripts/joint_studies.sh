@@ -20,6 +20,16 @@
 #                    capacity, failure mode, pictures as fracture_e25_*.png ...; 15 and
 #                    32 minutes
 #   fracture_rate_e25  the same 25 mm joint at 0.5 and 0.25 m/s: its halving check
+#   fig19_e25_shipped  the paper's Fig. 19 step with the shipped scene (its model and control):
+#                    the 25 mm joint against sigma_nzz (10, 20, 40, 60, 100 MPa), sigma_szz out of
+#                    the way (1e4 MPa); 12-15 minutes a run at one thread beside another
+#   fig20_e40_shipped  its Fig. 20 step: the 40 mm scene against sigma_szz (20, 60, 100, 150 MPa;
+#                    100 MPa is capacity_e40's run)
+#   fit_interlaminar  the two above, then the paper's fit (apps/scripts/fit_interlaminar.py) on
+#                    their equilibrium capacities, written to fit_interlaminar.txt
+#   layers_e25_shipped  the 25 mm scene at 3, 5 and 7 ball layers (5 is capacity_e25's run):
+#                    capacity, error against the test, wall time (7 layers: about 45 minutes at
+#                    one thread beside another run)
 #   fracture_energy_e25, fracture_energy_e40  the fit of the scenes' xx fracture energy: the
 #                    joints (Table 3's in-plane strengths) at 20 kJ/m^2 (the scenes' value) and
 #                    23.5 kJ/m^2, the 25 mm one also at 27 kJ/m^2, where it cleaves; 25-40 min a
@@ -185,6 +195,23 @@ run_study() {
         "${hold_gershgorin[@]}" "${plates_fit[@]}" --set "Bond strength/xx/fracture energy=35e3" \
         --set "Loading/stop travel after peak=0.4e-3" \
         --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa), the plates' calibration" ;;
+    fig19_e25_shipped)
+      sweep fig19_e25_shipped joint_e25 "Bond strength/interlaminar/normal strength" \
+        10e6,20e6,40e6,60e6,100e6 "${hold_restart1[@]}" \
+        --set "Bond strength/interlaminar/cohesion=1e10" \
+        --x-scale 1e-6 --x-label "interlaminar normal strength sigma_nzz (MPa), sigma_szz 1e4 MPa" ;;
+    fig20_e40_shipped)
+      sweep fig20_e40_shipped joint_e40 "Bond strength/interlaminar/cohesion" \
+        20e6,60e6,100e6,150e6 "${hold_restart1[@]}" \
+        --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa), sigma_nzz 60 MPa" ;;
+    fit_interlaminar)
+      run_study fig19_e25_shipped
+      run_study fig20_e40_shipped
+      /usr/bin/python3 apps/scripts/fit_interlaminar.py "$keep/fig19_e25_shipped.csv" \
+        "$keep/fig20_e40_shipped.csv" | tee "$keep/fit_interlaminar.txt" ;;
+    layers_e25_shipped)
+      sweep layers_e25_shipped joint_e25 "Lattice/layers through thickness" 3,5,7 \
+        "${hold_restart1[@]}" --x-label "ball layers through the thickness" ;;
     fracture_rate_e25)
       sweep fracture_rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25 "${hold_gershgorin[@]}" \
         --set "Bond strength/xx/fracture energy=35e3" \
@@ -195,7 +222,8 @@ run_study() {
         "fig20_e40, fracture_e25, fracture_e40, fracture_rate_e25, fig19_e25_fracture," \
         "plates_fit_e25, plates_fit_e40, fig20_e40_fracture, fracture_energy_e25," \
         "fracture_energy_e40, rate_e40_hold, restart_e25, restart_e40, bolt_mass_e40," \
-        "time_step_e40)" >&2
+        "time_step_e40, fig19_e25_shipped, fig20_e40_shipped, fit_interlaminar," \
+        "layers_e25_shipped)" >&2
       exit 2 ;;
   esac
 }
@@ -206,7 +234,8 @@ studies=("$@")
            fig20_e40 rate_e25 rate_e25_settled literal_e25 fracture_e25 fracture_e40
            fracture_rate_e25 fig19_e25_fracture plates_fit_e25 plates_fit_e40
            fig20_e40_fracture fracture_energy_e25 fracture_energy_e40 rate_e40_hold
-           restart_e25 restart_e40 bolt_mass_e40 time_step_e40)
+           restart_e25 restart_e40 bolt_mass_e40 time_step_e40 fit_interlaminar
+           layers_e25_shipped)
 for s in "${studies[@]}"; do
   run_study "$s"
 done
