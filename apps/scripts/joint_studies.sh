@@ -21,10 +21,10 @@
 #                    32 minutes
 #   fracture_rate_e25  the same 25 mm joint at 0.5 and 0.25 m/s: its halving check
 #   fig19_e25_shipped  the paper's Fig. 19 step with the shipped scene (its model and control):
-#                    the 25 mm joint against sigma_nzz (10, 20, 40, 60, 100 MPa), sigma_szz out of
-#                    the way (1e4 MPa); 12-15 minutes a run at one thread beside another
+#                    the 25 mm joint against sigma_nzz (20, 40, 60, 100 MPa), sigma_szz out of the
+#                    way (1e4 MPa); 10 minutes a run at one thread beside another, 29 at 20 MPa
 #   fig20_e40_shipped  its Fig. 20 step: the 40 mm scene against sigma_szz (20, 60, 100, 150 MPa;
-#                    100 MPa is capacity_e40's run)
+#                    100 MPa is capacity_e40's run); 12-67 minutes a run at one thread
 #   fit_interlaminar  the two above, then the paper's fit (apps/scripts/fit_interlaminar.py) on
 #                    their equilibrium capacities, written to fit_interlaminar.txt
 #   layers_e25_shipped  the 25 mm scene at 3, 5 and 7 ball layers (5 is capacity_e25's run):
@@ -59,7 +59,7 @@
 #   fig20_e40        its Fig. 20 step: capacity of the 40 mm joint against the interlaminar shear
 #                    strength (cohesion), the normal strength at 60 MPa
 #
-# Usage: apps/scripts/joint_studies.sh [STUDY...]   (default: all, about nine hours on two cores;
+# Usage: apps/scripts/joint_studies.sh [STUDY...]   (default: all, about twelve hours on two cores;
 # a 5-layer joint runs 7 (25 mm) and 9 (40 mm) minutes at two threads as the scenes run it (the
 # Lanczos step, the restart over one transit), 11 and 18 with the old restart, 14 to 35 minutes
 # with softening xx bonds and the Gershgorin step, 7 to 10 with the brittle bond, 3 to 5 under the
@@ -197,7 +197,7 @@ run_study() {
         --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa), the plates' calibration" ;;
     fig19_e25_shipped)
       sweep fig19_e25_shipped joint_e25 "Bond strength/interlaminar/normal strength" \
-        10e6,20e6,40e6,60e6,100e6 "${hold_restart1[@]}" \
+        20e6,40e6,60e6,100e6 "${hold_restart1[@]}" \
         --set "Bond strength/interlaminar/cohesion=1e10" \
         --x-scale 1e-6 --x-label "interlaminar normal strength sigma_nzz (MPa), sigma_szz 1e4 MPa" ;;
     fig20_e40_shipped)
