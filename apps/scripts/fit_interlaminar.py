@@ -20,7 +20,8 @@ scatter of a joint's peak) of the plateau (the largest capacity there); its capa
 compared with the test. Two cases are said as such: a sweep flat from its first point does not pin
 the strength (the paper's value, 60 MPa normal or 100 MPa shear, is kept), and a sweep whose
 capacity still changes by more than that at its last point has no plateau (its last value is
-printed, marked, and the sweep should be extended). The swept point closest to the test is printed beside the knee.
+printed, marked, and the sweep should be extended). The swept point closest to the test is
+printed beside the knee.
 
 --load picks the capacity: `equilibrium` (the default) the equilibrium reading, the mean of both
 grips' reactions over one wave transit, which the joint scenes report as their capacity (the
@@ -54,14 +55,15 @@ def read_sweep(path, load):
     for r in rows:
         for column in ("value", load_column, "status"):
             if column not in r:
-                print("fit_interlaminar.py: %s has no column '%s'" % (path, column), file=sys.stderr)
+                print("fit_interlaminar.py: %s has no column '%s'" % (path, column),
+                      file=sys.stderr)
                 sys.exit(2)
         if r["status"] != "completed":
             continue
         if not r[load_column]:
             print("fit_interlaminar.py: %s: the run at value %s has no %s (made before fdem wrote "
-                  "it?); --load moving fits the moving grip's peak" % (path, r["value"], load_column),
-                  file=sys.stderr)
+                  "it?); --load moving fits the moving grip's peak"
+                  % (path, r["value"], load_column), file=sys.stderr)
             sys.exit(2)
         points.append((float(r["value"]), float(r[load_column]),
                        float(r[error_column]) if r.get(error_column) else None))

@@ -28,8 +28,8 @@
 #   fit_interlaminar  the two above, then the paper's fit (apps/scripts/fit_interlaminar.py) on
 #                    their equilibrium capacities, written to fit_interlaminar.txt
 #   layers_e25_shipped  the 25 mm scene at 3, 5 and 7 ball layers (5 is capacity_e25's run):
-#                    capacity, error against the test, wall time (7 layers: about 45 minutes at
-#                    one thread beside another run)
+#                    capacity, error against the test, wall time (7 layers: 90 minutes at one
+#                    thread beside another run)
 #   fracture_energy_e25, fracture_energy_e40  the fit of the scenes' xx fracture energy: the
 #                    joints (Table 3's in-plane strengths) at 20 kJ/m^2 (the scenes' value) and
 #                    23.5 kJ/m^2, the 25 mm one also at 27 kJ/m^2, where it cleaves; 25-40 min a
