@@ -20,6 +20,8 @@ and writes
 Several entries can be swept together by running the script once per combination with --set.
 --resume reuses a run directory DIR/<k>_<value> that already holds a completed summary.json whose
 inputs as read have the value and every --set (e.g. after an interrupted sweep); the rest run.
+A run made under another index (DIR/<j>_<value>, the value list having changed since) is reused
+where it stands when DIR/<k>_<value> holds no such run.
 Exit status: 0 when every run completed, 1 otherwise (the CSV still lists every run).
 """
 
@@ -29,6 +31,7 @@ import json
 import os
 import subprocess
 import sys
+import textwrap
 
 
 def write_csv(path, fields, rows):
@@ -81,6 +84,21 @@ def completed_with(summary_path, entry, value, sets):
     return True
 
 
+def reusable_run(out, k, value, entry, sets):
+    """The directory of a completed run of `value` with every --set that --resume may reuse:
+    DIR/<k>_<value> first, then DIR/<j>_<value> for any other index j (lowest first), so that
+    inserting a value into a study's list does not re-run the runs after it; None if none."""
+    slug = value.replace("/", "_")
+    own = "%02d_%s" % (k, slug)
+    others = sorted((d for d in os.listdir(out)
+                     if d != own and d.partition("_")[0].isdigit() and d.partition("_")[2] == slug),
+                    key=lambda d: int(d.partition("_")[0]))
+    for d in [own] + others:
+        if completed_with(os.path.join(out, d, "summary.json"), entry, value, sets):
+            return os.path.join(out, d)
+    return None
+
+
 def new_plot():
     import matplotlib
     matplotlib.use("Agg")
@@ -91,7 +109,7 @@ def new_plot():
 def save_plot(fig, ax, args, title, ylabel, png):
     ax.set_xlabel(args.x_label or args.entry)
     ax.set_ylabel(ylabel)
-    ax.set_title(title, fontsize=10)
+    ax.set_title(textwrap.fill(title, 72), fontsize=10)  # a long x label would run off the figure
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
@@ -129,8 +147,11 @@ def main():
         cmd = [args.fdem, "run", args.scene, "--quiet", "--output", run_dir, "--set", "%s=%s" % (args.entry, value)]
         for s in args.set:
             cmd += ["--set", s]
+        reused = reusable_run(out, k, value, args.entry, args.set) if args.resume else None
+        if reused:
+            run_dir = reused
         summary_path = os.path.join(run_dir, "summary.json")
-        if args.resume and completed_with(summary_path, args.entry, value, args.set):
+        if reused:
             print("sweep: %s = %s (reused: %s)" % (args.entry, value, run_dir), flush=True)
             proc = subprocess.CompletedProcess(cmd, 0, "", "")
         else:
