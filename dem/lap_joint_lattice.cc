@@ -3,6 +3,7 @@
 #include "common/errors.h"
 #include "dem/bolt_assembly.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <unordered_map>
@@ -160,6 +161,44 @@ TensionSpecimen lap_joint_specimen(const LapJointLattice& j,
       return j.plate[q] == side && std::abs(p.x0[3 * q + 2] - top) <= 0.5 * j.radius;
     });
   }
+  return s;
+}
+
+CleavageSplit cleavage_split(const LapJointLattice& j,
+                             double hole_diameter,
+                             int plate,
+                             const Bonds& bonds,
+                             const std::vector<BrokenBondRecord>& broken) {
+  const double a = 0.5 * hole_diameter, R = j.radius;
+  const Vec3 c = j.bolt_axis;
+  // The bearing side's strip: x beyond the hole's edge towards the plate's free end.
+  const bool towards_plus = plate == 0;
+  const auto in_strip = [&](double x, double y) {
+    return std::abs(y - c.y) < a && (towards_plus ? x > c.x + a : x < c.x - a);
+  };
+  std::vector<double> columns;
+  const auto& x0 = j.particles.x0;
+  for (std::size_t q = 0; q < j.particles.size(); ++q)
+    if (j.plate[q] == plate && in_strip(x0[3 * q], x0[3 * q + 1]))
+      columns.push_back(x0[3 * q]);
+  std::sort(columns.begin(), columns.end());
+  columns.erase(std::unique(columns.begin(), columns.end(),
+                            [&](double u, double v) { return std::abs(u - v) < 0.5 * R; }),
+                columns.end());
+  CleavageSplit s;
+  s.columns = columns.size();
+  std::vector<char> split(columns.size(), 0);
+  for (const auto& r : broken) {
+    if (static_cast<BondClass>(bonds.cls[r.bond]) != BondClass::yy ||
+        j.plate[bonds.i[r.bond]] != plate || !in_strip(r.x, r.y))
+      continue;
+    ++s.yy_broken;
+    // a yy bond's midpoint lies on its balls' column
+    const auto it = std::lower_bound(columns.begin(), columns.end(), r.x - 0.5 * R);
+    if (it != columns.end() && std::abs(*it - r.x) < 0.5 * R)
+      split[std::size_t(it - columns.begin())] = 1;
+  }
+  s.split = std::size_t(std::count(split.begin(), split.end(), 1));
   return s;
 }
 

@@ -70,6 +70,27 @@ void add_interface_gershgorin_rows(const LapJointLattice& lattice,
                                    double ks,
                                    std::vector<double>& rows);
 
+/// A cleavage split as the paper's 25 mm joint shows it: a crack along the load from the hole's
+/// edge to the plate's free end on the side the bolt bears on (the lower plate, held at x = 0,
+/// towards its end at x = F + E; the upper plate, pulled along +x, towards its end at the upper
+/// shift), opened by the yy bonds across it. Counted over the ball columns of that plate between
+/// the hole's edge and that end, within the hole's half width of the bolt's axis.
+struct CleavageSplit {
+  std::size_t columns = 0;   ///< ball columns (x positions) between the hole's edge and the end
+  std::size_t split = 0;     ///< of them, those where a yy bond within the strip has broken
+  std::size_t yy_broken = 0; ///< broken yy bonds in the strip
+  /// split / columns: 0 no split, 1 a split from the hole to the end (0 for no column).
+  double fraction() const { return columns ? double(split) / double(columns) : 0.0; }
+};
+
+/// The cleavage split of `plate` (0 lower, 1 upper) from the broken bonds of a test (`bonds` the
+/// simulation's, whose ball indices are the lattice's).
+CleavageSplit cleavage_split(const LapJointLattice& lattice,
+                             double hole_diameter,
+                             int plate,
+                             const Bonds& bonds,
+                             const std::vector<BrokenBondRecord>& broken);
+
 /// The joint's tension test: the lower plate's far end (x < grip length) held, the upper plate's
 /// far end pulled; the deformation across the lap as the test's gauge measures it, between a
 /// target point on the lower plate's top surface at bolt x - gauge/2 and one on the upper plate's

@@ -456,6 +456,17 @@ int run_command(const std::vector<std::string>& args) {
       upper += up;
       (up ? upper_inter : lower_inter) += inter;
     }
+    // The cleavage split of each plate (the 25 mm test's mode): from the hole's edge to the
+    // free end on the side the bolt bears on, across the yy bonds.
+    nlohmann::json cleavage_json;
+    for (int side = 0; side < 2; ++side) {
+      const dem::CleavageSplit c =
+          dem::cleavage_split(*lap, geometry.hole_diameter, side, sim.bonds(), result.broken);
+      cleavage_json[side == 0 ? "lower" : "upper"] = {{"columns", c.columns},
+                                                      {"split_columns", c.split},
+                                                      {"split_fraction", c.fraction()},
+                                                      {"yy_broken", c.yy_broken}};
+    }
     joint_json = {
         {"bolt",
          {{"radius_m", b.radius},
@@ -472,6 +483,7 @@ int run_command(const std::vector<std::string>& args) {
          {{"lower", {{"total", result.broken.size() - upper}, {"interlaminar", lower_inter}}},
           {"upper", {{"total", upper}, {"interlaminar", upper_inter}}}}},
         {"sections", {{"longitudinal", longitudinal}, {"transverse", transverse}}},
+        {"cleavage", cleavage_json},
     };
     // The final state, for the side view and the section pictures.
     std::ostringstream csv;

@@ -34,6 +34,9 @@
 #                    joints (Table 3's in-plane strengths) at 20 kJ/m^2 (the scenes' value) and
 #                    23.5 kJ/m^2, the 25 mm one also at 27 kJ/m^2, where it cleaves; 25-40 min a
 #                    run at one thread
+#   fracture_energy_e25_shipped, fracture_energy_e40_shipped  the same fit with the scenes'
+#                    control (Lanczos step, the bolt's own mass, restart over one transit): both
+#                    joints at 20 (capacity_e*'s run), 23.5 and 27 kJ/m^2
 #   plates_fit_e25, plates_fit_e40  the joints with the plates' whole calibration: their fitted
 #                    in-plane strengths (318.6 / 54.4 / 44.7 MPa) and the xx fracture energy
 #                    35 kJ/m^2; interlaminar 60 / 100 MPa
@@ -180,6 +183,11 @@ run_study() {
       [[ $1 == fracture_energy_e25 ]] && values=20e3,23.5e3,27e3
       sweep "$1" "joint_${1#fracture_energy_}" "Bond strength/xx/fracture energy" "$values" "${hold_gershgorin[@]}" \
         --x-scale 1e-3 --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)" ;;
+    fracture_energy_e25_shipped | fracture_energy_e40_shipped)
+      local scene="${1#fracture_energy_}"
+      sweep "$1" "joint_${scene%_shipped}" "Bond strength/xx/fracture energy" 20e3,23.5e3,27e3 \
+        "${hold_restart1[@]}" \
+        --x-scale 1e-3 --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)" ;;
     fig19_e25_fracture)
       sweep fig19_e25_fracture joint_e25 "Bond strength/interlaminar/normal strength" \
         20e6,40e6 "${hold_gershgorin[@]}" --set "Bond strength/interlaminar/cohesion=1e10" \
@@ -223,7 +231,7 @@ run_study() {
         "plates_fit_e25, plates_fit_e40, fig20_e40_fracture, fracture_energy_e25," \
         "fracture_energy_e40, rate_e40_hold, restart_e25, restart_e40, bolt_mass_e40," \
         "time_step_e40, fig19_e25_shipped, fig20_e40_shipped, fit_interlaminar," \
-        "layers_e25_shipped)" >&2
+        "layers_e25_shipped, fracture_energy_e25_shipped, fracture_energy_e40_shipped)" >&2
       exit 2 ;;
   esac
 }
@@ -235,7 +243,7 @@ studies=("$@")
            fracture_rate_e25 fig19_e25_fracture plates_fit_e25 plates_fit_e40
            fig20_e40_fracture fracture_energy_e25 fracture_energy_e40 rate_e40_hold
            restart_e25 restart_e40 bolt_mass_e40 time_step_e40 fit_interlaminar
-           layers_e25_shipped)
+           layers_e25_shipped fracture_energy_e25_shipped fracture_energy_e40_shipped)
 for s in "${studies[@]}"; do
   run_study "$s"
 done

@@ -64,4 +64,83 @@ TEST(LapJointLattice, HoleLargerThanTheLapIsRefusedByName) {
   }
 }
 
+// Broken-bond records for the bonds of `plate` and class `cls` whose midpoints pass `pick`.
+template <typename Pick>
+std::vector<BrokenBondRecord>
+break_bonds(const LapJointLattice& j, int plate, BondClass cls, Pick pick) {
+  std::vector<BrokenBondRecord> out;
+  const auto& x0 = j.particles.x0;
+  for (std::size_t k = 0; k < j.bonds.size(); ++k) {
+    const auto a = j.bonds.i[k], b = j.bonds.j[k];
+    const double mx = 0.5 * (x0[3 * a] + x0[3 * b]), my = 0.5 * (x0[3 * a + 1] + x0[3 * b + 1]);
+    if (j.plate[a] == plate && static_cast<BondClass>(j.bonds.cls[k]) == cls && pick(mx, my)) {
+      BrokenBondRecord r;
+      r.bond = k;
+      r.mode = BondState::broken_tension;
+      r.x = mx;
+      r.y = my;
+      out.push_back(r);
+    }
+  }
+  return out;
+}
+
+TEST(LapJointLattice, CleavageSplitCountsTheColumnsFromTheHoleToTheBearingEnd) {
+  const LapJointGeometry g; // 40 mm wide, 50 mm overlap: 20 mm from the hole's edge to the end
+  LatticeSpec spec;
+  spec.layers = 2;
+  const LapJointLattice j = build_lap_joint_lattice(g, spec, 1800.0);
+  const double R = j.radius, a = 0.5 * g.hole_diameter, xc = j.bolt_axis.x, yc = j.bolt_axis.y;
+  const double end = g.free_length + g.lap_length; // the lower plate's free end
+  // The yy bonds of the row nearest the bolt's axis (their midpoints lie between two ball rows).
+  const auto near_axis = [&](double y) { return std::abs(y - yc) < R * (1.0 + 1e-9); };
+  const auto whole = break_bonds(j, 0, BondClass::yy,
+                                 [&](double x, double y) { return x > xc + a && near_axis(y); });
+  ASSERT_FALSE(whole.empty());
+
+  const CleavageSplit none = cleavage_split(j, g.hole_diameter, 0, j.bonds, {});
+  // One column per ball spacing between the hole's edge and the end (within one at each end).
+  EXPECT_NEAR(double(none.columns), (end - (xc + a)) / (2 * R), 1.0);
+  EXPECT_EQ(none.split, 0u);
+  EXPECT_EQ(none.fraction(), 0.0);
+
+  const CleavageSplit full = cleavage_split(j, g.hole_diameter, 0, j.bonds, whole);
+  EXPECT_EQ(full.columns, none.columns);
+  EXPECT_EQ(full.split, full.columns); // the split reaches the end
+  EXPECT_EQ(full.fraction(), 1.0);
+  EXPECT_EQ(full.yy_broken, whole.size());
+
+  // Half way from the hole's edge to the end: half the columns.
+  const auto half = break_bonds(j, 0, BondClass::yy, [&](double x, double y) {
+    return x > xc + a && x < 0.5 * (xc + a + end) && near_axis(y);
+  });
+  EXPECT_NEAR(cleavage_split(j, g.hole_diameter, 0, j.bonds, half).fraction(), 0.5,
+              1.0 / double(none.columns));
+
+  // Not a cleavage split: the same bonds counted for the other plate; xx bonds (a crack across
+  // the load) in the strip; yy bonds on the side the bolt does not bear on; yy bonds outside the
+  // hole's half width.
+  EXPECT_EQ(cleavage_split(j, g.hole_diameter, 1, j.bonds, whole).split, 0u);
+  const auto xx = break_bonds(
+      j, 0, BondClass::xx, [&](double x, double y) { return x > xc + a && std::abs(y - yc) < a; });
+  ASSERT_FALSE(xx.empty());
+  EXPECT_EQ(cleavage_split(j, g.hole_diameter, 0, j.bonds, xx).split, 0u);
+  const auto behind = break_bonds(j, 0, BondClass::yy,
+                                  [&](double x, double y) { return x < xc - a && near_axis(y); });
+  ASSERT_FALSE(behind.empty());
+  EXPECT_EQ(cleavage_split(j, g.hole_diameter, 0, j.bonds, behind).split, 0u);
+  const auto aside = break_bonds(j, 0, BondClass::yy, [&](double x, double y) {
+    return x > xc + a && std::abs(y - yc) > a + R;
+  });
+  ASSERT_FALSE(aside.empty());
+  EXPECT_EQ(cleavage_split(j, g.hole_diameter, 0, j.bonds, aside).split, 0u);
+
+  // The upper plate bears on the bolt's other side: its split runs towards x = F.
+  const auto upper = break_bonds(j, 1, BondClass::yy,
+                                 [&](double x, double y) { return x < xc - a && near_axis(y); });
+  const CleavageSplit up = cleavage_split(j, g.hole_diameter, 1, j.bonds, upper);
+  EXPECT_GT(up.columns, 0u);
+  EXPECT_EQ(up.split, up.columns);
+}
+
 } // namespace
