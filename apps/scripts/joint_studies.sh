@@ -3,7 +3,8 @@
 # Markdown) and plot (PNG) are copied to apps/validation/joints/<study>.*:
 #
 #   capacity_e25, capacity_e40   the shipped scenes at full resolution (5 layers; softening xx
-#                    bonds, 20 kJ/m^2; the Lanczos step at 0.9; the restart over one transit):
+#                    bonds, 20 kJ/m^2; yy bonds at 50 MPa; the Lanczos step at 0.9; the restart
+#                    over one transit):
 #                    capacity against the tests and the paper's DEM, the failure mode; the run's
 #                    pictures are copied as <scene>_*.png
 #   restart_e25, restart_e40  the scenes' quasi-static check: the grip holds after each break
@@ -20,13 +21,16 @@
 #                    capacity, failure mode, pictures as fracture_e25_*.png ...; 15 and
 #                    32 minutes
 #   fracture_rate_e25  the same 25 mm joint at 0.5 and 0.25 m/s: its halving check
-#   fig19_e25_shipped  the paper's Fig. 19 step with the shipped scene (its model and control):
+#   fig19_e25_shipped  the paper's Fig. 19 step with the shipped scene (its model and control; yy
+#                    55 MPa, the scenes' until 2026-12-17):
 #                    the 25 mm joint against sigma_nzz (20, 40, 60, 100 MPa), sigma_szz out of the
 #                    way (1e4 MPa); 10 minutes a run at one thread beside another, 29 at 20 MPa
 #   fig20_e40_shipped  its Fig. 20 step: the 40 mm scene against sigma_szz (20, 60, 100, 150 MPa;
 #                    100 MPa is capacity_e40's run); 12-67 minutes a run at one thread
 #   fit_interlaminar  the two above, then the paper's fit (apps/scripts/fit_interlaminar.py) on
 #                    their equilibrium capacities, written to fit_interlaminar.txt
+#   fig19_e25_cleavage  the Fig. 19 step with the scenes since 2026-12-17 (yy bonds at 50 MPa),
+#                    where the 25 mm joint cleaves
 #   layers_e25_shipped  the 25 mm scene at 3, 5 and 7 ball layers (5 is capacity_e25's run):
 #                    capacity, error against the test, wall time (7 layers: 90 minutes at one
 #                    thread beside another run)
@@ -35,8 +39,12 @@
 #                    23.5 kJ/m^2, the 25 mm one also at 27 kJ/m^2, where it cleaves; 25-40 min a
 #                    run at one thread
 #   fracture_energy_e25_shipped, fracture_energy_e40_shipped  the same fit with the scenes'
-#                    control (Lanczos step, the bolt's own mass, restart over one transit): both
-#                    joints at 20 (capacity_e*'s run), 23.5 and 27 kJ/m^2
+#                    control (Lanczos step, the bolt's own mass, restart over one transit) and
+#                    Table 3's yy strength: the joints at 20 and 27 kJ/m^2, the 25 mm one also at
+#                    23.5 kJ/m^2; 11-22 minutes a run at one thread
+#   yy_strength_e25, yy_strength_e40  the scenes against the yy bonds' strength (45, 50, 52.5 and
+#                    55 MPa; the 40 mm joint at 50 and 55): where the 25 mm joint cleaves, and
+#                    that the 40 mm one does not move; 7-14 minutes a run at one thread
 #   plates_fit_e25, plates_fit_e40  the joints with the plates' whole calibration: their fitted
 #                    in-plane strengths (318.6 / 54.4 / 44.7 MPa) and the xx fracture energy
 #                    35 kJ/m^2; interlaminar 60 / 100 MPa
@@ -91,21 +99,27 @@ sweep() { # study scene entry values [sweep.py options...]
   done
 }
 
+# Every study but capacity_*, restart_*, yy_strength_* and fig19_e25_cleavage was made with
+# Table 3's yy strength, 55 MPa, the scenes' until 2026-12-17 (now 50 MPa, at which the 25 mm joint
+# cleaves): they pin it.
+yy55=(--set "Bond strength/yy/normal strength=55e6")
 # The hold with the restart at the start-up ramp's rate (the scenes' control until 2026-12-16),
 # spelled out so that --resume never takes a run made under another; below it the control before
 # the hold (README, Quasi-static), and its kinetic-energy setting at 1e-6.
 hold=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
-      --set "Loading/restart ramp=0")
-# The scenes' control since 2026-12-16: the restart over one transit.
+      --set "Loading/restart ramp=0" "${yy55[@]}")
+# The scenes' control since 2026-12-16: the restart over one transit; and with the yy strength
+# pinned at 55 MPa, for the studies made with it.
 hold_restart1=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
                --set "Loading/restart ramp=1")
+restart1_yy55=("${hold_restart1[@]}" "${yy55[@]}")
 # Every study but the scenes' own checks (capacity_*, restart_*, rate_e*_hold, bolt_mass_e40,
 # time_step_e40) was made with the Gershgorin step, the scenes' until they took the Lanczos one
 # (2026-12-16, README, Time step): they pin it.
 gershgorin=(--set "Solver/time step bound=gershgorin")
 hold_gershgorin=("${hold[@]}" "${gershgorin[@]}")
 # Those studies were made with the brittle bond, which the scenes had until 2026-12-16: they pin it.
-brittle=(--set "Bond strength/xx/fracture energy=0" "${gershgorin[@]}")
+brittle=(--set "Bond strength/xx/fracture energy=0" "${gershgorin[@]}" "${yy55[@]}")
 legacy=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-4" "${brittle[@]}")
 settled=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-6" "${brittle[@]}")
 # The plate scenes' in-plane strengths (fitted to the three plate tests, apps/scenes/plate_hole.prm)
@@ -184,10 +198,17 @@ run_study() {
       sweep "$1" "joint_${1#fracture_energy_}" "Bond strength/xx/fracture energy" "$values" "${hold_gershgorin[@]}" \
         --x-scale 1e-3 --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)" ;;
     fracture_energy_e25_shipped | fracture_energy_e40_shipped)
-      local scene="${1#fracture_energy_}"
-      sweep "$1" "joint_${scene%_shipped}" "Bond strength/xx/fracture energy" 20e3,23.5e3,27e3 \
-        "${hold_restart1[@]}" \
+      local scene="${1#fracture_energy_}" values=20e3,27e3
+      [[ $1 == fracture_energy_e25_shipped ]] && values=20e3,23.5e3,27e3
+      sweep "$1" "joint_${scene%_shipped}" "Bond strength/xx/fracture energy" "$values" \
+        "${restart1_yy55[@]}" \
         --x-scale 1e-3 --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)" ;;
+    yy_strength_e25)
+      sweep yy_strength_e25 joint_e25 "Bond strength/yy/normal strength" 45e6,50e6,52.5e6,55e6 \
+        "${hold_restart1[@]}" --x-scale 1e-6 --x-label "yy bond normal strength sigma_nyy (MPa)" ;;
+    yy_strength_e40)
+      sweep yy_strength_e40 joint_e40 "Bond strength/yy/normal strength" 50e6,55e6 \
+        "${hold_restart1[@]}" --x-scale 1e-6 --x-label "yy bond normal strength sigma_nyy (MPa)" ;;
     fig19_e25_fracture)
       sweep fig19_e25_fracture joint_e25 "Bond strength/interlaminar/normal strength" \
         20e6,40e6 "${hold_gershgorin[@]}" --set "Bond strength/interlaminar/cohesion=1e10" \
@@ -205,12 +226,17 @@ run_study() {
         --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa), the plates' calibration" ;;
     fig19_e25_shipped)
       sweep fig19_e25_shipped joint_e25 "Bond strength/interlaminar/normal strength" \
-        20e6,40e6,60e6,100e6 "${hold_restart1[@]}" \
+        20e6,40e6,60e6,100e6 "${restart1_yy55[@]}" \
         --set "Bond strength/interlaminar/cohesion=1e10" \
         --x-scale 1e-6 --x-label "interlaminar normal strength sigma_nzz (MPa), sigma_szz 1e4 MPa" ;;
+    fig19_e25_cleavage)
+      sweep fig19_e25_cleavage joint_e25 "Bond strength/interlaminar/normal strength" \
+        20e6,40e6,60e6,100e6 "${hold_restart1[@]}" \
+        --set "Bond strength/interlaminar/cohesion=1e10" \
+        --x-scale 1e-6 --x-label "interlaminar normal strength sigma_nzz (MPa), sigma_szz 1e4 MPa, yy 50 MPa" ;;
     fig20_e40_shipped)
       sweep fig20_e40_shipped joint_e40 "Bond strength/interlaminar/cohesion" \
-        20e6,60e6,100e6,150e6 "${hold_restart1[@]}" \
+        20e6,60e6,100e6,150e6 "${restart1_yy55[@]}" \
         --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa), sigma_nzz 60 MPa" ;;
     fit_interlaminar)
       run_study fig19_e25_shipped
@@ -219,7 +245,7 @@ run_study() {
         "$keep/fig20_e40_shipped.csv" | tee "$keep/fit_interlaminar.txt" ;;
     layers_e25_shipped)
       sweep layers_e25_shipped joint_e25 "Lattice/layers through thickness" 3,5,7 \
-        "${hold_restart1[@]}" --x-label "ball layers through the thickness" ;;
+        "${restart1_yy55[@]}" --x-label "ball layers through the thickness" ;;
     fracture_rate_e25)
       sweep fracture_rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25 "${hold_gershgorin[@]}" \
         --set "Bond strength/xx/fracture energy=35e3" \
@@ -231,7 +257,8 @@ run_study() {
         "plates_fit_e25, plates_fit_e40, fig20_e40_fracture, fracture_energy_e25," \
         "fracture_energy_e40, rate_e40_hold, restart_e25, restart_e40, bolt_mass_e40," \
         "time_step_e40, fig19_e25_shipped, fig20_e40_shipped, fit_interlaminar," \
-        "layers_e25_shipped, fracture_energy_e25_shipped, fracture_energy_e40_shipped)" >&2
+        "layers_e25_shipped, fracture_energy_e25_shipped, fracture_energy_e40_shipped," \
+        "yy_strength_e25, yy_strength_e40, fig19_e25_cleavage)" >&2
       exit 2 ;;
   esac
 }
@@ -243,7 +270,8 @@ studies=("$@")
            fracture_rate_e25 fig19_e25_fracture plates_fit_e25 plates_fit_e40
            fig20_e40_fracture fracture_energy_e25 fracture_energy_e40 rate_e40_hold
            restart_e25 restart_e40 bolt_mass_e40 time_step_e40 fit_interlaminar
-           layers_e25_shipped fracture_energy_e25_shipped fracture_energy_e40_shipped)
+           layers_e25_shipped fracture_energy_e25_shipped fracture_energy_e40_shipped
+           yy_strength_e25 yy_strength_e40 fig19_e25_cleavage)
 for s in "${studies[@]}"; do
   run_study "$s"
 done

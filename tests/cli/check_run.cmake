@@ -2,7 +2,10 @@
 # summary.json against physical expectations:
 #   PEAK_STRESS_MIN/MAX (Pa), GAUGE_MODULUS_MIN/MAX (Pa), PEAK_LOAD_MIN/MAX (N),
 #   FIRST_BREAK_CLASS (xx|yy|...), and for a net-section crack BAND_LO, BAND_HI (m) and
-#   BAND_PERMILLE: at least that many per mille of the broken bonds lie at BAND_LO <= x <= BAND_HI.
+#   BAND_PERMILLE: at least that many per mille of the broken bonds lie at BAND_LO <= x <= BAND_HI;
+#   for a joint, CLEAVAGE_SPLIT_MIN: a plate's joint.cleavage split_fraction (the share of the
+#   columns from the hole to its end split by broken yy bonds) reaches it, and
+#   INTERLAMINAR_PERMILLE_MAX: at most that many per mille of the broken bonds are interlaminar.
 # (CMake compares floating-point strings numerically with LESS / GREATER.)
 file(REMOVE_RECURSE "${WORKDIR}")
 file(MAKE_DIRECTORY "${WORKDIR}")
@@ -59,5 +62,26 @@ if(BAND_LO)
   message(STATUS "${inside} of ${total} broken bonds in the band [${BAND_LO}, ${BAND_HI}] m")
   if(permille LESS BAND_PERMILLE)
     message(FATAL_ERROR "only ${permille}/1000 of the broken bonds cross the net section band, expected >= ${BAND_PERMILLE}")
+  endif()
+endif()
+if(CLEAVAGE_SPLIT_MIN)
+  string(JSON lower GET "${summary}" joint cleavage lower split_fraction)
+  string(JSON upper GET "${summary}" joint cleavage upper split_fraction)
+  set(split ${lower})
+  if(upper GREATER lower)
+    set(split ${upper})
+  endif()
+  message(STATUS "cleavage split: lower plate ${lower}, upper plate ${upper}")
+  if(split LESS CLEAVAGE_SPLIT_MIN)
+    message(FATAL_ERROR "no plate cleaves: split fraction ${split} < ${CLEAVAGE_SPLIT_MIN}")
+  endif()
+endif()
+if(INTERLAMINAR_PERMILLE_MAX)
+  string(JSON total GET "${summary}" broken_bonds total)
+  string(JSON inter GET "${summary}" broken_bonds interlaminar)
+  math(EXPR permille "1000 * ${inter} / ${total}")
+  message(STATUS "${inter} of ${total} broken bonds interlaminar")
+  if(permille GREATER INTERLAMINAR_PERMILLE_MAX)
+    message(FATAL_ERROR "${permille}/1000 of the broken bonds are interlaminar, expected <= ${INTERLAMINAR_PERMILLE_MAX}")
   endif()
 endif()

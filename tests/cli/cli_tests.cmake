@@ -91,11 +91,14 @@ fdem_plate_test(plate_hole_coarse plate_hole
 
 # fdem run refuses before any work, and writes nothing.
 # The 25 mm joint at 3 layers: it fails within 25 % of the test's 16.8 kN (a coarse lattice; the
-# calibrated resolution is 5 layers) and breaks in the lap, around the bolt.
+# calibrated resolution is 5 layers), breaks in the lap, around the bolt, and fails as its tests:
+# a plate cleaves from the hole to its end (split over at least 90 % of the columns) with little
+# interlaminar failure (at most 15 % of the broken bonds; the 40 mm joint's is 31 %).
 fdem_plate_test(joint_e25_coarse joint_e25
   SETS --set "Lattice/layers through thickness=3" --set Output/snapshots=0 --set Output/plots=false
   CHECKS -DPEAK_LOAD_MIN=12.6e3 -DPEAK_LOAD_MAX=21.0e3
-         -DBAND_LO=0.086 -DBAND_HI=0.136 -DBAND_PERMILLE=950)
+         -DBAND_LO=0.086 -DBAND_HI=0.136 -DBAND_PERMILLE=950
+         -DCLEAVAGE_SPLIT_MIN=0.9 -DINTERLAMINAR_PERMILLE_MAX=150)
 
 set(JOINT ${PROJECT_SOURCE_DIR}/apps/scenes/joint_e25.prm)
 fdem_cli_test(run_joint_washer_inside_hole unit 2 "Joint/washer diameter = 0.008 m must exceed Geometry/hole diameter"
