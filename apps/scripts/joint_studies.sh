@@ -29,6 +29,7 @@
 #                    100 MPa is capacity_e40's run); 12-67 minutes a run at one thread
 #   fit_interlaminar  the two above, then the paper's fit (apps/scripts/fit_interlaminar.py) on
 #                    their equilibrium capacities, written to fit_interlaminar.txt
+#   layers_e25_cleavage  the scene since 2026-12-17 at 3 and 5 layers (5 is capacity_e25's run)
 #   fig19_e25_cleavage  the Fig. 19 step with the scenes since 2026-12-17 (yy bonds at 50 MPa),
 #                    where the 25 mm joint cleaves
 #   layers_e25_shipped  the 25 mm scene at 3, 5 and 7 ball layers (5 is capacity_e25's run):
@@ -99,7 +100,7 @@ sweep() { # study scene entry values [sweep.py options...]
   done
 }
 
-# Every study but capacity_*, restart_*, yy_strength_* and fig19_e25_cleavage was made with
+# Every study but capacity_*, restart_*, yy_strength_* and *_cleavage was made with
 # Table 3's yy strength, 55 MPa, the scenes' until 2026-12-17 (now 50 MPa, at which the 25 mm joint
 # cleaves): they pin it.
 yy55=(--set "Bond strength/yy/normal strength=55e6")
@@ -246,6 +247,9 @@ run_study() {
     layers_e25_shipped)
       sweep layers_e25_shipped joint_e25 "Lattice/layers through thickness" 3,5,7 \
         "${restart1_yy55[@]}" --x-label "ball layers through the thickness" ;;
+    layers_e25_cleavage)
+      sweep layers_e25_cleavage joint_e25 "Lattice/layers through thickness" 3,5 \
+        "${hold_restart1[@]}" --x-label "ball layers through the thickness, yy 50 MPa" ;;
     fracture_rate_e25)
       sweep fracture_rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25 "${hold_gershgorin[@]}" \
         --set "Bond strength/xx/fracture energy=35e3" \
@@ -258,7 +262,7 @@ run_study() {
         "fracture_energy_e40, rate_e40_hold, restart_e25, restart_e40, bolt_mass_e40," \
         "time_step_e40, fig19_e25_shipped, fig20_e40_shipped, fit_interlaminar," \
         "layers_e25_shipped, fracture_energy_e25_shipped, fracture_energy_e40_shipped," \
-        "yy_strength_e25, yy_strength_e40, fig19_e25_cleavage)" >&2
+        "yy_strength_e25, yy_strength_e40, fig19_e25_cleavage, layers_e25_cleavage)" >&2
       exit 2 ;;
   esac
 }
@@ -271,7 +275,7 @@ studies=("$@")
            fig20_e40_fracture fracture_energy_e25 fracture_energy_e40 rate_e40_hold
            restart_e25 restart_e40 bolt_mass_e40 time_step_e40 fit_interlaminar
            layers_e25_shipped fracture_energy_e25_shipped fracture_energy_e40_shipped
-           yy_strength_e25 yy_strength_e40 fig19_e25_cleavage)
+           yy_strength_e25 yy_strength_e40 fig19_e25_cleavage layers_e25_cleavage)
 for s in "${studies[@]}"; do
   run_study "$s"
 done
