@@ -29,6 +29,8 @@
 #                    100 MPa is capacity_e40's run); 12-67 minutes a run at one thread
 #   fit_interlaminar  the two above, then the paper's fit (apps/scripts/fit_interlaminar.py) on
 #                    their equilibrium capacities, written to fit_interlaminar.txt
+#   fig20_e40_yy50   the Fig. 20 step with the scene since 2026-12-17 at 60, 100 (capacity_e40's
+#                    run) and 150 MPa
 #   layers_e25_cleavage  the scene since 2026-12-17 at 3 and 5 layers (5 is capacity_e25's run)
 #   fig19_e25_cleavage  the Fig. 19 step with the scenes since 2026-12-17 (yy bonds at 50 MPa),
 #                    where the 25 mm joint cleaves
@@ -100,9 +102,9 @@ sweep() { # study scene entry values [sweep.py options...]
   done
 }
 
-# Every study but capacity_*, restart_*, yy_strength_* and *_cleavage was made with
-# Table 3's yy strength, 55 MPa, the scenes' until 2026-12-17 (now 50 MPa, at which the 25 mm joint
-# cleaves): they pin it.
+# Every study but capacity_*, restart_*, yy_strength_*, *_cleavage and fig20_e40_yy50 was made
+# with Table 3's yy strength, 55 MPa, the scenes' until 2026-12-17 (now 50 MPa, at which the 25 mm
+# joint cleaves): they pin it.
 yy55=(--set "Bond strength/yy/normal strength=55e6")
 # The hold with the restart at the start-up ramp's rate (the scenes' control until 2026-12-16),
 # spelled out so that --resume never takes a run made under another; below it the control before
@@ -247,6 +249,10 @@ run_study() {
     layers_e25_shipped)
       sweep layers_e25_shipped joint_e25 "Lattice/layers through thickness" 3,5,7 \
         "${restart1_yy55[@]}" --x-label "ball layers through the thickness" ;;
+    fig20_e40_yy50)
+      sweep fig20_e40_yy50 joint_e40 "Bond strength/interlaminar/cohesion" 60e6,100e6,150e6 \
+        "${hold_restart1[@]}" \
+        --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa), sigma_nzz 60 MPa, yy 50 MPa" ;;
     layers_e25_cleavage)
       sweep layers_e25_cleavage joint_e25 "Lattice/layers through thickness" 3,5 \
         "${hold_restart1[@]}" --x-label "ball layers through the thickness, yy 50 MPa" ;;
@@ -262,7 +268,8 @@ run_study() {
         "fracture_energy_e40, rate_e40_hold, restart_e25, restart_e40, bolt_mass_e40," \
         "time_step_e40, fig19_e25_shipped, fig20_e40_shipped, fit_interlaminar," \
         "layers_e25_shipped, fracture_energy_e25_shipped, fracture_energy_e40_shipped," \
-        "yy_strength_e25, yy_strength_e40, fig19_e25_cleavage, layers_e25_cleavage)" >&2
+        "yy_strength_e25, yy_strength_e40, fig19_e25_cleavage, layers_e25_cleavage," \
+        "fig20_e40_yy50)" >&2
       exit 2 ;;
   esac
 }
@@ -275,7 +282,8 @@ studies=("$@")
            fig20_e40_fracture fracture_energy_e25 fracture_energy_e40 rate_e40_hold
            restart_e25 restart_e40 bolt_mass_e40 time_step_e40 fit_interlaminar
            layers_e25_shipped fracture_energy_e25_shipped fracture_energy_e40_shipped
-           yy_strength_e25 yy_strength_e40 fig19_e25_cleavage layers_e25_cleavage)
+           yy_strength_e25 yy_strength_e40 fig19_e25_cleavage layers_e25_cleavage
+           fig20_e40_yy50)
 for s in "${studies[@]}"; do
   run_study "$s"
 done
