@@ -206,11 +206,10 @@ run_study() {
       sweep "$1" "joint_${scene%_shipped}" "Bond strength/xx/fracture energy" "$values" \
         "${restart1_yy55[@]}" \
         --x-scale 1e-3 --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)" ;;
-    yy_strength_e25)
-      sweep yy_strength_e25 joint_e25 "Bond strength/yy/normal strength" 45e6,50e6,52.5e6,55e6 \
-        "${hold_restart1[@]}" --x-scale 1e-6 --x-label "yy bond normal strength sigma_nyy (MPa)" ;;
-    yy_strength_e40)
-      sweep yy_strength_e40 joint_e40 "Bond strength/yy/normal strength" 50e6,55e6 \
+    yy_strength_e25 | yy_strength_e40)
+      local values=50e6,55e6
+      [[ $1 == yy_strength_e25 ]] && values=45e6,50e6,52.5e6,55e6
+      sweep "$1" "joint_${1#yy_strength_}" "Bond strength/yy/normal strength" "$values" \
         "${hold_restart1[@]}" --x-scale 1e-6 --x-label "yy bond normal strength sigma_nyy (MPa)" ;;
     fig19_e25_fracture)
       sweep fig19_e25_fracture joint_e25 "Bond strength/interlaminar/normal strength" \
