@@ -43,6 +43,16 @@ BondedParticleSimulation::BondedParticleSimulation(Particles particles,
   const std::size_t N = p_.size(), M = b_.size();
   prescribed_.assign(N, 0);
   group_of_.assign(N, -1);
+  if (!b_.weight.empty()) {
+    if (b_.weight.size() != M)
+      throw std::invalid_argument("BondedParticleSimulation: " + std::to_string(b_.weight.size()) +
+                                  " bond weights for " + std::to_string(M) + " bonds");
+    for (std::size_t k = 0; k < M; ++k)
+      if (!(b_.weight[k] > 0.0 && b_.weight[k] <= 1.0))
+        throw std::invalid_argument("BondedParticleSimulation: bond " + std::to_string(k) +
+                                    " has weight " + std::to_string(b_.weight[k]) +
+                                    ", not in (0, 1]");
+  }
   colour_bonds();
 
   // CSR of bonds per particle (which bonds a ball has: the contact search asks).
@@ -115,19 +125,53 @@ std::size_t BondedParticleSimulation::add_boundary_group(BoundaryGroup g) {
 }
 
 void BondedParticleSimulation::step() {
+  compute_forces();
+  update_velocities();
+  update_positions();
+}
+
+void BondedParticleSimulation::compute_forces() {
   bond_updates_ += b_.size() - n_broken_;
   compute_bond_forces();
   if (contact_model_)
     compute_contact_forces();
   for (auto* body : bodies_)
     body->add_contact_forces(p_, settings_.time_step);
-  integrate();
+}
+
+void BondedParticleSimulation::update_velocities() {
+  if (settings_.track_energy) {
+    v_prev_ = p_.v;
+    w_prev_ = p_.w;
+  }
+  const std::size_t N = p_.size();
+  const int T = std::max(1, settings_.threads);
+  bool finite = true;
+#pragma omp parallel for schedule(static) num_threads(T) reduction(&& : finite)
+  for (std::size_t q = 0; q < N; ++q)
+    finite = kick(q, q + 1) && finite;
+  if (!finite)
+    report_non_finite();
+}
+
+void BondedParticleSimulation::update_positions() {
+  const std::size_t N = p_.size();
+  const int T = std::max(1, settings_.threads);
+  bool finite = true;
+  double max_move2 = 0.0;
+#pragma omp parallel for schedule(static) num_threads(T) reduction(&& : finite) \
+    reduction(max : max_move2)
+  for (std::size_t q = 0; q < N; ++q)
+    finite = drift(q, q + 1, max_move2) && finite;
+  if (!finite)
+    report_non_finite();
+  rebuild_if_moved(max_move2);
   for (auto* body : bodies_)
     body->advance(settings_.time_step, settings_.local_damping);
   ++step_;
 }
 
-template <bool energy>
+template <bool energy, bool weighted>
 FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
                                                                std::size_t k1,
                                                                std::vector<BondBreak>& broken) {
@@ -161,18 +205,22 @@ FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
     fs.store(&b_.fs[3 * k]);
     mb.store(&b_.mb[3 * k]);
     b_.mt[k] = mt;
+    // A weighted bond (the bridging domain's overlap) passes on its weight's share of what its
+    // springs carry; its state above, and so its breakage, is the unweighted springs'.
+    const double wk = weighted ? b_.weight[k] : 1.0;
+    const Vec3 force_i = weighted ? u.force_i * wk : u.force_i;
     // No other bond of this colour touches i or j: no race, and each ball sums its bonds in
     // colour order whatever the thread count.
-    u.force_i.add_to(f + 3 * i);
-    (-u.force_i).add_to(f + 3 * j);
-    u.torque_i.add_to(torque + 3 * i);
-    u.torque_j.add_to(torque + 3 * j);
+    force_i.add_to(f + 3 * i);
+    (-force_i).add_to(f + 3 * j);
+    (weighted ? u.torque_i * wk : u.torque_i).add_to(torque + 3 * i);
+    (weighted ? u.torque_j * wk : u.torque_j).add_to(torque + 3 * j);
     if (u.state != BondState::intact) {
       b_.state[k] = u.state;
       b_.break_step[k] = step_ + 1;
       broken.push_back({k, step_ + 1, u.state});
     } else if (energy) {
-      e += bond_energy(t, u.spring_normal_force, fs, mt, mb, damage);
+      e += wk * bond_energy(t, u.spring_normal_force, fs, mt, mb, damage);
     }
   }
   return e;
@@ -182,12 +230,20 @@ FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
 // encoding) and for the baseline; the first call picks one for the machine, so every thread runs
 // the same code and 1 and 2 threads stay bit-identical. Machines with and without FMA differ in
 // rounding only.
+template <bool energy>
+FDEM_INLINE double BondedParticleSimulation::update_bonds_dispatch(std::size_t k0,
+                                                                   std::size_t k1,
+                                                                   std::vector<BondBreak>& broken) {
+  return b_.weight.empty() ? update_bonds_impl<energy, false>(k0, k1, broken)
+                           : update_bonds_impl<energy, true>(k0, k1, broken);
+}
+
 #if defined(__GNUC__) && defined(__x86_64__)
 #define FDEM_HAVE_FMA_CLONE 1
 __attribute__((target("avx2,fma"))) double BondedParticleSimulation::update_bonds_fma(
     std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken) {
-  return energy ? update_bonds_impl<true>(k0, k1, broken)
-                : update_bonds_impl<false>(k0, k1, broken);
+  return energy ? update_bonds_dispatch<true>(k0, k1, broken)
+                : update_bonds_dispatch<false>(k0, k1, broken);
 }
 #endif
 
@@ -200,8 +256,8 @@ double BondedParticleSimulation::update_bonds(std::size_t k0,
   if (fma)
     return update_bonds_fma(k0, k1, energy, broken);
 #endif
-  return energy ? update_bonds_impl<true>(k0, k1, broken)
-                : update_bonds_impl<false>(k0, k1, broken);
+  return energy ? update_bonds_dispatch<true>(k0, k1, broken)
+                : update_bonds_dispatch<false>(k0, k1, broken);
 }
 
 void BondedParticleSimulation::compute_bond_forces() {
@@ -250,8 +306,10 @@ void BondedParticleSimulation::compute_bond_forces() {
       for (int c = 0; c < 3; ++c)
         contacts_fs_.push_back(0.0);
       const BondType& t = types_[b_.type[br.bond]];
-      contacts_kn_.push_back(t.kn_area);
-      contacts_ks_.push_back(t.ks_area);
+      // in the overlap the pair's contact keeps the bond's weight
+      const double w = b_.weight.empty() ? 1.0 : b_.weight[br.bond];
+      contacts_kn_.push_back(w * t.kn_area);
+      contacts_ks_.push_back(w * t.ks_area);
     }
   }
 }
@@ -283,47 +341,47 @@ void BondedParticleSimulation::compute_contact_forces() {
   }
 }
 
-void BondedParticleSimulation::integrate() {
-  const std::size_t N = p_.size();
+FDEM_INLINE bool BondedParticleSimulation::kick(std::size_t q0, std::size_t q1) {
   const double dt = settings_.time_step;
   const double alpha = settings_.local_damping;
-  const int T = std::max(1, settings_.threads);
-  if (settings_.track_energy) {
-    v_prev_ = p_.v;
-    w_prev_ = p_.w;
-  }
-  // Prescribed velocities per particle (zero angular velocity where rotation is prescribed).
-  std::vector<const BoundaryGroup*> group_ptr(groups_.size());
-  for (std::size_t g = 0; g < groups_.size(); ++g)
-    group_ptr[g] = &groups_[g];
   bool finite = true;
-  double max_move2 = 0.0;
-  const bool track_moves = contact_model_.has_value();
-#pragma omp parallel for schedule(static) num_threads(T) reduction(&& : finite) \
-    reduction(max : max_move2)
-  for (std::size_t q = 0; q < N; ++q) {
+  for (std::size_t q = q0; q < q1; ++q) {
     const double inv_m = 1.0 / p_.mass[q], inv_I = 1.0 / p_.inertia[q];
     const std::uint8_t mask = prescribed_[q];
+    const BoundaryGroup* g = mask ? &groups_[group_of_[q]] : nullptr;
     for (int d = 0; d < 3; ++d) {
       const std::size_t k = 3 * q + d;
       double& vk = p_.v[k];
       if (mask & (1u << d)) {
-        const Vec3& gv = group_ptr[group_of_[q]]->velocity;
-        vk = d == 0 ? gv.x : (d == 1 ? gv.y : gv.z);
+        vk = d == 0 ? g->velocity.x : (d == 1 ? g->velocity.y : g->velocity.z);
       } else {
         const double F = p_.f[k];
         vk += dt * locally_damped(F, vk, alpha) * inv_m;
       }
-      p_.x[k] += dt * vk;
       double& wk = p_.w[k];
       if (mask & prescribe_rotation) {
-        const Vec3& gw = group_ptr[group_of_[q]]->angular_velocity;
-        wk = d == 0 ? gw.x : (d == 1 ? gw.y : gw.z);
+        wk = d == 0 ? g->angular_velocity.x
+                    : (d == 1 ? g->angular_velocity.y : g->angular_velocity.z);
       } else {
         const double M = p_.t[k];
         wk += dt * locally_damped(M, wk, alpha) * inv_I;
       }
-      finite = finite && std::isfinite(p_.x[k]) && std::isfinite(vk) && std::isfinite(wk);
+      finite = finite && std::isfinite(vk) && std::isfinite(wk);
+    }
+  }
+  return finite;
+}
+
+FDEM_INLINE bool
+BondedParticleSimulation::drift(std::size_t q0, std::size_t q1, double& max_move2) {
+  const double dt = settings_.time_step;
+  const bool track_moves = contact_model_.has_value();
+  bool finite = true;
+  for (std::size_t q = q0; q < q1; ++q) {
+    for (int d = 0; d < 3; ++d) {
+      const std::size_t k = 3 * q + d;
+      p_.x[k] += dt * p_.v[k];
+      finite = finite && std::isfinite(p_.x[k]) && std::isfinite(p_.v[k]) && std::isfinite(p_.w[k]);
     }
     if (track_moves) {
       const double dx = p_.x[3 * q] - x_at_rebuild_[3 * q];
@@ -332,29 +390,38 @@ void BondedParticleSimulation::integrate() {
       max_move2 = std::max(max_move2, dx * dx + dy * dy + dz * dz);
     }
   }
-  if (!finite) {
-    for (std::size_t q = 0; q < N; ++q)
-      for (int d = 0; d < 3; ++d)
-        if (!std::isfinite(p_.x[3 * q + d]) || !std::isfinite(p_.v[3 * q + d]) ||
-            !std::isfinite(p_.w[3 * q + d])) {
-          std::ostringstream msg;
-          msg << "non-finite state at step " << step_ + 1 << ": particle " << q << " at ("
-              << p_.x0[3 * q] << ", " << p_.x0[3 * q + 1] << ", " << p_.x0[3 * q + 2]
-              << ") m has position " << p_.x[3 * q + d] << ", velocity " << p_.v[3 * q + d]
-              << ", force " << p_.f[3 * q + d] << " (time step " << settings_.time_step << " s)";
-          throw std::runtime_error(msg.str());
-        }
-  }
-  if (track_moves && 4.0 * max_move2 > settings_.verlet_skin * settings_.verlet_skin)
+  return finite;
+}
+
+void BondedParticleSimulation::report_non_finite() const {
+  for (std::size_t q = 0; q < p_.size(); ++q)
+    for (int d = 0; d < 3; ++d)
+      if (!std::isfinite(p_.x[3 * q + d]) || !std::isfinite(p_.v[3 * q + d]) ||
+          !std::isfinite(p_.w[3 * q + d])) {
+        std::ostringstream msg;
+        msg << "non-finite state at step " << step_ + 1 << ": particle " << q << " at ("
+            << p_.x0[3 * q] << ", " << p_.x0[3 * q + 1] << ", " << p_.x0[3 * q + 2]
+            << ") m has position " << p_.x[3 * q + d] << ", velocity " << p_.v[3 * q + d]
+            << ", force " << p_.f[3 * q + d] << " (time step " << settings_.time_step << " s)";
+        throw std::runtime_error(msg.str());
+      }
+  throw std::runtime_error("non-finite state at step " + std::to_string(step_ + 1));
+}
+
+void BondedParticleSimulation::rebuild_if_moved(double max_move2) {
+  if (contact_model_ && 4.0 * max_move2 > settings_.verlet_skin * settings_.verlet_skin)
     rebuild_contact_candidates();
 }
 
-const BondType* BondedParticleSimulation::broken_bond_type(std::uint32_t a, std::uint32_t b) const {
+const BondType*
+BondedParticleSimulation::broken_bond_type(std::uint32_t a, std::uint32_t b, double& weight) const {
   for (std::uint32_t e = bond_offsets_[a]; e < bond_offsets_[a + 1]; ++e) {
     const std::uint32_t k = bond_entries_[e] >> 1;
     const std::uint32_t other = (bond_entries_[e] & 1u) ? b_.i[k] : b_.j[k];
-    if (other == b)
+    if (other == b) {
+      weight = b_.weight.empty() ? 1.0 : b_.weight[k];
       return b_.state[k] == BondState::intact ? nullptr : &types_[b_.type[k]];
+    }
   }
   return nullptr;
 }
@@ -443,9 +510,10 @@ void BondedParticleSimulation::rebuild_contact_candidates() {
               continue;
             contacts_i_.push_back(static_cast<std::uint32_t>(q));
             contacts_j_.push_back(r);
-            const BondType* t = broken_bond_type(static_cast<std::uint32_t>(q), r);
-            contacts_kn_.push_back(t ? t->kn_area : contact_model_->coefficients().kn);
-            contacts_ks_.push_back(t ? t->ks_area : contact_model_->coefficients().ks);
+            double w = 1.0;
+            const BondType* t = broken_bond_type(static_cast<std::uint32_t>(q), r, w);
+            contacts_kn_.push_back(t ? w * t->kn_area : contact_model_->coefficients().kn);
+            contacts_ks_.push_back(t ? w * t->ks_area : contact_model_->coefficients().ks);
             const std::uint64_t key = (std::uint64_t(q) << 32) | r;
             const auto it = std::lower_bound(old_keys.begin(), old_keys.end(),
                                              std::make_pair(key, std::size_t(0)));
@@ -463,7 +531,8 @@ Vec3 BondedParticleSimulation::bond_force_on_i(std::size_t k) const {
   const BondType& t = types_[b_.type[k]];
   const Vec3 d = Vec3::load(&p_.x[3 * b_.j[k]]) - Vec3::load(&p_.x[3 * b_.i[k]]);
   const double L = d.norm();
-  return d * (t.kn_area * (L - b_.length0[k]) / L) + Vec3::load(&b_.fs[3 * k]);
+  const Vec3 f = d * (t.kn_area * (L - b_.length0[k]) / L) + Vec3::load(&b_.fs[3 * k]);
+  return b_.weight.empty() ? f : f * b_.weight[k];
 }
 
 Vec3 BondedParticleSimulation::internal_force_on(std::size_t group) const {
@@ -506,7 +575,8 @@ double BondedParticleSimulation::bond_strain_energy() const {
     const BondType& t = types_[b_.type[k]];
     const std::uint32_t i = b_.i[k], j = b_.j[k];
     const double L = (Vec3::load(&p_.x[3 * j]) - Vec3::load(&p_.x[3 * i])).norm();
-    e += bond_energy(t, t.kn_area * (L - b_.length0[k]), Vec3::load(&b_.fs[3 * k]), b_.mt[k],
+    e += (b_.weight.empty() ? 1.0 : b_.weight[k]) *
+         bond_energy(t, t.kn_area * (L - b_.length0[k]), Vec3::load(&b_.fs[3 * k]), b_.mt[k],
                      Vec3::load(&b_.mb[3 * k]), b_.damage[k]);
   }
   return e;

@@ -80,6 +80,19 @@ public:
   /// velocity or force becomes non-finite.
   void step();
 
+  /// The same step in three parts, for a model coupled to another one (the bridging domain),
+  /// which corrects the velocities between the second and the third:
+  ///  - compute_forces(): bond, contact and body forces at x_n (from the motion over the last
+  ///    step) into particles().f and .t;
+  ///  - update_velocities(): v_{n+1/2} = v_{n-1/2} + dt (F + F_damping) / m and the same for
+  ///    rotation (local damping on these forces only), prescribed velocities imposed;
+  ///  - update_positions(): x_{n+1} = x_n + dt v_{n+1/2}, the finite check, the bodies' motion,
+  ///    and the step count.
+  /// step() is these three in one pass over the particles (the same arithmetic).
+  void compute_forces();
+  void update_velocities();
+  void update_positions();
+
   /// Sum over a group's particles of the internal (bond + contact) force at the last step. The
   /// reaction the boundary applies is its negative.
   Vec3 internal_force_on(std::size_t group) const;
@@ -124,15 +137,26 @@ private:
   double update_bonds(std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken);
   double
   update_bonds_fma(std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken);
-  template <bool energy>
+  /// `weighted`: the bonds carry bridging-domain weights (Bonds::weight).
+  template <bool energy, bool weighted>
   double update_bonds_impl(std::size_t k0, std::size_t k1, std::vector<BondBreak>& broken);
+  template <bool energy>
+  double update_bonds_dispatch(std::size_t k0, std::size_t k1, std::vector<BondBreak>& broken);
   void colour_bonds();
   void compute_contact_forces();
-  void integrate();
+  /// The kick (velocity) and drift (position) of the leapfrog over the particles [q0, q1); each
+  /// returns false if a value became non-finite.
+  bool kick(std::size_t q0, std::size_t q1);
+  /// ... and the largest squared move since the last contact rebuild (0 without contact).
+  bool drift(std::size_t q0, std::size_t q1, double& max_move2);
+  /// Throws the non-finite error, naming the first bad particle.
+  [[noreturn]] void report_non_finite() const;
+  void rebuild_if_moved(double max_move2);
   void rebuild_contact_candidates();
   bool bonded_intact(std::uint32_t a, std::uint32_t b) const;
-  /// The type of the broken bond between a and b, or nullptr if they have none (or it is intact).
-  const BondType* broken_bond_type(std::uint32_t a, std::uint32_t b) const;
+  /// The type of the broken bond between a and b, or nullptr if they have none (or it is intact);
+  /// `weight` gets the bond's bridging-domain weight when they have one.
+  const BondType* broken_bond_type(std::uint32_t a, std::uint32_t b, double& weight) const;
 
   Particles p_;
   Bonds b_;

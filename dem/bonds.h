@@ -26,6 +26,10 @@ struct Bonds {
   std::vector<double> mb;                ///< bending moment on i (3M), normal to n
   std::vector<std::uint64_t> break_step; ///< step at which it broke (0 while intact)
   std::vector<double> damage;            ///< 0 sound, (0, 1) softening, 1 broken
+  /// The bridging-domain weight of each bond's stiffness, 1 - alpha at its midpoint (floored):
+  /// the bond transmits this fraction of its springs' forces and moments, while its state and
+  /// its breakage stay those of the unweighted springs. Empty (every bond whole): no coupling.
+  std::vector<double> weight;
 
   std::size_t size() const { return i.size(); }
 
@@ -44,6 +48,7 @@ struct Bonds {
     permute(mb, order, 3);
     permute(break_step, order, 1);
     permute(damage, order, 1);
+    permute(weight, order, 1);
   }
 
   void add(std::uint32_t a, std::uint32_t b, std::uint8_t t, BondClass c, bool inter, double L0) {
@@ -66,6 +71,8 @@ struct Bonds {
 private:
   template <class T>
   static void permute(std::vector<T>& v, const std::vector<std::size_t>& order, std::size_t per) {
+    if (v.empty()) // an optional array
+      return;
     std::vector<T> out(v.size());
     for (std::size_t k = 0; k < order.size(); ++k)
       for (std::size_t c = 0; c < per; ++c)

@@ -60,8 +60,10 @@ void MassScaledStiffness::add_bonds(const Particles& p,
     const Vec3 n = d * (1.0 / L);
     const double a = 0.5 * (L + p.radius[i] - p.radius[j]);
     const bool face = is_face_bond(static_cast<BondClass>(b.cls[k]));
-    add_springs(i, j, n, n * a, n * (a - L), face ? std::max(t.kn_area, contact_kn) : t.kn_area,
-                face ? std::max(t.ks_area, contact_ks) : t.ks_area, t.ks_polar, t.kn_inertia);
+    const double w = b.weight.empty() ? 1.0 : b.weight[k]; // as in compute_stable_time_step
+    add_springs(
+        i, j, n, n * a, n * (a - L), w * (face ? std::max(t.kn_area, contact_kn) : t.kn_area),
+        w * (face ? std::max(t.ks_area, contact_ks) : t.ks_area), w * t.ks_polar, w * t.kn_inertia);
   }
 }
 

@@ -62,8 +62,10 @@ StableTimeStep compute_stable_time_step(const Particles& p,
     Eigen::Vector3d t1, t2;
     tangents(n, t1, t2);
     const bool face = is_face_bond(static_cast<BondClass>(b.cls[k]));
-    const double kn = face ? std::max(t.kn_area, contact_kn) : t.kn_area;
-    const double ks = face ? std::max(t.ks_area, contact_ks) : t.ks_area;
+    // a weighted bond (the bridging domain) and, once broken, its pair's contact carry its weight
+    const double w = b.weight.empty() ? 1.0 : b.weight[k];
+    const double kn = w * (face ? std::max(t.kn_area, contact_kn) : t.kn_area);
+    const double ks = w * (face ? std::max(t.ks_area, contact_ks) : t.ks_area);
     Mat12 K = Mat12::Zero();
     const auto add_mode = [&](double stiffness, const Vec12& mode) {
       K += stiffness * mode * mode.transpose();
@@ -87,12 +89,12 @@ StableTimeStep compute_stable_time_step(const Particles& p,
     v.setZero();
     v.segment<3>(6) = -n;
     v.segment<3>(9) = n;
-    add_mode(t.ks_polar, v);
+    add_mode(w * t.ks_polar, v);
     for (const Eigen::Vector3d& tt : {t1, t2}) {
       v.setZero();
       v.segment<3>(6) = -tt;
       v.segment<3>(9) = tt;
-      add_mode(t.kn_inertia, v);
+      add_mode(w * t.kn_inertia, v);
     }
     const std::size_t dof[12] = {6 * i,     6 * i + 1, 6 * i + 2, 6 * j,     6 * j + 1, 6 * j + 2,
                                  6 * i + 3, 6 * i + 4, 6 * i + 5, 6 * j + 3, 6 * j + 4, 6 * j + 5};

@@ -21,6 +21,7 @@
 
 #include <Epetra_MultiVector.h>
 #include <Teuchos_ParameterList.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -418,31 +419,116 @@ void ElasticitySolver::set_explicit_conditions(const std::vector<BoundaryConditi
   damping_ = damping;
 }
 
+void ElasticitySolver::set_local_damping(double alpha) {
+  if (!(alpha >= 0.0 && alpha < 1.0))
+    throw std::invalid_argument("local damping must lie in [0, 1), got " + std::to_string(alpha));
+  local_damping_ = alpha;
+}
+
 void ElasticitySolver::explicit_step(double dt, double velocity_scale) {
+  compute_internal_forces();
+  update_velocities(dt, velocity_scale);
+  update_positions(dt);
+}
+
+void ElasticitySolver::compute_internal_forces() {
   assemble_explicit_operators();
+  f_.reinit(dof_handler_.n_dofs(), /*omit_zeroing_entries=*/true);
+  stiffness_.vmult(f_, u_);
+  strain_energy_at_step_ = 0.5 * (u_ * f_); // at the level the centred kinetic energy refers to
+}
+
+void ElasticitySolver::update_velocities(double dt, double velocity_scale) {
   if (!(dt > 0.0) || dt > step_bound_.rigorous) {
     std::ostringstream msg;
     msg << "explicit time step " << dt << " s is not in (0, " << step_bound_.rigorous
         << "] s, the stable step 2/omega_max of this mesh";
     throw std::invalid_argument(msg.str());
   }
+  if (f_.size() != v_.size())
+    throw std::logic_error("ElasticitySolver::update_velocities before compute_internal_forces");
   const types::global_dof_index n = dof_handler_.n_dofs();
-  Vector<double> f(n);
-  stiffness_.vmult(f, u_);
-  strain_energy_at_step_ = 0.5 * (u_ * f); // at the level the centred kinetic energy refers to
   v_prev_ = v_;
   const double c = damping_ * dt / 2.0;
-  for (types::global_dof_index i = 0; i < n; ++i)
-    v_[i] = ((1.0 - c) * v_[i] - dt * f[i] / lumped_mass_[i]) / (1.0 + c);
+  const double alpha = local_damping_;
+  for (types::global_dof_index i = 0; i < n; ++i) {
+    // PFC's local damping on this dof's own force (as dem/local_damping.h)
+    const double F = -f_[i];
+    const double v = v_[i];
+    const double damped = alpha > 0.0 ? F - alpha * std::abs(F) * ((v > 0.0) - (v < 0.0)) : F;
+    v_[i] = ((1.0 - c) * v + dt * damped / lumped_mass_[i]) / (1.0 + c);
+  }
   for (const auto& [dof, value] : prescribed_velocity_)
     v_[dof] = velocity_scale * value;
+}
+
+void ElasticitySolver::update_positions(double dt) {
   u_.add(dt, v_);
-  for (types::global_dof_index i = 0; i < n; ++i)
+  for (types::global_dof_index i = 0; i < u_.size(); ++i)
     if (!std::isfinite(u_[i])) {
       std::ostringstream msg;
       msg << "explicit step: non-finite displacement at dof " << i << " (time step " << dt << " s)";
       throw std::runtime_error(msg.str());
     }
+}
+
+const Vector<double>& ElasticitySolver::lumped_mass() {
+  assemble_explicit_operators();
+  return lumped_mass_;
+}
+
+std::vector<types::global_dof_index> ElasticitySolver::prescribed_dofs() const {
+  std::vector<types::global_dof_index> d;
+  for (const auto& [dof, value] : prescribed_velocity_)
+    d.push_back(dof);
+  std::sort(d.begin(), d.end());
+  return d;
+}
+
+std::vector<types::global_dof_index> ElasticitySolver::boundary_dofs(types::boundary_id boundary,
+                                                                     unsigned component) const {
+  std::vector<bool> m(3, false);
+  m.at(component) = true;
+  std::vector<types::global_dof_index> d;
+  for (const auto i : DoFTools::extract_boundary_dofs(dof_handler_, ComponentMask(m), {boundary}))
+    d.push_back(i);
+  return d;
+}
+
+double ElasticitySolver::energy_in(const std::function<bool(const Point<3>&)>& where) const {
+  if (!explicit_ready_)
+    throw std::logic_error("ElasticitySolver::energy_in before the explicit operators exist");
+  const QGauss<3> quadrature(settings_.degree + 1);
+  FEValues<3> fv(*mapping_, fe_, quadrature,
+                 update_gradients | update_quadrature_points | update_JxW_values);
+  const unsigned dpc = fe_.n_dofs_per_cell();
+  FullMatrix<double> Ke(dpc, dpc);
+  std::vector<types::global_dof_index> indices(dpc);
+  Vector<double> ue(dpc), Ku(dpc);
+  std::vector<bool> counted(dof_handler_.n_dofs(), false);
+  const bool centred = v_prev_.size() == v_.size();
+  const auto C_at = [this](const Point<3>& p) { return stiffness_at(p); };
+  double e = 0.0;
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (where && !where(cell->center()))
+      continue;
+    fv.reinit(cell);
+    cell_stiffness(fv, C_at, Ke);
+    cell->get_dof_indices(indices);
+    for (unsigned i = 0; i < dpc; ++i)
+      ue[i] = u_[indices[i]];
+    Ke.vmult(Ku, ue);
+    e += 0.5 * (ue * Ku);
+    for (unsigned i = 0; i < dpc; ++i) {
+      const auto g = indices[i];
+      if (counted[g])
+        continue;
+      counted[g] = true;
+      const double v = centred ? 0.5 * (v_[g] + v_prev_[g]) : v_[g];
+      e += 0.5 * lumped_mass_[g] * v * v;
+    }
+  }
+  return e;
 }
 
 double ElasticitySolver::kinetic_energy() const {

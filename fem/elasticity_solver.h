@@ -70,9 +70,9 @@ struct ExplicitStepBound {
 /// (Gauss-Lobatto nodal quadrature: diagonal and positive for p = 1 and 2) scaled the same way.
 ///
 /// Static: K u = f with prescribed displacements as constraints (the matrix stays symmetric), CG
-/// preconditioned by Trilinos ML (the translations as its near null space).
-/// Explicit: M v' = f_ext - K u - c M v, leapfrog (v at half steps), prescribed velocities on
-/// boundary components, optional mass-proportional damping c.
+/// preconditioned by Trilinos ML (the six rigid-body modes as its near null space).
+/// Explicit: M v' = -K u - c M v, leapfrog (v at half steps), prescribed velocities on boundary
+/// components, optional mass-proportional damping c or PFC's local damping.
 class ElasticitySolver {
 public:
   ElasticitySolver(const dealii::Triangulation<3>& triangulation,
@@ -100,10 +100,37 @@ public:
   ExplicitStepBound stable_time_step();
   /// Sets the prescribed velocities of the explicit path and the damping coefficient c (1/s).
   void set_explicit_conditions(const std::vector<BoundaryCondition>& velocities, double damping);
+  /// PFC's local damping on the explicit path instead of (or with) the mass-proportional one:
+  /// each dof's force, f = -K u, less alpha |f| sign(v), as the particle model damps its balls
+  /// (dem/local_damping.h). alpha in [0, 1); 0: off (the default).
+  void set_local_damping(double alpha);
   /// One step of length dt, the prescribed velocities times `velocity_scale` (a ramp). Throws
   /// std::invalid_argument if dt exceeds the rigorous stable step, std::runtime_error (naming the
   /// dof) if a displacement becomes non-finite.
   void explicit_step(double dt, double velocity_scale = 1.0);
+  /// The same step in three parts, for a model coupled to another one (the bridging domain),
+  /// which corrects the velocities between the second and the third:
+  ///  - compute_internal_forces(): f = K u_n (internal_force());
+  ///  - update_velocities(dt, scale): v_{n+1/2} from v_{n-1/2} and -f with the damping, the
+  ///    prescribed velocities imposed (checks dt as explicit_step does);
+  ///  - update_positions(dt): u_{n+1} = u_n + dt v_{n+1/2}, the finite check.
+  void compute_internal_forces();
+  void update_velocities(double dt, double velocity_scale = 1.0);
+  void update_positions(double dt);
+  /// K u at the last compute_internal_forces() (N, per dof).
+  const dealii::Vector<double>& internal_force() const { return f_; }
+  /// The lumped (weighted) mass per dof (kg); assembles the explicit operators on first use.
+  const dealii::Vector<double>& lumped_mass();
+  dealii::Vector<double>& velocity() { return v_; }
+  /// The dofs whose velocity the explicit conditions prescribe (sorted).
+  std::vector<dealii::types::global_dof_index> prescribed_dofs() const;
+  /// The dofs of a boundary's component `component` (0, 1, 2), sorted; empty if none.
+  std::vector<dealii::types::global_dof_index> boundary_dofs(dealii::types::boundary_id boundary,
+                                                             unsigned component) const;
+  /// Kinetic and strain energy (J) of the cells whose centre satisfies `where`: 1/2 u_e.K_e u_e
+  /// over them, and 1/2 M v^2 over their nodes (each node once; v centred as in
+  /// kinetic_energy()). Of every cell when `where` is empty.
+  double energy_in(const std::function<bool(const dealii::Point<3>&)>& where) const;
   /// After an explicit step: 1/2 v.M v with v the mean of the half-step velocities either side of
   /// the last force evaluation, and 1/2 u.K u at that evaluation (the same time level, so their
   /// sum is the conserved energy of the leapfrog). Before any step: at the current state.
@@ -153,7 +180,9 @@ private:
   ExplicitStepBound step_bound_;
   std::vector<std::pair<dealii::types::global_dof_index, double>> prescribed_velocity_;
   double damping_ = 0.0;
+  double local_damping_ = 0.0;
   double strain_energy_at_step_ = 0.0;
+  dealii::Vector<double> f_; ///< K u at the last force evaluation
 };
 
 } // namespace fdem::fem
