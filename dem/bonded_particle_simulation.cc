@@ -341,6 +341,14 @@ void BondedParticleSimulation::compute_contact_forces() {
   }
 }
 
+void BondedParticleSimulation::set_undamped(std::vector<std::uint8_t> mask) {
+  if (!mask.empty() && mask.size() != p_.size())
+    throw std::invalid_argument(
+        "BondedParticleSimulation::set_undamped: " + std::to_string(mask.size()) + " masks for " +
+        std::to_string(p_.size()) + " particles");
+  undamped_ = std::move(mask);
+}
+
 FDEM_INLINE bool BondedParticleSimulation::kick(std::size_t q0, std::size_t q1) {
   const double dt = settings_.time_step;
   const double alpha = settings_.local_damping;
@@ -349,6 +357,7 @@ FDEM_INLINE bool BondedParticleSimulation::kick(std::size_t q0, std::size_t q1) 
     const double inv_m = 1.0 / p_.mass[q], inv_I = 1.0 / p_.inertia[q];
     const std::uint8_t mask = prescribed_[q];
     const BoundaryGroup* g = mask ? &groups_[group_of_[q]] : nullptr;
+    const std::uint8_t free_of_damping = undamped_.empty() ? 0 : undamped_[q];
     for (int d = 0; d < 3; ++d) {
       const std::size_t k = 3 * q + d;
       double& vk = p_.v[k];
@@ -356,7 +365,7 @@ FDEM_INLINE bool BondedParticleSimulation::kick(std::size_t q0, std::size_t q1) 
         vk = d == 0 ? g->velocity.x : (d == 1 ? g->velocity.y : g->velocity.z);
       } else {
         const double F = p_.f[k];
-        vk += dt * locally_damped(F, vk, alpha) * inv_m;
+        vk += dt * (free_of_damping & (1u << d) ? F : locally_damped(F, vk, alpha)) * inv_m;
       }
       double& wk = p_.w[k];
       if (mask & prescribe_rotation) {
@@ -364,7 +373,8 @@ FDEM_INLINE bool BondedParticleSimulation::kick(std::size_t q0, std::size_t q1) 
                     : (d == 1 ? g->angular_velocity.y : g->angular_velocity.z);
       } else {
         const double M = p_.t[k];
-        wk += dt * locally_damped(M, wk, alpha) * inv_I;
+        wk +=
+            dt * (free_of_damping & prescribe_rotation ? M : locally_damped(M, wk, alpha)) * inv_I;
       }
       finite = finite && std::isfinite(vk) && std::isfinite(wk);
     }
@@ -556,6 +566,27 @@ double BondedParticleSimulation::kinetic_energy() const {
   for (const auto* body : bodies_)
     e += body->kinetic_energy();
   return e;
+}
+
+double BondedParticleSimulation::leapfrog_kinetic_energy() const {
+  if (!(settings_.track_energy && v_prev_.size() == p_.v.size()))
+    return kinetic_energy();
+  double e = 0.0;
+  for (std::size_t q = 0; q < p_.size(); ++q)
+    for (int d = 0; d < 3; ++d) {
+      const std::size_t k = 3 * q + d;
+      e += 0.5 * (p_.mass[q] * v_prev_[k] * p_.v[k] + p_.inertia[q] * w_prev_[k] * p_.w[k]);
+    }
+  for (const auto* body : bodies_)
+    e += body->kinetic_energy();
+  return e;
+}
+
+Vec3 BondedParticleSimulation::momentum() const {
+  Vec3 m;
+  for (std::size_t q = 0; q < p_.size(); ++q)
+    m += Vec3::load(&p_.v[3 * q]) * p_.mass[q];
+  return m;
 }
 
 std::size_t BondedParticleSimulation::softening_bond_count() const {

@@ -125,6 +125,19 @@ public:
   /// Kinetic energy with the mid-step velocities averaged to the current time level (call after
   /// step(); uses the velocities before and after the last update), with the bodies' own.
   double kinetic_energy() const;
+  /// With track_energy, after a step: 1/2 sum (m v_{n-1/2}.v_{n+1/2} + I w_{n-1/2}.w_{n+1/2}),
+  /// the kinetic part of the leapfrog's invariant (with bond_strain_energy(), constant to
+  /// round-off for a linear undamped system while the step is stable); the bodies' own kinetic
+  /// energy is added. Before any step: the plain kinetic energy.
+  double leapfrog_kinetic_energy() const;
+  /// Linear momentum of the balls, sum m v at the half step (kg m/s).
+  Vec3 momentum() const;
+  /// Degrees of freedom (PrescribedDof bits, per particle; empty: none) that local damping leaves
+  /// alone: those a coupled model ties to another one, whose own force is not their unbalanced
+  /// force (the coupled model damps the dofs they are tied to with the whole force instead).
+  void set_undamped(std::vector<std::uint8_t> mask);
+  /// The mask of prescribed degrees of freedom of every particle (PrescribedDof bits).
+  const std::vector<std::uint8_t>& prescribed_masks() const { return prescribed_; }
   /// Elastic energy stored in the intact bonds: normal, shear, twist and bending springs. With
   /// track_energy it is the value at the time level of the last force evaluation (the level
   /// kinetic_energy() is centred on); without, it is evaluated at the current positions.
@@ -168,6 +181,7 @@ private:
   std::vector<ExternalBody*> bodies_;
   std::vector<std::uint8_t> prescribed_; ///< per particle: mask
   std::vector<std::int32_t> group_of_;   ///< per particle: group index or -1
+  std::vector<std::uint8_t> undamped_;   ///< per particle (or empty): set_undamped()
 
   // Per-particle list of its bonds (CSR), each entry bond index * 2 + (0: is i, 1: is j).
   std::vector<std::uint32_t> bond_offsets_, bond_entries_;

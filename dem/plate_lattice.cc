@@ -26,7 +26,10 @@ std::vector<BondType> make_bond_types(const ContactStiffness& k, const BondStren
   return types;
 }
 
-PlateLattice build_plate_lattice(const PlateGeometry& g, const LatticeSpec& spec, double density) {
+PlateLattice build_plate_lattice(const PlateGeometry& g,
+                                 const LatticeSpec& spec,
+                                 double density,
+                                 const std::function<bool(double, double, double)>& keep) {
   if (spec.layers == 0 || spec.laminae == 0)
     throw InputError("a plate lattice needs at least one layer and one lamina");
   PlateLattice L;
@@ -59,6 +62,8 @@ PlateLattice build_plate_lattice(const PlateGeometry& g, const LatticeSpec& spec
       for (int ix = 0; ix < L.cells[0]; ++ix) {
         const double x = L.origin[0] + ix * h, y = L.origin[1] + iy * h, z = L.origin[2] + iz * h;
         if (hole_r2 > 0.0 && (x - hx) * (x - hx) + (y - hy) * (y - hy) < hole_r2)
+          continue;
+        if (keep && !keep(x, y, z))
           continue;
         // The lamina is the one the ball's centre lies in (laminae of equal thickness); with
         // fewer layers than laminae some laminae hold no ball and every zz bond is interlaminar.

@@ -6,6 +6,7 @@
 #include "dem/particles.h"
 
 #include <array>
+#include <functional>
 #include <vector>
 
 namespace fdem::dem {
@@ -59,6 +60,11 @@ struct PlateLattice {
   std::vector<std::array<int, 3>> grid_index; ///< per particle
 };
 
-PlateLattice build_plate_lattice(const PlateGeometry& g, const LatticeSpec& spec, double density);
+/// `keep`, if given, keeps only the balls whose centre (x, y, z) it accepts (a particle region:
+/// the bridging domain's), before the bonds are made.
+PlateLattice build_plate_lattice(const PlateGeometry& g,
+                                 const LatticeSpec& spec,
+                                 double density,
+                                 const std::function<bool(double, double, double)>& keep = {});
 
 } // namespace fdem::dem

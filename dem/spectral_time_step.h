@@ -1,5 +1,6 @@
 #pragma once
 
+#include "common/lanczos.h"
 #include "dem/bonds.h"
 #include "dem/parallel_bond.h"
 #include "dem/particles.h"
@@ -82,16 +83,8 @@ private:
   std::vector<SpringSet> springs_;
 };
 
-/// The largest eigenvalue of A by Lanczos iteration from a fixed pseudo-random start (no
-/// re-orthogonalisation: lost orthogonality only repeats converged Ritz values).
-struct EigenvalueEstimate {
-  double ritz = 0.0;     ///< largest Ritz value theta (never above lambda_max)
-  double residual = 0.0; ///< |A y - theta y| of its Ritz vector: an eigenvalue lies within it
-  unsigned iterations = 0;
-  /// theta + residual: lambda_max itself once theta has found the largest eigenvalue, which a
-  /// random start vector makes all but certain.
-  double upper() const { return ritz + residual; }
-};
+/// The largest eigenvalue of A by Lanczos iteration (common/lanczos.h).
+using fdem::EigenvalueEstimate;
 
 /// Iterates until the residual falls below `tolerance` times theta, or `max_iterations`.
 EigenvalueEstimate largest_eigenvalue(const MassScaledStiffness& A,

@@ -24,6 +24,22 @@ struct MeasuredElasticConstants {
   double nu12 = 0, nu13 = 0, nu23 = 0; ///< nu_ij = -eps_j / eps_i under load along i
   double nu21 = 0, nu31 = 0, nu32 = 0;
   double G12 = 0, G13 = 0, G23 = 0;
+
+  /// The nine constants of an orthotropic solid that behaves as the lattice does (E, G and the
+  /// major ratios nu12, nu13, nu23 as measured; the minor ones follow from symmetry).
+  OrthotropicElasticConstants as_orthotropic() const {
+    OrthotropicElasticConstants m;
+    m.E1 = E1;
+    m.E2 = E2;
+    m.E3 = E3;
+    m.G12 = G12;
+    m.G13 = G13;
+    m.G23 = G23;
+    m.nu12 = nu12;
+    m.nu13 = nu13;
+    m.nu23 = nu23;
+    return m;
+  }
 };
 
 struct VirtualTestSettings {

@@ -438,11 +438,21 @@ void ElasticitySolver::compute_internal_forces() {
   strain_energy_at_step_ = 0.5 * (u_ * f_); // at the level the centred kinetic energy refers to
 }
 
-void ElasticitySolver::update_velocities(double dt, double velocity_scale) {
-  if (!(dt > 0.0) || dt > step_bound_.rigorous) {
+void ElasticitySolver::set_step_limit(double dt_max) {
+  if (!(dt_max > 0.0))
+    throw std::invalid_argument("ElasticitySolver::set_step_limit: the limit must be positive");
+  step_limit_ = dt_max;
+}
+
+void ElasticitySolver::update_velocities(double dt,
+                                         double velocity_scale,
+                                         const Vector<double>* damped_by) {
+  const double limit = step_limit_ > 0.0 ? step_limit_ : step_bound_.rigorous;
+  if (!(dt > 0.0) || dt > limit) {
     std::ostringstream msg;
-    msg << "explicit time step " << dt << " s is not in (0, " << step_bound_.rigorous
-        << "] s, the stable step 2/omega_max of this mesh";
+    msg << "explicit time step " << dt << " s is not in (0, " << limit << "] s, "
+        << (step_limit_ > 0.0 ? "the stable step of the coupled system"
+                              : "the stable step 2/omega_max of this mesh");
     throw std::invalid_argument(msg.str());
   }
   if (f_.size() != v_.size())
@@ -452,10 +462,11 @@ void ElasticitySolver::update_velocities(double dt, double velocity_scale) {
   const double c = damping_ * dt / 2.0;
   const double alpha = local_damping_;
   for (types::global_dof_index i = 0; i < n; ++i) {
-    // PFC's local damping on this dof's own force (as dem/local_damping.h)
+    // PFC's local damping on this dof's unbalanced force (as dem/local_damping.h)
     const double F = -f_[i];
     const double v = v_[i];
-    const double damped = alpha > 0.0 ? F - alpha * std::abs(F) * ((v > 0.0) - (v < 0.0)) : F;
+    const double U = damped_by ? (*damped_by)[i] : F;
+    const double damped = alpha > 0.0 ? F - alpha * std::abs(U) * ((v > 0.0) - (v < 0.0)) : F;
     v_[i] = ((1.0 - c) * v + dt * damped / lumped_mass_[i]) / (1.0 + c);
   }
   for (const auto& [dof, value] : prescribed_velocity_)
@@ -470,6 +481,12 @@ void ElasticitySolver::update_positions(double dt) {
       msg << "explicit step: non-finite displacement at dof " << i << " (time step " << dt << " s)";
       throw std::runtime_error(msg.str());
     }
+}
+
+void ElasticitySolver::apply_stiffness(const Vector<double>& u, Vector<double>& f) {
+  assemble_explicit_operators();
+  f.reinit(u.size(), true);
+  stiffness_.vmult(f, u);
 }
 
 const Vector<double>& ElasticitySolver::lumped_mass() {

@@ -98,6 +98,10 @@ public:
   /// The stable step bounds (assembles the explicit operators on first use; the power-iteration
   /// estimate is computed on the first call, the rigorous bound with the operators).
   ExplicitStepBound stable_time_step();
+  /// Replaces the rigorous element bound as the largest step the explicit path accepts, for a
+  /// caller that has bounded the step of the system this solver is part of more sharply (the
+  /// hybrid model: Lanczos on the coupled pair, whose eigenvalues include this mesh's own).
+  void set_step_limit(double dt_max);
   /// Sets the prescribed velocities of the explicit path and the damping coefficient c (1/s).
   void set_explicit_conditions(const std::vector<BoundaryCondition>& velocities, double damping);
   /// PFC's local damping on the explicit path instead of (or with) the mass-proportional one:
@@ -111,12 +115,19 @@ public:
   /// The same step in three parts, for a model coupled to another one (the bridging domain),
   /// which corrects the velocities between the second and the third:
   ///  - compute_internal_forces(): f = K u_n (internal_force());
-  ///  - update_velocities(dt, scale): v_{n+1/2} from v_{n-1/2} and -f with the damping, the
-  ///    prescribed velocities imposed (checks dt as explicit_step does);
+  ///  - update_velocities(dt, scale, damped_by): v_{n+1/2} from v_{n-1/2} and -f with the
+  ///    damping, the prescribed velocities imposed (checks dt as explicit_step does). The local
+  ///    damping takes its magnitude and sign from `damped_by` where given (a coupled model's
+  ///    unbalanced force on each dof: the elements' and that of what is tied to the dof), from
+  ///    -f otherwise;
   ///  - update_positions(dt): u_{n+1} = u_n + dt v_{n+1/2}, the finite check.
   void compute_internal_forces();
-  void update_velocities(double dt, double velocity_scale = 1.0);
+  void update_velocities(double dt,
+                         double velocity_scale = 1.0,
+                         const dealii::Vector<double>* damped_by = nullptr);
   void update_positions(double dt);
+  /// f = K u with the (weighted) stiffness of the explicit path, no constraints.
+  void apply_stiffness(const dealii::Vector<double>& u, dealii::Vector<double>& f);
   /// K u at the last compute_internal_forces() (N, per dof).
   const dealii::Vector<double>& internal_force() const { return f_; }
   /// The lumped (weighted) mass per dof (kg); assembles the explicit operators on first use.
@@ -181,6 +192,7 @@ private:
   std::vector<std::pair<dealii::types::global_dof_index, double>> prescribed_velocity_;
   double damping_ = 0.0;
   double local_damping_ = 0.0;
+  double step_limit_ = 0.0; ///< set_step_limit(); 0: the rigorous bound
   double strain_energy_at_step_ = 0.0;
   dealii::Vector<double> f_; ///< K u at the last force evaluation
 };

@@ -100,6 +100,89 @@ void make_plate_mesh(const PlateMeshSpec& s, Triangulation<3>& tria) {
   }
 }
 
+namespace {
+// Cell lengths along one piece, from its fine end outward: fine over fine_length, then growing by
+// `growth` per cell to the coarse size, the growing and coarse cells scaled to fill the length.
+std::vector<double> graded_steps(const GradedPieceSpec& s) {
+  const double L = s.x_end - s.x_begin;
+  const double coarse = s.coarse_size > 0.0 ? std::max(s.coarse_size, s.fine_size) : s.fine_size;
+  const auto n_fine =
+      static_cast<unsigned>(std::max(1.0, std::round(std::min(s.fine_length, L) / s.fine_size)));
+  std::vector<double> fine(n_fine, std::min(s.fine_length, L) / n_fine), rest;
+  double left = L - std::min(s.fine_length, L);
+  double h = s.fine_size;
+  while (left > 1e-12 * L) {
+    h = std::min(h * s.growth, coarse);
+    const double take = std::min(h, left);
+    rest.push_back(take);
+    left -= take;
+  }
+  // A short last cell is merged into the one before, then the rest is scaled to fill exactly.
+  if (rest.size() > 1 && rest.back() < 0.5 * rest[rest.size() - 2]) {
+    rest[rest.size() - 2] += rest.back();
+    rest.pop_back();
+  }
+  std::vector<double> steps(fine);
+  steps.insert(steps.end(), rest.begin(), rest.end());
+  return steps;
+}
+} // namespace
+
+void make_graded_plate_pieces(const std::vector<GradedPieceSpec>& pieces, Triangulation<3>& tria) {
+  if (pieces.empty())
+    throw std::invalid_argument("plate mesh: no far-field piece to mesh");
+  std::vector<Triangulation<3>> built(pieces.size());
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
+    const GradedPieceSpec& s = pieces[k];
+    if (!(s.x_end > s.x_begin)) {
+      std::ostringstream msg;
+      msg << "plate mesh: a far-field piece from x = " << s.x_begin << " to " << s.x_end
+          << " m is empty";
+      throw std::invalid_argument(msg.str());
+    }
+    require_positive("width", s.width);
+    require_positive("thickness", s.thickness);
+    require_positive("element size", s.fine_size);
+    if (!(s.growth >= 1.0))
+      throw std::invalid_argument("plate mesh: the growth of the cell lengths must be >= 1");
+    std::vector<double> x = graded_steps(s);
+    if (s.fine_at_end)
+      std::reverse(x.begin(), x.end());
+    const auto across = [&](double extent) {
+      const auto n = std::max(1u, static_cast<unsigned>(std::round(extent / s.fine_size)));
+      return std::vector<double>(n, extent / n);
+    };
+    GridGenerator::subdivided_hyper_rectangle(built[k], {x, across(s.width), across(s.thickness)},
+                                              Point<3>(s.x_begin, 0.0, 0.0),
+                                              Point<3>(s.x_end, s.width, s.thickness));
+  }
+  if (built.size() == 1)
+    tria.copy_triangulation(built[0]);
+  else {
+    std::vector<const Triangulation<3>*> all;
+    for (const auto& t : built)
+      all.push_back(&t);
+    GridGenerator::merge_triangulations(all, tria, 1e-12, false);
+  }
+  const double L = pieces.front().plate_length;
+  const double tol = 1e-9 * std::max(L, pieces.front().width);
+  for (const auto& cell : tria.active_cell_iterators())
+    for (const auto f : cell->face_indices()) {
+      if (!cell->face(f)->at_boundary())
+        continue;
+      const Point<3> c = cell->face(f)->center();
+      types::boundary_id id = plate_surface;
+      for (const auto& s : pieces)
+        if (std::abs(c[0] - s.x_begin) < tol || std::abs(c[0] - s.x_end) < tol)
+          id = plate_interface;
+      if (std::abs(c[0]) < tol)
+        id = plate_fixed_end;
+      else if (std::abs(c[0] - L) < tol)
+        id = plate_loaded_end;
+      cell->face(f)->set_boundary_id(id);
+    }
+}
+
 Point<3> nearest_vertex(const Triangulation<3>& tria, const Point<3>& p) {
   Point<3> best = tria.get_vertices().front();
   for (const auto& v : tria.get_vertices())

@@ -19,6 +19,7 @@ enum PlateBoundary : dealii::types::boundary_id {
   plate_fixed_end = 1,  ///< x = 0
   plate_loaded_end = 2, ///< x = length
   plate_hole = 3,       ///< the hole's wall
+  plate_interface = 4,  ///< an end of a far-field piece inside the plate (the particles go on)
 };
 
 /// A plate of length (x) x width (y) x thickness (z) with its corner at the origin, and an
@@ -36,6 +37,28 @@ struct PlateMeshSpec {
 /// refined globally until the hole's quarter arc has at least element-size resolution. Throws
 /// std::invalid_argument naming the entry for an impossible geometry.
 void make_plate_mesh(const PlateMeshSpec& spec, dealii::Triangulation<3>& tria);
+
+/// One piece of a plate's far field: the box [x_begin, x_end] x [0, width] x [0, thickness] in
+/// hexahedra graded along x. Within `fine_length` of the `fine_end` (the end where the particles
+/// take over) the cells are `fine_size` long; beyond, each cell is at most `growth` times the one
+/// before, up to `coarse_size`, the lengths scaled to fill the box exactly. Across (y, z) the cells
+/// are about `fine_size`. Boundary ids: an end at x = 0 plate_fixed_end, at x = plate_length
+/// plate_loaded_end, any other end plate_interface, the rest plate_surface.
+struct GradedPieceSpec {
+  double x_begin = 0.0, x_end = 0.0;
+  double width = 0.0, thickness = 0.0;
+  double plate_length = 0.0;
+  bool fine_at_end = true; ///< the fine end: x_end (true) or x_begin
+  double fine_length = 0.0;
+  double fine_size = 0.0;
+  double coarse_size = 0.0; ///< 0: fine_size everywhere
+  double growth = 1.3;
+};
+
+/// Builds the pieces of `pieces` into one triangulation (pieces that do not touch stay apart).
+/// Throws std::invalid_argument naming the value for an empty or impossible piece.
+void make_graded_plate_pieces(const std::vector<GradedPieceSpec>& pieces,
+                              dealii::Triangulation<3>& tria);
 
 /// The mesh vertex nearest to p (for point supports).
 dealii::Point<3> nearest_vertex(const dealii::Triangulation<3>& tria, const dealii::Point<3>& p);

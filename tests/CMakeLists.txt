@@ -15,7 +15,7 @@ fdem_test_executable(fdem_unit_tests unit
   unit/test_lattice.cc
   unit/test_lap_joint_lattice.cc
   unit/test_results_writer.cc
-  unit/test_bridging_weight.cc
+  unit/test_bridging_domain.cc
 )
 target_link_libraries(fdem_unit_tests PRIVATE fdem_dem fdem_coupling fdem_common)
 fdem_use_deal_ii(fdem_unit_tests)
@@ -48,6 +48,15 @@ target_compile_options(fdem_fem_tests PRIVATE ${FDEM_WARNINGS})
 target_compile_definitions(fdem_fem_tests PRIVATE FDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 fdem_use_deal_ii(fdem_fem_tests)
 gtest_discover_tests(fdem_fem_tests PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
+
+# The handshake and the hybrid model (deal.II and the particle engine; MPI as the fem tests).
+add_executable(fdem_coupling_tests fem_test_main.cc verification/test_handshake.cc
+               verification/test_hybrid_patch.cc)
+target_link_libraries(fdem_coupling_tests PRIVATE fdem_coupling fdem_fem fdem_dem GTest::gtest)
+target_compile_options(fdem_coupling_tests PRIVATE ${FDEM_WARNINGS})
+target_compile_definitions(fdem_coupling_tests PRIVATE FDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+fdem_use_deal_ii(fdem_coupling_tests)
+gtest_discover_tests(fdem_coupling_tests PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
 
 fdem_test_executable(fdem_validation_tests validation
   validation/test_table2.cc

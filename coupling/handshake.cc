@@ -1,0 +1,312 @@
+#include "coupling/handshake.h"
+
+#include "common/errors.h"
+#include "dem/bonded_particle_simulation.h"
+
+#include <deal.II/base/quadrature.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace fdem::coupling {
+
+using dealii::Point;
+using dealii::types::global_dof_index;
+
+MultiplierKind multiplier_kind_from_string(const std::string& s) {
+  if (s == "full")
+    return MultiplierKind::full;
+  if (s == "lumped")
+    return MultiplierKind::lumped;
+  throw InputError("Coupling/multipliers = '" + s + "' is not known: use full or lumped");
+}
+
+OverlapRotations overlap_rotations_from_string(const std::string& s) {
+  if (s == "free")
+    return OverlapRotations::free;
+  if (s == "tied")
+    return OverlapRotations::tied;
+  throw InputError("Coupling/overlap rotations = '" + s + "' is not known: use free or tied");
+}
+
+const char* name(MultiplierKind k) {
+  return k == MultiplierKind::full ? "full" : "lumped";
+}
+
+const char* name(OverlapRotations r) {
+  return r == OverlapRotations::free ? "free" : "tied";
+}
+
+Eigen::SparseMatrix<double, Eigen::RowMajor>
+interpolation_rows(const fem::ElasticitySolver& continuum,
+                   const std::vector<Point<3>>& points,
+                   Eigen::SparseMatrix<double, Eigen::RowMajor>* curl_rows) {
+  const auto& dh = continuum.dof_handler();
+  const auto& fe = dh.get_fe();
+  const auto& mapping = continuum.mapping();
+  // Locate every point (the cache's search, with the previous point's cell as the hint: the
+  // points come in lattice order, neighbours mostly in one cell), then evaluate the shape
+  // functions cell by cell, all of a cell's points in one quadrature.
+  dealii::GridTools::Cache<3> cache(dh.get_triangulation(), mapping);
+  std::map<std::pair<int, int>, std::vector<std::pair<std::size_t, Point<3>>>> by_cell;
+  auto hint = dh.get_triangulation().begin_active();
+  for (std::size_t q = 0; q < points.size(); ++q) {
+    std::pair<dealii::Triangulation<3>::active_cell_iterator, Point<3>> found;
+    try {
+      found = dealii::GridTools::find_active_cell_around_point(cache, points[q], hint);
+    } catch (...) {
+      found.first = dh.get_triangulation().end();
+    }
+    if (found.first == dh.get_triangulation().end() ||
+        found.first.state() != dealii::IteratorState::valid) {
+      std::ostringstream msg;
+      msg << "the point (" << points[q] << ") m lies outside the continuum's mesh";
+      throw InputError(msg.str());
+    }
+    hint = found.first;
+    by_cell[{found.first->level(), found.first->index()}].emplace_back(
+        q, dealii::GeometryInfo<3>::project_to_unit_cell(found.second));
+  }
+  using Triplet = Eigen::Triplet<double>;
+  std::vector<Triplet> values, curls;
+  const unsigned dpc = fe.n_dofs_per_cell();
+  std::vector<global_dof_index> indices(dpc);
+  for (const auto& [key, list] : by_cell) {
+    std::vector<Point<3>> ref;
+    for (const auto& [q, p] : list)
+      ref.push_back(p);
+    const dealii::Quadrature<3> quad(ref);
+    dealii::FEValues<3> fv(mapping, fe, quad,
+                           curl_rows ? dealii::update_values | dealii::update_gradients
+                                     : dealii::update_values);
+    const dealii::DoFHandler<3>::active_cell_iterator cell(&dh.get_triangulation(), key.first,
+                                                           key.second, &dh);
+    fv.reinit(cell);
+    cell->get_dof_indices(indices);
+    for (unsigned k = 0; k < list.size(); ++k) {
+      const std::size_t q = list[k].first;
+      for (unsigned i = 0; i < dpc; ++i) {
+        const unsigned c = fe.system_to_component_index(i).first;
+        const double phi = fv.shape_value(i, k);
+        if (phi != 0.0)
+          values.emplace_back(static_cast<int>(3 * q + c), static_cast<int>(indices[i]), phi);
+        if (curl_rows) {
+          // omega = 1/2 curl v: omega_x = (dvz/dy - dvy/dz) / 2, and cyclically.
+          const dealii::Tensor<1, 3> g = fv.shape_grad(i, k);
+          const unsigned c1 = (c + 1) % 3, c2 = (c + 2) % 3;
+          // (curl v)_i = eps_ijk d_j v_k: component c of v enters omega_{c1} with +d/dx_{c2}
+          // and omega_{c2} with -d/dx_{c1}
+          curls.emplace_back(static_cast<int>(3 * q + c1), static_cast<int>(indices[i]),
+                             0.5 * g[c2]);
+          curls.emplace_back(static_cast<int>(3 * q + c2), static_cast<int>(indices[i]),
+                             -0.5 * g[c1]);
+        }
+      }
+    }
+  }
+  const auto rows = static_cast<int>(3 * points.size());
+  const auto cols = static_cast<int>(dh.n_dofs());
+  Eigen::SparseMatrix<double, Eigen::RowMajor> N(rows, cols);
+  N.setFromTriplets(values.begin(), values.end());
+  if (curl_rows) {
+    curl_rows->resize(rows, cols);
+    curl_rows->setFromTriplets(curls.begin(), curls.end());
+  }
+  return N;
+}
+
+Handshake::Handshake(fem::ElasticitySolver& continuum,
+                     const dem::Particles& particles,
+                     const std::vector<std::uint32_t>& constrained,
+                     const std::vector<std::uint8_t>& particle_prescribed,
+                     MultiplierKind kind,
+                     OverlapRotations rotations)
+    : constrained_(constrained)
+    , kind_(kind)
+    , rotations_(rotations) {
+  const std::size_t n = constrained.size();
+  std::vector<Point<3>> points(n);
+  for (std::size_t c = 0; c < n; ++c) {
+    const std::uint32_t q = constrained[c];
+    points[c] = Point<3>(particles.x0[3 * q], particles.x0[3 * q + 1], particles.x0[3 * q + 2]);
+  }
+  const bool tied = rotations == OverlapRotations::tied;
+  Eigen::SparseMatrix<double, Eigen::RowMajor> curl;
+  const Eigen::SparseMatrix<double, Eigen::RowMajor> N_all =
+      interpolation_rows(continuum, points, tied ? &curl : nullptr);
+
+  const dealii::Vector<double>& M = continuum.lumped_mass();
+  inv_mass_C_.resize(static_cast<Eigen::Index>(M.size()));
+  for (global_dof_index i = 0; i < M.size(); ++i)
+    inv_mass_C_[static_cast<Eigen::Index>(i)] = 1.0 / M[i];
+  for (const auto i : continuum.prescribed_dofs())
+    inv_mass_C_[static_cast<Eigen::Index>(i)] = 0.0;
+
+  // The rows: translations, then (tied) rotations; a row keeps when one side has a free dof.
+  using Triplet = Eigen::Triplet<double>;
+  std::vector<Triplet> kept;
+  std::vector<double> inv_D;
+  const auto add_row = [&](const Eigen::SparseMatrix<double, Eigen::RowMajor>& src, int r,
+                           std::uint32_t q, std::uint8_t dof, double inv_m) {
+    const int row = static_cast<int>(row_particle_.size());
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(src, r); it; ++it)
+      kept.emplace_back(row, static_cast<int>(it.col()), it.value());
+    row_particle_.push_back(q);
+    row_dof_.push_back(dof);
+    inv_D.push_back(inv_m);
+  };
+  // A dof a boundary prescribes is not constrained: the boundary sets it.
+  for (std::size_t c = 0; c < n; ++c) {
+    const std::uint32_t q = constrained[c];
+    const std::uint8_t mask = particle_prescribed.empty() ? 0 : particle_prescribed[q];
+    for (std::uint8_t d = 0; d < 3; ++d)
+      if (!(mask & (1u << d)))
+        add_row(N_all, static_cast<int>(3 * c + d), q, d, 1.0 / particles.mass[q]);
+  }
+  if (tied)
+    for (std::size_t c = 0; c < n; ++c) {
+      const std::uint32_t q = constrained[c];
+      const std::uint8_t mask = particle_prescribed.empty() ? 0 : particle_prescribed[q];
+      if (!(mask & dem::prescribe_rotation))
+        for (std::uint8_t d = 0; d < 3; ++d)
+          add_row(curl, static_cast<int>(3 * c + d), q, static_cast<std::uint8_t>(3 + d),
+                  1.0 / particles.inertia[q]);
+    }
+  const auto rows = static_cast<int>(row_particle_.size());
+  N_.resize(rows, N_all.cols());
+  N_.setFromTriplets(kept.begin(), kept.end());
+  inv_mass_D_ = Eigen::Map<const Eigen::VectorXd>(inv_D.data(), rows);
+
+  // A = N M_C^-1 N^T + M_D^-1.
+  Eigen::SparseMatrix<double> A = N_ * inv_mass_C_.asDiagonal() * N_.transpose();
+  for (int r = 0; r < rows; ++r)
+    A.coeffRef(r, r) += inv_mass_D_[r];
+  A.makeCompressed();
+  // Always factorised: the coupled pair's stable step projects exactly whatever the kind.
+  cholesky_ = std::make_unique<Eigen::SimplicialLLT<Eigen::SparseMatrix<double>>>(A);
+  if (cholesky_->info() != Eigen::Success)
+    throw std::runtime_error("the bridging-domain multiplier matrix A = N M_C^-1 N^T + M_D^-1 (" +
+                             std::to_string(rows) +
+                             " rows) is not positive definite: two constraint rows have no "
+                             "free dof between them");
+  if (kind == MultiplierKind::full) {
+    factor_nonzeros_ =
+        static_cast<std::size_t>(Eigen::SparseMatrix<double>(cholesky_->matrixL()).nonZeros());
+  } else {
+    lumped_ = Eigen::VectorXd::Zero(rows);
+    for (int k = 0; k < A.outerSize(); ++k)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(A, k); it; ++it)
+        lumped_[it.row()] += std::abs(it.value());
+    factor_nonzeros_ = static_cast<std::size_t>(rows);
+  }
+  g_.resize(rows);
+}
+
+double Handshake::row_velocity(const dem::Particles& p, std::size_t r) const {
+  const std::uint8_t d = row_dof_[r];
+  const std::uint32_t q = row_particle_[r];
+  return d < 3 ? p.v[3 * q + d] : p.w[3 * q + d - 3];
+}
+
+void Handshake::solve(Eigen::VectorXd& rhs) const {
+  if (kind_ == MultiplierKind::full)
+    rhs = cholesky_->solve(rhs);
+  else
+    rhs = rhs.cwiseQuotient(lumped_);
+}
+
+void Handshake::correct(dem::Particles& p, dealii::Vector<double>& vC) {
+  const auto rows = static_cast<Eigen::Index>(row_particle_.size());
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    double Nv = 0.0;
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N_, r); it; ++it)
+      Nv += it.value() * vC[static_cast<global_dof_index>(it.col())];
+    g_[r] = row_velocity(p, static_cast<std::size_t>(r)) - Nv;
+  }
+  solve(g_); // g_ now holds mu
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const double mu = g_[r];
+    const std::uint8_t d = row_dof_[r];
+    const std::uint32_t q = row_particle_[r];
+    (d < 3 ? p.v[3 * q + d] : p.w[3 * q + d - 3]) -= inv_mass_D_[r] * mu;
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N_, r); it; ++it)
+      vC[static_cast<global_dof_index>(it.col())] += inv_mass_C_[it.col()] * it.value() * mu;
+  }
+}
+
+void Handshake::transmit(const dem::Particles& p, dealii::Vector<double>& f) const {
+  for (Eigen::Index r = 0; r < N_.rows(); ++r) {
+    const std::uint8_t d = row_dof_[static_cast<std::size_t>(r)];
+    const std::uint32_t q = row_particle_[static_cast<std::size_t>(r)];
+    const double F = d < 3 ? p.f[3 * q + d] : p.t[3 * q + d - 3];
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N_, r); it; ++it)
+      f[static_cast<global_dof_index>(it.col())] += it.value() * F;
+  }
+}
+
+std::vector<std::uint8_t> Handshake::constrained_masks(std::size_t n_particles) const {
+  std::vector<std::uint8_t> m(n_particles, 0);
+  for (std::size_t r = 0; r < row_particle_.size(); ++r)
+    m.at(row_particle_[r]) |=
+        row_dof_[r] < 3 ? std::uint8_t(1u << row_dof_[r]) : std::uint8_t(dem::prescribe_rotation);
+  return m;
+}
+
+double Handshake::velocity_residual(const dem::Particles& p,
+                                    const dealii::Vector<double>& vC) const {
+  double worst = 0.0;
+  for (Eigen::Index r = 0; r < N_.rows(); ++r) {
+    if (row_dof_[static_cast<std::size_t>(r)] >= 3)
+      continue;
+    double Nv = 0.0;
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N_, r); it; ++it)
+      Nv += it.value() * vC[static_cast<global_dof_index>(it.col())];
+    worst = std::max(worst, std::abs(row_velocity(p, static_cast<std::size_t>(r)) - Nv));
+  }
+  return worst;
+}
+
+double Handshake::displacement_residual(const dem::Particles& p,
+                                        const dealii::Vector<double>& uC) const {
+  double worst = 0.0;
+  for (Eigen::Index r = 0; r < N_.rows(); ++r) {
+    const std::uint8_t d = row_dof_[static_cast<std::size_t>(r)];
+    if (d >= 3)
+      continue;
+    const std::uint32_t q = row_particle_[static_cast<std::size_t>(r)];
+    double Nu = 0.0;
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N_, r); it; ++it)
+      Nu += it.value() * uC[static_cast<global_dof_index>(it.col())];
+    worst = std::max(worst, std::abs(p.x[3 * q + d] - p.x0[3 * q + d] - Nu));
+  }
+  return worst;
+}
+
+void Handshake::project_mass_scaled(std::vector<double>& yD, std::vector<double>& yC) const {
+  const auto rows = static_cast<Eigen::Index>(row_particle_.size());
+  Eigen::VectorXd g(rows);
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const std::uint32_t q = row_particle_[static_cast<std::size_t>(r)];
+    const std::uint8_t d = row_dof_[static_cast<std::size_t>(r)];
+    double s = std::sqrt(inv_mass_D_[r]) * yD[6 * q + d];
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N_, r); it; ++it)
+      s -= it.value() * std::sqrt(inv_mass_C_[it.col()]) * yC[static_cast<std::size_t>(it.col())];
+    g[r] = s;
+  }
+  g = cholesky_->solve(g);
+  for (Eigen::Index r = 0; r < rows; ++r) {
+    const std::uint32_t q = row_particle_[static_cast<std::size_t>(r)];
+    const std::uint8_t d = row_dof_[static_cast<std::size_t>(r)];
+    yD[6 * q + d] -= std::sqrt(inv_mass_D_[r]) * g[r];
+    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N_, r); it; ++it)
+      yC[static_cast<std::size_t>(it.col())] +=
+          it.value() * std::sqrt(inv_mass_C_[it.col()]) * g[r];
+  }
+}
+
+} // namespace fdem::coupling

@@ -1,0 +1,118 @@
+#pragma once
+
+// The bridging-domain constraint between the particles of the overlap and the continuum: the
+// interpolation operator N, the multiplier matrix A and the velocity correction the coupled time
+// loop applies each step (Xiao and Belytschko 2004).
+
+#include "dem/particles.h"
+#include "fem/elasticity_solver.h"
+
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fdem::coupling {
+
+/// How the multipliers are found: `full`, A mu = g with the sparse Cholesky factor of A (the
+/// constraint then holds to round-off: the correction is the mass-orthogonal projection onto the
+/// constrained velocities, and the leapfrog's energy is conserved); `lumped`, A replaced by the
+/// diagonal of its absolute row sums (cheap; the constraint holds only approximately and the
+/// correction takes energy out: with A_lumped - A positive semi-definite, it never adds any).
+enum class MultiplierKind { full, lumped };
+/// What the overlap particles' rotations do: `free`, nothing ties them (common practice: the
+/// continuum has no rotations); `tied`, they follow half the curl of the continuum's velocity,
+/// omega_p = 1/2 curl v(x_p), as three more constraint rows per particle.
+enum class OverlapRotations { free, tied };
+
+MultiplierKind multiplier_kind_from_string(const std::string& s);
+OverlapRotations overlap_rotations_from_string(const std::string& s);
+const char* name(MultiplierKind k);
+const char* name(OverlapRotations r);
+
+/// Rows of the continuum's interpolation at points: for each point three rows (x, y, z), row
+/// 3 q + d holding N_J(x_q) at the dofs J of component d of the cell that contains x_q, so that
+/// (N u)_{3q+d} = u_d(x_q). `gradient_rows`, if given, gets the rows of half the curl of the field
+/// at the points (omega_x, omega_y, omega_z per point). Throws InputError naming the point if one
+/// lies outside the mesh.
+Eigen::SparseMatrix<double, Eigen::RowMajor>
+interpolation_rows(const fem::ElasticitySolver& continuum,
+                   const std::vector<dealii::Point<3>>& points,
+                   Eigen::SparseMatrix<double, Eigen::RowMajor>* curl_rows = nullptr);
+
+/// The constraint v_D = N v_C for the constrained particles and its Lagrange multipliers:
+///   A mu = v_D - N v_C,  A = N M_C^-1 N^T + M_D^-1,  v_D -= M_D^-1 mu,  v_C += M_C^-1 N^T mu,
+/// with M_D the particles' (weighted) masses and moments of inertia and M_C the continuum's
+/// (weighted) lumped mass. A continuum dof a boundary prescribes has no inverse mass (its velocity
+/// is the boundary's), and a particle dof a boundary prescribes is not constrained (its row is
+/// left out: the boundary sets it). N is built once, from the
+/// particles' reference positions, and so is A's factor: neither the constrained set nor the
+/// prescribed dofs change during a run.
+class Handshake {
+public:
+  /// `constrained`: the particle indices; `particle_prescribed`: per particle (all of them, or
+  /// empty: none) the dem::PrescribedDof mask of what a boundary prescribes.
+  Handshake(fem::ElasticitySolver& continuum,
+            const dem::Particles& particles,
+            const std::vector<std::uint32_t>& constrained,
+            const std::vector<std::uint8_t>& particle_prescribed,
+            MultiplierKind kind,
+            OverlapRotations rotations);
+
+  /// The multiplier step on the velocities the integrator has just formed (after each model's
+  /// own kick, before the positions move).
+  void correct(dem::Particles& particles, dealii::Vector<double>& continuum_velocity);
+
+  /// f += N^T F_D: the constrained particles' own forces (and, tied, moments) on the continuum's
+  /// dofs, as the constraint passes them on.
+  void transmit(const dem::Particles& particles, dealii::Vector<double>& f) const;
+  /// Per particle, the PrescribedDof bits of what the handshake constrains (translation; and
+  /// rotation when tied).
+  std::vector<std::uint8_t> constrained_masks(std::size_t n_particles) const;
+
+  /// max over the constrained particles and components of |v_D - N v_C| (m/s), translations.
+  double velocity_residual(const dem::Particles& particles,
+                           const dealii::Vector<double>& continuum_velocity) const;
+  /// The same for the displacements, max |u_D - N u_C| (m): the drift of the constraint.
+  double displacement_residual(const dem::Particles& particles,
+                               const dealii::Vector<double>& continuum_displacement) const;
+
+  /// The mass-scaled projection onto the constrained velocities, y -= G_s^T A^-1 G_s y with
+  /// G_s = [E M_D^-1/2, -N M_C^-1/2] (E picks a particle's row), on y_D with 6 entries per
+  /// particle (translation, rotation: dem::MassScaledStiffness's layout) and y_C per dof. Exact
+  /// (with A's factor) whatever the kind, for the coupled pair's stable step.
+  void project_mass_scaled(std::vector<double>& y_D, std::vector<double>& y_C) const;
+
+  std::size_t n_constrained() const { return constrained_.size(); }
+  std::size_t n_rows() const { return row_particle_.size(); }
+  const std::vector<std::uint32_t>& constrained() const { return constrained_; }
+  MultiplierKind kind() const { return kind_; }
+  OverlapRotations rotations() const { return rotations_; }
+  /// Non-zeros of N and of A's Cholesky factor (full) or of its diagonal (lumped).
+  std::size_t n_nonzeros_N() const { return static_cast<std::size_t>(N_.nonZeros()); }
+  std::size_t n_nonzeros_factor() const { return factor_nonzeros_; }
+
+private:
+  void solve(Eigen::VectorXd& rhs_to_mu) const;
+  double row_velocity(const dem::Particles& p, std::size_t r) const;
+
+  std::vector<std::uint32_t> constrained_;
+  MultiplierKind kind_;
+  OverlapRotations rotations_;
+  /// Per active row: the particle, and dof 0-2 (translation) or 3-5 (rotation).
+  std::vector<std::uint32_t> row_particle_;
+  std::vector<std::uint8_t> row_dof_;
+  Eigen::VectorXd inv_mass_D_;                     ///< per row
+  Eigen::VectorXd inv_mass_C_;                     ///< per continuum dof
+  Eigen::SparseMatrix<double, Eigen::RowMajor> N_; ///< active rows x continuum dofs
+  std::unique_ptr<Eigen::SimplicialLLT<Eigen::SparseMatrix<double>>> cholesky_;
+  Eigen::VectorXd lumped_;
+  std::size_t factor_nonzeros_ = 0;
+  // work vectors of correct()
+  Eigen::VectorXd g_;
+};
+
+} // namespace fdem::coupling

@@ -1,0 +1,144 @@
+#include "coupling/hybrid_model.h"
+
+#include "common/lanczos.h"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace fdem::coupling {
+
+CoupledStepBound coupled_stable_step(const dem::MassScaledStiffness& particles,
+                                     const std::vector<std::uint8_t>& prescribed,
+                                     fem::ElasticitySolver& continuum,
+                                     const Handshake& handshake,
+                                     double local_damping) {
+  const std::size_t nD = particles.size(); // 6 per node
+  const std::size_t n_balls = prescribed.size();
+  const dealii::Vector<double>& M = continuum.lumped_mass();
+  const std::size_t nC = M.size();
+  std::vector<double> inv_sqrt_M(nC);
+  for (std::size_t i = 0; i < nC; ++i)
+    inv_sqrt_M[i] = 1.0 / std::sqrt(M[static_cast<dealii::types::global_dof_index>(i)]);
+  std::vector<bool> fixed_C(nC, false);
+  for (const auto i : continuum.prescribed_dofs())
+    fixed_C[i] = true;
+  // Z, then P (they commute: P leaves the prescribed dofs, which carry no inverse mass, alone).
+  const auto project = [&](std::vector<double>& y) {
+    for (std::size_t q = 0; q < n_balls; ++q) {
+      const std::uint8_t m = prescribed[q];
+      for (int d = 0; d < 3; ++d)
+        if (m & (1u << d))
+          y[6 * q + d] = 0.0;
+      if (m & dem::prescribe_rotation)
+        for (int d = 3; d < 6; ++d)
+          y[6 * q + d] = 0.0;
+    }
+    for (std::size_t i = 0; i < nC; ++i)
+      if (fixed_C[i])
+        y[nD + i] = 0.0;
+    std::vector<double> yD(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(nD));
+    std::vector<double> yC(y.begin() + static_cast<std::ptrdiff_t>(nD), y.end());
+    handshake.project_mass_scaled(yD, yC);
+    std::copy(yD.begin(), yD.end(), y.begin());
+    std::copy(yC.begin(), yC.end(), y.begin() + static_cast<std::ptrdiff_t>(nD));
+  };
+  dealii::Vector<double> u(nC), f(nC);
+  std::vector<double> xD(nD), yD(nD);
+  const LinearOperator S = [&](const std::vector<double>& x, std::vector<double>& y) {
+    std::vector<double> z(x);
+    project(z);
+    std::copy(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(nD), xD.begin());
+    particles.apply(xD, yD);
+    for (std::size_t i = 0; i < nC; ++i)
+      u[static_cast<dealii::types::global_dof_index>(i)] = z[nD + i] * inv_sqrt_M[i];
+    continuum.apply_stiffness(u, f);
+    y.resize(nD + nC);
+    std::copy(yD.begin(), yD.end(), y.begin());
+    for (std::size_t i = 0; i < nC; ++i)
+      y[nD + i] = f[static_cast<dealii::types::global_dof_index>(i)] * inv_sqrt_M[i];
+    project(y);
+  };
+  const EigenvalueEstimate e = largest_eigenvalue(nD + nC, S, 300, 1e-3, project);
+  CoupledStepBound b;
+  b.lambda_max = e.upper();
+  b.iterations = e.iterations;
+  b.undamped = b.lambda_max > 0.0 ? 2.0 / std::sqrt(b.lambda_max) : 0.0;
+  b.damped = b.lambda_max > 0.0 ? 2.0 / std::sqrt((1.0 + local_damping) * b.lambda_max) : 0.0;
+  return b;
+}
+
+HybridModel::HybridModel(dem::BondedParticleSimulation& particles,
+                         fem::ElasticitySolver& continuum,
+                         Handshake& handshake,
+                         const CoupledStepBound& bound)
+    : particles_(particles)
+    , continuum_(continuum)
+    , handshake_(handshake) {
+  const double dt = time_step();
+  const double alpha = particles.settings().local_damping;
+  const double limit = alpha > 0.0 ? bound.damped : bound.undamped;
+  if (!(dt > 0.0) || !(dt <= limit)) {
+    std::ostringstream msg;
+    msg << "time step " << dt << " s is above the coupled pair's stable step " << limit << " s ("
+        << (alpha > 0.0 ? "under local damping " + std::to_string(alpha) : std::string("undamped"))
+        << ", Lanczos on the projected operator)";
+    throw std::invalid_argument(msg.str());
+  }
+  continuum_.set_step_limit(bound.undamped);
+  damped_ = alpha > 0.0;
+  if (damped_) {
+    particles_.set_undamped(handshake_.constrained_masks(particles_.particles().size()));
+    continuum_.set_local_damping(alpha);
+  }
+}
+
+void HybridModel::step(double continuum_velocity_scale) {
+  const double dt = time_step();
+  particles_.compute_forces();
+  continuum_.compute_internal_forces();
+  particles_.update_velocities();
+  if (damped_) {
+    unbalanced_ = continuum_.internal_force();
+    unbalanced_ *= -1.0;
+    handshake_.transmit(particles_.particles(), unbalanced_);
+  }
+  continuum_.update_velocities(dt, continuum_velocity_scale, damped_ ? &unbalanced_ : nullptr);
+  const auto t0 = std::chrono::steady_clock::now();
+  handshake_.correct(particles_.particles(), continuum_.velocity());
+  coupling_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (residual_every > 0 && particles_.steps_done() % residual_every == 0)
+    max_residual_ = std::max(
+        max_residual_, handshake_.velocity_residual(particles_.particles(), continuum_.velocity()));
+  particles_.update_positions();
+  continuum_.update_positions(dt);
+}
+
+double HybridModel::leapfrog_energy() {
+  return particles_.leapfrog_kinetic_energy() + particles_.bond_strain_energy() +
+         continuum_.leapfrog_energy();
+}
+
+dem::Vec3 HybridModel::momentum() {
+  dem::Vec3 m = particles_.momentum();
+  const dealii::Vector<double>& M = continuum_.lumped_mass();
+  const dealii::Vector<double>& v = continuum_.velocity();
+  const auto& dh = continuum_.dof_handler();
+  const auto& fe = dh.get_fe();
+  std::vector<dealii::types::global_dof_index> indices(fe.n_dofs_per_cell());
+  std::vector<bool> seen(dh.n_dofs(), false);
+  double c[3] = {0.0, 0.0, 0.0};
+  for (const auto& cell : dh.active_cell_iterators()) {
+    cell->get_dof_indices(indices);
+    for (unsigned i = 0; i < indices.size(); ++i)
+      if (!seen[indices[i]]) {
+        seen[indices[i]] = true;
+        c[fe.system_to_component_index(i).first] += M[indices[i]] * v[indices[i]];
+      }
+  }
+  return m + dem::Vec3{c[0], c[1], c[2]};
+}
+
+} // namespace fdem::coupling
