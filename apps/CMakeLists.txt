@@ -15,6 +15,11 @@ add_library(fdem_commands
   commands/calibrate_command.cc
   commands/template_command.cc
   commands/run_command.cc
+  commands/particle_setup.cc
+  commands/tension_report.cc
+  commands/particle_run.cc
+  commands/hybrid_run.cc
+  commands/wave_run.cc
   commands/fem_plate_run.cc
 )
 target_include_directories(fdem_commands PUBLIC ${PROJECT_SOURCE_DIR})

@@ -4,6 +4,7 @@ add_library(fdem_common
   results_writer.cc
   particle_snapshot.cc
   lanczos.cc
+  tension_loading.cc
 )
 target_include_directories(fdem_common PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fdem_common PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

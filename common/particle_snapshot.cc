@@ -19,6 +19,11 @@ namespace fdem {
 
 namespace fs = std::filesystem;
 
+namespace {
+const char* const mesh_stress_names[6] = {"stress_xx_Pa", "stress_yy_Pa", "stress_zz_Pa",
+                                          "stress_yz_Pa", "stress_xz_Pa", "stress_xy_Pa"};
+} // namespace
+
 void check_consistent(const ParticleSnapshot& s) {
   const auto fail = [](const std::string& what) { throw std::invalid_argument(what); };
   const std::size_t n = s.radii.size();
@@ -38,6 +43,28 @@ void check_consistent(const ParticleSnapshot& s) {
     fail("particle snapshot: " + std::to_string(n) + " particles do not fit 32-bit bond indices");
   if (!std::isfinite(s.time_s))
     fail("particle snapshot: time_s is not finite");
+  const MeshSnapshot& mesh = s.mesh;
+  if (!mesh.positions.empty() || !mesh.hexahedra.empty()) {
+    const std::size_t P = mesh.n_points(), H = mesh.n_cells();
+    const auto expect_mesh = [&](const char* name, std::size_t got, std::size_t want,
+                                 const char* rule) {
+      if (got != want)
+        fail(std::string("particle snapshot: mesh ") + name + " has " + std::to_string(got) +
+             " entries, expected " + std::to_string(want) + " (" + rule +
+             ", P = " + std::to_string(P) + " points, H = " + std::to_string(H) + " cells)");
+    };
+    expect_mesh("positions", mesh.positions.size(), 3 * P, "3P");
+    expect_mesh("displacements", mesh.displacements.size(), 3 * P, "3P");
+    if (!mesh.weight.empty())
+      expect_mesh("weight", mesh.weight.size(), P, "P");
+    expect_mesh("hexahedra", mesh.hexahedra.size(), 8 * H, "8H");
+    if (!mesh.stress.empty())
+      expect_mesh("stress", mesh.stress.size(), 6 * H, "6H");
+    for (std::size_t k = 0; k < mesh.hexahedra.size(); ++k)
+      if (mesh.hexahedra[k] >= P)
+        fail("particle snapshot: mesh hexahedra[" + std::to_string(k) + "] = " +
+             std::to_string(mesh.hexahedra[k]) + " names no point, P = " + std::to_string(P));
+  }
 
   const auto bad_code = [&](const char* name, std::size_t b, unsigned value, unsigned max) {
     fail(std::string("particle snapshot: ") + name + "[" + std::to_string(b) +
@@ -250,6 +277,29 @@ void write_snapshot_file(const fs::path& path, const ParticleSnapshot& s) {
                 "0 xx, 1 yy, 2 zz, 3 xy, 4 xz, 5 yz");
   write_dataset(w, file.get(), "bond_interlaminar", s.bond_interlaminar, m, 0, H5T_STD_U8LE,
                 H5T_NATIVE_UINT8, "1 if the bond crosses a lamina interface, else 0");
+  const MeshSnapshot& mesh = s.mesh;
+  if (mesh.n_points() > 0) {
+    const std::size_t P = mesh.n_points(), H = mesh.n_cells();
+    write_dataset(w, file.get(), "mesh_positions", mesh.positions, P, 3, H5T_IEEE_F64LE,
+                  H5T_NATIVE_DOUBLE, "continuum mesh vertices, current, P x 3, m");
+    write_dataset(w, file.get(), "mesh_displacements", mesh.displacements, P, 3, H5T_IEEE_F64LE,
+                  H5T_NATIVE_DOUBLE, "continuum displacement at the vertices, P x 3, m");
+    if (!mesh.weight.empty())
+      write_dataset(w, file.get(), "mesh_weight", mesh.weight, P, 0, H5T_IEEE_F64LE,
+                    H5T_NATIVE_DOUBLE, "the continuum's bridging weight alpha at the vertices");
+    write_dataset(w, file.get(), "mesh_hexahedra", mesh.hexahedra, H, 8, H5T_STD_U32LE,
+                  H5T_NATIVE_UINT32, "vertex indices of each hexahedron (XDMF/VTK order), H x 8");
+    if (!mesh.stress.empty())
+      for (int c = 0; c < 6; ++c) {
+        std::vector<double> component(H);
+        for (std::size_t h = 0; h < H; ++h)
+          component[h] = mesh.stress[6 * h + c];
+        write_dataset(w, file.get(), (std::string("mesh_") + mesh_stress_names[c]).c_str(),
+                      component, H, 0, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE,
+                      std::string("stress component ") + mesh_stress_names[c] +
+                          " at each cell's centre, H");
+      }
+  }
 
   file.close(w, "H5Fclose");
 }
@@ -342,7 +392,9 @@ void ParticleSnapshotSeries::write(const ParticleSnapshot& snapshot) {
   }
 
   entries_.push_back({"snapshots/" + snapshot_filename(k), snapshot.time_s, snapshot.step,
-                      snapshot.radii.size(), snapshot.bond_state.size()});
+                      snapshot.radii.size(), snapshot.bond_state.size(), snapshot.mesh.n_points(),
+                      snapshot.mesh.n_cells(), !snapshot.mesh.weight.empty(),
+                      !snapshot.mesh.stress.empty()});
   try {
     write_index();
   } catch (...) {
@@ -358,7 +410,8 @@ void ParticleSnapshotSeries::write_index() const {
   // selections as the time changes), and Xdmf3ReaderT keeps them as two blocks as well.
   std::ostringstream particles;
   std::ostringstream bonds;
-  bool any_bonds = false;
+  std::ostringstream meshes;
+  bool any_bonds = false, any_mesh = false;
   for (const Entry& e : entries_) {
     const std::string n = std::to_string(e.n_particles);
     const std::string m = std::to_string(e.n_bonds);
@@ -388,6 +441,26 @@ void ParticleSnapshotSeries::write_index() const {
               << attribute("particle_id", "Scalar", "Node", item("particle_id", n, "UInt", 4))
               << "      </Grid>\n";
 
+    if (e.n_mesh_cells > 0) {
+      any_mesh = true;
+      const std::string P = std::to_string(e.n_mesh_points), H = std::to_string(e.n_mesh_cells);
+      meshes << "      <Grid Name=\"mesh\" GridType=\"Uniform\">\n"
+             << "        <!-- snapshot step " << e.step << " -->\n"
+             << time << "        <Topology TopologyType=\"Hexahedron\" NumberOfElements=\"" << H
+             << "\">\n          " << item("mesh_hexahedra", H + " 8", "UInt", 4)
+             << "\n        </Topology>\n"
+             << "        <Geometry GeometryType=\"XYZ\">\n          "
+             << item("mesh_positions", P + " 3", "Float", 8) << "\n        </Geometry>\n"
+             << attribute("displacement", "Vector", "Node",
+                          item("mesh_displacements", P + " 3", "Float", 8));
+      if (e.mesh_weight)
+        meshes << attribute("weight", "Scalar", "Node", item("mesh_weight", P, "Float", 8));
+      if (e.mesh_stress)
+        for (const char* name : mesh_stress_names)
+          meshes << attribute(name, "Scalar", "Cell",
+                              item((std::string("mesh_") + name).c_str(), H, "Float", 8));
+      meshes << "      </Grid>\n";
+    }
     // A grid without cells upsets the readers: a snapshot without bonds has none in the index.
     if (e.n_bonds == 0)
       continue;
@@ -418,6 +491,9 @@ void ParticleSnapshotSeries::write_index() const {
   if (any_bonds)
     x << "    <Grid Name=\"bonds\" GridType=\"Collection\" CollectionType=\"Temporal\">\n"
       << bonds.str() << "    </Grid>\n";
+  if (any_mesh)
+    x << "    <Grid Name=\"mesh\" GridType=\"Collection\" CollectionType=\"Temporal\">\n"
+      << meshes.str() << "    </Grid>\n";
   x << "  </Domain>\n"
     << "</Xdmf>\n";
   write_file_atomically(index_path(), x.str());

@@ -8,6 +8,20 @@
 
 namespace fdem {
 
+/// The continuum's mesh at one time, for a hybrid run's snapshots: P vertices, H hexahedra (8
+/// vertex indices each, in XDMF's (VTK's) order: the bottom face counter-clockwise, then the top).
+/// Empty (no points): no mesh.
+struct MeshSnapshot {
+  std::vector<double> positions;        ///< 3P, current (reference + displacement)
+  std::vector<double> displacements;    ///< 3P
+  std::vector<double> weight;           ///< P: the continuum's bridging weight, or empty
+  std::vector<std::uint32_t> hexahedra; ///< 8H
+  std::vector<double> stress;           ///< 6H (xx, yy, zz, yz, xz, xy) at each cell's centre, Pa
+
+  std::size_t n_points() const { return positions.size() / 3; }
+  std::size_t n_cells() const { return hexahedra.size() / 8; }
+};
+
 /// One state of the particle model, as plain arrays in SI units (m, s). N particles, M bonds.
 /// Vectors are xyz interleaved: particle p's current x is positions[3p].
 struct ParticleSnapshot {
@@ -20,6 +34,7 @@ struct ParticleSnapshot {
   std::vector<std::uint8_t> bond_state; ///< M: 0 intact, 1 broken in tension, 2 broken in shear
   std::vector<std::uint8_t> bond_class; ///< M: 0 xx, 1 yy, 2 zz, 3 xy, 4 xz, 5 yz
   std::vector<std::uint8_t> bond_interlaminar; ///< M: 1 if the bond crosses a lamina interface
+  MeshSnapshot mesh;                           ///< a hybrid run's continuum (empty otherwise)
 };
 
 /// Checks that the arrays of `snapshot` fit together (3N, 3N, N, 2M, M, M, M), that every bond
@@ -42,6 +57,8 @@ void check_consistent(const ParticleSnapshot& snapshot);
 ///   /bond_state         M     uint8, 0 intact, 1 broken in tension, 2 broken in shear
 ///   /bond_class         M     uint8, 0 xx, 1 yy, 2 zz, 3 xy, 4 xz, 5 yz
 ///   /bond_interlaminar  M     uint8, 0 or 1
+/// and, with a mesh, /mesh_positions, /mesh_displacements (P x 3 float64, m), /mesh_weight (P),
+/// /mesh_hexahedra (H x 8 uint32), /mesh_stress_xx_Pa ... /mesh_stress_xy_Pa (H float64),
 /// and the root attributes time_s (float64) and step (uint64). Every dataset carries a text
 /// attribute "description" with its unit or the meaning of its codes, for h5dump readers.
 ///
@@ -53,11 +70,15 @@ void check_consistent(const ParticleSnapshot& snapshot);
 ///                and particle_id
 ///   "bonds"      Polyline topology with NodesPerElement 2, one line cell per bond; cell attributes
 ///                bond_state, bond_class, bond_interlaminar (Scalar, uint8)
-/// Why two temporal collections rather than a spatial collection per time step (both tried with
-/// ParaView 5.11): with a collection per step, the "XDMF Reader" names the blocks "particles[k]"
-/// at step k, so an Extract Block selection is lost when the time changes; with two series the
-/// blocks are "particles" and "bonds" at every time. Open the index with the "XDMF Reader"
-/// (recommended) or Xdmf3ReaderT: both give a two-block data set with one time step per
+/// and, for a hybrid run, a third over the continuum's own points:
+///   "mesh"       Hexahedron topology in the current shape; point attributes displacement (Vector,
+///                m) and weight (the bridging alpha), cell attributes stress_xx_Pa ...
+///                stress_xy_Pa
+/// Why separate temporal collections rather than a spatial collection per time step (both tried
+/// with ParaView 5.11): with a collection per step, the "XDMF Reader" names the blocks
+/// "particles[k]" at step k, so an Extract Block selection is lost when the time changes; with two
+/// series the blocks are "particles" and "bonds" at every time. Open the index with the "XDMF
+/// Reader" (recommended) or Xdmf3ReaderT: both give a two-block data set with one time step per
 /// snapshot. Xdmf3ReaderS (what `OpenDataFile` picks) reads the same times but merges both grids
 /// into one partitioned data set. A snapshot with no bonds has no member in "bonds" (an empty
 /// grid upsets the readers), and a series without any bonds has no "bonds" collection.
@@ -104,6 +125,8 @@ private:
     std::uint64_t step;
     std::size_t n_particles;
     std::size_t n_bonds;
+    std::size_t n_mesh_points = 0, n_mesh_cells = 0;
+    bool mesh_weight = false, mesh_stress = false;
   };
 
   std::string snapshot_filename(std::size_t k) const;

@@ -1,6 +1,12 @@
-#coupling : the bridging - domain handshake between fem / and dem /.
-add_library(fdem_coupling bridging_domain.cc handshake.cc hybrid_plate.cc hybrid_model.cc)
-    target_include_directories(fdem_coupling PUBLIC ${PROJECT_SOURCE_DIR})
-        target_link_libraries(fdem_coupling PUBLIC fdem_fem fdem_dem)
-            target_compile_options(fdem_coupling PRIVATE ${FDEM_WARNINGS})
-                fdem_use_deal_ii(fdem_coupling)
+# coupling: the bridging-domain handshake between fem/ and dem/.
+add_library(fdem_coupling
+  bridging_domain.cc
+  handshake.cc
+  hybrid_plate.cc
+  hybrid_model.cc
+  hybrid_tension.cc
+)
+target_include_directories(fdem_coupling PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(fdem_coupling PUBLIC fdem_fem fdem_dem)
+target_compile_options(fdem_coupling PRIVATE ${FDEM_WARNINGS})
+fdem_use_deal_ii(fdem_coupling)

@@ -96,24 +96,36 @@ HybridModel::HybridModel(dem::BondedParticleSimulation& particles,
 }
 
 void HybridModel::step(double continuum_velocity_scale) {
+  using clock = std::chrono::steady_clock;
+  const auto since = [](clock::time_point t) {
+    return std::chrono::duration<double>(clock::now() - t).count();
+  };
   const double dt = time_step();
   particles_.compute_forces();
+  auto t0 = clock::now();
   continuum_.compute_internal_forces();
+  continuum_seconds_ += since(t0);
   particles_.update_velocities();
+  t0 = clock::now();
   if (damped_) {
     unbalanced_ = continuum_.internal_force();
     unbalanced_ *= -1.0;
     handshake_.transmit(particles_.particles(), unbalanced_);
   }
+  coupling_seconds_ += since(t0);
+  t0 = clock::now();
   continuum_.update_velocities(dt, continuum_velocity_scale, damped_ ? &unbalanced_ : nullptr);
-  const auto t0 = std::chrono::steady_clock::now();
+  continuum_seconds_ += since(t0);
+  t0 = clock::now();
   handshake_.correct(particles_.particles(), continuum_.velocity());
-  coupling_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (residual_every > 0 && particles_.steps_done() % residual_every == 0)
     max_residual_ = std::max(
         max_residual_, handshake_.velocity_residual(particles_.particles(), continuum_.velocity()));
+  coupling_seconds_ += since(t0);
   particles_.update_positions();
+  t0 = clock::now();
   continuum_.update_positions(dt);
+  continuum_seconds_ += since(t0);
 }
 
 double HybridModel::leapfrog_energy() {

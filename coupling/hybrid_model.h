@@ -68,22 +68,26 @@ public:
   double leapfrog_energy();
   /// Linear momentum of both models (weighted masses), kg m/s.
   dem::Vec3 momentum();
-  /// Seconds spent in the handshake's correction so far.
+  /// Seconds spent in the handshake (the unbalanced forces for the damping, the correction, the
+  /// residual) and in the continuum's own step so far.
   double coupling_seconds() const { return coupling_seconds_; }
+  double continuum_seconds() const { return continuum_seconds_; }
   /// Largest velocity residual max |v_D - N v_C| seen after a correction (m/s), sampled every
   /// `residual_every` steps.
   double max_velocity_residual() const { return max_residual_; }
   std::uint64_t residual_every = 100;
 
   dem::BondedParticleSimulation& particles() { return particles_; }
+  const dem::BondedParticleSimulation& particles() const { return particles_; }
   fem::ElasticitySolver& continuum() { return continuum_; }
+  const fem::ElasticitySolver& continuum() const { return continuum_; }
   Handshake& handshake() { return handshake_; }
 
 private:
   dem::BondedParticleSimulation& particles_;
   fem::ElasticitySolver& continuum_;
   Handshake& handshake_;
-  double coupling_seconds_ = 0.0;
+  double coupling_seconds_ = 0.0, continuum_seconds_ = 0.0;
   double max_residual_ = 0.0;
   bool damped_ = false;
   dealii::Vector<double> unbalanced_; ///< the nodes' unbalanced forces, for their damping

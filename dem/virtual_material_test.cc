@@ -55,7 +55,7 @@ SimulationSettings settings_for(const Block& b, const VirtualTestSettings& s) {
   ss.time_step = b.dt;
   ss.local_damping = 0.7;
   ss.beta = s.beta;
-  ss.threads = 1;
+  ss.threads = s.threads;
   return ss;
 }
 

@@ -47,6 +47,7 @@ struct VirtualTestSettings {
   double density = 1800.0;
   double strain = 1e-4;
   double beta = 1.0;
+  int threads = 1; ///< the engine's (the result does not depend on it)
 };
 
 MeasuredElasticConstants measure_elastic_constants(const ContactStiffness& stiffness,

@@ -608,6 +608,42 @@ SymmetricTensor<2, 3> ElasticitySolver::stress_at(const Point<3>& p) const {
   return stiffness_at(fv.quadrature_point(0)) * symmetrize(grad[0]);
 }
 
+MeshSnapshot ElasticitySolver::mesh_snapshot() const {
+  MeshSnapshot m;
+  const auto& vertices = triangulation_.get_vertices();
+  std::vector<std::int64_t> index(vertices.size(), -1);
+  // deal.II numbers a hexahedron's vertices lexicographically; XDMF (as VTK) goes round the bottom
+  // face, then the top.
+  static constexpr unsigned xdmf_order[8] = {0, 1, 3, 2, 4, 5, 7, 6};
+  const QMidpoint<3> centre;
+  FEValues<3> fv(*mapping_, fe_, centre, update_gradients | update_quadrature_points);
+  std::vector<Tensor<2, 3>> grad(1);
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    for (unsigned k = 0; k < 8; ++k) {
+      const unsigned v = xdmf_order[k];
+      const unsigned vi = cell->vertex_index(v);
+      if (index[vi] < 0) {
+        index[vi] = static_cast<std::int64_t>(m.weight.size());
+        const Point<3>& x = vertices[vi];
+        for (unsigned c = 0; c < 3; ++c) {
+          const double u = u_[cell->vertex_dof_index(v, c)];
+          m.positions.push_back(x[c] + u);
+          m.displacements.push_back(u);
+        }
+        m.weight.push_back(weight_at(x));
+      }
+      m.hexahedra.push_back(static_cast<std::uint32_t>(index[vi]));
+    }
+    fv.reinit(cell);
+    fv[FEValuesExtractors::Vector(0)].get_function_gradients(u_, grad);
+    const SymmetricTensor<2, 3> sigma = stiffness_at(fv.quadrature_point(0)) * symmetrize(grad[0]);
+    for (const double c :
+         {sigma[0][0], sigma[1][1], sigma[2][2], sigma[1][2], sigma[0][2], sigma[0][1]})
+      m.stress.push_back(c);
+  }
+  return m;
+}
+
 void ElasticitySolver::write_output(const std::string& directory, const std::string& name) const {
   DataOut<3> out;
   out.attach_dof_handler(dof_handler_);

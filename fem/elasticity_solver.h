@@ -5,6 +5,7 @@
 // the fem tests and the fem run command only: it pulls in deal.II's headers.
 
 #include "common/elastic_constants.h"
+#include "common/particle_snapshot.h"
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/point.h>
@@ -159,6 +160,9 @@ public:
   dealii::Tensor<1, 3> internal_force_on(dealii::types::boundary_id boundary);
   /// Stress at a point inside the solid (Pa), from the cell that holds it.
   dealii::SymmetricTensor<2, 3> stress_at(const dealii::Point<3>& p) const;
+  /// The mesh in its current shape with the displacement and the weight at its vertices and the
+  /// stress at its cells' centres, for a hybrid run's snapshot series.
+  MeshSnapshot mesh_snapshot() const;
   /// Displacement and stress (six components) as HDF5 with an XDMF index: DIR/NAME.h5, NAME.xdmf.
   void write_output(const std::string& directory, const std::string& name) const;
 

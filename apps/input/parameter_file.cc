@@ -4,6 +4,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <algorithm>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -58,28 +59,60 @@ std::string read_file_checked(const fs::path& file) {
   return s.str();
 }
 
-// Rewrites `include X` so that a relative X is taken relative to the including file.
-std::string resolve_includes(const std::string& text, const fs::path& file) {
+// One line of a parameter file with its includes inlined, and where it came from.
+struct SourceLine {
+  std::string text;
+  fs::path file;
+  std::size_t line; ///< 1-based, in `file`
+};
+
+// Inlines `include X`, X relative to the file that names it, recursively (deal.II would resolve a
+// nested include relative to the working directory). `chain`: the files being inlined, so that a
+// file that includes itself is refused instead of recursing without end.
+void inline_includes(const fs::path& file,
+                     std::vector<SourceLine>& out,
+                     std::vector<fs::path>& chain) {
   static const std::regex include_line(R"(^(\s*)include\s+(.+?)\s*$)");
+  const std::string text = read_file_checked(file);
+  chain.push_back(fs::weakly_canonical(file));
   std::istringstream in(text);
-  std::ostringstream out;
+  std::size_t number = 0;
   for (std::string line; std::getline(in, line);) {
+    ++number;
     std::smatch m;
-    std::string code = line.substr(0, line.find('#'));
-    if (std::regex_match(code, m, include_line)) {
-      fs::path target = m[2].str();
-      if (target.is_relative())
-        target = file.parent_path() / target;
-      std::error_code ec;
-      if (!fs::exists(target, ec))
-        throw InputError("file '" + file.string() + "' includes '" + m[2].str() +
-                         "', which does not exist (looked for '" + target.string() + "')");
-      out << m[1].str() << "include " << target.string() << "\n";
-    } else {
-      out << line << "\n";
+    const std::string code = line.substr(0, line.find('#'));
+    if (!std::regex_match(code, m, include_line)) {
+      out.push_back({line, file, number});
+      continue;
     }
+    fs::path target = m[2].str();
+    if (target.is_relative())
+      target = file.parent_path() / target;
+    std::error_code ec;
+    if (!fs::exists(target, ec))
+      throw InputError("file '" + file.string() + "' includes '" + m[2].str() +
+                       "', which does not exist (looked for '" + target.string() + "')");
+    if (std::find(chain.begin(), chain.end(), fs::weakly_canonical(target)) != chain.end())
+      throw InputError("file '" + file.string() + "' includes '" + m[2].str() +
+                       "', which includes it again");
+    inline_includes(target, out, chain);
   }
-  return out.str();
+  chain.pop_back();
+}
+
+// deal.II names a bad line of the merged text by its number there: name its own file and line.
+std::string with_origin(std::string message,
+                        const std::vector<SourceLine>& lines,
+                        const std::string& merged_name) {
+  static const std::regex where(R"(Line <(\d+)> of file <([^>]*)>)");
+  std::smatch m;
+  if (std::regex_search(message, m, where) && m[2].str() == merged_name) {
+    const std::size_t n = std::stoul(m[1].str());
+    if (n >= 1 && n <= lines.size())
+      message = m.prefix().str() + "Line <" + std::to_string(lines[n - 1].line) + "> of file <" +
+                lines[n - 1].file.string() + ">" + m.suffix().str();
+  }
+  return message;
 }
 
 } // namespace
@@ -104,14 +137,20 @@ ParameterOverride ParameterOverride::parse(const std::string& text) {
 void parse_parameter_file(dealii::ParameterHandler& prm,
                           const fs::path& file,
                           const std::vector<ParameterOverride>& overrides) {
-  const std::string text = resolve_includes(read_file_checked(file), file);
+  std::vector<SourceLine> lines;
+  std::vector<fs::path> chain;
+  inline_includes(file, lines, chain);
+  std::ostringstream text;
+  for (const auto& l : lines)
+    text << l.text << "\n";
   try {
-    std::istringstream in(text);
+    std::istringstream in(text.str());
     prm.parse_input(in, file.string(), "", /*skip_undefined=*/false);
   } catch (const InputError&) {
     throw;
   } catch (const std::exception& e) {
-    throw InputError("in parameter file '" + file.string() + "': " + deal_ii_message(e));
+    throw InputError("in parameter file '" + file.string() +
+                     "': " + with_origin(deal_ii_message(e), lines, file.string()));
   }
 
   for (const auto& o : overrides) {

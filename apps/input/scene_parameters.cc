@@ -21,10 +21,13 @@ void SceneSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("model", "dem", Selection("dem|fem|hybrid"),
                     "dem: particles everywhere; fem: continuum everywhere; hybrid: particles near "
                     "the damage, continuum in the far field, joined by a bridging domain.");
-  prm.declare_entry("specimen", "plate", Selection("plate|lap joint"),
+  prm.declare_entry("specimen", "plate", Selection("plate|lap joint|wave"),
                     "plate: one plate (Geometry), pulled at its ends. lap joint: two such plates "
                     "overlapping over Joint/lap length, joined by one bolt through Geometry/hole "
-                    "diameter at the middle of the lap (dem only).");
+                    "diameter at the middle of the lap (dem only). wave: a bar (Geometry) whose "
+                    "middle is particles, a pulse (Wave) sent from its elements through the "
+                    "overlap into the particles and out again; reports the energy the overlaps "
+                    "reflect (hybrid only).");
   prm.leave_subsection();
 }
 
@@ -391,6 +394,101 @@ void JointSection::parse_parameters(dealii::ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
+void CouplingSection::declare_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Coupling");
+  prm.declare_entry("region", "band", Selection("band|around axis"),
+                    "Where the particles are (Scene/model = hybrid). band: across the plate, "
+                    "centre x -+ size along x; around axis: within `size` (in plan) of the "
+                    "through-thickness axis at (centre x, centre y), a hole's or a bolt's. "
+                    "Elements cover the rest of the plate, and both cover the overlap around "
+                    "the particle region.");
+  prm.declare_entry("centre x", "-1", Double(-1.0, 10.0),
+                    "x of the band's middle or of the axis (m); negative: the plate's centre (the "
+                    "hole's).");
+  prm.declare_entry("centre y", "-1", Double(-1.0, 10.0),
+                    "y of the axis (m, around axis only); negative: the plate's centre.");
+  prm.declare_entry("size", "0.015", Double(0.0, 10.0),
+                    "Half the band's length along x, or the disc's radius (m): the particle-only "
+                    "region, without the overlap.");
+  prm.declare_entry("overlap width", "4", Double(0.0, 1e4),
+                    "Width of the overlap beyond the particle-only region, in `overlap unit`; "
+                    "for a band it is rounded to whole elements.");
+  prm.declare_entry("overlap unit", "spacings", Selection("spacings|m"),
+                    "Unit of the overlap width: ball spacings (2R) or metres.");
+  prm.declare_entry("element size", "2", Double(0.0, 1e4),
+                    "Size of the elements in the overlap, in ball spacings (rounded to a whole "
+                    "number for a band, whose overlap then lies on the lattice's planes: there "
+                    "the two models balance exactly under a uniform strain). From 2 spacings on "
+                    "the pair's stable step is the lattice's; at 1 the floor-weighted nodes the "
+                    "balls do not hold lower it 3-5 times.");
+  prm.declare_entry("far element size", "0.008", Double(0.0, 10.0),
+                    "Size the elements grow to away from the overlap (m), each at most `growth` "
+                    "times the one before; 0: the overlap's size everywhere.");
+  prm.declare_entry("growth", "1.3", Double(1.0, 3.0),
+                    "Largest ratio of two neighbouring elements' lengths in the graded far field.");
+  prm.declare_entry("weight shape", "linear", Selection("linear|smooth"),
+                    "How the continuum's weight alpha rises across the overlap: linear, or "
+                    "smooth (t^2 (3 - 2 t), no kink at the overlap's edges).");
+  prm.declare_entry("weight floor", "1e-3", Double(0.0, 0.5),
+                    "The least weight either model keeps in the overlap, in (0, 0.5]: no mass or "
+                    "stiffness vanishes.");
+  prm.declare_entry("multipliers", "full", Selection("full|lumped"),
+                    "How the handshake's Lagrange multipliers are found: full (sparse Cholesky "
+                    "of A = N M_C^-1 N^T + M_D^-1: the constraint holds to round-off and the "
+                    "undamped energy is conserved) or lumped (A's absolute row sums: cheaper, the "
+                    "constraint holds only approximately and energy is lost).");
+  prm.declare_entry("overlap rotations", "free", Selection("free|tied"),
+                    "What the overlap balls' rotations do: free (the continuum has none), or "
+                    "tied to half the curl of the continuum's velocity. Free keeps a uniform shear "
+                    "through the overlap; tied bends it (README, The hybrid model).");
+  prm.declare_entry("continuum constants", "lattice", Selection("lattice|input"),
+                    "The far field's elastic constants: lattice, those the lattice delivers (its "
+                    "virtual material test; the paper lattice's G13 and G23 are 35 % below the "
+                    "input's), so that both models are one material; input, the Material "
+                    "section's. summary.json lists both.");
+  prm.leave_subsection();
+}
+
+void CouplingSection::parse_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Coupling");
+  region = prm.get("region");
+  centre_x = prm.get_double("centre x");
+  centre_y = prm.get_double("centre y");
+  size = prm.get_double("size");
+  overlap_width = prm.get_double("overlap width");
+  overlap_unit = prm.get("overlap unit");
+  element_size = prm.get_double("element size");
+  far_element_size = prm.get_double("far element size");
+  growth = prm.get_double("growth");
+  weight_shape = prm.get("weight shape");
+  weight_floor = prm.get_double("weight floor");
+  multipliers = prm.get("multipliers");
+  overlap_rotations = prm.get("overlap rotations");
+  continuum_constants = prm.get("continuum constants");
+  prm.leave_subsection();
+}
+
+void WaveSection::declare_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Wave");
+  prm.declare_entry("polarisation", "longitudinal", Selection("longitudinal|shear"),
+                    "longitudinal: the motion along x (the bar held across, so the pulse is a "
+                    "plane wave at sqrt(c11 / rho)); shear: along y (held along x and z: a plane "
+                    "shear wave at sqrt(c66 / rho)).");
+  prm.declare_entry("half width", "4", Double(0.1, 1e3),
+                    "Half the pulse's length, in elements of the overlap's size.");
+  prm.declare_entry("amplitude", "0.01", Double(1e-9, 100.0),
+                    "Peak velocity of the pulse (m/s), which the x = 0 end is given.");
+  prm.leave_subsection();
+}
+
+void WaveSection::parse_parameters(dealii::ParameterHandler& prm) {
+  prm.enter_subsection("Wave");
+  polarisation = prm.get("polarisation");
+  half_width = prm.get_double("half width");
+  amplitude = prm.get_double("amplitude");
+  prm.leave_subsection();
+}
+
 void ReferenceSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Reference");
   prm.declare_entry("test peak load", "0", Double(0.0, 1e9),
@@ -421,6 +519,8 @@ void SceneParameters::declare_parameters(dealii::ParameterHandler& prm) {
   ContactSection::declare_parameters(prm);
   OutputSection::declare_parameters(prm);
   JointSection::declare_parameters(prm);
+  CouplingSection::declare_parameters(prm);
+  WaveSection::declare_parameters(prm);
   ReferenceSection::declare_parameters(prm);
 }
 
@@ -436,6 +536,8 @@ void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
   contact.parse_parameters(prm);
   output.parse_parameters(prm);
   joint.parse_parameters(prm);
+  coupling.parse_parameters(prm);
+  wave.parse_parameters(prm);
   reference.parse_parameters(prm);
   std::ostringstream json;
   prm.print_parameters(json, dealii::ParameterHandler::JSON | dealii::ParameterHandler::Short);
@@ -468,6 +570,9 @@ void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
           << geometry.length - joint.lap_length << " m outside it";
       throw InputError(msg.str());
     }
+  } else if (scene.specimen == "wave" && scene.model != "hybrid") {
+    throw InputError("Scene/specimen = wave runs in Scene/model = hybrid only (got " + scene.model +
+                     ")");
   } else if (2.0 * loading.grip_length >= geometry.length) {
     std::ostringstream msg;
     msg << "Loading/grip length = " << loading.grip_length << " m: two grips do not fit on "

@@ -18,7 +18,7 @@ namespace fdem::input {
 struct SceneSection {
   std::string name;     ///< results go to results/<name>/ by default
   std::string model;    ///< dem | fem | hybrid
-  std::string specimen; ///< plate | lap joint
+  std::string specimen; ///< plate | lap joint | wave
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -141,6 +141,38 @@ struct OutputSection {
   void parse_parameters(dealii::ParameterHandler& prm);
 };
 
+/// subsection Coupling: the hybrid model's particle region, overlap and handshake
+/// (Scene/model = hybrid).
+struct CouplingSection {
+  std::string region;          ///< band | around axis
+  double centre_x = -1.0;      ///< m; negative: the plate's centre (the hole's)
+  double centre_y = -1.0;      ///< m; negative: the plate's centre (around axis)
+  double size = 0.0;           ///< m: the band's half length along x, or the disc's radius
+  double overlap_width = 0.0;  ///< in overlap_unit
+  std::string overlap_unit;    ///< spacings | m
+  double element_size = 0.0;   ///< ball spacings, of the overlap's cells
+  double far_element_size = 0; ///< m, of the far field's (0: the overlap's)
+  double growth = 1.3;         ///< of the cell lengths away from the overlap
+  std::string weight_shape;    ///< linear | smooth
+  double weight_floor = 0.0;
+  std::string multipliers;         ///< full | lumped
+  std::string overlap_rotations;   ///< free | tied
+  std::string continuum_constants; ///< lattice | input
+
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
+/// subsection Wave: the pulse of Scene/specimen = wave.
+struct WaveSection {
+  std::string polarisation; ///< longitudinal | shear
+  double half_width = 0.0;  ///< in elements of the overlap's size
+  double amplitude = 0.0;   ///< m/s, peak particle velocity of the pulse
+
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(dealii::ParameterHandler& prm);
+};
+
 /// subsection Reference: the numbers a run is compared with (0: none).
 struct ReferenceSection {
   double test_peak_load = 0.0;      ///< N
@@ -165,6 +197,8 @@ struct SceneParameters {
   ContactSection contact;
   OutputSection output;
   JointSection joint;
+  CouplingSection coupling;
+  WaveSection wave;
   ReferenceSection reference;
   /// Every entry as read (after overrides), for summary.json.
   std::string parameters_json;

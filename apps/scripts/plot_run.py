@@ -10,6 +10,11 @@ Reads RESULTS_DIR/summary.json, load_displacement.csv and broken_bonds.csv and w
     RESULTS_DIR/damage_map.png          broken bonds seen from the top (x-y) and from the side (x-z),
                                         coloured by mode, interlaminar ones as triangles, the first
                                         break as a star
+and, for a hybrid run (summary.json model = "hybrid"), also
+    RESULTS_DIR/layout.png              the plate from above: particles only, the overlap, elements
+                                        only, the hole (summary.json coupling: region, band_x_m or
+                                        axis_m and particle_radius_m, overlap_width_m,
+                                        element_size_m)
 and, for a lap joint (summary.json specimen = "lap joint"), also what plot_joint.py writes:
     RESULTS_DIR/damage_top.png, damage_side.png, damage_sections.png   (see plot_joint.py; it also
                                         reads particles_final.csv)
@@ -247,6 +252,10 @@ def read_summary(path):
         number(reference, "paper_dem_peak_load_N", path, "reference.", True)
         if "paper_dem_peak_load_N" in reference else None)
 
+    summary["coupling"] = None
+    if summary["model"] == "hybrid":
+        summary["coupling"] = read_coupling(s.get("coupling"), path)
+
     first = s.get("first_break")
     if first is not None:
         if not isinstance(first, dict):
@@ -257,6 +266,25 @@ def read_summary(path):
         first = fb
     summary["first_break"] = first
     return summary
+
+
+def read_coupling(c, path):
+    """The hybrid run's particle region and overlap (summary.json 'coupling')."""
+    if not isinstance(c, dict):
+        raise InputError(f"{path}: key 'coupling' missing or not an object (a hybrid run has it)")
+    region = c.get("region")
+    if region not in ("band", "around axis"):
+        raise InputError(f"{path}: 'coupling.region' = {json.dumps(region)}, expected \"band\" or "
+                         "\"around axis\"")
+    out = {"region": region,
+           "overlap_width_m": number(c, "overlap_width_m", path, "coupling."),
+           "element_size_m": number(c, "element_size_m", path, "coupling.")}
+    if region == "band":
+        out["band_x_m"] = vector(c.get("band_x_m"), 2, path, "coupling.band_x_m")
+    else:
+        out["axis_m"] = vector(c.get("axis_m"), 2, path, "coupling.axis_m")
+        out["particle_radius_m"] = number(c, "particle_radius_m", path, "coupling.")
+    return out
 
 
 def vector(value, n, path, name):
@@ -435,6 +463,49 @@ def plot_damage_map(plt, summary, bonds, path):
               "is geometry.origin_m right?", file=sys.stderr)
 
 
+def plot_layout(plt, summary, path):
+    """Which part of a hybrid plate is which, from above: particles only, the overlap (both
+    models), elements only; the hole, the grips' ends and the gauge's span."""
+    g, c = summary["geometry"], summary["coupling"]
+    x0, y0, _ = g["origin_m"]
+    L, W = g["length_m"], g["width_m"]
+    fig, ax = plt.subplots(figsize=(10, 2.6 if W < 0.3 * L else 5))
+    colours = {"elements": "#c6dbef", "overlap": "#fdae6b", "particles": "#e6550d"}
+    ax.add_patch(plt.Rectangle((x0 * MM, y0 * MM), L * MM, W * MM, facecolor=colours["elements"],
+                               edgecolor="black", label="elements only"))
+    w = c["overlap_width_m"]
+    if c["region"] == "band":
+        a, b = c["band_x_m"]
+        ax.add_patch(plt.Rectangle(((a - w) * MM, y0 * MM), (b - a + 2 * w) * MM, W * MM,
+                                   facecolor=colours["overlap"], edgecolor="none",
+                                   label=f"overlap ({w * MM:.3g} mm: both models)"))
+        ax.add_patch(plt.Rectangle((a * MM, y0 * MM), (b - a) * MM, W * MM,
+                                   facecolor=colours["particles"], edgecolor="none",
+                                   label="particles only"))
+    else:
+        cx, cy = c["axis_m"]
+        r = c["particle_radius_m"]
+        ax.add_patch(plt.Circle((cx * MM, cy * MM), (r + w) * MM, facecolor=colours["overlap"],
+                                edgecolor="none", label=f"overlap ({w * MM:.3g} mm: both models)"))
+        ax.add_patch(plt.Circle((cx * MM, cy * MM), r * MM, facecolor=colours["particles"],
+                                edgecolor="none", label="particles only"))
+    if g["hole_diameter_m"] > 0:
+        hx, hy = g["hole_center_m"]
+        ax.add_patch(plt.Circle((hx * MM, hy * MM), g["hole_diameter_m"] / 2 * MM, facecolor="white",
+                                edgecolor="black", label="hole"))
+    ax.set_xlim((x0 - 0.02 * L) * MM, (x0 + 1.02 * L) * MM)
+    ax.set_ylim((y0 - 0.1 * W) * MM, (y0 + 1.1 * W) * MM)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("y (mm)")
+    ax.set_title(f"{summary['scene']}: the hybrid model's regions (elements of "
+                 f"{c['element_size_m'] * MM:.3g} mm at the overlap)")
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.35), ncol=4, fontsize=8, frameon=False)
+    fig.tight_layout()
+    save(fig, path)
+    plt.close(fig)
+
+
 def check_peak(summary, curve):
     """The summary's peak should be the curve's maximum; say so if they disagree."""
     loads = curve["load_N"]
@@ -506,6 +577,9 @@ def main(argv):
     plot_damage_map(plt, summary, bonds, outputs[1])
     if joint is not None:
         outputs += tuple(plot_joint.plot_all(plt, joint, d))
+    if summary["coupling"] is not None:
+        plot_layout(plt, summary, d / "layout.png")
+        outputs += (d / "layout.png",)
     for p in outputs:
         print(p)
     return 0

@@ -119,8 +119,35 @@ fdem_cli_test(run_unstable_step unit 2 "Solver/time step = 1e-06 s is above the 
 fdem_cli_test(run_step_above_the_damped_limit unit 2
               "Solver/time step = 2.195e-07 s is above [0-9.e-]+ s, the stable step under Solver/local damping = 0.7.*refused"
               run ${HOLE} --set "Solver/time step=2.195e-7" --output out)
-fdem_cli_test(run_model_not_available unit 2 "Scene/model = hybrid is not available yet"
-              run ${HOLE} --set "Scene/model=hybrid" --output out)
+
+# The hybrid model's Coupling section: each bad entry refused by name and value, nothing written.
+set(HOLE_HYBRID ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole_hybrid.prm)
+fdem_cli_test(run_hybrid_zero_overlap unit 2
+              "Coupling/overlap width = 0 m: the overlap must have a positive width"
+              run ${HOLE_HYBRID} --set "Coupling/overlap width=0" --output out)
+fdem_cli_test(run_hybrid_region_outside_the_plate unit 2
+              "Coupling/band: the particle band \\[[0-9.e-]+, [0-9.e-]+\\] m with its overlap of [0-9.e-]+ m on each side leaves the plate"
+              run ${HOLE_HYBRID} --set "Coupling/size=0.095" --output out)
+fdem_cli_test(run_hybrid_disc_outside_the_plate unit 2
+              "Coupling/particle radius = 0.01 m with the overlap of [0-9.e-]+ m reaches past the plate's edge"
+              run ${HOLE_HYBRID} --set "Coupling/region=around axis" --set "Coupling/size=0.01" --output out)
+fdem_cli_test(run_hybrid_region_without_particles unit 2
+              "Coupling: the particle region holds no ball of the lattice"
+              run ${PROJECT_SOURCE_DIR}/apps/scenes/plate_longitudinal.prm --set "Scene/model=hybrid"
+              --set "Coupling/region=around axis" --set "Coupling/centre x=0.1" --set "Coupling/centre y=0.02"
+              --set "Coupling/size=0" --set "Coupling/overlap width=0.3" --set "Coupling/element size=0.3"
+              --output out)
+fdem_cli_test(run_hybrid_floor_zero unit 2 "Coupling/weight floor = 0 must lie in \\(0, 0.5\\]"
+              run ${HOLE_HYBRID} --set "Coupling/weight floor=0" --output out)
+fdem_cli_test(run_hybrid_floor_above_half unit 2 "weight floor.*0.7|0.7.*weight floor"
+              run ${HOLE_HYBRID} --set "Coupling/weight floor=0.7" --output out)
+fdem_cli_test(run_hybrid_elements_wider_than_the_overlap unit 2
+              "Coupling/element size = [0-9.e-]+ m is larger than the overlap is wide"
+              run ${HOLE_HYBRID} --set "Coupling/element size=8" --output out)
+fdem_cli_test(run_hybrid_unknown_multipliers unit 2 "multipliers.*exact|exact.*multipliers"
+              run ${HOLE_HYBRID} --set "Coupling/multipliers=exact" --output out)
+fdem_cli_test(run_hybrid_joint unit 2 "Scene/specimen = lap joint runs in Scene/model = dem only"
+              run ${JOINT} --set "Scene/model=hybrid" --output out)
 fdem_cli_test(run_bad_grip_mode unit 2 "Loading/grip mode=vice.*vice"
               run ${HOLE} --set "Loading/grip mode=vice" --output out)
 fdem_cli_test(run_fracture_energy_below_brittle unit 2

@@ -76,7 +76,7 @@ break_bonds(const LapJointLattice& j, int plate, BondClass cls, Pick pick) {
     if (j.plate[a] == plate && static_cast<BondClass>(j.bonds.cls[k]) == cls && pick(mx, my)) {
       BrokenBondRecord r;
       r.bond = k;
-      r.mode = BondState::broken_tension;
+      r.mode = static_cast<std::uint8_t>(BondState::broken_tension);
       r.x = mx;
       r.y = my;
       out.push_back(r);

@@ -1,0 +1,396 @@
+// fdem run for Scene/model = hybrid: a plate's tension test with particles in the Coupling region,
+// elements elsewhere, and the bridging-domain handshake between them; or the wave test.
+#include "apps/commands/hybrid_run.h"
+
+#include "apps/commands/particle_setup.h"
+#include "apps/commands/tension_report.h"
+#include "apps/commands/wave_run.h"
+#include "common/errors.h"
+#include "common/particle_snapshot.h"
+#include "common/results_writer.h"
+#include "common/units.h"
+#include "coupling/handshake.h"
+#include "coupling/hybrid_model.h"
+#include "coupling/hybrid_plate.h"
+#include "coupling/hybrid_tension.h"
+#include "dem/spectral_time_step.h"
+#include "dem/virtual_material_test.h"
+#include "fem/elasticity_solver.h"
+#include "fem/plate_mesh.h"
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <memory>
+#include <sstream>
+
+namespace fdem::app {
+
+namespace fs = std::filesystem;
+using dealii::Point;
+using dealii::types::global_dof_index;
+
+nlohmann::json constants_json(const OrthotropicElasticConstants& c) {
+  return {{"E1_Pa", c.E1},   {"E2_Pa", c.E2},   {"E3_Pa", c.E3},
+          {"G12_Pa", c.G12}, {"G13_Pa", c.G13}, {"G23_Pa", c.G23},
+          {"nu12", c.nu12},  {"nu13", c.nu13},  {"nu23", c.nu23}};
+}
+
+HybridSetup hybrid_setup(const input::SceneParameters& scene, const ParticleSetup& particles) {
+  HybridSetup h;
+  const auto& c = scene.coupling;
+  const double spacing = 2.0 * particles.radius;
+  coupling::BridgingDomainSpec& d = h.plate.domain;
+  d.region = coupling::region_kind_from_string(c.region);
+  const auto& g = scene.geometry;
+  const double cx = c.centre_x >= 0.0 ? c.centre_x : 0.5 * g.length;
+  const double cy = c.centre_y >= 0.0 ? c.centre_y : 0.5 * g.width;
+  if (d.region == coupling::RegionKind::band) {
+    d.x0 = cx - c.size;
+    d.x1 = cx + c.size;
+  } else {
+    d.cx = cx;
+    d.cy = cy;
+    d.radius = c.size;
+  }
+  d.overlap_width = c.overlap_unit == "spacings" ? c.overlap_width * spacing : c.overlap_width;
+  d.shape = coupling::weight_shape_from_string(c.weight_shape);
+  d.floor = c.weight_floor;
+  h.plate.geometry = plate_geometry(scene);
+  h.plate.lattice = particles.lattice;
+  h.plate.density = scene.material.density;
+  h.plate.element_size = c.element_size * spacing;
+  h.plate.far_element_size = c.far_element_size;
+  h.plate.growth = c.growth;
+  h.kind = coupling::multiplier_kind_from_string(c.multipliers);
+  h.rotations = coupling::overlap_rotations_from_string(c.overlap_rotations);
+  return h;
+}
+
+void measure_continuum_constants(HybridSetup& h,
+                                 const input::SceneParameters& scene,
+                                 const ParticleSetup& particles) {
+  // The constants the lattice delivers, measured on a block of it (the virtual material test).
+  dem::VirtualTestSettings vs;
+  vs.density = scene.material.density;
+  vs.beta = scene.solver.beta;
+  vs.threads = static_cast<int>(scene.solver.threads);
+  h.lattice_constants = dem::measure_elastic_constants(particles.stiffness, vs).as_orthotropic();
+  h.input_constants = particles.material;
+  const std::string& which = scene.coupling.continuum_constants;
+  h.continuum_constants = which == "lattice" ? h.lattice_constants : h.input_constants;
+  try {
+    h.continuum_constants.check_admissible();
+  } catch (const InputError& e) {
+    throw InputError("Coupling/continuum constants = " + which + ": " + e.what());
+  }
+}
+
+namespace {
+
+// The gauge's target points where the particle model's plate_specimen puts them: the top-layer
+// ball nearest in plan to (x, W/2), among the whole plate's lattice (the first of equals in the
+// lattice's order).
+Point<3> gauge_ball(const dem::PlateLattice& lattice, const dem::PlateGeometry& g, double x) {
+  const double h = 2.0 * lattice.radius;
+  const int top = lattice.cells[2] - 1;
+  const double hx = 0.5 * g.length, hy = 0.5 * g.width,
+               r2 = 0.25 * g.hole_diameter * g.hole_diameter;
+  double best = std::numeric_limits<double>::max();
+  Point<3> at;
+  for (int iy = 0; iy < lattice.cells[1]; ++iy)
+    for (int ix = 0; ix < lattice.cells[0]; ++ix) {
+      const double bx = lattice.origin[0] + ix * h, by = lattice.origin[1] + iy * h;
+      if (r2 > 0.0 && (bx - hx) * (bx - hx) + (by - hy) * (by - hy) < r2)
+        continue;
+      const double d2 = std::pow(bx - x, 2) + std::pow(by - 0.5 * g.width, 2);
+      if (d2 < best) {
+        best = d2;
+        at = Point<3>(bx, by, lattice.origin[2] + top * h);
+      }
+    }
+  return at;
+}
+
+coupling::GaugePoint gauge_point(const coupling::HybridPlate& plate,
+                                 const fem::ElasticitySolver& fe,
+                                 const Point<3>& x) {
+  coupling::GaugePoint g;
+  const auto& p = plate.lattice.particles;
+  for (std::size_t q = 0; q < p.size(); ++q)
+    if (std::abs(p.x0[3 * q] - x[0]) < 1e-9 && std::abs(p.x0[3 * q + 1] - x[1]) < 1e-9 &&
+        std::abs(p.x0[3 * q + 2] - x[2]) < 1e-9) {
+      g.particle = static_cast<std::int64_t>(q);
+      return g;
+    }
+  const auto rows = coupling::interpolation_rows(fe, {x});
+  g.continuum_row = rows.row(0);
+  return g;
+}
+
+} // namespace
+
+int run_hybrid(const input::SceneParameters& scene,
+               const fs::path& out,
+               bool quiet,
+               std::chrono::steady_clock::time_point start) {
+  // Trilinos needs MPI (one process): initialised here, finalised when the run returns.
+  int argc = 1;
+  char name[] = "fdem";
+  char* argv_storage[] = {name, nullptr};
+  char** argv = argv_storage;
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  if (scene.scene.specimen == "wave")
+    return run_wave(scene, out, quiet, start);
+
+  const auto& g = scene.geometry;
+  ParticleSetup setup = particle_setup(scene);
+  if (scene.solver.density_scaling)
+    throw InputError("Solver/density scaling = true is not available in the hybrid model (the "
+                     "coupled pair's step is found for the masses as weighted): use false");
+  HybridSetup hs = hybrid_setup(scene, setup);
+  coupling::HybridPlate plate = coupling::build_hybrid_plate(hs.plate); // checks the region
+  const auto t_setup = std::chrono::steady_clock::now();
+  measure_continuum_constants(hs, scene, setup);
+  const double lattice_test_s = seconds_since(t_setup);
+  const coupling::BridgingDomain& domain = plate.domain;
+
+  // The continuum on the far-field mesh, its weight the domain's.
+  fem::ElasticitySettings fs_settings;
+  fs_settings.degree = scene.mesh.degree;
+  fs_settings.weight = [&domain](const Point<3>& p) { return domain.continuum_weight(p[0], p[1]); };
+  fem::ElasticitySolver fe(
+      *plate.mesh, fem::ElasticSolid{hs.continuum_constants.stiffness(), scene.material.density},
+      fs_settings);
+  // The grips: the end faces (and, with a grip length, the top and bottom faces' nodes within it),
+  // along x (axial) or in every direction (clamped); the moving one at 1 m/s times the grip speed.
+  const bool clamped = scene.loading.grip_mode == "clamped";
+  const std::array<bool, 3> held{{true, clamped, clamped}};
+  const double grip = scene.loading.grip_length, T = g.thickness, L = g.length;
+  const auto unit_x = [](const Point<3>&) { return dealii::Tensor<1, 3>({1.0, 0.0, 0.0}); };
+  std::vector<fem::BoundaryCondition> grips = {{fem::plate_fixed_end, held, {}, {}},
+                                               {fem::plate_loaded_end, held, unit_x, {}}};
+  if (grip > 0.0) {
+    const double tol = 1e-9 * T;
+    const auto in_grip = [=](bool moving) {
+      return [=](const Point<3>& p) {
+        return (std::abs(p[2]) < tol || std::abs(p[2] - T) < tol) &&
+               (moving ? p[0] > L - grip - tol : p[0] < grip + tol);
+      };
+    };
+    grips.push_back({fem::plate_surface, held, {}, in_grip(false)});
+    grips.push_back({fem::plate_surface, held, unit_x, in_grip(true)});
+  }
+  fe.set_explicit_conditions(grips, 0.0);
+  std::vector<global_dof_index> moving_dofs, fixed_dofs;
+  {
+    std::map<global_dof_index, Point<3>> support;
+    dealii::DoFTools::map_dofs_to_support_points(fe.mapping(), fe.dof_handler(), support);
+    std::vector<bool> is_x(fe.n_dofs(), false);
+    for (const auto i : dealii::DoFTools::extract_dofs(
+             fe.dof_handler(), dealii::ComponentMask(std::vector<bool>{true, false, false})))
+      is_x[i] = true;
+    for (const auto i : fe.prescribed_dofs())
+      if (is_x[i])
+        (support.at(i)[0] > 0.5 * L ? moving_dofs : fixed_dofs).push_back(i);
+  }
+
+  // The handshake, then the pair's stable step.
+  const std::vector<std::uint8_t> no_grips(plate.lattice.particles.size(), 0);
+  coupling::Handshake handshake(fe, plate.lattice.particles, plate.constrained, no_grips, hs.kind,
+                                hs.rotations);
+  dem::MassScaledStiffness A(plate.lattice.particles);
+  A.add_bonds(plate.lattice.particles, plate.lattice.bonds, setup.types, setup.contact_kn,
+              setup.contact_ks);
+  const double alpha = scene.solver.local_damping;
+  const coupling::CoupledStepBound bound =
+      coupling::coupled_stable_step(A, no_grips, fe, handshake, alpha);
+  const double limit = alpha > 0.0 ? bound.damped : bound.undamped;
+  if (scene.solver.time_step > limit) {
+    std::ostringstream msg;
+    msg << "Solver/time step = " << scene.solver.time_step << " s is above " << limit
+        << " s, the stable step of the coupled pair (Lanczos on the projected mass-scaled "
+        << "stiffness of both models" << (alpha > 0.0 ? ", under local damping" : "")
+        << "): refused. Use at most " << limit << " s, or 0 for the automatic step";
+    throw InputError(msg.str());
+  }
+  dem::SimulationSettings settings = setup.settings;
+  settings.time_step =
+      scene.solver.time_step > 0.0 ? scene.solver.time_step : scene.solver.safety * limit;
+  const fem::ExplicitStepBound fe_stable_step = fe.stable_time_step();
+  dem::BondedParticleSimulation sim(plate.lattice.particles, plate.lattice.bonds, setup.types,
+                                    settings);
+  coupling::HybridModel model(sim, fe, handshake, bound);
+
+  // The loading: the particle model's control with the continuum's grips and the same gauge.
+  const dem::TensionTestSettings loading = tension_settings(scene.loading);
+  if (loading.gauge_length >= L - 2.0 * grip) {
+    std::ostringstream msg;
+    msg << "Loading/gauge length = " << loading.gauge_length
+        << " m does not fit between the grips (free length " << L - 2.0 * grip << " m)";
+    throw InputError(msg.str());
+  }
+  const std::array<coupling::GaugePoint, 2> gauge = {
+      gauge_point(plate, fe,
+                  gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L - loading.gauge_length))),
+      gauge_point(plate, fe,
+                  gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L + loading.gauge_length)))};
+  double kn_max = 0.0;
+  for (const auto& t : setup.types)
+    kn_max = std::max(kn_max, t.kn_area);
+  const double spacing = 2.0 * plate.lattice.radius;
+  const double transit = L / (spacing * std::sqrt(kn_max / plate.ball_mass));
+  coupling::HybridGrippedSpecimen specimen(model, domain, moving_dofs, fixed_dofs, gauge, transit,
+                                           L - 2.0 * grip);
+  TensionLoading test(specimen, loading);
+
+  // --- work ------------------------------------------------------------------------------------
+  fs::create_directories(out);
+  fs::remove_all(out / "snapshots");
+  const std::size_t n_particles = sim.particles().size(), n_bonds = sim.bonds().size();
+  if (!quiet) {
+    std::cerr << "fdem run " << scene.scene.name << ": hybrid, " << n_particles << " particles ("
+              << plate.constrained.size() << " in the overlap), " << n_bonds << " bonds, "
+              << fe.n_dofs() << " FE unknowns (" << plate.mesh->n_active_cells()
+              << " hexahedra, FE_Q(" << scene.mesh.degree << ")), time step " << settings.time_step
+              << " s (coupled pair's stable step " << limit << " s, Lanczos, " << bound.iterations
+              << " iterations), " << settings.threads << " thread(s)\n";
+  }
+  specimen.on_first_overlap_break = [&](const DamageEvent& e) {
+    std::cerr << "fdem run: warning: the damage has reached the overlap: a bond broke at ("
+              << e.x / units::mm << ", " << e.y / units::mm << ", " << e.z / units::mm
+              << ") mm, where the particles are constrained to the continuum (widen the particle "
+                 "region: Coupling/size)\n";
+  };
+  std::unique_ptr<ParticleSnapshotSeries> series;
+  if (scene.output.snapshots > 0) {
+    series = std::make_unique<ParticleSnapshotSeries>(out);
+    test.snapshot_count = scene.output.snapshots;
+    test.on_snapshot = [&] {
+      ParticleSnapshot s = snapshot_of(sim);
+      s.mesh = fe.mesh_snapshot();
+      series->write(s);
+    };
+  }
+  test.progress_every = scene.output.progress_interval;
+  if (!quiet)
+    test.on_progress = progress_printer(start);
+
+  std::string status = "completed", error;
+  TensionTestResult result;
+  const auto loop_start = std::chrono::steady_clock::now();
+  try {
+    result = test.run();
+  } catch (const std::runtime_error& e) {
+    status = "aborted";
+    error = e.what();
+  }
+  const double wall = seconds_since(start);
+  const double loop_wall = seconds_since(loop_start);
+
+  // --- results ---------------------------------------------------------------------------------
+  const double area = g.width * g.thickness;
+  write_load_displacement(out, result, area);
+  const BrokenBondTally tally = write_broken_bonds(out, result, sim.bonds());
+  nlohmann::json summary =
+      tension_summary(scene, "hybrid", status, error, result, tally,
+                      first_break_json(result, sim.bonds()), sim.softening_bond_count());
+  const coupling::BridgingDomainSpec& built = domain.spec();
+  const double kinetic = sim.kinetic_energy() + fe.kinetic_energy();
+  const double strain = sim.bond_strain_energy() + fe.strain_energy();
+  const double steps = std::max<double>(1.0, static_cast<double>(result.steps));
+  summary.update({
+      {"n_particles", n_particles},
+      {"n_bonds", n_bonds},
+      {"n_fe_dofs", fe.n_dofs()},
+      {"n_fe_cells", plate.mesh->n_active_cells()},
+      {"n_overlap_particles", plate.constrained.size()},
+      {"overlap_breaks", specimen.overlap_breaks()},
+      {"time_step_s", settings.time_step},
+      {"stable_time_step_s", limit},
+      {"stable_time_step_bound", "coupled lanczos"},
+      {"coupled_stable_step",
+       {{"lambda_max_per_s2", bound.lambda_max},
+        {"undamped_s", bound.undamped},
+        {"damped_s", bound.damped},
+        {"lanczos_iterations", bound.iterations},
+        {"continuum_alone_rigorous_s", fe_stable_step.rigorous}}},
+      {"threads", settings.threads},
+      {"wall_time_s", wall},
+      {"performance",
+       {{"time_loop_s", loop_wall},
+        {"virtual_material_test_s", lattice_test_s},
+        {"bond_updates", sim.bond_updates()},
+        {"bond_updates_per_s", sim.bond_updates() / std::max(loop_wall, 1e-9)},
+        {"coupling_s", model.coupling_seconds()},
+        {"continuum_s", model.continuum_seconds()},
+        {"coupling_time_per_step_s", model.coupling_seconds() / steps},
+        {"time_per_step_s", loop_wall / steps}}},
+      {"coupling",
+       {{"region", coupling::name(built.region)},
+        {"band_x_m", built.region == coupling::RegionKind::band ? nlohmann::json{built.x0, built.x1}
+                                                                : nlohmann::json()},
+        {"axis_m", built.region == coupling::RegionKind::around_axis
+                       ? nlohmann::json{built.cx, built.cy}
+                       : nlohmann::json()},
+        {"particle_radius_m", built.region == coupling::RegionKind::around_axis
+                                  ? nlohmann::json(built.radius)
+                                  : nlohmann::json()},
+        {"overlap_width_m", built.overlap_width},
+        {"overlap_width_spacings", built.overlap_width / spacing},
+        {"element_size_m", plate.element_size},
+        {"far_element_size_m", scene.coupling.far_element_size},
+        {"weight_shape", coupling::name(built.shape)},
+        {"weight_floor", built.floor},
+        {"multipliers", coupling::name(hs.kind)},
+        {"overlap_rotations", coupling::name(hs.rotations)},
+        {"continuum_constants", scene.coupling.continuum_constants},
+        {"lattice_constants", constants_json(hs.lattice_constants)},
+        {"input_constants", constants_json(hs.input_constants)},
+        {"max_velocity_residual_m_per_s", model.max_velocity_residual()},
+        {"final_displacement_residual_m",
+         handshake.displacement_residual(sim.particles(), fe.displacement())},
+        {"multiplier_rows", handshake.n_rows()},
+        {"nonzeros_N", handshake.n_nonzeros_N()},
+        {"nonzeros_factor", handshake.n_nonzeros_factor()}}},
+      {"energy",
+       {{"external_work_J", specimen.external_work()},
+        {"kinetic_J", kinetic},
+        {"strain_J", strain},
+        {"dissipated_J", specimen.external_work() - kinetic - strain}}},
+      {"geometry",
+       {{"length_m", g.length},
+        {"width_m", g.width},
+        {"thickness_m", g.thickness},
+        {"hole_diameter_m", g.hole_diameter}}},
+      {"lattice",
+       {{"kind", dem::name(setup.kind)},
+        {"radius_m", setup.radius},
+        {"balls",
+         nlohmann::json{plate.lattice.cells[0], plate.lattice.cells[1], plate.lattice.cells[2]}}}},
+      {"joint", nullptr},
+  });
+  write_json_atomically(out / "summary.json", summary);
+
+  const bool plotted = scene.output.plots && write_plots(out);
+  std::ostringstream line;
+  line << "hybrid: " << plate.constrained.size() << " balls in the overlap, " << fe.n_dofs()
+       << " FE unknowns, coupling " << std::setprecision(3)
+       << 100.0 * model.coupling_seconds() / std::max(loop_wall, 1e-9) << " % of the time loop, "
+       << specimen.overlap_breaks() << " bonds broken in the overlap" << std::setprecision(4);
+  print_tension_report(
+      scene, summary, {line.str()},
+      std::to_string(n_particles) + " particles, " + std::to_string(n_bonds) + " bonds, " +
+          std::to_string(fe.n_dofs()) + " FE unknowns",
+      out, plotted ? " (plots: load_displacement.png, damage_map.png, layout.png)" : "");
+  return status == "completed" ? 0 : 1;
+}
+
+} // namespace fdem::app

@@ -1,0 +1,328 @@
+// fdem run for Scene/model = dem: the tension test of a plate or a lap joint in the particle
+// model.
+#include "apps/commands/particle_run.h"
+
+#include "apps/commands/particle_setup.h"
+#include "apps/commands/tension_report.h"
+#include "common/errors.h"
+#include "common/particle_snapshot.h"
+#include "common/results_writer.h"
+#include "common/units.h"
+#include "dem/bolt_assembly.h"
+#include "dem/lap_joint_model.h"
+#include "dem/plate_tension_test.h"
+#include "dem/spectral_time_step.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+namespace fdem::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The joint's part of summary.json and particles_final.csv.
+nlohmann::json joint_results(const input::SceneParameters& scene,
+                             const dem::LapJointLattice& lap,
+                             const dem::BoltAssembly& bolt,
+                             double bolt_mass_scale,
+                             double tilt_at_peak,
+                             const dem::Vec3& shift_at_peak,
+                             const dem::BondedParticleSimulation& sim,
+                             const TensionTestResult& result,
+                             nlohmann::json& geometry,
+                             const fs::path& out) {
+  const double R = scene.ball_radius();
+  const dem::RigidBolt& b = bolt.bolt();
+  const dem::LapJointGeometry jg{scene.geometry.width, scene.geometry.thickness,
+                                 scene.geometry.hole_diameter, scene.joint.lap_length,
+                                 scene.geometry.length - scene.joint.lap_length};
+  geometry["lap_length_m"] = jg.lap_length;
+  geometry["free_length_m"] = jg.free_length;
+  geometry["joint_length_m"] = lap.upper_shift + lap.plate_length;
+  geometry["lower_plate_x_m"] = {0.0, lap.plate_length};
+  geometry["upper_plate_x_m"] = {lap.upper_shift, lap.upper_shift + lap.plate_length};
+  geometry["hole_center_m"] = {lap.bolt_axis.x, lap.bolt_axis.y};
+  geometry["washer_diameter_m"] = scene.joint.washer_diameter;
+  // Broken bonds in the section cuts, all and interlaminar, as the paper's Fig. 22(e-f) shows
+  // them: bond midpoints in the slab [at - R, at + R) (half open, so that the diagonal bonds
+  // between two ball rows, whose midpoints lie half way, count in one slab only).
+  const auto cut = [&](bool longitudinal, double at) {
+    std::size_t all = 0, inter = 0;
+    for (const auto& r : result.broken)
+      if (const double d = (longitudinal ? r.y : r.x) - at;
+          d >= -R * (1.0 + 1e-6) && d < R * (1.0 - 1e-6)) {
+        ++all;
+        inter += sim.bonds().interlaminar[r.bond] != 0;
+      }
+    return nlohmann::json{
+        {longitudinal ? "y_m" : "x_m", at}, {"broken", all}, {"interlaminar", inter}};
+  };
+  nlohmann::json longitudinal = nlohmann::json::array(), transverse = nlohmann::json::array();
+  for (double y : scene.output.longitudinal_sections)
+    longitudinal.push_back(cut(true, y));
+  for (double dx : scene.output.transverse_sections)
+    transverse.push_back(cut(false, lap.bolt_axis.x + dx));
+  std::size_t upper = 0, upper_inter = 0, lower_inter = 0;
+  for (const auto& r : result.broken) {
+    const bool up = lap.plate[sim.bonds().i[r.bond]] == 1;
+    const bool inter = sim.bonds().interlaminar[r.bond] != 0;
+    upper += up;
+    (up ? upper_inter : lower_inter) += inter;
+  }
+  // The cleavage split of each plate (the 25 mm test's mode): from the hole's edge to the
+  // free end on the side the bolt bears on, across the yy bonds.
+  nlohmann::json cleavage_json;
+  for (int side = 0; side < 2; ++side) {
+    const dem::CleavageSplit c =
+        dem::cleavage_split(lap, scene.geometry.hole_diameter, side, sim.bonds(), result.broken);
+    cleavage_json[side == 0 ? "lower" : "upper"] = {{"columns", c.columns},
+                                                    {"split_columns", c.split},
+                                                    {"split_fraction", c.fraction()},
+                                                    {"yy_broken", c.yy_broken}};
+  }
+  // The final state, for the side view and the section pictures.
+  std::ostringstream csv;
+  csv << "x0_m,y0_m,z0_m,ux_m,uy_m,uz_m,plate\n" << std::setprecision(8);
+  const auto& pp = sim.particles();
+  for (std::size_t q = 0; q < pp.size(); ++q)
+    csv << pp.x0[3 * q] << ',' << pp.x0[3 * q + 1] << ',' << pp.x0[3 * q + 2] << ','
+        << pp.x[3 * q] - pp.x0[3 * q] << ',' << pp.x[3 * q + 1] - pp.x0[3 * q + 1] << ','
+        << pp.x[3 * q + 2] - pp.x0[3 * q + 2] << ',' << int(lap.plate[q]) << '\n';
+  write_file_atomically(out / "particles_final.csv", csv.str());
+  return {
+      {"bolt",
+       {{"radius_m", b.radius},
+        {"washer_radius_m", b.washer_radius},
+        {"mass_kg", bolt.inertia().mass},
+        {"mass_scale", bolt_mass_scale},
+        {"tilt_at_peak_deg", tilt_at_peak * 180.0 / M_PI},
+        {"tilt_final_deg", bolt.tilt() * 180.0 / M_PI},
+        {"displacement_at_peak_m", {shift_at_peak.x, shift_at_peak.y, shift_at_peak.z}},
+        {"contacts_shank_final", bolt.touching_shank()},
+        {"contacts_washers_final", bolt.touching_washers()}}},
+      {"broken_bonds_by_plate",
+       {{"lower", {{"total", result.broken.size() - upper}, {"interlaminar", lower_inter}}},
+        {"upper", {{"total", upper}, {"interlaminar", upper_inter}}}}},
+      {"sections", {{"longitudinal", longitudinal}, {"transverse", transverse}}},
+      {"cleavage", cleavage_json},
+  };
+}
+
+} // namespace
+
+int run_particle_test(const input::SceneParameters& scene,
+                      const fs::path& out,
+                      bool quiet,
+                      std::chrono::steady_clock::time_point start) {
+  const bool joint = scene.scene.specimen == "lap joint";
+  ParticleSetup setup = particle_setup(scene);
+  const dem::PlateGeometry geometry = plate_geometry(scene);
+  const dem::LapJointGeometry joint_geometry{scene.geometry.width, scene.geometry.thickness,
+                                             scene.geometry.hole_diameter, scene.joint.lap_length,
+                                             scene.geometry.length - scene.joint.lap_length};
+  const double R = setup.radius;
+  // Only the specimen the scene names is built.
+  std::optional<dem::PlateLattice> plate;
+  std::optional<dem::LapJointModel> joint_model;
+  const dem::LapJointLattice* lap = nullptr;
+  if (joint) {
+    if (!scene.contact.enabled)
+      throw InputError("Contact/enabled = false: a lap joint's plates and bolt meet through "
+                       "contact, so a joint needs it");
+    if (scene.solver.density_scaling)
+      throw InputError("Solver/density scaling = true is not available for lap joints (the "
+                       "bolt's contacts are not in its bound): use false");
+  } else {
+    plate = dem::build_plate_lattice(geometry, setup.lattice, scene.material.density);
+  }
+  const auto& types = setup.types;
+  dem::SimulationSettings& settings = setup.settings;
+  const double contact_kn = setup.contact_kn, contact_ks = setup.contact_ks;
+  // The joint: its lattice, its bolt and its stable step (with the joint's own contacts).
+  std::unique_ptr<dem::BoltAssembly> bolt;
+  double bolt_mass_scale = 1.0;
+  dem::StableTimeStep stable;
+  if (joint) {
+    joint_model = dem::build_lap_joint_model(
+        joint_geometry, setup.lattice, scene.material.density, types, *settings.contact,
+        {scene.joint.washer_diameter, scene.joint.bolt_mass, scene.joint.bolt_friction},
+        setup.step_method, scene.solver.local_damping);
+    lap = &joint_model->lattice;
+    bolt = std::move(joint_model->bolt);
+    bolt_mass_scale = joint_model->bolt_mass_scale;
+    stable = joint_model->stable;
+  } else {
+    stable = dem::compute_stable_time_step(plate->particles, plate->bonds, types, contact_kn,
+                                           contact_ks);
+  }
+  dem::Particles& particles = joint ? joint_model->lattice.particles : plate->particles;
+  const dem::Bonds& bonds = joint ? lap->bonds : plate->bonds;
+  std::size_t n_scaled = 0;
+  if (scene.solver.density_scaling) {
+    // Target: the step the median ball allows (or the requested one); balls that need less get
+    // heavier.
+    std::vector<double> bounds = stable.bound;
+    std::nth_element(bounds.begin(), bounds.begin() + bounds.size() / 2, bounds.end());
+    const double target = scene.solver.time_step > 0.0
+                              ? scene.solver.time_step
+                              : scene.solver.safety * 2.0 / std::sqrt(bounds[bounds.size() / 2]);
+    n_scaled = dem::apply_density_scaling(particles, plate->bonds, types, contact_kn, contact_ks,
+                                          target, scene.solver.safety);
+    stable = dem::compute_stable_time_step(particles, plate->bonds, types, contact_kn, contact_ks);
+  }
+  if (!joint) {
+    // The damped limit, whichever method (a joint's model has found it already).
+    dem::MassScaledStiffness A(particles);
+    A.add_bonds(particles, plate->bonds, types, contact_kn, contact_ks);
+    if (setup.step_method == dem::StableStepMethod::lanczos)
+      dem::refine_with_lanczos(stable, A, scene.solver.local_damping);
+    else
+      dem::find_damped_limit(stable, A, scene.solver.local_damping);
+  }
+  bool step_reduced = false;
+  settings.time_step = choose_time_step(scene.solver, stable, step_reduced);
+
+  const dem::TensionTestSettings test_settings = tension_settings(scene.loading);
+  const std::size_t n_particles = particles.size(), n_bonds = bonds.size();
+  // Grips and gauge are checked here, before any work.
+  const dem::TensionSpecimen specimen =
+      joint ? dem::lap_joint_specimen(*lap, joint_geometry, test_settings)
+            : dem::plate_specimen(*plate, geometry, test_settings);
+  dem::BondedParticleSimulation sim(particles, bonds, types, settings);
+  if (bolt)
+    sim.add_body(bolt.get());
+  dem::TensionTest test(sim, specimen, test_settings);
+  // The bolt's state at the peak load.
+  double bolt_tilt_at_peak = 0.0;
+  dem::Vec3 bolt_shift_at_peak;
+  if (bolt)
+    test.on_new_peak = [&] {
+      bolt_tilt_at_peak = bolt->tilt();
+      bolt_shift_at_peak = bolt->bolt().centre - lap->bolt_axis;
+    };
+
+  // --- work ------------------------------------------------------------------------------------
+  fs::create_directories(out);
+  fs::remove_all(out / "snapshots");
+  if (!quiet) {
+    std::cerr << "fdem run " << scene.scene.name << ": " << n_particles << " particles, " << n_bonds
+              << " bonds (" << dem::name(setup.kind) << " lattice, R = " << R / units::mm
+              << " mm), time step " << settings.time_step << " s (stable " << stable.critical
+              << " s, "
+              << (stable.lanczos ? "Lanczos, " + std::to_string(stable.lanczos_iterations) +
+                                       " iterations; Gershgorin bound "
+                                 : std::string("Gershgorin bound"));
+    if (stable.lanczos)
+      std::cerr << stable.gershgorin_critical << " s";
+    std::cerr << "), " << settings.threads << " thread(s)"
+              << (n_scaled ? ", " + std::to_string(n_scaled) + " balls density-scaled" : "")
+              << "\n";
+    if (step_reduced)
+      std::cerr << "  time step reduced to the safety times " << stable.damped_limit
+                << " s, the stable step under local damping " << scene.solver.local_damping
+                << ": the Gershgorin bound's would have exceeded it\n";
+  }
+  std::unique_ptr<ParticleSnapshotSeries> series;
+  if (scene.output.snapshots > 0) {
+    series = std::make_unique<ParticleSnapshotSeries>(out);
+    test.snapshot_count = scene.output.snapshots;
+    test.on_snapshot = [&](const dem::BondedParticleSimulation& s) {
+      series->write(snapshot_of(s));
+    };
+  }
+  test.progress_every = scene.output.progress_interval;
+  if (!quiet)
+    test.on_progress = progress_printer(start);
+
+  std::string status = "completed", error;
+  TensionTestResult result;
+  const auto loop_start = std::chrono::steady_clock::now();
+  try {
+    result = test.run();
+  } catch (const std::runtime_error& e) {
+    status = "aborted";
+    error = e.what();
+  }
+  const double wall = seconds_since(start);
+  const double loop_wall = seconds_since(loop_start);
+
+  // --- results ---------------------------------------------------------------------------------
+  const double area = scene.geometry.width * scene.geometry.thickness;
+  write_load_displacement(out, result, area);
+  const BrokenBondTally tally = write_broken_bonds(out, result, sim.bonds(), [&](std::size_t k) {
+    return lap ? int(lap->plate[sim.bonds().i[k]]) : 0;
+  });
+  nlohmann::json geometry_json = {{"length_m", geometry.length},
+                                  {"width_m", geometry.width},
+                                  {"thickness_m", geometry.thickness},
+                                  {"hole_diameter_m", geometry.hole_diameter}};
+  nlohmann::json joint_json = nullptr;
+  if (joint)
+    joint_json = joint_results(scene, *lap, *bolt, bolt_mass_scale, bolt_tilt_at_peak,
+                               bolt_shift_at_peak, sim, result, geometry_json, out);
+  const std::size_t n_softening = sim.softening_bond_count(); // past their strength, unbroken
+  nlohmann::json summary = tension_summary(scene, "dem", status, error, result, tally,
+                                           first_break_json(result, sim.bonds()), n_softening);
+  const std::uint64_t contact_updates =
+      sim.contact_updates() + (bolt ? bolt->contact_updates() : 0);
+  summary.update({
+      {"n_particles", n_particles},
+      {"n_bonds", n_bonds},
+      {"n_fe_dofs", 0},
+      {"time_step_s", settings.time_step},
+      {"stable_time_step_s", stable.critical},
+      {"stable_time_step_bound", stable.lanczos ? "lanczos" : "gershgorin"},
+      {"gershgorin_time_step_s", stable.gershgorin_critical},
+      {"damped_limit_time_step_s", stable.damped_limit},
+      {"time_step_reduced_to_damped_limit", step_reduced},
+      {"density_scaled_particles", n_scaled},
+      {"threads", settings.threads},
+      {"wall_time_s", wall},
+      {"performance",
+       {{"time_loop_s", loop_wall},
+        {"bond_updates", sim.bond_updates()},
+        {"contact_updates", contact_updates},
+        {"bond_updates_per_s", sim.bond_updates() / std::max(loop_wall, 1e-9)},
+        {"contact_updates_per_s", contact_updates / std::max(loop_wall, 1e-9)}}},
+      {"geometry", geometry_json},
+      {"lattice",
+       {{"kind", dem::name(setup.kind)},
+        {"radius_m", R},
+        {"balls", plate ? nlohmann::json{plate->cells[0], plate->cells[1], plate->cells[2]}
+                        : nlohmann::json()},
+        {"lattice_size_m", plate ? nlohmann::json{plate->cells[0] * 2 * R, plate->cells[1] * 2 * R,
+                                                  plate->cells[2] * 2 * R}
+                                 : nlohmann::json()}}},
+      {"joint", joint_json},
+  });
+  write_json_atomically(out / "summary.json", summary);
+
+  const bool plotted = scene.output.plots && write_plots(out);
+  std::vector<std::string> extra;
+  if (joint) {
+    const auto& b = summary["joint"]["bolt"];
+    std::ostringstream line;
+    line << "joint: " << tally.interlaminar << " broken interlaminar bonds (delamination), "
+         << "bolt tilt " << std::setprecision(3) << b["tilt_at_peak_deg"].get<double>()
+         << " deg at the peak, " << b["tilt_final_deg"].get<double>() << " deg at the end";
+    extra.push_back(line.str());
+  }
+  print_tension_report(
+      scene, summary, extra,
+      std::to_string(n_particles) + " particles, " + std::to_string(n_bonds) + " bonds", out,
+      plotted ? joint ? " (plots: load_displacement.png, damage_map.png, "
+                        "damage_top.png, damage_side.png, damage_sections.png)"
+                      : " (plots: load_displacement.png, damage_map.png)"
+              : "");
+  return status == "completed" ? 0 : 1;
+}
+
+} // namespace fdem::app

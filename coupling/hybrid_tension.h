@@ -1,0 +1,73 @@
+#pragma once
+
+// The hybrid model as a specimen of the loading control (common/tension_loading.h): its grips are
+// the continuum's end faces (or the faces' nodes within a grip length of the ends), its gauge two
+// points, each a ball where the particles are and the continuum's interpolation elsewhere.
+
+#include "common/tension_loading.h"
+#include "coupling/bridging_domain.h"
+#include "coupling/hybrid_model.h"
+
+#include <Eigen/Sparse>
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace fdem::coupling {
+
+/// A gauge's target point: a ball (its x displacement) or the continuum at a point (its row of
+/// the interpolation for u_x).
+struct GaugePoint {
+  std::int64_t particle = -1; ///< -1: the continuum
+  Eigen::SparseVector<double> continuum_row;
+
+  double displacement_x(const dem::Particles& p, const dealii::Vector<double>& u) const;
+};
+
+/// `moving_dofs`, `fixed_dofs`: the continuum's x dofs of the two grips (whose velocity the
+/// continuum's explicit conditions prescribe: the moving grip's as 1 m/s, scaled by the grip
+/// velocity each step). `transit`, `free_length`: the loading's time and length scales.
+class HybridGrippedSpecimen : public GrippedSpecimen {
+public:
+  HybridGrippedSpecimen(HybridModel& model,
+                        const BridgingDomain& domain,
+                        std::vector<dealii::types::global_dof_index> moving_dofs,
+                        std::vector<dealii::types::global_dof_index> fixed_dofs,
+                        std::array<GaugePoint, 2> gauge,
+                        double transit,
+                        double free_length);
+
+  void step(double v) override;
+  double moving_grip_load() const override;
+  double held_grip_load() const override;
+  double gauge_displacement() const override;
+  double time_step() const override { return model_.time_step(); }
+  std::uint64_t steps_done() const override { return model_.steps_done(); }
+  double kinetic_energy() const override;
+  std::size_t broken_count() const override { return model_.particles().broken_bond_count(); }
+  const std::vector<DamageEvent>& new_damage() const override { return damage_; }
+  double wave_transit_time() const override { return transit_; }
+  double free_length() const override { return free_length_; }
+
+  /// Bonds that broke in the overlap so far (their midpoint in it).
+  std::size_t overlap_breaks() const { return overlap_breaks_; }
+  /// Called once, at the first bond that breaks in the overlap.
+  std::function<void(const DamageEvent&)> on_first_overlap_break;
+  /// Work done by the moving grip so far (J).
+  double external_work() const { return work_; }
+
+private:
+  double sum_of(const std::vector<dealii::types::global_dof_index>& dofs) const;
+
+  HybridModel& model_;
+  const BridgingDomain& domain_;
+  std::vector<dealii::types::global_dof_index> moving_dofs_, fixed_dofs_;
+  std::array<GaugePoint, 2> gauge_;
+  double transit_, free_length_;
+  std::vector<DamageEvent> damage_;
+  std::size_t overlap_breaks_ = 0;
+  double work_ = 0.0;
+};
+
+} // namespace fdem::coupling
