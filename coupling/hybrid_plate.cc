@@ -110,9 +110,15 @@ HybridPlate build_hybrid_plate(const HybridPlateSpec& asked) {
   // The far field: two graded pieces beside a band, or the plate round a centred disc.
   if (d.region == RegionKind::band) {
     std::vector<fem::GradedPieceSpec> pieces;
+    // Across, the far field covers the lattice's cells (the body the particle model is: n_y
+    // cells of 2R, centred on the plate), its elements' sides on the cells' faces, so that each
+    // ball's cell lies in one element: there a column of balls samples the elements' shape
+    // functions exactly, as the balance of the two models' weighted forces needs.
     fem::GradedPieceSpec piece;
-    piece.width = g.width;
-    piece.thickness = g.thickness;
+    piece.y_begin = L.origin[1] - 0.5 * spacing;
+    piece.y_end = L.origin[1] + (L.cells[1] - 0.5) * spacing;
+    piece.z_begin = L.origin[2] - 0.5 * spacing;
+    piece.z_end = L.origin[2] + (L.cells[2] - 0.5) * spacing;
     piece.plate_length = g.length;
     piece.fine_length = w;
     piece.fine_size = s.element_size;

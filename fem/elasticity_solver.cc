@@ -93,6 +93,33 @@ private:
 
 } // namespace
 
+namespace {
+// The element stiffness K_e = sum_q eps(phi_i) : alpha C : eps(phi_j) JxW, with the weight taken
+// at every quadrature point.
+void cell_stiffness(const FEValues<3>& fv,
+                    const std::function<SymmetricTensor<4, 3>(const Point<3>&)>& C_at,
+                    FullMatrix<double>& Ke) {
+  const unsigned n = fv.dofs_per_cell;
+  const FEValuesExtractors::Vector u(0);
+  std::vector<SymmetricTensor<2, 3>> eps(n), C_eps(n);
+  Ke = 0.0;
+  for (unsigned q = 0; q < fv.n_quadrature_points; ++q) {
+    const SymmetricTensor<4, 3> C = C_at(fv.quadrature_point(q));
+    for (unsigned i = 0; i < n; ++i) {
+      eps[i] = fv[u].symmetric_gradient(i, q);
+      C_eps[i] = C * eps[i];
+    }
+    const double w = fv.JxW(q);
+    for (unsigned i = 0; i < n; ++i)
+      for (unsigned j = i; j < n; ++j)
+        Ke(i, j) += (eps[i] * C_eps[j]) * w;
+  }
+  for (unsigned i = 0; i < n; ++i)
+    for (unsigned j = 0; j < i; ++j)
+      Ke(i, j) = Ke(j, i);
+}
+} // namespace
+
 ElasticitySolver::ElasticitySolver(const Triangulation<3>& triangulation,
                                    const ElasticSolid& solid,
                                    const ElasticitySettings& settings)
@@ -128,7 +155,39 @@ double ElasticitySolver::weight_at(const Point<3>& p) const {
 }
 
 SymmetricTensor<4, 3> ElasticitySolver::stiffness_at(const Point<3>& p) const {
+  if (settings_.stiffness)
+    return weight_at(p) * elasticity_tensor(settings_.stiffness(p));
   return weight_at(p) * C_;
+}
+
+void ElasticitySolver::element_stiffness(const DoFHandler<3>::active_cell_iterator& cell,
+                                         FullMatrix<double>& Ke) const {
+  std::array<unsigned, 3> n{{1, 1, 1}};
+  if (settings_.subdivisions) {
+    Point<3> lo = cell->vertex(0), hi = cell->vertex(0);
+    for (const unsigned v : cell->vertex_indices())
+      for (unsigned d = 0; d < 3; ++d) {
+        lo[d] = std::min(lo[d], cell->vertex(v)[d]);
+        hi[d] = std::max(hi[d], cell->vertex(v)[d]);
+      }
+    n = settings_.subdivisions(lo, hi);
+    for (auto& k : n)
+      k = std::max(1u, k);
+  }
+  auto& fv = stiffness_values_[n];
+  if (!fv) {
+    const QGauss<1> gauss(settings_.degree + 1);
+    const Quadrature<3> q =
+        n == std::array<unsigned, 3>{{1, 1, 1}}
+            ? Quadrature<3>(QGauss<3>(settings_.degree + 1))
+            : Quadrature<3>(Quadrature<2>(QIterated<1>(gauss, n[0]), QIterated<1>(gauss, n[1])),
+                            QIterated<1>(gauss, n[2]));
+    fv = std::make_unique<FEValues<3>>(*mapping_, fe_, q,
+                                       update_gradients | update_quadrature_points |
+                                           update_JxW_values);
+  }
+  fv->reinit(cell);
+  cell_stiffness(*fv, [this](const Point<3>& p) { return stiffness_at(p); }, Ke);
 }
 
 void ElasticitySolver::setup_system() {
@@ -144,32 +203,6 @@ void ElasticitySolver::setup_system() {
   v_.reinit(dof_handler_.n_dofs());
 }
 
-namespace {
-// The element stiffness K_e = sum_q eps(phi_i) : alpha C : eps(phi_j) JxW, with the weight taken
-// at every quadrature point.
-void cell_stiffness(const FEValues<3>& fv,
-                    const std::function<SymmetricTensor<4, 3>(const Point<3>&)>& C_at,
-                    FullMatrix<double>& Ke) {
-  const unsigned n = fv.dofs_per_cell;
-  const FEValuesExtractors::Vector u(0);
-  std::vector<SymmetricTensor<2, 3>> eps(n), C_eps(n);
-  Ke = 0.0;
-  for (unsigned q = 0; q < fv.n_quadrature_points; ++q) {
-    const SymmetricTensor<4, 3> C = C_at(fv.quadrature_point(q));
-    for (unsigned i = 0; i < n; ++i) {
-      eps[i] = fv[u].symmetric_gradient(i, q);
-      C_eps[i] = C * eps[i];
-    }
-    const double w = fv.JxW(q);
-    for (unsigned i = 0; i < n; ++i)
-      for (unsigned j = i; j < n; ++j)
-        Ke(i, j) += (eps[i] * C_eps[j]) * w;
-  }
-  for (unsigned i = 0; i < n; ++i)
-    for (unsigned j = 0; j < i; ++j)
-      Ke(i, j) = Ke(j, i);
-}
-} // namespace
 
 std::vector<std::pair<types::global_dof_index, double>>
 ElasticitySolver::prescribed_values(const std::vector<BoundaryCondition>& conditions) const {
@@ -229,10 +262,9 @@ ElasticitySolver::solve_static(const std::vector<BoundaryCondition>& displacemen
   FullMatrix<double> Ke(dpc, dpc);
   Vector<double> fe_rhs(dpc);
   std::vector<types::global_dof_index> indices(dpc);
-  const auto C_at = [this](const Point<3>& p) { return stiffness_at(p); };
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     fv.reinit(cell);
-    cell_stiffness(fv, C_at, Ke);
+    element_stiffness(cell, Ke);
     fe_rhs = 0.0;
     if (body_force)
       for (unsigned q = 0; q < fv.n_quadrature_points; ++q) {
@@ -320,9 +352,6 @@ void ElasticitySolver::assemble_explicit_operators() {
   stiffness_.reinit(complete_index_set(n), dsp, MPI_COMM_SELF);
   lumped_mass_.reinit(n);
 
-  const QGauss<3> quadrature(settings_.degree + 1);
-  FEValues<3> fv(*mapping_, fe_, quadrature,
-                 update_gradients | update_quadrature_points | update_JxW_values);
   // Gauss-Lobatto points are FE_Q's nodes: the mass at this rule is diagonal, with positive
   // entries for p = 1 and 2 (no row-sum needed).
   const QGaussLobatto<3> nodal(settings_.degree + 1);
@@ -332,13 +361,11 @@ void ElasticitySolver::assemble_explicit_operators() {
   FullMatrix<double> Ke(dpc, dpc);
   std::vector<double> Me(dpc);
   std::vector<types::global_dof_index> indices(dpc);
-  const auto C_at = [this](const Point<3>& p) { return stiffness_at(p); };
   double lambda_bound = 0.0;
   Eigen::MatrixXd A(dpc, dpc);
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    fv.reinit(cell);
     fm.reinit(cell);
-    cell_stiffness(fv, C_at, Ke);
+    element_stiffness(cell, Ke);
     for (unsigned i = 0; i < dpc; ++i) {
       double m = 0.0;
       for (unsigned q = 0; q < fm.n_quadrature_points; ++q) {
@@ -410,12 +437,19 @@ ExplicitStepBound ElasticitySolver::stable_time_step() {
 }
 
 void ElasticitySolver::set_explicit_conditions(const std::vector<BoundaryCondition>& velocities,
-                                               double damping) {
+                                               double damping,
+                                               const std::array<bool, 3>& held) {
   if (!(damping >= 0.0))
     throw std::invalid_argument("mass-proportional damping must be >= 0, got " +
                                 std::to_string(damping));
   assemble_explicit_operators();
-  prescribed_velocity_ = prescribed_values(velocities);
+  std::map<types::global_dof_index, double> all;
+  for (const auto& [dof, value] : prescribed_values(velocities))
+    all[dof] = value;
+  for (types::global_dof_index i = 0; i < dof_handler_.n_dofs(); ++i)
+    if (held[component_of_dof_[i]])
+      all[i] = 0.0;
+  prescribed_velocity_.assign(all.begin(), all.end());
   damping_ = damping;
 }
 
@@ -475,6 +509,7 @@ void ElasticitySolver::update_velocities(double dt,
 
 void ElasticitySolver::update_positions(double dt) {
   u_.add(dt, v_);
+  last_dt_ = dt;
   for (types::global_dof_index i = 0; i < u_.size(); ++i)
     if (!std::isfinite(u_[i])) {
       std::ostringstream msg;
@@ -515,25 +550,21 @@ std::vector<types::global_dof_index> ElasticitySolver::boundary_dofs(types::boun
 double ElasticitySolver::energy_in(const std::function<bool(const Point<3>&)>& where) const {
   if (!explicit_ready_)
     throw std::logic_error("ElasticitySolver::energy_in before the explicit operators exist");
-  const QGauss<3> quadrature(settings_.degree + 1);
-  FEValues<3> fv(*mapping_, fe_, quadrature,
-                 update_gradients | update_quadrature_points | update_JxW_values);
   const unsigned dpc = fe_.n_dofs_per_cell();
   FullMatrix<double> Ke(dpc, dpc);
   std::vector<types::global_dof_index> indices(dpc);
   Vector<double> ue(dpc), Ku(dpc);
   std::vector<bool> counted(dof_handler_.n_dofs(), false);
   const bool centred = v_prev_.size() == v_.size();
-  const auto C_at = [this](const Point<3>& p) { return stiffness_at(p); };
   double e = 0.0;
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (where && !where(cell->center()))
       continue;
-    fv.reinit(cell);
-    cell_stiffness(fv, C_at, Ke);
+    element_stiffness(cell, Ke);
     cell->get_dof_indices(indices);
+    // u_n = u_{n+1} - dt v_{n+1/2}: the level the centred velocity refers to
     for (unsigned i = 0; i < dpc; ++i)
-      ue[i] = u_[indices[i]];
+      ue[i] = u_[indices[i]] - (centred ? last_dt_ * v_[indices[i]] : 0.0);
     Ke.vmult(Ku, ue);
     e += 0.5 * (ue * Ku);
     for (unsigned i = 0; i < dpc; ++i) {

@@ -13,13 +13,17 @@
 #include <deal.II/base/tensor.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/full_matrix.h>
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/vector.h>
 
+#include <array>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,6 +52,13 @@ struct ElasticitySettings {
   /// Weight alpha(x) in (0, 1] on stiffness and mass (the handshake's partition of unity);
   /// empty: 1.
   std::function<double(const dealii::Point<3>&)> weight;
+  /// A stiffness that varies through the solid (Voigt, global axes): it replaces the solid's
+  /// wherever given (empty: the solid's everywhere). The density stays the solid's.
+  std::function<Voigt6(const dealii::Point<3>&)> stiffness;
+  /// Where such a stiffness jumps inside a cell, the cell's Gauss rule can be iterated: for a cell
+  /// with corners lo, hi it returns the number of equal sub-intervals along x, y, z (empty: one).
+  std::function<std::array<unsigned, 3>(const dealii::Point<3>& lo, const dealii::Point<3>& hi)>
+      subdivisions;
   double static_tolerance = 1e-10; ///< CG: |r| <= tolerance |b|
   unsigned max_iterations = 5000;
 };
@@ -104,7 +115,11 @@ public:
   /// hybrid model: Lanczos on the coupled pair, whose eigenvalues include this mesh's own).
   void set_step_limit(double dt_max);
   /// Sets the prescribed velocities of the explicit path and the damping coefficient c (1/s).
-  void set_explicit_conditions(const std::vector<BoundaryCondition>& velocities, double damping);
+  /// `held` components (x, y, z) are held at zero velocity at every node, inside too (a bar
+  /// confined to a plane wave).
+  void set_explicit_conditions(const std::vector<BoundaryCondition>& velocities,
+                               double damping,
+                               const std::array<bool, 3>& held = {{false, false, false}});
   /// PFC's local damping on the explicit path instead of (or with) the mass-proportional one:
   /// each dof's force, f = -K u, less alpha |f| sign(v), as the particle model damps its balls
   /// (dem/local_damping.h). alpha in [0, 1); 0: off (the default).
@@ -140,8 +155,9 @@ public:
   std::vector<dealii::types::global_dof_index> boundary_dofs(dealii::types::boundary_id boundary,
                                                              unsigned component) const;
   /// Kinetic and strain energy (J) of the cells whose centre satisfies `where`: 1/2 u_e.K_e u_e
-  /// over them, and 1/2 M v^2 over their nodes (each node once; v centred as in
-  /// kinetic_energy()). Of every cell when `where` is empty.
+  /// over them, and 1/2 M v^2 over their nodes (each node once), both at the time level of the
+  /// last force evaluation (v centred as in kinetic_energy(), u = u_{n+1} - dt v_{n+1/2}). Of
+  /// every cell when `where` is empty.
   double energy_in(const std::function<bool(const dealii::Point<3>&)>& where) const;
   /// After an explicit step: 1/2 v.M v with v the mean of the half-step velocities either side of
   /// the last force evaluation, and 1/2 u.K u at that evaluation (the same time level, so their
@@ -170,6 +186,9 @@ public:
   dealii::SymmetricTensor<4, 3> stiffness_at(const dealii::Point<3>& p) const;
 
 private:
+  /// K_e of a cell, with the cell's quadrature (ElasticitySettings::subdivisions).
+  void element_stiffness(const dealii::DoFHandler<3>::active_cell_iterator& cell,
+                         dealii::FullMatrix<double>& Ke) const;
   void setup_system();
   void assemble_explicit_operators();
   double weight_at(const dealii::Point<3>& p) const;
@@ -197,8 +216,11 @@ private:
   double damping_ = 0.0;
   double local_damping_ = 0.0;
   double step_limit_ = 0.0; ///< set_step_limit(); 0: the rigorous bound
+  double last_dt_ = 0.0;    ///< of the last update_positions()
   double strain_energy_at_step_ = 0.0;
   dealii::Vector<double> f_; ///< K u at the last force evaluation
+  /// The stiffness's FEValues by sub-intervals (x, y, z) of the Gauss rule.
+  mutable std::map<std::array<unsigned, 3>, std::unique_ptr<dealii::FEValues<3>>> stiffness_values_;
 };
 
 } // namespace fdem::fem

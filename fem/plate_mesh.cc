@@ -140,21 +140,32 @@ void make_graded_plate_pieces(const std::vector<GradedPieceSpec>& pieces, Triang
           << " m is empty";
       throw std::invalid_argument(msg.str());
     }
-    require_positive("width", s.width);
-    require_positive("thickness", s.thickness);
+    require_positive("width", s.y_end - s.y_begin);
+    require_positive("thickness", s.z_end - s.z_begin);
     require_positive("element size", s.fine_size);
     if (!(s.growth >= 1.0))
       throw std::invalid_argument("plate mesh: the growth of the cell lengths must be >= 1");
     std::vector<double> x = graded_steps(s);
     if (s.fine_at_end)
       std::reverse(x.begin(), x.end());
+    // Whole cells of fine_size from the start, the last one what is left (merged into the one
+    // before when under a fifth of a cell).
     const auto across = [&](double extent) {
-      const auto n = std::max(1u, static_cast<unsigned>(std::round(extent / s.fine_size)));
-      return std::vector<double>(n, extent / n);
+      std::vector<double> steps;
+      double left = extent;
+      while (left > 1e-9 * extent) {
+        steps.push_back(std::min(s.fine_size, left));
+        left -= steps.back();
+      }
+      if (steps.size() > 1 && steps.back() < 0.2 * s.fine_size) {
+        steps[steps.size() - 2] += steps.back();
+        steps.pop_back();
+      }
+      return steps;
     };
-    GridGenerator::subdivided_hyper_rectangle(built[k], {x, across(s.width), across(s.thickness)},
-                                              Point<3>(s.x_begin, 0.0, 0.0),
-                                              Point<3>(s.x_end, s.width, s.thickness));
+    GridGenerator::subdivided_hyper_rectangle(
+        built[k], {x, across(s.y_end - s.y_begin), across(s.z_end - s.z_begin)},
+        Point<3>(s.x_begin, s.y_begin, s.z_begin), Point<3>(s.x_end, s.y_end, s.z_end));
   }
   if (built.size() == 1)
     tria.copy_triangulation(built[0]);
@@ -165,7 +176,7 @@ void make_graded_plate_pieces(const std::vector<GradedPieceSpec>& pieces, Triang
     GridGenerator::merge_triangulations(all, tria, 1e-12, false);
   }
   const double L = pieces.front().plate_length;
-  const double tol = 1e-9 * std::max(L, pieces.front().width);
+  const double tol = 1e-9 * std::max(L, pieces.front().y_end - pieces.front().y_begin);
   for (const auto& cell : tria.active_cell_iterators())
     for (const auto f : cell->face_indices()) {
       if (!cell->face(f)->at_boundary())

@@ -38,15 +38,18 @@ struct PlateMeshSpec {
 /// std::invalid_argument naming the entry for an impossible geometry.
 void make_plate_mesh(const PlateMeshSpec& spec, dealii::Triangulation<3>& tria);
 
-/// One piece of a plate's far field: the box [x_begin, x_end] x [0, width] x [0, thickness] in
-/// hexahedra graded along x. Within `fine_length` of the `fine_end` (the end where the particles
-/// take over) the cells are `fine_size` long; beyond, each cell is at most `growth` times the one
-/// before, up to `coarse_size`, the lengths scaled to fill the box exactly. Across (y, z) the cells
-/// are about `fine_size`. Boundary ids: an end at x = 0 plate_fixed_end, at x = plate_length
-/// plate_loaded_end, any other end plate_interface, the rest plate_surface.
+/// One piece of a plate's far field: the box [x_begin, x_end] x [y_begin, y_end] x [z_begin,
+/// z_end] in hexahedra graded along x. Within `fine_length` of the `fine_end` (the end where the
+/// particles take over) the cells are `fine_size` long; beyond, each cell is at most `growth` times
+/// the one before, up to `coarse_size`, the lengths scaled to fill the box exactly. Across (y, z)
+/// the cells are `fine_size` from y_begin and z_begin on, the last ones shorter (so that a
+/// lattice whose cells start there has its cells inside the elements). Boundary ids: an end at
+/// x = 0 plate_fixed_end, at x = plate_length plate_loaded_end, any other end plate_interface, the
+/// rest plate_surface.
 struct GradedPieceSpec {
   double x_begin = 0.0, x_end = 0.0;
-  double width = 0.0, thickness = 0.0;
+  double y_begin = 0.0, y_end = 0.0;
+  double z_begin = 0.0, z_end = 0.0;
   double plate_length = 0.0;
   bool fine_at_end = true; ///< the fine end: x_end (true) or x_begin
   double fine_length = 0.0;

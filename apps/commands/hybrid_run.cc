@@ -299,6 +299,7 @@ int run_hybrid(const input::SceneParameters& scene,
   const double area = g.width * g.thickness;
   write_load_displacement(out, result, area);
   const BrokenBondTally tally = write_broken_bonds(out, result, sim.bonds());
+  write_particles_final(out, sim.particles());
   nlohmann::json summary =
       tension_summary(scene, "hybrid", status, error, result, tally,
                       first_break_json(result, sim.bonds()), sim.softening_bond_count());

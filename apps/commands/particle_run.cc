@@ -89,14 +89,7 @@ nlohmann::json joint_results(const input::SceneParameters& scene,
                                                     {"yy_broken", c.yy_broken}};
   }
   // The final state, for the side view and the section pictures.
-  std::ostringstream csv;
-  csv << "x0_m,y0_m,z0_m,ux_m,uy_m,uz_m,plate\n" << std::setprecision(8);
-  const auto& pp = sim.particles();
-  for (std::size_t q = 0; q < pp.size(); ++q)
-    csv << pp.x0[3 * q] << ',' << pp.x0[3 * q + 1] << ',' << pp.x0[3 * q + 2] << ','
-        << pp.x[3 * q] - pp.x0[3 * q] << ',' << pp.x[3 * q + 1] - pp.x0[3 * q + 1] << ','
-        << pp.x[3 * q + 2] - pp.x0[3 * q + 2] << ',' << int(lap.plate[q]) << '\n';
-  write_file_atomically(out / "particles_final.csv", csv.str());
+  write_particles_final(out, sim.particles(), [&](std::size_t q) { return int(lap.plate[q]); });
   return {
       {"bolt",
        {{"radius_m", b.radius},

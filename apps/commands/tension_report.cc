@@ -105,6 +105,18 @@ BrokenBondTally write_broken_bonds(const fs::path& out,
   return t;
 }
 
+void write_particles_final(const fs::path& out,
+                           const dem::Particles& p,
+                           const std::function<int(std::size_t)>& plate) {
+  std::ostringstream csv;
+  csv << "x0_m,y0_m,z0_m,ux_m,uy_m,uz_m,plate\n" << std::setprecision(8);
+  for (std::size_t q = 0; q < p.size(); ++q)
+    csv << p.x0[3 * q] << ',' << p.x0[3 * q + 1] << ',' << p.x0[3 * q + 2] << ','
+        << p.x[3 * q] - p.x0[3 * q] << ',' << p.x[3 * q + 1] - p.x0[3 * q + 1] << ','
+        << p.x[3 * q + 2] - p.x0[3 * q + 2] << ',' << (plate ? plate(q) : 0) << '\n';
+  write_file_atomically(out / "particles_final.csv", csv.str());
+}
+
 nlohmann::json first_break_json(const TensionTestResult& result, const dem::Bonds& bonds) {
   if (result.broken.empty())
     return nullptr;

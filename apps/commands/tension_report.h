@@ -50,6 +50,12 @@ BrokenBondTally write_broken_bonds(const std::filesystem::path& out,
                                    const dem::Bonds& bonds,
                                    const std::function<int(std::size_t bond)>& plate = {});
 
+/// particles_final.csv (x0_m,y0_m,z0_m,ux_m,uy_m,uz_m,plate): every ball's reference position and
+/// final displacement, with its plate (empty: 0).
+void write_particles_final(const std::filesystem::path& out,
+                           const dem::Particles& p,
+                           const std::function<int(std::size_t particle)>& plate = {});
+
 /// The first bond to break (null if none): where, class, mode, interlaminar, load, step.
 nlohmann::json first_break_json(const TensionTestResult& result, const dem::Bonds& bonds);
 

@@ -120,6 +120,19 @@ fdem_cli_test(run_step_above_the_damped_limit unit 2
               "Solver/time step = 2.195e-07 s is above [0-9.e-]+ s, the stable step under Solver/local damping = 0.7.*refused"
               run ${HOLE} --set "Solver/time step=2.195e-7" --output out)
 
+# A pulse through the handshake (wave_hybrid: 4 elements each side of its peak, elements of 4 ball
+# spacings, full multipliers): the issue's target, under 1 % of its energy reflected at the overlap
+# from the elements into the particles; what it leaves behind at the second overlap, on its way out
+# of the particles, carries the lattice's own dispersion too (under 1 % as well); the undamped
+# coupled leapfrog conserves its invariant.
+add_test(NAME verification.wave_hybrid
+         COMMAND ${CMAKE_COMMAND} -DFDEM=$<TARGET_FILE:fdem>
+                 -DSCENE=${PROJECT_SOURCE_DIR}/apps/scenes/wave_hybrid.prm
+                 -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/validation_work/wave_hybrid
+                 -DREFLECTED_MAX=0.01 -DSECOND_MAX=0.01 -DDRIFT_MAX=1e-6
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_wave.cmake)
+set_tests_properties(verification.wave_hybrid PROPERTIES LABELS verification TIMEOUT 300)
+
 # The hybrid model's Coupling section: each bad entry refused by name and value, nothing written.
 set(HOLE_HYBRID ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole_hybrid.prm)
 fdem_cli_test(run_hybrid_zero_overlap unit 2

@@ -1,0 +1,28 @@
+# Runs `${FDEM} run ${SCENE} --output out --quiet ${ARGS}` (a Scene/specimen = wave scene) in a
+# fresh ${WORKDIR} and checks its summary.json: reflected_energy_fraction (the first overlap's)
+# at most REFLECTED_MAX, second_overlap_reflected_fraction at most SECOND_MAX, and |energy_drift|
+# (the coupled leapfrog's invariant from the launched pulse to the end) at most DRIFT_MAX.
+file(REMOVE_RECURSE "${WORKDIR}")
+file(MAKE_DIRECTORY "${WORKDIR}")
+execute_process(COMMAND ${FDEM} run ${SCENE} --output out --quiet ${ARGS}
+                WORKING_DIRECTORY "${WORKDIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "fdem run exited ${rc}\n${out}${err}")
+endif()
+message(STATUS "${out}")
+file(READ "${WORKDIR}/out/summary.json" summary)
+foreach(pair "reflected_energy_fraction;${REFLECTED_MAX}" "second_overlap_reflected_fraction;${SECOND_MAX}")
+  list(GET pair 0 key)
+  list(GET pair 1 max)
+  string(JSON value GET "${summary}" ${key})
+  if(value GREATER max OR value LESS 0)
+    message(FATAL_ERROR "${key} = ${value}, expected in [0, ${max}]")
+  endif()
+  message(STATUS "${key} = ${value} <= ${max}")
+endforeach()
+string(JSON drift GET "${summary}" energy_drift)
+string(REGEX REPLACE "^-" "" magnitude "${drift}")
+if(magnitude GREATER DRIFT_MAX)
+  message(FATAL_ERROR "energy_drift = ${drift}, |drift| above ${DRIFT_MAX}")
+endif()
+message(STATUS "energy_drift = ${drift}")
