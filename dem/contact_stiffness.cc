@@ -158,6 +158,8 @@ Eigen::Matrix<double, 3, 6> displacement_operator(const Eigen::Vector3d& d) {
   return B;
 }
 
+} // namespace
+
 Voigt6 affine_stiffness_of(const std::vector<NeighbourOffset>& neighbours,
                            const SpringConstants& k,
                            double radius) {
@@ -176,8 +178,6 @@ Voigt6 affine_stiffness_of(const std::vector<NeighbourOffset>& neighbours,
   }
   return C;
 }
-
-} // namespace
 
 double Eq6Balance::relative_residual() const {
   double num = 0.0, den = 0.0;

@@ -48,6 +48,13 @@ Eq7Balance eq7_balance(const SpringConstants& k, const Voigt6& C, double delta);
 /// a calibration. Like Eq. 6 it ignores ball rotation (an affine, rotation-free estimate).
 Voigt6 affine_lattice_stiffness(LatticeKind kind, const SpringConstants& k, double radius);
 
+/// The same energy density for any set of one ball's neighbours (affine_lattice_stiffness() is
+/// this over neighbour_offsets(kind)): a surface ball's missing neighbours give the stiffness its
+/// cell lacks.
+Voigt6 affine_stiffness_of(const std::vector<NeighbourOffset>& neighbours,
+                           const SpringConstants& k,
+                           double radius);
+
 /// The same for the planar 9-disc lattice (a layer of the xx, yy, xy bonds only, per volume
 /// (2R)^3): its in-plane entries obey Eq. 7.
 Voigt6 affine_planar_lattice_stiffness(const SpringConstants& k, double radius);

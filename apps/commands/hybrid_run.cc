@@ -13,6 +13,7 @@
 #include "coupling/hybrid_model.h"
 #include "coupling/hybrid_plate.h"
 #include "coupling/hybrid_tension.h"
+#include "coupling/lattice_continuum.h"
 #include "dem/spectral_time_step.h"
 #include "dem/virtual_material_test.h"
 #include "fem/elasticity_solver.h"
@@ -93,6 +94,23 @@ void measure_continuum_constants(HybridSetup& h,
   }
 }
 
+fem::ElasticitySettings continuum_settings(const HybridSetup& h,
+                                           const input::SceneParameters& scene,
+                                           const ParticleSetup& particles,
+                                           const coupling::HybridPlate& plate) {
+  fem::ElasticitySettings s;
+  s.degree = scene.mesh.degree;
+  const coupling::BridgingDomain* domain = &plate.domain;
+  s.weight = [domain](const Point<3>& p) { return domain->continuum_weight(p[0], p[1]); };
+  if (scene.coupling.continuum_constants == "lattice") {
+    const auto lc = coupling::lattice_continuum(h.continuum_constants.stiffness(), particles.kind,
+                                                particles.stiffness.springs, plate.lattice);
+    s.stiffness = lc.stiffness;
+    s.subdivisions = lc.subdivisions;
+  }
+  return s;
+}
+
 namespace {
 
 // The gauge's target points where the particle model's plate_specimen puts them: the top-layer
@@ -163,9 +181,7 @@ int run_hybrid(const input::SceneParameters& scene,
   const coupling::BridgingDomain& domain = plate.domain;
 
   // The continuum on the far-field mesh, its weight the domain's.
-  fem::ElasticitySettings fs_settings;
-  fs_settings.degree = scene.mesh.degree;
-  fs_settings.weight = [&domain](const Point<3>& p) { return domain.continuum_weight(p[0], p[1]); };
+  const fem::ElasticitySettings fs_settings = continuum_settings(hs, scene, setup, plate);
   fem::ElasticitySolver fe(
       *plate.mesh, fem::ElasticSolid{hs.continuum_constants.stiffness(), scene.material.density},
       fs_settings);

@@ -4,6 +4,7 @@
 #include "apps/input/scene_parameters.h"
 #include "coupling/handshake.h"
 #include "coupling/hybrid_plate.h"
+#include "fem/elasticity_solver.h"
 
 #include <nlohmann/json.hpp>
 
@@ -31,6 +32,13 @@ HybridSetup hybrid_setup(const input::SceneParameters& scene, const ParticleSetu
 void measure_continuum_constants(HybridSetup& h,
                                  const input::SceneParameters& scene,
                                  const ParticleSetup& particles);
+
+/// The continuum's settings on a hybrid plate: FE_Q(Mesh/degree), the domain's weight and, with
+/// Coupling/continuum constants = lattice, the lattice's surface rows (coupling::lattice_continuum).
+fem::ElasticitySettings continuum_settings(const HybridSetup& h,
+                                           const input::SceneParameters& scene,
+                                           const ParticleSetup& particles,
+                                           const coupling::HybridPlate& plate);
 
 /// The nine constants, SI, for summary.json.
 nlohmann::json constants_json(const OrthotropicElasticConstants& c);

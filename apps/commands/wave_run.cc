@@ -71,9 +71,7 @@ int run_wave(const input::SceneParameters& scene,
   measure_continuum_constants(hs, scene, setup);
   const coupling::BridgingDomain& domain = plate.domain;
 
-  fem::ElasticitySettings fs_settings;
-  fs_settings.degree = scene.mesh.degree;
-  fs_settings.weight = [&domain](const Point<3>& p) { return domain.continuum_weight(p[0], p[1]); };
+  const fem::ElasticitySettings fs_settings = continuum_settings(hs, scene, setup, plate);
   const double rho = scene.material.density;
   const Voigt6 C = hs.continuum_constants.stiffness();
   fem::ElasticitySolver fe(*plate.mesh, fem::ElasticSolid{C, rho}, fs_settings);

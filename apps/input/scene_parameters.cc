@@ -444,8 +444,10 @@ void CouplingSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("continuum constants", "lattice", Selection("lattice|input"),
                     "The far field's elastic constants: lattice, those the lattice delivers (its "
                     "virtual material test; the paper lattice's G13 and G23 are 35 % below the "
-                    "input's), so that both models are one material; input, the Material "
-                    "section's. summary.json lists both.");
+                    "input's), and in the plate's outer rows of one ball spacing the c11 .. c33 "
+                    "their balls lose with their missing outer bonds, so that both models are one "
+                    "material up to the faces; input, the Material section's everywhere. "
+                    "summary.json lists both sets.");
   prm.leave_subsection();
 }
 

@@ -7,6 +7,7 @@
 #include "coupling/handshake.h"
 #include "coupling/hybrid_model.h"
 #include "coupling/hybrid_plate.h"
+#include "coupling/lattice_continuum.h"
 #include "dem/bonded_particle_simulation.h"
 #include "dem/contact_stiffness.h"
 #include "dem/spectral_time_step.h"
@@ -61,6 +62,9 @@ struct BarSpec {
   coupling::OverlapRotations rotations = coupling::OverlapRotations::free;
   OrthotropicElasticConstants material = test_materials::extren500();
   bool lattice_constants = true; ///< the continuum takes the lattice's measured constants
+  /// The continuum's surface rows lack what the lattice's surface balls lack
+  /// (coupling::lattice_continuum); false: its constants everywhere.
+  bool surface_layer = true;
   unsigned degree = 1;
   double local_damping = 0.0;
   bool track_energy = true;
@@ -130,6 +134,12 @@ inline Bar::Bar(const BarSpec& s)
   fs.degree = s.degree;
   const coupling::BridgingDomain& d = plate.domain;
   fs.weight = [&d](const dealii::Point<3>& p) { return d.continuum_weight(p[0], p[1]); };
+  if (s.surface_layer) {
+    const auto lc = coupling::lattice_continuum(continuum_constants.stiffness(),
+                                                dem::LatticeKind::paper, k.springs, plate.lattice);
+    fs.stiffness = lc.stiffness;
+    fs.subdivisions = lc.subdivisions;
+  }
   continuum = std::make_unique<fem::ElasticitySolver>(
       *plate.mesh, fem::ElasticSolid{continuum_constants.stiffness(), density}, fs);
   continuum->set_explicit_conditions(s.continuum_conditions, 0.0);

@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <map>
 #include <vector>
 
@@ -49,6 +50,7 @@ PatchResult patch_test(Patch kind, bool lattice_constants, OverlapRotations rota
   s.rotations = rotations;
   s.local_damping = 0.7;
   s.track_energy = false;
+  s.surface_layer = false; // the outer boundary is held: no free surface
   const double T = s.layers * spacing, W = s.width, L = s.length;
   // The affine displacement per unit strain.
   const auto affine = [&](const dealii::Point<3>& p, const OrthotropicElasticConstants&) {
@@ -187,99 +189,153 @@ TEST(HybridPatch, XzShearStaysAffineOnlyWithTheLatticesConstantsAndFreeRotations
   EXPECT_GT(r[1][1].overlap, 4.0 * r[0][1].overlap);
 }
 
-// The balance itself, without dynamics: the bar in an affine state with the continuum's
-// constants equal to the lattice's rotation-free affine stiffness (the input's: Eq. 6 is that
-// energy match, exact for the paper lattice and EXTREN 500), and the linearised forces of both
-// models gathered on the reduced system (free particles; continuum nodes with the constrained
-// particles' forces through N^T). Away from the lateral surfaces every node and every free ball
-// must be in equilibrium to round-off, whatever the overlap's width and its elements: the band's
-// edges and cells lie on lattice planes (BridgingDomain).
+// The balance itself, without dynamics: the bar in an affine state and the linearised forces of
+// both models gathered on the reduced system (free particles; continuum nodes with the constrained
+// particles' forces through N^T), against the largest nodal force. The continuum's constants are
+// the lattice's rotation-free affine stiffness (the input's: Eq. 6 is that energy match, exact for
+// the paper lattice and EXTREN 500).
+struct GhostResidual {
+  double nodes = 0.0, balls = 0.0;
+  std::size_t overlap_dofs = 0;
+};
+
+GhostResidual ghost_residual(const BarSpec& s,
+                             const std::function<double(double, double, double, unsigned)>& affine,
+                             const std::function<bool(double, double)>& checked) {
+  Bar bar(s);
+  bar.couple();
+  const double L = s.length;
+  // K_D d of the particles (unit masses: MassScaledStiffness is then the stiffness itself).
+  dem::Particles unit = bar.plate.lattice.particles;
+  std::fill(unit.mass.begin(), unit.mass.end(), 1.0);
+  std::fill(unit.inertia.begin(), unit.inertia.end(), 1.0);
+  dem::MassScaledStiffness K(unit);
+  K.add_bonds(unit, bar.plate.lattice.bonds, bar.types, 0.0, 0.0);
+  std::vector<double> d(K.size(), 0.0), fD;
+  for (std::size_t q = 0; q < unit.size(); ++q)
+    for (unsigned c = 0; c < 3; ++c)
+      d[6 * q + c] = affine(unit.x0[3 * q], unit.x0[3 * q + 1], unit.x0[3 * q + 2], c);
+  K.apply(d, fD);
+  // K_C u of the continuum.
+  std::map<dealii::types::global_dof_index, dealii::Point<3>> support;
+  dealii::DoFTools::map_dofs_to_support_points(bar.continuum->mapping(),
+                                               bar.continuum->dof_handler(), support);
+  const auto& fe = bar.continuum->dof_handler().get_fe();
+  std::vector<unsigned> component(bar.continuum->n_dofs());
+  std::vector<dealii::types::global_dof_index> idx(fe.n_dofs_per_cell());
+  for (const auto& cell : bar.continuum->dof_handler().active_cell_iterators()) {
+    cell->get_dof_indices(idx);
+    for (unsigned i = 0; i < idx.size(); ++i)
+      component[idx[i]] = fe.system_to_component_index(i).first;
+  }
+  dealii::Vector<double> u(bar.continuum->n_dofs()), fC;
+  for (const auto& [i, x] : support)
+    u[i] = affine(x[0], x[1], x[2], component[i]);
+  bar.continuum->apply_stiffness(u, fC);
+  // The reduced residual.
+  std::vector<dealii::Point<3>> points;
+  std::vector<bool> constrained(unit.size(), false);
+  for (auto q : bar.plate.constrained) {
+    points.emplace_back(unit.x0[3 * q], unit.x0[3 * q + 1], unit.x0[3 * q + 2]);
+    constrained[q] = true;
+  }
+  const auto N = coupling::interpolation_rows(*bar.continuum, points);
+  std::vector<double> R(fC.begin(), fC.end());
+  for (std::size_t c = 0; c < points.size(); ++c)
+    for (unsigned k = 0; k < 3; ++k)
+      for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N, 3 * c + k); it; ++it)
+        R[static_cast<std::size_t>(it.col())] +=
+            it.value() * fD[6 * bar.plate.constrained[c] + k];
+  double scale = 0.0;
+  GhostResidual r;
+  for (const auto& [i, x] : support) {
+    scale = std::max(scale, std::abs(fC[i]));
+    if (x[0] > 1e-9 && x[0] < L - 1e-9 && checked(x[1], x[2])) {
+      r.nodes = std::max(r.nodes, std::abs(R[i]));
+      r.overlap_dofs += bar.plate.domain.in_overlap(x[0], x[1]);
+    }
+  }
+  for (std::size_t q = 0; q < unit.size(); ++q)
+    if (!constrained[q] && checked(unit.x0[3 * q + 1], unit.x0[3 * q + 2]))
+      for (unsigned c = 0; c < 3; ++c)
+        r.balls = std::max(r.balls, std::abs(fD[6 * q + c]));
+  r.nodes /= scale;
+  r.balls /= scale;
+  return r;
+}
+
+BarSpec ghost_bar(int overlap_spacings, int element_spacings) {
+  BarSpec s;
+  s.length = 30e-3;
+  s.band = 8e-3;
+  s.overlap = overlap_spacings * spacing;
+  s.element = element_spacings * spacing;
+  s.width = 16 * spacing;
+  s.layers = 8;
+  s.lattice_constants = false;
+  return s;
+}
+
+// Any affine field: away from the lateral surfaces every node and every free ball must be in
+// equilibrium to round-off, whatever the overlap's width and its elements: the band's edges and
+// cells lie on lattice planes (BridgingDomain).
 TEST(GhostForces, VanishInTheOverlapsInteriorUnderAUniformStrain) {
   for (auto [w, h] : std::vector<std::pair<int, int>>{{2, 1}, {4, 1}, {4, 2}, {8, 2}}) {
-    BarSpec s;
-    s.length = 30e-3;
-    s.band = 8e-3;
-    s.overlap = w * spacing;
-    s.element = h * spacing;
-    s.width = 16 * spacing;
-    s.layers = 8;
-    s.lattice_constants = false;
-    Bar bar(s);
-    bar.couple();
-    const double L = s.length, W = s.width, T = s.layers * spacing;
+    const BarSpec s = ghost_bar(w, h);
+    const double W = s.width, T = s.layers * spacing;
     const auto affine = [&](double x, double y, double z, unsigned c) {
-      x -= 0.5 * L;
+      x -= 0.5 * s.length;
       y -= 0.5 * W;
       z -= 0.5 * T;
       return c == 0 ? x + 0.2 * y : (c == 1 ? -0.3 * y + 0.2 * x : -0.1 * z);
     };
-    // K_D d of the particles (unit masses: MassScaledStiffness is then the stiffness itself).
-    dem::Particles unit = bar.plate.lattice.particles;
-    std::fill(unit.mass.begin(), unit.mass.end(), 1.0);
-    std::fill(unit.inertia.begin(), unit.inertia.end(), 1.0);
-    dem::MassScaledStiffness K(unit);
-    K.add_bonds(unit, bar.plate.lattice.bonds, bar.types, 0.0, 0.0);
-    std::vector<double> d(K.size(), 0.0), fD;
-    for (std::size_t q = 0; q < unit.size(); ++q)
-      for (unsigned c = 0; c < 3; ++c)
-        d[6 * q + c] = affine(unit.x0[3 * q], unit.x0[3 * q + 1], unit.x0[3 * q + 2], c);
-    K.apply(d, fD);
-    // K_C u of the continuum.
-    std::map<dealii::types::global_dof_index, dealii::Point<3>> support;
-    dealii::DoFTools::map_dofs_to_support_points(bar.continuum->mapping(),
-                                                 bar.continuum->dof_handler(), support);
-    const auto& fe = bar.continuum->dof_handler().get_fe();
-    std::vector<unsigned> component(bar.continuum->n_dofs());
-    std::vector<dealii::types::global_dof_index> idx(fe.n_dofs_per_cell());
-    for (const auto& cell : bar.continuum->dof_handler().active_cell_iterators()) {
-      cell->get_dof_indices(idx);
-      for (unsigned i = 0; i < idx.size(); ++i)
-        component[idx[i]] = fe.system_to_component_index(i).first;
-    }
-    dealii::Vector<double> u(bar.continuum->n_dofs()), fC;
-    for (const auto& [i, x] : support)
-      u[i] = affine(x[0], x[1], x[2], component[i]);
-    bar.continuum->apply_stiffness(u, fC);
-    // The reduced residual.
-    std::vector<dealii::Point<3>> points;
-    std::vector<bool> constrained(unit.size(), false);
-    for (auto q : bar.plate.constrained) {
-      points.emplace_back(unit.x0[3 * q], unit.x0[3 * q + 1], unit.x0[3 * q + 2]);
-      constrained[q] = true;
-    }
-    const auto N = coupling::interpolation_rows(*bar.continuum, points);
-    std::vector<double> R(fC.begin(), fC.end());
-    for (std::size_t c = 0; c < points.size(); ++c)
-      for (unsigned k = 0; k < 3; ++k)
-        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N, 3 * c + k); it; ++it)
-          R[static_cast<std::size_t>(it.col())] +=
-              it.value() * fD[6 * bar.plate.constrained[c] + k];
     // Nodes whose support holds no surface ball (more than an element and a ball spacing from
-    // the sides), and balls off the surfaces, against the largest nodal force.
+    // the sides), and balls off the surfaces.
     const double margin = s.element + spacing;
     const auto interior = [&](double y, double z) {
       return y > margin - 1e-9 && y < W - margin + 1e-9 && z > margin - 1e-9 &&
              z < T - margin + 1e-9;
     };
-    double scale = 0.0, node = 0.0, ball = 0.0;
-    std::size_t nodes_checked = 0;
-    for (const auto& [i, x] : support) {
-      scale = std::max(scale, std::abs(fC[i]));
-      if (x[0] > 1e-9 && x[0] < L - 1e-9 && interior(x[1], x[2])) {
-        node = std::max(node, std::abs(R[i]));
-        nodes_checked += bar.plate.domain.in_overlap(x[0], x[1]);
-      }
-    }
-    for (std::size_t q = 0; q < unit.size(); ++q)
-      if (!constrained[q] && interior(unit.x0[3 * q + 1], unit.x0[3 * q + 2]))
-        for (unsigned c = 0; c < 3; ++c)
-          ball = std::max(ball, std::abs(fD[6 * q + c]));
+    const GhostResidual r = ghost_residual(s, affine, interior);
     std::printf("[ measured ] overlap %d spacings, elements of %d: largest residual %.1e (nodes), "
                 "%.1e (free balls) of the largest nodal force; %zu overlap node dofs checked\n",
-                w, h, node / scale, ball / scale, nodes_checked);
-    EXPECT_LT(node, 1e-12 * scale);
-    EXPECT_LT(ball, 1e-12 * scale);
-    EXPECT_GT(nodes_checked, 20u);
+                w, h, r.nodes, r.balls, r.overlap_dofs);
+    EXPECT_LT(r.nodes, 1e-12);
+    EXPECT_LT(r.balls, 1e-12);
+    EXPECT_GT(r.overlap_dofs, 20u);
+  }
+}
+
+// Uniaxial stress along x (free lateral faces, the state of a coupon's gauge): the lattice's
+// surface balls are in equilibrium in it, carrying less axial force than the bulk (their outer
+// diagonals are missing). With the bulk constants up to the faces the continuum's surface rows
+// carry more, and the overlap's face nodes are out of balance by 1-2 % of a nodal force; with the
+// surface rows of coupling::lattice_continuum the imbalance drops 8-30 fold. What is left is a
+// force across the face (y) on the face nodes at the overlap's two edges only, where the weight's
+// slope jumps: inside the lattice the jump acts on a ball's pair of diagonals (1, +-1) alike and
+// cancels, on a face one of the pair is missing. It does not shrink with the floor; in absolute
+// terms it is the same for every element size.
+TEST(GhostForces, ShrinkOnTheFreeFacesUnderUniaxialStressWithTheLatticesSurfaceRows) {
+  for (auto [w, h] : std::vector<std::pair<int, int>>{{2, 1}, {4, 2}, {8, 4}}) {
+    GhostResidual r[2];
+    for (bool layer : {false, true}) {
+      BarSpec s = ghost_bar(w, h);
+      s.surface_layer = layer;
+      const auto& m = s.material;
+      const auto affine = [&](double x, double y, double z, unsigned c) {
+        x -= 0.5 * s.length;
+        return c == 0 ? x : (c == 1 ? -m.nu12 * y : -m.nu13 * z);
+      };
+      r[layer] = ghost_residual(s, affine, [](double, double) { return true; });
+      std::printf("[ measured ] overlap %d spacings, elements of %d, %s: largest residual %.1e "
+                  "(nodes), %.1e (free balls) of the largest nodal force\n",
+                  w, h, layer ? "surface rows" : "bulk to the faces", r[layer].nodes,
+                  r[layer].balls);
+    }
+    EXPECT_LT(r[1].nodes, 3e-3);
+    EXPECT_LT(r[1].nodes, 0.2 * r[0].nodes);
+    EXPECT_LT(r[1].balls, 1e-12);
+    EXPECT_LT(r[0].balls, 1e-12);
   }
 }
 
