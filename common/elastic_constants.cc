@@ -2,7 +2,7 @@
 
 #include "common/errors.h"
 
-#include <Eigen/Cholesky>
+#include <Eigen/Dense>
 
 #include <cmath>
 #include <sstream>
@@ -94,6 +94,21 @@ std::string OrthotropicElasticConstants::describe() const {
     << ", G13 = " << gpa(G13) << ", G23 = " << gpa(G23) << ", nu12 = " << nu12
     << ", nu13 = " << nu13 << ", nu23 = " << nu23;
   return s.str();
+}
+
+OrthotropicElasticConstants OrthotropicElasticConstants::from_stiffness(const Voigt6& C) {
+  const Voigt6 S = C.inverse();
+  OrthotropicElasticConstants m;
+  m.E1 = 1.0 / S(0, 0);
+  m.E2 = 1.0 / S(1, 1);
+  m.E3 = 1.0 / S(2, 2);
+  m.nu12 = -S(0, 1) * m.E1;
+  m.nu13 = -S(0, 2) * m.E1;
+  m.nu23 = -S(1, 2) * m.E2;
+  m.G23 = 1.0 / S(3, 3);
+  m.G13 = 1.0 / S(4, 4);
+  m.G12 = 1.0 / S(5, 5);
+  return m;
 }
 
 OrthotropicElasticConstants OrthotropicElasticConstants::turned_about_z() const {

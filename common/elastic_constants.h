@@ -45,6 +45,10 @@ struct OrthotropicElasticConstants {
   /// Voigt stiffness C = S^-1. Checks admissibility first.
   Voigt6 stiffness() const;
 
+  /// The nine constants of an orthotropic stiffness in these axes (from its compliance S = C^-1:
+  /// E_i = 1 / S_ii, nu_ij = -S_ij E_i, G_ij = 1 / S_kk for the shear rows). Does not check it.
+  static OrthotropicElasticConstants from_stiffness(const Voigt6& C);
+
   /// The same material turned by 90 degrees about z: its 1-axis now along y. (A coupon cut across
   /// the rovings, described in the coupon's axes.)
   OrthotropicElasticConstants turned_about_z() const;

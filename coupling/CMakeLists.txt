@@ -6,6 +6,7 @@ add_library(fdem_coupling
   hybrid_model.cc
   hybrid_tension.cc
   lattice_continuum.cc
+  multiplier_solver.cc
 )
 target_include_directories(fdem_coupling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fdem_coupling PUBLIC fdem_fem fdem_dem)

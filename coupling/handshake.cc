@@ -188,15 +188,9 @@ Handshake::Handshake(fem::ElasticitySolver& continuum,
     A.coeffRef(r, r) += inv_mass_D_[r];
   A.makeCompressed();
   // Always factorised: the coupled pair's stable step projects exactly whatever the kind.
-  cholesky_ = std::make_unique<Eigen::SimplicialLLT<Eigen::SparseMatrix<double>>>(A);
-  if (cholesky_->info() != Eigen::Success)
-    throw std::runtime_error("the bridging-domain multiplier matrix A = N M_C^-1 N^T + M_D^-1 (" +
-                             std::to_string(rows) +
-                             " rows) is not positive definite: two constraint rows have no "
-                             "free dof between them");
+  cholesky_ = std::make_unique<MultiplierSolver>(A);
   if (kind == MultiplierKind::full) {
-    factor_nonzeros_ =
-        static_cast<std::size_t>(Eigen::SparseMatrix<double>(cholesky_->matrixL()).nonZeros());
+    factor_nonzeros_ = cholesky_->factor_nonzeros();
   } else {
     lumped_ = Eigen::VectorXd::Zero(rows);
     for (int k = 0; k < A.outerSize(); ++k)
@@ -215,7 +209,7 @@ double Handshake::row_velocity(const dem::Particles& p, std::size_t r) const {
 
 void Handshake::solve(Eigen::VectorXd& rhs) const {
   if (kind_ == MultiplierKind::full)
-    rhs = cholesky_->solve(rhs);
+    cholesky_->solve(rhs);
   else
     rhs = rhs.cwiseQuotient(lumped_);
 }
@@ -298,7 +292,7 @@ void Handshake::project_mass_scaled(std::vector<double>& yD, std::vector<double>
       s -= it.value() * std::sqrt(inv_mass_C_[it.col()]) * yC[static_cast<std::size_t>(it.col())];
     g[r] = s;
   }
-  g = cholesky_->solve(g);
+  cholesky_->solve(g);
   for (Eigen::Index r = 0; r < rows; ++r) {
     const std::uint32_t q = row_particle_[static_cast<std::size_t>(r)];
     const std::uint8_t d = row_dof_[static_cast<std::size_t>(r)];

@@ -4,11 +4,11 @@
 // interpolation operator N, the multiplier matrix A and the velocity correction the coupled time
 // loop applies each step (Xiao and Belytschko 2004).
 
+#include "coupling/multiplier_solver.h"
 #include "dem/particles.h"
 #include "fem/elasticity_solver.h"
 
 #include <Eigen/Sparse>
-#include <Eigen/SparseCholesky>
 
 #include <cstdint>
 #include <memory>
@@ -94,6 +94,11 @@ public:
   /// Non-zeros of N and of A's Cholesky factor (full) or of its diagonal (lumped).
   std::size_t n_nonzeros_N() const { return static_cast<std::size_t>(N_.nonZeros()); }
   std::size_t n_nonzeros_factor() const { return factor_nonzeros_; }
+  /// Independent blocks of A and the distinct factors among them (MultiplierSolver).
+  std::size_t n_blocks() const { return cholesky_->n_blocks(); }
+  std::size_t n_factors() const { return cholesky_->n_factors(); }
+  /// Threads for the multipliers' solve (one per distinct factor at most).
+  void set_threads(int threads) { cholesky_->set_threads(threads); }
 
 private:
   void solve(Eigen::VectorXd& rhs_to_mu) const;
@@ -108,7 +113,7 @@ private:
   Eigen::VectorXd inv_mass_D_;                     ///< per row
   Eigen::VectorXd inv_mass_C_;                     ///< per continuum dof
   Eigen::SparseMatrix<double, Eigen::RowMajor> N_; ///< active rows x continuum dofs
-  std::unique_ptr<Eigen::SimplicialLLT<Eigen::SparseMatrix<double>>> cholesky_;
+  std::unique_ptr<MultiplierSolver> cholesky_;
   Eigen::VectorXd lumped_;
   std::size_t factor_nonzeros_ = 0;
   // work vectors of correct()

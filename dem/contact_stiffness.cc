@@ -2,7 +2,7 @@
 
 #include "common/errors.h"
 
-#include <Eigen/Core>
+#include <Eigen/Dense>
 
 #include <algorithm>
 #include <cmath>
@@ -222,6 +222,35 @@ Eq7Balance eq7_balance(const SpringConstants& k, const Voigt6& C, double delta) 
 
 Voigt6 affine_lattice_stiffness(LatticeKind kind, const SpringConstants& k, double radius) {
   return affine_stiffness_of(neighbour_offsets(kind), k, radius);
+}
+
+Voigt6
+rotation_relaxed_lattice_stiffness(LatticeKind kind, const SpringConstants& k, double radius) {
+  const double spacing = 2.0 * radius;
+  const double volume = spacing * spacing * spacing;
+  // The energy density 1/2 [e; theta]^T Q [e; theta], Q from each neighbour's
+  // du = B e + [d]x theta (theta x d = -d x theta enters with the contact point's motion).
+  Eigen::Matrix<double, 9, 9> Q = Eigen::Matrix<double, 9, 9>::Zero();
+  for (const auto& nb : neighbour_offsets(kind)) {
+    const Eigen::Vector3d d = spacing * Eigen::Vector3d(nb.offset[0], nb.offset[1], nb.offset[2]);
+    const Eigen::Vector3d n = d.normalized();
+    const Eigen::Matrix3d nn = n * n.transpose();
+    const Eigen::Matrix3d K =
+        k.normal(nb.bond_class) * nn + k.shear(nb.bond_class) * (Eigen::Matrix3d::Identity() - nn);
+    Eigen::Matrix<double, 3, 9> D;
+    D.leftCols<6>() = displacement_operator(d);
+    Eigen::Matrix3d cross;
+    cross << 0.0, -d.z(), d.y(), d.z(), 0.0, -d.x(), -d.y(), d.x(), 0.0;
+    D.rightCols<3>() = cross;
+    Q += D.transpose() * K * D / (2.0 * volume);
+  }
+  const Voigt6 Cee = Q.topLeftCorner<6, 6>();
+  const Eigen::Matrix<double, 6, 3> Cet = Q.topRightCorner<6, 3>();
+  const Eigen::Matrix3d Ctt = Q.bottomRightCorner<3, 3>();
+  // A rotation no shear spring resists (ks = 0 in every class about some axis) relaxes nothing.
+  const Eigen::CompleteOrthogonalDecomposition<Eigen::Matrix3d> inv(Ctt);
+  const Voigt6 C = Cee - Cet * inv.solve(Cet.transpose());
+  return 0.5 * (C + C.transpose());
 }
 
 Voigt6 affine_planar_lattice_stiffness(const SpringConstants& k, double radius) {

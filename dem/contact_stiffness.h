@@ -55,6 +55,16 @@ Voigt6 affine_stiffness_of(const std::vector<NeighbourOffset>& neighbours,
                            const SpringConstants& k,
                            double radius);
 
+/// The lattice's stiffness with its balls free to rotate: the infinite lattice under a uniform
+/// strain e, every ball turned by the same theta (one ball per cell: the only internal freedom a
+/// simple cubic lattice has), each bond's shear spring stretched at its contact point by
+/// (e d - theta x d) less its normal part, the energy minimised over theta:
+///   C = C_ee - C_et C_tt^-1 C_te   (C_ee = affine_lattice_stiffness).
+/// The bonds' bending and twisting springs are not strained (no relative rotation). This is what
+/// the virtual material test measures (its G13, G23 below the affine ones), without running it.
+Voigt6
+rotation_relaxed_lattice_stiffness(LatticeKind kind, const SpringConstants& k, double radius);
+
 /// The same for the planar 9-disc lattice (a layer of the xx, yy, xy bonds only, per volume
 /// (2R)^3): its in-plane entries obey Eq. 7.
 Voigt6 affine_planar_lattice_stiffness(const SpringConstants& k, double radius);

@@ -76,6 +76,8 @@ function(fdem_cli_test name label expect_rc regex)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect.cmake)
   set_tests_properties(cli.${name} PROPERTIES LABELS ${label})
 endfunction()
+# Debian's python3 (as the plots) runs the scripts' tests and the hybrid-against-DEM check.
+set(FDEM_SCRIPT_PYTHON /usr/bin/python3 CACHE FILEPATH "Python for the tests of apps/scripts")
 include(cli/cli_tests.cmake)
 
 # Particle snapshots (HDF5 + XDMF) and the result plots.
@@ -84,7 +86,6 @@ include(snapshot_tests.cmake OPTIONAL)
 # The study scripts' own logic (apps/scripts): the interlaminar fit's rule on made-up sweeps whose
 # answer is known by construction, and its errors on bad input; the sweep's table and its
 # --resume with a stand-in fdem. Debian's python3 (as the plots).
-set(FDEM_SCRIPT_PYTHON /usr/bin/python3 CACHE FILEPATH "Python for the tests of apps/scripts")
 add_test(NAME scripts.fit_interlaminar
          COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_fit_interlaminar.py)
 set_tests_properties(scripts.fit_interlaminar PROPERTIES LABELS unit)

@@ -5,6 +5,7 @@
 #include "common/results_writer.h"
 #include "common/units.h"
 #include "dem/contact_stiffness.h"
+#include "dem/virtual_material_test.h"
 
 #include <nlohmann/json.hpp>
 
@@ -14,7 +15,9 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
+#include <tuple>
 
 namespace fdem::app {
 
@@ -25,7 +28,10 @@ const char* const calibrate_help =
 Turns a material's elastic constants into the contact stiffness of the 19-ball lattice: the
 paper's Eq. 8 for the `paper` lattice (xx, yy, zz, xy bonds), the solution of Eq. 6 for the `full`
 18-neighbour lattice. Prints the per-area stiffness k / (pi (lambda R)^2) per bond class, in MPa/m
-as in the paper's Table 2, and the residual of the nine equations of Eq. 6 against the material.
+as in the paper's Table 2, the residual of the nine equations of Eq. 6 against the material, and
+the nine constants the lattice delivers beside the material's: its stiffness with the balls free
+to rotate (what a virtual material test on a block of it measures; Eq. 6 is rotation-free, so
+the paper lattice's G13 and G23 come out 35 % low). The hybrid model's continuum takes these.
 
 FILE is a material file (only `subsection Material`, e.g. apps/scenes/materials/extren500.prm) or
 a scene file (has `subsection Scene`); for a scene, the radius, lattice and radius multiplier come
@@ -37,7 +43,12 @@ options:
   --lattice KIND      paper (default) or full; overrides the scene's Lattice/kind
   --json              print one JSON object instead of the table: normal_stiffness_Pa_per_m and
                       shear_stiffness_Pa_per_m keyed by class (xx yy zz xy xz yz; classes the
-                      lattice lacks are left out), spring constants, Eq. 6 rows, inputs as read
+                      lattice lacks are left out), spring constants, Eq. 6 rows,
+                      lattice_constants (the nine delivered), inputs as read
+  --measure           also run the virtual material test on a block of 10 x 10 x 10 balls (and
+                      10 x 10 x 30 for the moduli; a few seconds): the nine constants measured,
+                      a third column (measured_lattice_constants in the JSON); its G13 and G23
+                      sit 0.8 % above the free lattice's, its faces holding the outer balls
   --set S/E=V         override entry E of subsection S (repeatable), e.g. --set "Material/E1=2e10"
   --output DIR        also write DIR/summary.json (atomically)
   -h, --help          this text
@@ -64,6 +75,18 @@ nlohmann::json material_json(const input::MaterialParameters& m) {
           {"G12_Pa", e.G12},       {"G13_Pa", e.G13},        {"G23_Pa", e.G23},
           {"nu12", e.nu12},        {"nu13", e.nu13},         {"nu23", e.nu23},
           {"nu21_minor", e.nu21()}};
+}
+
+// The nine constants the lattice delivers (its balls free to rotate).
+OrthotropicElasticConstants delivered(const dem::ContactStiffness& k) {
+  return OrthotropicElasticConstants::from_stiffness(
+      dem::rotation_relaxed_lattice_stiffness(k.input.kind, k.springs, k.input.radius));
+}
+
+nlohmann::json delivered_json(const OrthotropicElasticConstants& e) {
+  return {{"E1_Pa", e.E1},   {"E2_Pa", e.E2},   {"E3_Pa", e.E3},
+          {"G12_Pa", e.G12}, {"G13_Pa", e.G13}, {"G23_Pa", e.G23},
+          {"nu12", e.nu12},  {"nu13", e.nu13},  {"nu23", e.nu23}};
 }
 
 nlohmann::json stiffness_json(const dem::ContactStiffness& k) {
@@ -100,13 +123,15 @@ nlohmann::json stiffness_json(const dem::ContactStiffness& k) {
           {"target_voigt_stiffness_Pa", C},
           {"eq6_rows", rows},
           {"eq6_relative_residual", b.relative_residual()},
+          {"lattice_constants", delivered_json(delivered(k))},
           {"notes", k.notes}};
 }
 
 void print_table(std::ostream& out,
                  const dem::ContactStiffness& k,
                  const input::MaterialParameters& m,
-                 const std::string& radius_source) {
+                 const std::string& radius_source,
+                 const std::optional<OrthotropicElasticConstants>& measured) {
   out << "Contact stiffness of the '" << dem::name(k.input.kind) << "' lattice for " << m.name
       << "\n  " << m.elastic.describe() << "\n  R = " << k.input.radius / units::mm << " mm ("
       << radius_source << "), delta = 2R = " << k.delta / units::mm << " mm, bond area = pi ("
@@ -132,6 +157,37 @@ void print_table(std::ostream& out,
     out << "  row " << r + 1 << " (" << std::setw(5) << labels[r] << "): springs " << std::setw(12)
         << std::setprecision(6) << b.lhs[r] << "  delta*C " << std::setw(12) << b.rhs[r] << "\n";
   out << "  relative residual: " << std::setprecision(3) << b.relative_residual() << "\n";
+  const auto d = delivered(k);
+  const auto& e = m.elastic;
+  out << "\nWhat the lattice delivers, its balls free to rotate (material / lattice"
+      << (measured ? " / measured on a block" : "") << "):\n";
+  // no "-0.0" for what rounds to zero
+  const auto shown = [](double v, double half_digit) { return std::abs(v) < half_digit ? 0.0 : v; };
+  const auto gpa = [&](const char* name, double a, double b, double c) {
+    out << "  " << std::left << std::setw(5) << name << std::right << std::fixed
+        << std::setprecision(3) << std::setw(8) << a / 1e9 << " / " << std::setw(8) << b / 1e9;
+    if (measured)
+      out << " / " << std::setw(8) << c / 1e9;
+    out << " GPa" << std::setw(9) << std::setprecision(1) << shown(100.0 * (b / a - 1.0), 0.05)
+        << " %\n";
+  };
+  const OrthotropicElasticConstants w = measured ? *measured : d;
+  gpa("E1", e.E1, d.E1, w.E1);
+  gpa("E2", e.E2, d.E2, w.E2);
+  gpa("E3", e.E3, d.E3, w.E3);
+  gpa("G12", e.G12, d.G12, w.G12);
+  gpa("G13", e.G13, d.G13, w.G13);
+  gpa("G23", e.G23, d.G23, w.G23);
+  for (auto [name, a, b, c] :
+       {std::tuple{"nu12", e.nu12, d.nu12, w.nu12}, std::tuple{"nu13", e.nu13, d.nu13, w.nu13},
+        std::tuple{"nu23", e.nu23, d.nu23, w.nu23}}) {
+    out << "  " << std::left << std::setw(5) << name << std::right << std::fixed
+        << std::setprecision(3) << std::setw(8) << a << " / " << std::setw(8) << shown(b, 5e-4);
+    if (measured)
+      out << " / " << std::setw(8) << shown(c, 5e-4);
+    out << "\n";
+  }
+  out.unsetf(std::ios::floatfield);
   for (const auto& note : k.notes)
     out << "  note: " << note << "\n";
 }
@@ -139,7 +195,7 @@ void print_table(std::ostream& out,
 } // namespace
 
 int calibrate_command(const std::vector<std::string>& args) {
-  const CommandLine cl(args, {"--radius", "--lattice", "--output"}, {"--json"});
+  const CommandLine cl(args, {"--radius", "--lattice", "--output"}, {"--json", "--measure"});
   if (cl.help()) {
     std::cout << calibrate_help;
     return 0;
@@ -190,6 +246,13 @@ int calibrate_command(const std::vector<std::string>& args) {
     ci.kind = dem::lattice_kind_from_string(*k);
 
   const dem::ContactStiffness k = dem::calibrate_contact_stiffness(material.elastic, ci);
+  std::optional<OrthotropicElasticConstants> measured;
+  if (cl.flag("--measure")) {
+    dem::VirtualTestSettings vs;
+    vs.density = material.density;
+    vs.threads = 2;
+    measured = dem::measure_elastic_constants(k, vs).as_orthotropic();
+  }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -203,12 +266,14 @@ int calibrate_command(const std::vector<std::string>& args) {
                    {"overrides", overrides},
                    {"material", material_json(material)},
                    {"scene", scene_json}};
+  if (measured)
+    doc["measured_lattice_constants"] = delivered_json(*measured);
   doc["wall_time_s"] = wall;
 
   if (cl.flag("--json"))
     std::cout << doc.dump(2) << "\n";
   else
-    print_table(std::cout, k, material, radius_source);
+    print_table(std::cout, k, material, radius_source, measured);
 
   if (const auto dir = cl.value("--output")) {
     nlohmann::json summary = doc;

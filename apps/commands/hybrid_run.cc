@@ -15,7 +15,6 @@
 #include "coupling/hybrid_tension.h"
 #include "coupling/lattice_continuum.h"
 #include "dem/spectral_time_step.h"
-#include "dem/virtual_material_test.h"
 #include "fem/elasticity_solver.h"
 #include "fem/plate_mesh.h"
 
@@ -75,15 +74,14 @@ HybridSetup hybrid_setup(const input::SceneParameters& scene, const ParticleSetu
   return h;
 }
 
-void measure_continuum_constants(HybridSetup& h,
-                                 const input::SceneParameters& scene,
-                                 const ParticleSetup& particles) {
-  // The constants the lattice delivers, measured on a block of it (the virtual material test).
-  dem::VirtualTestSettings vs;
-  vs.density = scene.material.density;
-  vs.beta = scene.solver.beta;
-  vs.threads = static_cast<int>(scene.solver.threads);
-  h.lattice_constants = dem::measure_elastic_constants(particles.stiffness, vs).as_orthotropic();
+void choose_continuum_constants(HybridSetup& h,
+                                const input::SceneParameters& scene,
+                                const ParticleSetup& particles) {
+  // The constants the lattice delivers: its stiffness with the balls free to rotate (what the
+  // virtual material test measures, exactly and at once).
+  h.lattice_constants =
+      OrthotropicElasticConstants::from_stiffness(dem::rotation_relaxed_lattice_stiffness(
+          particles.kind, particles.stiffness.springs, particles.radius));
   h.input_constants = particles.material;
   const std::string& which = scene.coupling.continuum_constants;
   h.continuum_constants = which == "lattice" ? h.lattice_constants : h.input_constants;
@@ -175,9 +173,7 @@ int run_hybrid(const input::SceneParameters& scene,
                      "coupled pair's step is found for the masses as weighted): use false");
   HybridSetup hs = hybrid_setup(scene, setup);
   coupling::HybridPlate plate = coupling::build_hybrid_plate(hs.plate); // checks the region
-  const auto t_setup = std::chrono::steady_clock::now();
-  measure_continuum_constants(hs, scene, setup);
-  const double lattice_test_s = seconds_since(t_setup);
+  choose_continuum_constants(hs, scene, setup);
   const coupling::BridgingDomain& domain = plate.domain;
 
   // The continuum on the far-field mesh, its weight the domain's.
@@ -222,6 +218,7 @@ int run_hybrid(const input::SceneParameters& scene,
   const std::vector<std::uint8_t> no_grips(plate.lattice.particles.size(), 0);
   coupling::Handshake handshake(fe, plate.lattice.particles, plate.constrained, no_grips, hs.kind,
                                 hs.rotations);
+  handshake.set_threads(static_cast<int>(scene.solver.threads));
   dem::MassScaledStiffness A(plate.lattice.particles);
   A.add_bonds(plate.lattice.particles, plate.lattice.bonds, setup.types, setup.contact_kn,
               setup.contact_ks);
@@ -343,7 +340,7 @@ int run_hybrid(const input::SceneParameters& scene,
       {"wall_time_s", wall},
       {"performance",
        {{"time_loop_s", loop_wall},
-        {"virtual_material_test_s", lattice_test_s},
+        {"setup_s", wall - loop_wall},
         {"bond_updates", sim.bond_updates()},
         {"bond_updates_per_s", sim.bond_updates() / std::max(loop_wall, 1e-9)},
         {"coupling_s", model.coupling_seconds()},
@@ -376,7 +373,9 @@ int run_hybrid(const input::SceneParameters& scene,
          handshake.displacement_residual(sim.particles(), fe.displacement())},
         {"multiplier_rows", handshake.n_rows()},
         {"nonzeros_N", handshake.n_nonzeros_N()},
-        {"nonzeros_factor", handshake.n_nonzeros_factor()}}},
+        {"nonzeros_factor", handshake.n_nonzeros_factor()},
+        {"multiplier_blocks", handshake.n_blocks()},
+        {"multiplier_factors", handshake.n_factors()}}},
       {"energy",
        {{"external_work_J", specimen.external_work()},
         {"kinetic_J", kinetic},

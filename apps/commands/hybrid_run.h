@@ -26,15 +26,16 @@ struct HybridSetup {
 
 /// Reads the Coupling section (all but the constants).
 HybridSetup hybrid_setup(const input::SceneParameters& scene, const ParticleSetup& particles);
-/// Measures the constants the lattice delivers (the virtual material test, a few seconds) and
-/// picks the continuum's (Coupling/continuum constants). Throws InputError naming the entry for
-/// constants that are not admissible.
-void measure_continuum_constants(HybridSetup& h,
-                                 const input::SceneParameters& scene,
-                                 const ParticleSetup& particles);
+/// The constants the lattice delivers (dem::rotation_relaxed_lattice_stiffness) and the
+/// continuum's (Coupling/continuum constants). Throws InputError naming the entry for constants
+/// that are not admissible.
+void choose_continuum_constants(HybridSetup& h,
+                                const input::SceneParameters& scene,
+                                const ParticleSetup& particles);
 
 /// The continuum's settings on a hybrid plate: FE_Q(Mesh/degree), the domain's weight and, with
-/// Coupling/continuum constants = lattice, the lattice's surface rows (coupling::lattice_continuum).
+/// Coupling/continuum constants = lattice, the lattice's surface rows
+/// (coupling::lattice_continuum).
 fem::ElasticitySettings continuum_settings(const HybridSetup& h,
                                            const input::SceneParameters& scene,
                                            const ParticleSetup& particles,

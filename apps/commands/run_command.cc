@@ -18,14 +18,19 @@ const char* const run_help =
     R"(usage: fdem run SCENE.prm [--output DIR] [--set "Section/entry=value"]... [--quiet]
 
 Runs a scene: a tension test of a plate or of a single-bolt lap joint (Scene/specimen) in the
-bonded-particle model (Scene/model = dem), or a static elastic test of a plate in the continuum
-model (Scene/model = fem). A joint's bolt is a free rigid body (shank and washers) meeting the
+bonded-particle model (Scene/model = dem), a static elastic test of a plate in the continuum
+model (Scene/model = fem), or, in the hybrid model (Scene/model = hybrid: the lattice in the
+Coupling section's region, elements elsewhere, a bridging-domain handshake in the overlap), a
+plate's tension test or the wave test (Scene/specimen = wave: a pulse from the elements through
+the particles and out, Wave section). A joint's bolt is a free rigid body (shank and washers) meeting the
 balls through frictional contact, its plates meet through contact in the lap, and its
 deformation is measured across the lap (Loading/gauge length, centred on the bolt).
 dem: the lattice, its contact stiffness (the paper's Eq. 8 / Eq. 6), the bond strengths, the grips
 and the time step come from the scene file. fem: the mesh (Mesh: generated, or a gmsh file), the
 element degree, the grip mode and the end displacement (Loading/max grip displacement; 0: 0.1 %
-of the length). `fdem template scene` prints every entry with its help.
+of the length). hybrid: the particle model's entries, and Coupling (region, overlap, elements,
+weights, multipliers, rotations, the continuum's constants). `fdem template scene` prints every
+entry with its help.
 
 Writes to DIR (default results/<Scene/name>/):
   summary.json            peak load and stress (the moving grip's reaction), displacement at the
@@ -42,14 +47,24 @@ Writes to DIR (default results/<Scene/name>/):
                           load_fixed_grip_N,broken_bonds
   broken_bonds.csv        every broken bond: step, midpoint, class, mode, interlaminar, load, plate
                           (0 lower, 1 upper; plates: 0)
-  particles_final.csv     lap joints: every ball's reference position, final displacement, plate
+  particles_final.csv     lap joints and hybrid plates: every ball's reference position, final
+                          displacement, plate
   particles.xdmf          HDF5 snapshots (snapshots/*.h5) for ParaView: positions, displacements,
-                          bond state; open particles.xdmf with the "XDMF Reader"
+                          bond state (hybrid: and the mesh, with displacement, stress, alpha);
+                          open particles.xdmf with the "XDMF Reader"
   load_displacement.png, damage_map.png   (Output/plots; needs Debian's python3-matplotlib);
                           lap joints also damage_top.png (each plate from above),
                           damage_side.png (the deformed joint from the side: its rotation) and
                           damage_sections.png (Output/longitudinal and transverse sections,
                           broken interlaminar bonds marked: delamination)
+hybrid plates write the same, and layout.png (which region is which); their summary.json adds
+n_fe_dofs, n_overlap_particles, overlap_breaks (bonds broken inside the overlap: the particle
+region is too small), coupling (region, overlap, elements, weights, multipliers, rotations, the
+lattice's and the input's constants, the constraint residual), coupled_stable_step, the energy
+balance, and the coupling's and the continuum's time. The wave test writes summary.json
+(reflected_energy_fraction at the first overlap, second_overlap_reflected_fraction,
+energy_drift) and energy.csv (the energy in the left elements, the particles and overlaps, the
+right elements, per step).
 fem writes summary.json (stiffness, gauge modulus, the stress concentration factor at a hole and
 Lekhnitskii's value, unknowns, CG iterations, wall time) and fem.xdmf / fem.h5 (displacement_m,
 stress_*_Pa) for ParaView.
@@ -61,7 +76,8 @@ options:
   -h, --help     this text
 
 A requested time step above the stable one, or above the limit under the local damping (found by
-Lanczos iteration in every run), is refused with both numbers; an automatic Gershgorin step above
+Lanczos iteration in every run; hybrid: on the coupled pair, the constraint projected), is
+refused with both numbers; an automatic Gershgorin step above
 that limit falls back to the safety times it (said on stderr). A non-finite value stops the run
 naming the step and the particle (exit status 1, summary.json says "status": "aborted").
 )";

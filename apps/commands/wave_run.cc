@@ -68,8 +68,7 @@ int run_wave(const input::SceneParameters& scene,
   hs.plate.far_element_size = 0.0; // one size: the pulse runs through a uniform mesh
   coupling::HybridPlate plate = coupling::build_hybrid_plate(hs.plate);
   const coupling::BridgingDomainSpec& built = plate.domain.spec();
-  measure_continuum_constants(hs, scene, setup);
-  const coupling::BridgingDomain& domain = plate.domain;
+  choose_continuum_constants(hs, scene, setup);
 
   const fem::ElasticitySettings fs_settings = continuum_settings(hs, scene, setup, plate);
   const double rho = scene.material.density;
@@ -92,11 +91,12 @@ int run_wave(const input::SceneParameters& scene,
   std::vector<std::uint32_t> all(plate.lattice.particles.size());
   for (std::size_t q = 0; q < all.size(); ++q)
     all[q] = static_cast<std::uint32_t>(q);
-  const std::uint8_t held_dofs =
-      static_cast<std::uint8_t>((shear ? dem::prescribe_vx : dem::prescribe_vy) | dem::prescribe_vz);
+  const std::uint8_t held_dofs = static_cast<std::uint8_t>(
+      (shear ? dem::prescribe_vx : dem::prescribe_vy) | dem::prescribe_vz);
   const std::vector<std::uint8_t> masks(all.size(), held_dofs);
   coupling::Handshake handshake(fe, plate.lattice.particles, plate.constrained, masks, hs.kind,
                                 hs.rotations);
+  handshake.set_threads(static_cast<int>(scene.solver.threads));
   dem::MassScaledStiffness A(plate.lattice.particles);
   A.add_bonds(plate.lattice.particles, plate.lattice.bonds, setup.types, 0.0, 0.0);
   const coupling::CoupledStepBound bound =
@@ -190,8 +190,11 @@ int run_wave(const input::SceneParameters& scene,
       {"stop_reason", status == "completed" ? "the pulse has left the particles" : error},
       {"reflected_energy_fraction", R1},
       {"second_overlap_reflected_fraction", R2},
-      {"energy_J", {{"input", E_in}, {"reflected_at_first_overlap", E_R1},
-                    {"left_behind_at_second_overlap", E_R2}, {"total_at_end", E_end}}},
+      {"energy_J",
+       {{"input", E_in},
+        {"reflected_at_first_overlap", E_R1},
+        {"left_behind_at_second_overlap", E_R2},
+        {"total_at_end", E_end}}},
       // The coupled leapfrog's invariant from the launched pulse to the end (conserved by full
       // multipliers; lumped ones take energy out).
       {"energy_drift", invariant_in > 0.0 ? invariant_end / invariant_in - 1.0 : 0.0},
@@ -202,7 +205,8 @@ int run_wave(const input::SceneParameters& scene,
         {"duration_s", Tp},
         {"amplitude_m_per_s", scene.wave.amplitude},
         {"wave_speed_m_per_s", c}}},
-      {"measured_at_s", {{"input", n_in * dt}, {"first_overlap", n1 * dt}, {"second_overlap", n2 * dt}}},
+      {"measured_at_s",
+       {{"input", n_in * dt}, {"first_overlap", n1 * dt}, {"second_overlap", n2 * dt}}},
       {"bar",
        {{"length_m", L},
         {"width_m", scene.geometry.width},
@@ -235,10 +239,10 @@ int run_wave(const input::SceneParameters& scene,
   std::cout << scene.scene.name << ": " << status << "\n  reflected at the first overlap "
             << std::setprecision(3) << 100.0 * R1 << " % of the pulse's energy, left behind at the "
             << "second " << 100.0 * R2 << " %; energy drift "
-            << 100.0 * (invariant_in > 0.0 ? invariant_end / invariant_in - 1.0 : 0.0)
-            << " %\n  " << n2 << " steps of " << dt << " s, wall time "
-            << format_duration(seconds_since(start)) << "\n  results: "
-            << (out / "summary.json").string() << ", " << (out / "energy.csv").string() << "\n";
+            << 100.0 * (invariant_in > 0.0 ? invariant_end / invariant_in - 1.0 : 0.0) << " %\n  "
+            << n2 << " steps of " << dt << " s, wall time " << format_duration(seconds_since(start))
+            << "\n  results: " << (out / "summary.json").string() << ", "
+            << (out / "energy.csv").string() << "\n";
   return status == "completed" ? 0 : 1;
 }
 

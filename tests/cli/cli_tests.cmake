@@ -13,6 +13,11 @@ fdem_cli_test(calibrate_table2 validation 0 "normal  k_n +18\\.31[0-9]e6 +2\\.94
               calibrate ${MAT} --radius 0.5093e-3 --output out)
 fdem_cli_test(calibrate_json unit 0 "\"normal_stiffness_Pa_per_m\": {[^}]*\"xx\""
               calibrate ${MAT} --json)
+# The nine constants the lattice delivers beside the material's; --measure adds the virtual test's.
+fdem_cli_test(calibrate_lattice_constants unit 0 "G13 +2\\.930 / +1\\.917 GPa +-34\\.6 %"
+              calibrate ${MAT})
+fdem_cli_test(calibrate_measure verification 0 "G13 +2\\.930 / +1\\.917 / +1\\.93[0-9] GPa"
+              calibrate ${MAT} --measure)
 fdem_cli_test(calibrate_full unit 0 "'full' lattice.*xz.*relative residual: [0-9.e+-]*"
               calibrate ${MAT} --lattice full)
 fdem_cli_test(calibrate_scene unit 0 "R = 0\\.32 mm \\(scene: thickness 6\\.4 mm / \\(2 x 10 layers\\)\\)"
@@ -131,7 +136,21 @@ add_test(NAME verification.wave_hybrid
                  -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/validation_work/wave_hybrid
                  -DREFLECTED_MAX=0.01 -DSECOND_MAX=0.01 -DDRIFT_MAX=1e-6
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_wave.cmake)
-set_tests_properties(verification.wave_hybrid PROPERTIES LABELS verification TIMEOUT 300)
+set_tests_properties(verification.wave_hybrid PROPERTIES LABELS verification TIMEOUT 300
+                     PROCESSORS 2 RUN_SERIAL TRUE)
+
+# The hybrid holed plate against its pure-DEM twin at 3 layers, the same strengths and loading:
+# the issue's bounds (initial stiffness within 1 %, peak within 2 %, the first break the DEM's xy
+# bond within a ball spacing). The 5-layer comparison of all three plates is a study
+# (apps/scripts/hybrid_studies.py plates).
+add_test(NAME validation.hybrid_hole_against_dem
+         COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_hybrid_vs_dem.py
+                 $<TARGET_FILE:fdem> ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole.prm
+                 ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole_hybrid.prm
+                 ${CMAKE_CURRENT_BINARY_DIR}/validation_work/hybrid_hole_against_dem
+                 --stiffness 0.01 --peak 0.02 --set "Lattice/layers through thickness=3")
+set_tests_properties(validation.hybrid_hole_against_dem PROPERTIES LABELS validation TIMEOUT 600
+                     PROCESSORS 2 RUN_SERIAL TRUE)
 
 # The hybrid model's Coupling section: each bad entry refused by name and value, nothing written.
 set(HOLE_HYBRID ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole_hybrid.prm)

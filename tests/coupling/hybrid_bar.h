@@ -11,7 +11,6 @@
 #include "dem/bonded_particle_simulation.h"
 #include "dem/contact_stiffness.h"
 #include "dem/spectral_time_step.h"
-#include "dem/virtual_material_test.h"
 #include "fem/elasticity_solver.h"
 #include "fem/plate_mesh.h"
 #include "tests/test_materials.h"
@@ -26,21 +25,14 @@ constexpr double radius = 0.64e-3;
 constexpr double spacing = 2.0 * radius;
 constexpr double density = 1800.0;
 
-/// The constants the paper lattice delivers for a material (the virtual material test), measured
-/// once per material and lattice in a test binary.
+/// The constants the paper lattice delivers for a material: its stiffness with the balls free to
+/// rotate (dem::rotation_relaxed_lattice_stiffness, what the virtual material test measures).
 inline OrthotropicElasticConstants
 lattice_constants(const OrthotropicElasticConstants& m,
                   dem::LatticeKind kind = dem::LatticeKind::paper) {
-  static std::map<std::pair<double, int>, OrthotropicElasticConstants> cache;
-  const auto key = std::make_pair(m.E1 * 7.0 + m.E2 * 3.0 + m.G13 + m.G12 * 5.0 + m.nu12,
-                                  static_cast<int>(kind));
-  const auto it = cache.find(key);
-  if (it != cache.end())
-    return it->second;
   const auto k = dem::calibrate_contact_stiffness(m, {kind, radius, 1.0});
-  dem::VirtualTestSettings vs;
-  vs.density = density;
-  return cache[key] = dem::measure_elastic_constants(k, vs).as_orthotropic();
+  return OrthotropicElasticConstants::from_stiffness(
+      dem::rotation_relaxed_lattice_stiffness(kind, k.springs, radius));
 }
 
 /// EXTREN 500's lattice constants (the default material of a bar).

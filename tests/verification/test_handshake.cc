@@ -10,6 +10,7 @@
 //    0.97 of it, growing at 1.05.
 #include "tests/coupling/hybrid_bar.h"
 
+#include <Eigen/Dense>
 #include <deal.II/base/function.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/numerics/vector_tools.h>
@@ -40,6 +41,52 @@ public:
     return a[c] + B[c][0] * p[0] + B[c][1] * p[1] + B[c][2] * p[2];
   }
 };
+
+// The multipliers' solver splits A into its independent blocks and factorises each distinct one
+// once: four blocks equal to P (three of them interleaved, row 3 i + b, as a ball's x, y, z rows
+// are) and one Q solve as a dense LLT does, with two factors for the five blocks, on one thread
+// and on two.
+TEST(MultiplierSolver, SplitsIntoBlocksSharesEqualFactorsAndSolvesAsDenseLLT) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const int m = 40; // rows per block
+  // An SPD block: a random sparse pattern plus a dominant diagonal.
+  const auto block = [&](unsigned seed) {
+    std::mt19937 r(seed);
+    std::uniform_real_distribution<double> v(-1.0, 1.0);
+    Eigen::MatrixXd B = Eigen::MatrixXd::Zero(m, m);
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < i; ++j)
+        if (std::abs(v(r)) < 0.15)
+          B(i, j) = B(j, i) = v(r);
+    for (int i = 0; i < m; ++i)
+      B(i, i) = 4.0 + std::abs(v(r));
+    return B;
+  };
+  const Eigen::MatrixXd P = block(1), Q = block(2);
+  const int n = 5 * m;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n, n);
+  for (int b = 0; b < 3; ++b)
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < m; ++j)
+        A(3 * i + b, 3 * j + b) = P(i, j);
+  A.block(3 * m, 3 * m, m, m) = Q;
+  A.block(4 * m, 4 * m, m, m) = P;
+  const Eigen::SparseMatrix<double> As = A.sparseView();
+  for (int threads : {1, 2}) {
+    coupling::MultiplierSolver solver(As);
+    solver.set_threads(threads);
+    EXPECT_EQ(solver.n_blocks(), 5u);
+    EXPECT_EQ(solver.n_factors(), 2u);
+    Eigen::VectorXd b(n);
+    for (int i = 0; i < n; ++i)
+      b[i] = u(rng);
+    const Eigen::VectorXd expected = A.llt().solve(b);
+    Eigen::VectorXd x = b;
+    solver.solve(x);
+    EXPECT_LT((x - expected).norm(), 1e-12 * expected.norm());
+  }
+}
 
 TEST(Handshake, InterpolationReproducesLinearFieldsAndHalfTheCurl) {
   for (unsigned degree : {1u, 2u}) {

@@ -244,8 +244,7 @@ GhostResidual ghost_residual(const BarSpec& s,
   for (std::size_t c = 0; c < points.size(); ++c)
     for (unsigned k = 0; k < 3; ++k)
       for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N, 3 * c + k); it; ++it)
-        R[static_cast<std::size_t>(it.col())] +=
-            it.value() * fD[6 * bar.plate.constrained[c] + k];
+        R[static_cast<std::size_t>(it.col())] += it.value() * fD[6 * bar.plate.constrained[c] + k];
   double scale = 0.0;
   GhostResidual r;
   for (const auto& [i, x] : support) {

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <utility>
+#include <vector>
 
 using namespace fdem;
 using namespace fdem::dem;
@@ -48,4 +50,23 @@ TEST(LatticeElasticConstants, PaperLatticeRecoversTheInPlaneConstants) {
   EXPECT_NEAR(m.G13 / G_relaxed, 1.0, 0.02);
   EXPECT_NEAR(m.G23 / G_relaxed, 1.0, 0.02);
   EXPECT_LT(m.G13, 0.7 * material.G13);
+
+  // The condensation over a uniform rotation in general (every strain, every rotation axis):
+  // the closed form above, and every constant the block measured (G13, G23 within 1 %: the
+  // block's held faces hold its outer balls' rotations, stiffening its shear by 0.8 %).
+  const auto r = OrthotropicElasticConstants::from_stiffness(
+      rotation_relaxed_lattice_stiffness(LatticeKind::paper, k.springs, 0.64e-3));
+  std::printf("  rotation-relaxed stiffness: E1 %.4g E2 %.4g E3 %.4g GPa, nu12 %.4f nu13 %.2g "
+              "nu23 %.2g, G12 %.4g G13 %.4g G23 %.4g GPa\n",
+              r.E1 / 1e9, r.E2 / 1e9, r.E3 / 1e9, r.nu12, r.nu13, r.nu23, r.G12 / 1e9, r.G13 / 1e9,
+              r.G23 / 1e9);
+  EXPECT_NEAR(r.G13 / G_relaxed, 1.0, 1e-10);
+  EXPECT_NEAR(r.G23 / G_relaxed, 1.0, 1e-10);
+  for (auto [a, b] : std::vector<std::pair<double, double>>{
+           {r.E1, m.E1}, {r.E2, m.E2}, {r.E3, m.E3}, {r.G12, m.G12}, {r.nu12, m.nu12}})
+    EXPECT_NEAR(a / b, 1.0, 2e-3);
+  EXPECT_NEAR(r.G13 / m.G13, 1.0, 1e-2);
+  EXPECT_NEAR(r.G23 / m.G23, 1.0, 1e-2);
+  EXPECT_NEAR(r.nu13, m.nu13, 1e-3);
+  EXPECT_NEAR(r.nu23, m.nu23, 1e-3);
 }

@@ -1,0 +1,194 @@
+#!/usr/bin/python3
+"""The hybrid model against the pure particle model: each study runs its cases with `fdem run` and
+writes its table (CSV, Markdown) and, for the error-against-run-time study, a plot (PNG) to
+apps/validation/hybrid/<study>.*. The per-run results stay under results/hybrid_studies/.
+
+  plates        the paper's three plates at 5 layers (the scenes' resolution), pure DEM and hybrid
+                (the *_hybrid scenes): peak and equilibrium peak, initial stiffness, the first
+                bond to break, wall time, the hybrid's errors against the DEM run
+  error_runtime the holed plate: DEM at 3, 5 and 7 layers; hybrid at 5 layers with particle bands of
+                half-length 10, 15 and 25 mm and overlap elements of 2 and 4 ball spacings (overlap
+                8 spacings), and the scene with lumped multipliers; the peak's error against the
+                7-layer DEM run and against the test, against wall time
+
+Usage: apps/scripts/hybrid_studies.py [STUDY...] [--resume] [--fdem PATH]
+(default: both; plates takes about 10 minutes on two cores, error_runtime about 15). --resume
+reuses a case's summary.json when its inputs are those asked for. Needs the build (./setup.sh)
+and matplotlib for the plot.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+QUICK = ["Output/snapshots=0", "Output/plots=false"]
+
+
+def case(name, scene, sets=()):
+    return {"name": name, "scene": scene, "sets": list(QUICK) + list(sets)}
+
+
+STUDIES = {
+    "plates": [
+        case("hole_dem", "plate_hole"),
+        case("hole_hybrid", "plate_hole_hybrid"),
+        case("longitudinal_dem", "plate_longitudinal"),
+        case("longitudinal_hybrid", "plate_longitudinal_hybrid"),
+        case("transverse_dem", "plate_transverse"),
+        case("transverse_hybrid", "plate_transverse_hybrid"),
+    ],
+    "error_runtime": [
+        case("dem_3", "plate_hole", ["Lattice/layers through thickness=3"]),
+        case("dem_5", "plate_hole"),
+        case("dem_7", "plate_hole", ["Lattice/layers through thickness=7"]),
+    ]
+    + [
+        case(f"hybrid_{int(size * 1e3)}mm_e{e}", "plate_hole_hybrid",
+             [f"Coupling/size={size}", f"Coupling/element size={e}", "Coupling/overlap width=8"])
+        for size in (0.010, 0.015, 0.025)
+        for e in (2, 4)
+    ]
+    + [case("hybrid_15mm_e2_lumped", "plate_hole_hybrid", ["Coupling/multipliers=lumped"])],
+}
+# Each study's reference: the pure-DEM case its errors are measured against, per plate.
+REFERENCE = {"plates": lambda name: name.split("_")[0] + "_dem",
+             "error_runtime": lambda name: "dem_7"}
+
+
+def run_case(fdem, out, c, resume):
+    d = os.path.join(out, c["name"])
+    summary = os.path.join(d, "summary.json")
+    stamp = os.path.join(d, "inputs.json")
+    asked = {"scene": c["scene"], "sets": c["sets"]}
+    if resume and os.path.exists(summary) and os.path.exists(stamp):
+        with open(stamp) as f:
+            if json.load(f) == asked:
+                with open(summary) as g:
+                    return json.load(g)
+    cmd = [fdem, "run", os.path.join(ROOT, "apps", "scenes", c["scene"] + ".prm"), "--output", d,
+           "--quiet"]
+    for s in c["sets"]:
+        cmd += ["--set", s]
+    print("hybrid_studies:", c["name"], flush=True)
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    if r.returncode != 0:
+        sys.exit(f"hybrid_studies: {c['name']} failed (exit {r.returncode}):\n{r.stdout}")
+    with open(stamp, "w") as f:
+        json.dump(asked, f)
+    with open(summary) as g:
+        return json.load(g)
+
+
+def row_of(name, s):
+    fb = s.get("first_break") or {}
+    perf = s.get("performance", {})
+    cp = s.get("coupling") or {}
+    return {
+        "case": name,
+        "model": s.get("model"),
+        "layers": s.get("lattice", {}).get("balls", ["", "", ""])[2],
+        "particles": s.get("n_particles"),
+        "fe_dofs": s.get("n_fe_dofs", 0),
+        "peak_kN": s["peak_load_N"] / 1e3,
+        "equilibrium_peak_kN": s["equilibrium_peak_load_N"] / 1e3,
+        "stiffness_MN_per_m": s["initial_stiffness_N_per_m"] / 1e6,
+        "first_break": "{} {} at ({:.1f}, {:.1f}, {:.2f}) mm".format(
+            fb.get("class", "-"), fb.get("mode", ""), 1e3 * fb.get("x_m", math.nan),
+            1e3 * fb.get("y_m", math.nan), 1e3 * fb.get("z_m", math.nan)),
+        "first_break_kN": fb.get("load_N", math.nan) / 1e3,
+        "overlap_breaks": s.get("overlap_breaks", 0),
+        "band_half_length_mm": (1e3 * (cp["band_x_m"][1] - cp["band_x_m"][0]) / 2
+                                if cp.get("band_x_m") else ""),
+        "element_spacings": (round(cp["element_size_m"] / (2 * s["lattice"]["radius_m"]))
+                             if cp.get("element_size_m") and "radius_m" in s.get("lattice", {})
+                             else ""),
+        "wall_s": s["wall_time_s"],
+        "loop_s": perf.get("time_loop_s", s["wall_time_s"]),
+        "coupling_share": (perf["coupling_s"] / perf["time_loop_s"]
+                           if "coupling_s" in perf else 0.0),
+    }
+
+
+def write_tables(study, rows, keep):
+    cols = list(rows[0].keys())
+    with open(os.path.join(keep, study + ".csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=cols)
+        w.writeheader()
+        w.writerows(rows)
+
+    def fmt(v):
+        if isinstance(v, float):
+            return f"{v:.4g}"
+        return str(v)
+
+    with open(os.path.join(keep, study + ".md"), "w") as f:
+        f.write(f"<!-- apps/scripts/hybrid_studies.py {study} -->\n")
+        f.write("| " + " | ".join(cols) + " |\n|" + "---|" * len(cols) + "\n")
+        for r in rows:
+            f.write("| " + " | ".join(fmt(r[c]) for c in cols) + " |\n")
+
+
+def plot_error_runtime(rows, keep):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("hybrid_studies: no matplotlib, no plot", file=sys.stderr)
+        return
+    fig, ax = plt.subplots(figsize=(6.4, 4.4))
+    for model, marker in (("dem", "o"), ("hybrid", "s")):
+        pts = [r for r in rows if r["model"] == model]
+        ax.scatter([r["wall_s"] for r in pts], [abs(r["peak_error"]) * 100 for r in pts],
+                   marker=marker, label=model)
+        for r in pts:
+            ax.annotate(r["case"], (r["wall_s"], abs(r["peak_error"]) * 100), fontsize=7,
+                        xytext=(3, 3), textcoords="offset points")
+    ax.set_xscale("log")
+    ax.set_xlabel("wall time (s, two cores)")
+    ax.set_ylabel("|peak - peak of DEM at 7 layers| (%)")
+    ax.set_title("Holed plate: error against run time")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(keep, "error_runtime.png"), dpi=120)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("studies", nargs="*", default=list(STUDIES))
+    p.add_argument("--resume", action="store_true")
+    p.add_argument("--fdem", default=os.path.join(ROOT, "build", "apps", "fdem"))
+    a = p.parse_args()
+    for s in a.studies:
+        if s not in STUDIES:
+            sys.exit(f"hybrid_studies: unknown study '{s}' (known: {', '.join(STUDIES)})")
+    if not os.access(a.fdem, os.X_OK):
+        print(f"hybrid_studies: {a.fdem} not built; run ./setup.sh", file=sys.stderr)
+        sys.exit(2)
+    keep = os.path.join(ROOT, "apps", "validation", "hybrid")
+    os.makedirs(keep, exist_ok=True)
+    for study in a.studies:
+        out = os.path.join(ROOT, "results", "hybrid_studies", study)
+        summaries = {c["name"]: run_case(a.fdem, out, c, a.resume) for c in STUDIES[study]}
+        rows = [row_of(n, s) for n, s in summaries.items()]
+        by_name = {r["case"]: r for r in rows}
+        for r in rows:
+            ref = by_name[REFERENCE[study](r["case"])]
+            r["peak_error"] = r["peak_kN"] / ref["peak_kN"] - 1.0
+            r["equilibrium_peak_error"] = r["equilibrium_peak_kN"] / ref["equilibrium_peak_kN"] - 1.0
+            r["stiffness_error"] = r["stiffness_MN_per_m"] / ref["stiffness_MN_per_m"] - 1.0
+            r["wall_ratio"] = r["wall_s"] / ref["wall_s"]
+            test = summaries[r["case"]].get("reference", {}).get("test_peak_load_N", 0.0)
+            r["peak_error_vs_test"] = r["peak_kN"] * 1e3 / test - 1.0 if test else ""
+        write_tables(study, rows, keep)
+        if study == "error_runtime":
+            plot_error_runtime(rows, keep)
+        print(f"hybrid_studies: {study}: {os.path.join(keep, study)}.csv / .md")
+
+
+if __name__ == "__main__":
+    main()
