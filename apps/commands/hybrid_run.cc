@@ -43,6 +43,12 @@ nlohmann::json constants_json(const OrthotropicElasticConstants& c) {
           {"nu12", c.nu12},  {"nu13", c.nu13},  {"nu23", c.nu23}};
 }
 
+namespace {
+// The least weight floor lumped multipliers are stable with (HybridBar.StabilityMatrix: bounded
+// at the automatic step from 0.25 on; floors of 1e-3 and 1e-2 grow even at 0.3 x the bound).
+constexpr double lumped_weight_floor = 0.25;
+} // namespace
+
 HybridSetup hybrid_setup(const input::SceneParameters& scene, const ParticleSetup& particles) {
   HybridSetup h;
   const auto& c = scene.coupling;
@@ -70,6 +76,14 @@ HybridSetup hybrid_setup(const input::SceneParameters& scene, const ParticleSetu
   h.plate.far_element_size = c.far_element_size;
   h.plate.growth = c.growth;
   h.kind = coupling::multiplier_kind_from_string(c.multipliers);
+  if (h.kind == coupling::MultiplierKind::lumped && c.weight_floor < lumped_weight_floor) {
+    std::ostringstream msg;
+    msg << "Coupling/multipliers = lumped needs Coupling/weight floor >= " << lumped_weight_floor
+        << " (got " << c.weight_floor
+        << "): with lighter overlap balls the lumped correction grows at any usable time step "
+           "(the coupled stability matrix); use multipliers = full";
+    throw InputError(msg.str());
+  }
   h.rotations = coupling::overlap_rotations_from_string(c.overlap_rotations);
   return h;
 }

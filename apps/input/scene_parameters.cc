@@ -436,7 +436,8 @@ void CouplingSection::declare_parameters(dealii::ParameterHandler& prm) {
                     "How the handshake's Lagrange multipliers are found: full (sparse Cholesky "
                     "of A = N M_C^-1 N^T + M_D^-1: the constraint holds to round-off and the "
                     "undamped energy is conserved) or lumped (A's absolute row sums: cheaper, the "
-                    "constraint holds only approximately and energy is lost).");
+                    "constraint holds only approximately and energy is lost; it needs a weight "
+                    "floor of 0.25 or more, below which it is unstable).");
   prm.declare_entry("overlap rotations", "free", Selection("free|tied"),
                     "What the overlap balls' rotations do: free (the continuum has none), or "
                     "tied to half the curl of the continuum's velocity. Free keeps a uniform shear "

@@ -10,9 +10,16 @@ apps/validation/hybrid/<study>.*. The per-run results stay under results/hybrid_
                 half-length 10, 15 and 25 mm and overlap elements of 2 and 4 ball spacings (overlap
                 8 spacings), and the scene with lumped multipliers; the peak's error against the
                 7-layer DEM run and against the test, against wall time
+  coupling_cost the holed plate's first 0.3 mm of grip travel (elastic) with overlaps of 2, 4, 8 and
+                16 ball spacings (elements of 2), full and lumped: the coupling's time per step
+                against the overlap's balls, beside the particles' and the continuum's
+  waves         the wave test (wave_hybrid): reflected energy at the first overlap and what is left
+                behind at the second, against the pulse's half-width (1, 2, 4, 8 elements) and the
+                element size (1, 2, 4 ball spacings; overlap 8 spacings), full and lumped
+                multipliers, longitudinal and shear pulses; the leapfrog's drift
 
 Usage: apps/scripts/hybrid_studies.py [STUDY...] [--resume] [--fdem PATH]
-(default: both; plates takes about 10 minutes on two cores, error_runtime about 15). --resume
+(default: all; plates takes about 10 minutes on two cores, error_runtime about 15, waves 10). --resume
 reuses a case's summary.json when its inputs are those asked for. Needs the build (./setup.sh)
 and matplotlib for the plot.
 """
@@ -52,11 +59,32 @@ STUDIES = {
         for size in (0.010, 0.015, 0.025)
         for e in (2, 4)
     ]
-    + [case("hybrid_15mm_e2_lumped", "plate_hole_hybrid", ["Coupling/multipliers=lumped"])],
+    + [case("hybrid_15mm_e2_lumped", "plate_hole_hybrid",
+            ["Coupling/multipliers=lumped", "Coupling/weight floor=0.25"])],
+    "coupling_cost": [
+        case(f"overlap_{w}_{kind}", "plate_hole_hybrid",
+             [f"Coupling/overlap width={w}", f"Coupling/multipliers={kind}",
+              "Coupling/weight floor=" + ("0.25" if kind == "lumped" else "0.001"),
+              "Loading/max grip displacement=0.0003"])
+        for kind in ("full", "lumped")
+        for w in (2, 4, 8, 16)
+    ],
+    "waves": [
+        case(f"{pol}_{kind}_e{e}_w{w}", "wave_hybrid",
+             [f"Wave/polarisation={pol}", f"Coupling/multipliers={kind}",
+              "Coupling/weight floor=" + ("0.25" if kind == "lumped" else "0.001"),
+              f"Coupling/element size={e}", "Coupling/overlap width=8", f"Wave/half width={w}"])
+        for pol in ("longitudinal", "shear")
+        for kind in ("full", "lumped")
+        for e in (1, 2, 4)
+        for w in (1, 2, 4, 8)
+    ],
 }
 # Each study's reference: the pure-DEM case its errors are measured against, per plate.
 REFERENCE = {"plates": lambda name: name.split("_")[0] + "_dem",
-             "error_runtime": lambda name: "dem_7"}
+             "error_runtime": lambda name: "dem_7",
+             "coupling_cost": None,
+             "waves": None}
 
 
 def run_case(fdem, out, c, resume):
@@ -110,6 +138,46 @@ def row_of(name, s):
         "loop_s": perf.get("time_loop_s", s["wall_time_s"]),
         "coupling_share": (perf["coupling_s"] / perf["time_loop_s"]
                            if "coupling_s" in perf else 0.0),
+    }
+
+
+def wave_row_of(name, s):
+    cp = s.get("coupling") or {}
+    pol, kind, e, w = name.split("_")
+    return {
+        "case": name,
+        "polarisation": pol,
+        "multipliers": kind,
+        "element_spacings": int(e[1:]),
+        "half_width_elements": float(w[1:]),
+        "reflected_energy_fraction": s["reflected_energy_fraction"],
+        "second_overlap_reflected_fraction": s["second_overlap_reflected_fraction"],
+        "energy_drift": s["energy_drift"],
+        "steps": s["steps"],
+        "wall_s": s["wall_time_s"],
+    }
+
+
+def cost_row_of(name, s):
+    perf = s["performance"]
+    steps = s["steps"]
+    coupling = perf["coupling_s"] / steps
+    continuum = perf["continuum_s"] / steps
+    particles = perf["time_per_step_s"] - coupling - continuum
+    return {
+        "case": name,
+        "multipliers": s["coupling"]["multipliers"],
+        "overlap_spacings": s["coupling"]["overlap_width_spacings"],
+        "overlap_particles": s["n_overlap_particles"],
+        "multiplier_rows": s["coupling"]["multiplier_rows"],
+        "factor_nonzeros": s["coupling"]["nonzeros_factor"],
+        "particles": s["n_particles"],
+        "fe_dofs": s["n_fe_dofs"],
+        "coupling_us_per_step": 1e6 * coupling,
+        "particles_us_per_step": 1e6 * particles,
+        "continuum_us_per_step": 1e6 * continuum,
+        "coupling_over_particles": coupling / particles,
+        "steps": steps,
     }
 
 
@@ -174,6 +242,11 @@ def main():
     for study in a.studies:
         out = os.path.join(ROOT, "results", "hybrid_studies", study)
         summaries = {c["name"]: run_case(a.fdem, out, c, a.resume) for c in STUDIES[study]}
+        if study in ("waves", "coupling_cost"):
+            of = wave_row_of if study == "waves" else cost_row_of
+            write_tables(study, [of(n, s) for n, s in summaries.items()], keep)
+            print(f"hybrid_studies: {study}: {os.path.join(keep, study)}.csv / .md")
+            continue
         rows = [row_of(n, s) for n, s in summaries.items()]
         by_name = {r["case"]: r for r in rows}
         for r in rows:

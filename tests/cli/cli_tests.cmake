@@ -176,6 +176,9 @@ fdem_cli_test(run_hybrid_floor_above_half unit 2 "weight floor.*0.7|0.7.*weight 
 fdem_cli_test(run_hybrid_elements_wider_than_the_overlap unit 2
               "Coupling/element size = [0-9.e-]+ m is larger than the overlap is wide"
               run ${HOLE_HYBRID} --set "Coupling/element size=8" --output out)
+fdem_cli_test(run_hybrid_lumped_light_floor unit 2
+              "Coupling/multipliers = lumped needs Coupling/weight floor >= 0.25 \\(got 0.001\\)"
+              run ${HOLE_HYBRID} --set "Coupling/multipliers=lumped" --output out)
 fdem_cli_test(run_hybrid_unknown_multipliers unit 2 "multipliers.*exact|exact.*multipliers"
               run ${HOLE_HYBRID} --set "Coupling/multipliers=exact" --output out)
 fdem_cli_test(run_hybrid_joint unit 2 "Scene/specimen = lap joint runs in Scene/model = dem only"

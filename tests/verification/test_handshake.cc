@@ -301,9 +301,7 @@ TEST(HybridBar, FullMultipliersConserveTheLeapfrogInvariant) {
 
 // Grows or not: the largest speed of a ball over steps 2000-3000 against that over the first
 // 1000, from a small random start (stable: of order one; unstable: without bound).
-double growth(MultiplierKind kind, double factor) {
-  BarSpec s;
-  s.kind = kind;
+double growth(const BarSpec& s, double factor) {
   Bar bar(s);
   bar.couple();
   const auto b = bar.stable_step();
@@ -313,12 +311,20 @@ double growth(MultiplierKind kind, double factor) {
   auto& p = bar.particles->particles();
   for (double& v : p.v)
     v = 1e-3 * n01(gen);
+  for (double& w : p.w) // the balls' spins too: twisting modes meet no translation
+    w = 1e-3 / radius * n01(gen);
   for (auto& v : bar.continuum->velocity())
     v = 1e-3 * n01(gen);
+  // The fastest dof of either model (a NaN counts as unbounded).
   const auto speed = [&] {
     double a = 0.0;
     for (double v : p.v)
-      a = std::max(a, std::abs(v));
+      a = std::isfinite(v) ? std::max(a, std::abs(v)) : std::numeric_limits<double>::infinity();
+    for (double w : p.w)
+      a = std::isfinite(w) ? std::max(a, radius * std::abs(w))
+                           : std::numeric_limits<double>::infinity();
+    for (const double v : bar.continuum->velocity())
+      a = std::isfinite(v) ? std::max(a, std::abs(v)) : std::numeric_limits<double>::infinity();
     return a;
   };
   double early = 0.0, late = 0.0;
@@ -334,6 +340,12 @@ double growth(MultiplierKind kind, double factor) {
   return late / early;
 }
 
+double growth(MultiplierKind kind, double factor) {
+  BarSpec s;
+  s.kind = kind;
+  return growth(s, factor);
+}
+
 TEST(HybridBar, CoupledStepBoundIsSharp) {
   const double below = growth(MultiplierKind::full, 0.97),
                above = growth(MultiplierKind::full, 1.05);
@@ -341,6 +353,53 @@ TEST(HybridBar, CoupledStepBoundIsSharp) {
               below, above);
   EXPECT_LT(below, 10.0);
   EXPECT_GT(above, 1e6);
+}
+
+// The coupled system's stability matrix: E1/E2 = 50, elements of 1 to 8 ball spacings, overlaps
+// from one element to 8 spacings. Full multipliers, weight floors 1e-3 and 0.5: at the automatic
+// step (Solver/safety factor 0.8 of the coupled bound) every case stays bounded over 3000
+// undamped steps from random velocities and spins; at 1.1 x the bound the cases it binds grow
+// (elements of one spacing, whose floor-weighted nodes set it; from 2 spacings on it is the
+// lattice's own bound, which this bar's random start did not excite past within 3000 steps).
+// Lumped multipliers are not the projection the bound is found for: with floors of 1e-3 and 1e-2
+// they grow even at 0.3 x the bound, so the hybrid model takes them only with a floor of 0.25 or
+// more (Coupling/weight floor), where every case is bounded at the automatic step.
+TEST(HybridBar, StabilityMatrixStiffAnisotropy) {
+  OrthotropicElasticConstants m;
+  m.E1 = 50e9;
+  m.E2 = m.E3 = 1e9;
+  m.G12 = m.G13 = m.G23 = 0.5e9;
+  m.nu12 = 0.3;
+  int cases = 0;
+  for (int e : {1, 2, 4, 8})
+    for (int w : e == 8 ? std::vector<int>{8} : std::vector<int>{e, 8}) {
+      for (auto [kind, floor] :
+           std::vector<std::pair<MultiplierKind, double>>{{MultiplierKind::full, 1e-3},
+                                                          {MultiplierKind::full, 0.5},
+                                                          {MultiplierKind::lumped, 0.25},
+                                                          {MultiplierKind::lumped, 0.5}}) {
+        BarSpec s;
+        s.material = m;
+        s.length = 60e-3;
+        s.band = 12e-3;
+        s.element = e * spacing;
+        s.overlap = w * spacing;
+        s.floor = floor;
+        s.kind = kind;
+        const double at_auto = growth(s, 0.8);
+        const bool binds = kind == MultiplierKind::full && e == 1;
+        const double above = binds ? growth(s, 1.1) : 0.0;
+        std::printf("[ measured ] elements %d, overlap %d, floor %g, %s: amplitude x %.3g at 0.8 "
+                    "of the bound, x %.3g at 1.1\n",
+                    e, w, floor, coupling::name(kind), at_auto, above);
+        EXPECT_LT(at_auto, 10.0);
+        if (binds) {
+          EXPECT_GT(above, 1e3);
+        }
+        ++cases;
+      }
+    }
+  EXPECT_GE(cases, 28);
 }
 
 } // namespace
