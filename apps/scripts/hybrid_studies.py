@@ -208,19 +208,32 @@ def plot_error_runtime(rows, keep):
     except ImportError:
         print("hybrid_studies: no matplotlib, no plot", file=sys.stderr)
         return
-    fig, ax = plt.subplots(figsize=(6.4, 4.4))
-    for model, marker in (("dem", "o"), ("hybrid", "s")):
-        pts = [r for r in rows if r["model"] == model]
-        ax.scatter([r["wall_s"] for r in pts], [abs(r["peak_error"]) * 100 for r in pts],
-                   marker=marker, label=model)
-        for r in pts:
-            ax.annotate(r["case"], (r["wall_s"], abs(r["peak_error"]) * 100), fontsize=7,
-                        xytext=(3, 3), textcoords="offset points")
-    ax.set_xscale("log")
-    ax.set_xlabel("wall time (s, two cores)")
-    ax.set_ylabel("|peak - peak of DEM at 7 layers| (%)")
-    ax.set_title("Holed plate: error against run time")
-    ax.legend()
+    by = {r["case"]: r for r in rows}
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
+    # Left: against the 7-layer DEM run (resolution and model together); right: the hybrids
+    # against the DEM run of their own resolution (5 layers: the model alone).
+    for ax, ref, pick, title in (
+            (axes[0], "dem_7", lambda r: True, "against pure DEM at 7 layers"),
+            (axes[1], "dem_5", lambda r: r["model"] == "hybrid",
+             "hybrid (5 layers) against pure DEM at 5 layers")):
+        for model, marker in (("dem", "o"), ("hybrid", "s")):
+            pts = [r for r in rows if r["model"] == model and pick(r)]
+            if not pts:
+                continue
+            err = [max(abs(r["peak_kN"] / by[ref]["peak_kN"] - 1.0) * 100, 1e-3) for r in pts]
+            ax.scatter([r["wall_s"] for r in pts], err, marker=marker, label=model)
+            for r, e in zip(pts, err):
+                label = r["case"].replace("hybrid_", "").replace("_lumped", " lumped")
+                ax.annotate(label, (r["wall_s"], e), fontsize=7, xytext=(3, 3),
+                            textcoords="offset points")
+        ax.set_xscale("log")
+        if ref == "dem_5":
+            ax.set_yscale("log")
+        ax.set_xlabel("wall time (s, two cores)")
+        ax.set_ylabel("|peak error| (%)")
+        ax.set_title(title, fontsize=10)
+        ax.legend()
+    fig.suptitle("Holed plate: error against run time")
     fig.tight_layout()
     fig.savefig(os.path.join(keep, "error_runtime.png"), dpi=120)
 
