@@ -13,13 +13,16 @@ apps/validation/hybrid/<study>.*. The per-run results stay under results/hybrid_
   coupling_cost the holed plate's first 0.3 mm of grip travel (elastic) with overlaps of 2, 4, 8 and
                 16 ball spacings (elements of 2), full and lumped: the coupling's time per step
                 against the overlap's balls, beside the particles' and the continuum's
+  fe_grips      the three hybrid plates held over 50 mm at each end in clamped FE grips (the tests'
+                grips, Loading/grip length = 0.05): where they break and what they carry
   waves         the wave test (wave_hybrid): reflected energy at the first overlap and what is left
                 behind at the second, against the pulse's half-width (1, 2, 4, 8 elements) and the
                 element size (1, 2, 4 ball spacings; overlap 8 spacings), full and lumped
                 multipliers, longitudinal and shear pulses; the leapfrog's drift
 
 Usage: apps/scripts/hybrid_studies.py [STUDY...] [--resume] [--fdem PATH]
-(default: all; plates takes about 10 minutes on two cores, error_runtime about 15, waves 10). --resume
+(default: all; plates takes about 10 minutes on two cores, error_runtime about 15, waves 10,
+fe_grips 4, coupling_cost 2). --resume
 reuses a case's summary.json when its inputs are those asked for. Needs the build (./setup.sh)
 and matplotlib for the plot.
 """
@@ -69,6 +72,11 @@ STUDIES = {
         for kind in ("full", "lumped")
         for w in (2, 4, 8, 16)
     ],
+    "fe_grips": [
+        case(f"{plate}_hybrid_grips", f"plate_{plate}_hybrid",
+             ["Loading/grip length=0.05", "Loading/grip mode=clamped"])
+        for plate in ("hole", "longitudinal", "transverse")
+    ],
     "waves": [
         case(f"{pol}_{kind}_e{e}_w{w}", "wave_hybrid",
              [f"Wave/polarisation={pol}", f"Coupling/multipliers={kind}",
@@ -84,6 +92,7 @@ STUDIES = {
 REFERENCE = {"plates": lambda name: name.split("_")[0] + "_dem",
              "error_runtime": lambda name: "dem_7",
              "coupling_cost": None,
+             "fe_grips": None,
              "waves": None}
 
 
@@ -263,6 +272,10 @@ def main():
         rows = [row_of(n, s) for n, s in summaries.items()]
         by_name = {r["case"]: r for r in rows}
         for r in rows:
+            if REFERENCE[study] is None:
+                test = summaries[r["case"]].get("reference", {}).get("test_peak_load_N", 0.0)
+                r["peak_error_vs_test"] = r["peak_kN"] * 1e3 / test - 1.0 if test else ""
+                continue
             ref = by_name[REFERENCE[study](r["case"])]
             r["peak_error"] = r["peak_kN"] / ref["peak_kN"] - 1.0
             r["equilibrium_peak_error"] = r["equilibrium_peak_kN"] / ref["equilibrium_peak_kN"] - 1.0
