@@ -163,13 +163,14 @@ void print_table(std::ostream& out,
       << (measured ? " / measured on a block" : "") << "):\n";
   // no "-0.0" for what rounds to zero
   const auto shown = [](double v, double half_digit) { return std::abs(v) < half_digit ? 0.0 : v; };
-  const auto gpa = [&](const char* name, double a, double b, double c) {
+  const auto gpa = [&](const char* name, double input, double lattice, double block) {
     out << "  " << std::left << std::setw(5) << name << std::right << std::fixed
-        << std::setprecision(3) << std::setw(8) << a / 1e9 << " / " << std::setw(8) << b / 1e9;
+        << std::setprecision(3) << std::setw(8) << input / 1e9 << " / " << std::setw(8)
+        << lattice / 1e9;
     if (measured)
-      out << " / " << std::setw(8) << c / 1e9;
-    out << " GPa" << std::setw(9) << std::setprecision(1) << shown(100.0 * (b / a - 1.0), 0.05)
-        << " %\n";
+      out << " / " << std::setw(8) << block / 1e9;
+    out << " GPa" << std::setw(9) << std::setprecision(1)
+        << shown(100.0 * (lattice / input - 1.0), 0.05) << " %\n";
   };
   const OrthotropicElasticConstants w = measured ? *measured : d;
   gpa("E1", e.E1, d.E1, w.E1);
@@ -178,13 +179,14 @@ void print_table(std::ostream& out,
   gpa("G12", e.G12, d.G12, w.G12);
   gpa("G13", e.G13, d.G13, w.G13);
   gpa("G23", e.G23, d.G23, w.G23);
-  for (auto [name, a, b, c] :
+  for (auto [name, input, lattice, block] :
        {std::tuple{"nu12", e.nu12, d.nu12, w.nu12}, std::tuple{"nu13", e.nu13, d.nu13, w.nu13},
         std::tuple{"nu23", e.nu23, d.nu23, w.nu23}}) {
     out << "  " << std::left << std::setw(5) << name << std::right << std::fixed
-        << std::setprecision(3) << std::setw(8) << a << " / " << std::setw(8) << shown(b, 5e-4);
+        << std::setprecision(3) << std::setw(8) << input << " / " << std::setw(8)
+        << shown(lattice, 5e-4);
     if (measured)
-      out << " / " << std::setw(8) << shown(c, 5e-4);
+      out << " / " << std::setw(8) << shown(block, 5e-4);
     out << "\n";
   }
   out.unsetf(std::ios::floatfield);
