@@ -310,4 +310,9 @@ ContactStiffness calibrate_contact_stiffness(const OrthotropicElasticConstants& 
   return r;
 }
 
+OrthotropicElasticConstants delivered_elastic_constants(const ContactStiffness& k) {
+  return OrthotropicElasticConstants::from_stiffness(
+      rotation_relaxed_lattice_stiffness(k.input.kind, k.springs, k.input.radius));
+}
+
 } // namespace fdem::dem

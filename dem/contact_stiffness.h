@@ -117,4 +117,8 @@ struct ContactStiffness {
 ContactStiffness calibrate_contact_stiffness(const OrthotropicElasticConstants& material,
                                              const CalibrationInput& input);
 
+/// The nine constants a calibrated lattice delivers, its balls free to rotate: those of
+/// rotation_relaxed_lattice_stiffness() for its kind, springs and radius.
+OrthotropicElasticConstants delivered_elastic_constants(const ContactStiffness& k);
+
 } // namespace fdem::dem

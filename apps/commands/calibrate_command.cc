@@ -1,5 +1,6 @@
 #include "apps/commands/command_line.h"
 #include "apps/commands/commands.h"
+#include "apps/commands/particle_setup.h"
 #include "apps/input/scene_parameters.h"
 #include "common/errors.h"
 #include "common/results_writer.h"
@@ -77,18 +78,6 @@ nlohmann::json material_json(const input::MaterialParameters& m) {
           {"nu21_minor", e.nu21()}};
 }
 
-// The nine constants the lattice delivers (its balls free to rotate).
-OrthotropicElasticConstants delivered(const dem::ContactStiffness& k) {
-  return OrthotropicElasticConstants::from_stiffness(
-      dem::rotation_relaxed_lattice_stiffness(k.input.kind, k.springs, k.input.radius));
-}
-
-nlohmann::json delivered_json(const OrthotropicElasticConstants& e) {
-  return {{"E1_Pa", e.E1},   {"E2_Pa", e.E2},   {"E3_Pa", e.E3},
-          {"G12_Pa", e.G12}, {"G13_Pa", e.G13}, {"G23_Pa", e.G23},
-          {"nu12", e.nu12},  {"nu13", e.nu13},  {"nu23", e.nu23}};
-}
-
 nlohmann::json stiffness_json(const dem::ContactStiffness& k) {
   nlohmann::json normal = nlohmann::json::object(), shear = nlohmann::json::object();
   nlohmann::json spring_n = nlohmann::json::object(), spring_s = nlohmann::json::object();
@@ -123,7 +112,7 @@ nlohmann::json stiffness_json(const dem::ContactStiffness& k) {
           {"target_voigt_stiffness_Pa", C},
           {"eq6_rows", rows},
           {"eq6_relative_residual", b.relative_residual()},
-          {"lattice_constants", delivered_json(delivered(k))},
+          {"lattice_constants", constants_json(dem::delivered_elastic_constants(k))},
           {"notes", k.notes}};
 }
 
@@ -157,7 +146,7 @@ void print_table(std::ostream& out,
     out << "  row " << r + 1 << " (" << std::setw(5) << labels[r] << "): springs " << std::setw(12)
         << std::setprecision(6) << b.lhs[r] << "  delta*C " << std::setw(12) << b.rhs[r] << "\n";
   out << "  relative residual: " << std::setprecision(3) << b.relative_residual() << "\n";
-  const auto d = delivered(k);
+  const auto d = dem::delivered_elastic_constants(k);
   const auto& e = m.elastic;
   out << "\nWhat the lattice delivers, its balls free to rotate (material / lattice"
       << (measured ? " / measured on a block" : "") << "):\n";
@@ -269,7 +258,7 @@ int calibrate_command(const std::vector<std::string>& args) {
                    {"material", material_json(material)},
                    {"scene", scene_json}};
   if (measured)
-    doc["measured_lattice_constants"] = delivered_json(*measured);
+    doc["measured_lattice_constants"] = constants_json(*measured);
   doc["wall_time_s"] = wall;
 
   if (cl.flag("--json"))

@@ -37,12 +37,6 @@ namespace fs = std::filesystem;
 using dealii::Point;
 using dealii::types::global_dof_index;
 
-nlohmann::json constants_json(const OrthotropicElasticConstants& c) {
-  return {{"E1_Pa", c.E1},   {"E2_Pa", c.E2},   {"E3_Pa", c.E3},
-          {"G12_Pa", c.G12}, {"G13_Pa", c.G13}, {"G23_Pa", c.G23},
-          {"nu12", c.nu12},  {"nu13", c.nu13},  {"nu23", c.nu23}};
-}
-
 namespace {
 // The least weight floor lumped multipliers are stable with (HybridBar.StabilityMatrix: bounded
 // at the automatic step from 0.25 on; floors of 1e-3 and 1e-2 grow even at 0.3 x the bound).
@@ -93,9 +87,7 @@ void choose_continuum_constants(HybridSetup& h,
                                 const ParticleSetup& particles) {
   // The constants the lattice delivers: its stiffness with the balls free to rotate (what the
   // virtual material test measures, exactly and at once).
-  h.lattice_constants =
-      OrthotropicElasticConstants::from_stiffness(dem::rotation_relaxed_lattice_stiffness(
-          particles.kind, particles.stiffness.springs, particles.radius));
+  h.lattice_constants = dem::delivered_elastic_constants(particles.stiffness);
   h.input_constants = particles.material;
   const std::string& which = scene.coupling.continuum_constants;
   h.continuum_constants = which == "lattice" ? h.lattice_constants : h.input_constants;

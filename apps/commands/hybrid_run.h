@@ -26,7 +26,7 @@ struct HybridSetup {
 
 /// Reads the Coupling section (all but the constants).
 HybridSetup hybrid_setup(const input::SceneParameters& scene, const ParticleSetup& particles);
-/// The constants the lattice delivers (dem::rotation_relaxed_lattice_stiffness) and the
+/// The constants the lattice delivers (dem::delivered_elastic_constants) and the
 /// continuum's (Coupling/continuum constants). Throws InputError naming the entry for constants
 /// that are not admissible.
 void choose_continuum_constants(HybridSetup& h,
@@ -40,9 +40,6 @@ fem::ElasticitySettings continuum_settings(const HybridSetup& h,
                                            const input::SceneParameters& scene,
                                            const ParticleSetup& particles,
                                            const coupling::HybridPlate& plate);
-
-/// The nine constants, SI, for summary.json.
-nlohmann::json constants_json(const OrthotropicElasticConstants& c);
 
 /// Scene/model = hybrid: a plate's tension test (Scene/specimen = plate) or the wave test
 /// (Scene/specimen = wave) with particles in the Coupling region and elements elsewhere. Writes

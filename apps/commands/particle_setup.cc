@@ -23,6 +23,12 @@ dem::BondStrengths strengths_from(const input::BondStrengthSection& s, bool turn
   return b;
 }
 
+nlohmann::json constants_json(const OrthotropicElasticConstants& c) {
+  return {{"E1_Pa", c.E1},   {"E2_Pa", c.E2},   {"E3_Pa", c.E3},
+          {"G12_Pa", c.G12}, {"G13_Pa", c.G13}, {"G23_Pa", c.G23},
+          {"nu12", c.nu12},  {"nu13", c.nu13},  {"nu23", c.nu23}};
+}
+
 dem::PlateGeometry plate_geometry(const input::SceneParameters& scene) {
   return {scene.geometry.length, scene.geometry.width, scene.geometry.thickness,
           scene.geometry.hole_diameter};

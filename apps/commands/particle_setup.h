@@ -12,6 +12,8 @@
 #include "dem/stable_time_step.h"
 #include "dem/tension_test.h"
 
+#include <nlohmann/json.hpp>
+
 #include <vector>
 
 namespace fdem::app {
@@ -33,6 +35,9 @@ struct ParticleSetup {
 /// Reads the particle model's part of a scene. Throws InputError for a material the lattice cannot
 /// represent or a strength below the brittle bond's work.
 ParticleSetup particle_setup(const input::SceneParameters& scene);
+
+/// The nine elastic constants, SI, for summary.json.
+nlohmann::json constants_json(const OrthotropicElasticConstants& c);
 
 /// The scene's plate as the particle model sees it (Geometry).
 dem::PlateGeometry plate_geometry(const input::SceneParameters& scene);

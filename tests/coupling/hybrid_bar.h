@@ -26,13 +26,11 @@ constexpr double spacing = 2.0 * radius;
 constexpr double density = 1800.0;
 
 /// The constants the paper lattice delivers for a material: its stiffness with the balls free to
-/// rotate (dem::rotation_relaxed_lattice_stiffness, what the virtual material test measures).
+/// rotate (dem::delivered_elastic_constants, what the virtual material test measures).
 inline OrthotropicElasticConstants
 lattice_constants(const OrthotropicElasticConstants& m,
                   dem::LatticeKind kind = dem::LatticeKind::paper) {
-  const auto k = dem::calibrate_contact_stiffness(m, {kind, radius, 1.0});
-  return OrthotropicElasticConstants::from_stiffness(
-      dem::rotation_relaxed_lattice_stiffness(kind, k.springs, radius));
+  return dem::delivered_elastic_constants(dem::calibrate_contact_stiffness(m, {kind, radius, 1.0}));
 }
 
 /// EXTREN 500's lattice constants (the default material of a bar).
