@@ -64,7 +64,6 @@ CoupledStepBound coupled_stable_step(const dem::MassScaledStiffness& particles,
   const EigenvalueEstimate e = largest_eigenvalue(nD + nC, S, 300, 1e-3, project);
   CoupledStepBound b;
   b.lambda_max = e.upper();
-  b.ritz = e.ritz;
   b.iterations = e.iterations;
   b.undamped = b.lambda_max > 0.0 ? 2.0 / std::sqrt(b.lambda_max) : 0.0;
   b.damped = b.lambda_max > 0.0 ? 2.0 / std::sqrt((1.0 + local_damping) * b.lambda_max) : 0.0;

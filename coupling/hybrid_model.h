@@ -24,7 +24,6 @@ namespace fdem::coupling {
 /// a far smaller step, do not set it.
 struct CoupledStepBound {
   double lambda_max = 0.0; ///< largest eigenvalue of Z P B P Z (Lanczos, upper estimate), 1/s^2
-  double ritz = 0.0;       ///< Lanczos's largest Ritz value (lambda_max less its residual)
   double undamped = 0.0;   ///< 2 / sqrt(lambda_max), s
   double damped = 0.0;     ///< 2 / sqrt((1 + alpha) lambda_max): the limit under local damping
   unsigned iterations = 0;
