@@ -1,6 +1,7 @@
 // fdem run for Scene/model = fem: a static elastic tension test of a plate in the continuum model.
 #include "apps/commands/fem_plate_run.h"
 
+#include "apps/commands/tension_report.h"
 #include "common/errors.h"
 #include "common/results_writer.h"
 #include "common/units.h"
@@ -23,10 +24,6 @@ namespace {
 namespace fs = std::filesystem;
 using dealii::Point;
 using dealii::Tensor;
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
 } // namespace
 
 int run_fem_plate(const input::SceneParameters& scene,

@@ -302,17 +302,8 @@ int run_hybrid(const input::SceneParameters& scene,
   if (!quiet)
     test.on_progress = progress_printer(start);
 
-  std::string status = "completed", error;
-  TensionTestResult result;
-  const auto loop_start = std::chrono::steady_clock::now();
-  try {
-    result = test.run();
-  } catch (const std::runtime_error& e) {
-    status = "aborted";
-    error = e.what();
-  }
+  const auto [result, status, error, loop_wall] = run_tension_test([&] { return test.run(); });
   const double wall = seconds_since(start);
-  const double loop_wall = seconds_since(loop_start);
 
   // --- results ---------------------------------------------------------------------------------
   const double area = g.width * g.thickness;

@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 
 namespace fdem::app {
 
@@ -25,6 +26,19 @@ std::string format_duration(double seconds) {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+TensionRun run_tension_test(const std::function<TensionTestResult()>& run) {
+  TensionRun r;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    r.result = run();
+  } catch (const std::runtime_error& e) {
+    r.status = "aborted";
+    r.error = e.what();
+  }
+  r.loop_s = seconds_since(start);
+  return r;
 }
 
 const char* break_mode_name(std::uint8_t mode) {

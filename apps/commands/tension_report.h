@@ -21,6 +21,16 @@ namespace fdem::app {
 std::string format_duration(double seconds);
 double seconds_since(std::chrono::steady_clock::time_point t0);
 
+/// A tension test run: its result, "completed" or "aborted" (a std::runtime_error, its message
+/// in `error`: a non-finite state), and the wall time of the loop, s.
+struct TensionRun {
+  TensionTestResult result;
+  std::string status = "completed";
+  std::string error;
+  double loop_s = 0.0;
+};
+TensionRun run_tension_test(const std::function<TensionTestResult()>& run);
+
 /// "tension" or "shear" (BrokenBondRecord::mode), "intact" otherwise.
 const char* break_mode_name(std::uint8_t mode);
 
