@@ -88,12 +88,9 @@ STUDIES = {
         for w in (1, 2, 4, 8)
     ],
 }
-# Each study's reference: the pure-DEM case its errors are measured against, per plate.
+# The pure-DEM case each tension study's errors are measured against, per case (none: fe_grips).
 REFERENCE = {"plates": lambda name: name.split("_")[0] + "_dem",
-             "error_runtime": lambda name: "dem_7",
-             "coupling_cost": None,
-             "fe_grips": None,
-             "waves": None}
+             "error_runtime": lambda name: "dem_7"}
 
 
 def run_case(fdem, out, c, resume):
@@ -190,6 +187,25 @@ def cost_row_of(name, s):
     }
 
 
+# The rows of the studies that are not tension tests.
+ROW_OF = {"waves": wave_row_of, "coupling_cost": cost_row_of}
+
+
+def add_errors(study, rows, summaries):
+    """Each tension row's errors against its pure-DEM reference (if the study has one) and its
+    peak's against the test."""
+    by_name = {r["case"]: r for r in rows}
+    for r in rows:
+        if study in REFERENCE:
+            ref = by_name[REFERENCE[study](r["case"])]
+            r["peak_error"] = r["peak_kN"] / ref["peak_kN"] - 1.0
+            r["equilibrium_peak_error"] = r["equilibrium_peak_kN"] / ref["equilibrium_peak_kN"] - 1.0
+            r["stiffness_error"] = r["stiffness_MN_per_m"] / ref["stiffness_MN_per_m"] - 1.0
+            r["wall_ratio"] = r["wall_s"] / ref["wall_s"]
+        test = summaries[r["case"]].get("reference", {}).get("test_peak_load_N", 0.0)
+        r["peak_error_vs_test"] = r["peak_kN"] * 1e3 / test - 1.0 if test else ""
+
+
 def write_tables(study, rows, keep):
     cols = list(rows[0].keys())
     with open(os.path.join(keep, study + ".csv"), "w", newline="") as f:
@@ -264,25 +280,9 @@ def main():
     for study in a.studies:
         out = os.path.join(ROOT, "results", "hybrid_studies", study)
         summaries = {c["name"]: run_case(a.fdem, out, c, a.resume) for c in STUDIES[study]}
-        if study in ("waves", "coupling_cost"):
-            of = wave_row_of if study == "waves" else cost_row_of
-            write_tables(study, [of(n, s) for n, s in summaries.items()], keep)
-            print(f"hybrid_studies: {study}: {os.path.join(keep, study)}.csv / .md")
-            continue
-        rows = [row_of(n, s) for n, s in summaries.items()]
-        by_name = {r["case"]: r for r in rows}
-        for r in rows:
-            if REFERENCE[study] is None:
-                test = summaries[r["case"]].get("reference", {}).get("test_peak_load_N", 0.0)
-                r["peak_error_vs_test"] = r["peak_kN"] * 1e3 / test - 1.0 if test else ""
-                continue
-            ref = by_name[REFERENCE[study](r["case"])]
-            r["peak_error"] = r["peak_kN"] / ref["peak_kN"] - 1.0
-            r["equilibrium_peak_error"] = r["equilibrium_peak_kN"] / ref["equilibrium_peak_kN"] - 1.0
-            r["stiffness_error"] = r["stiffness_MN_per_m"] / ref["stiffness_MN_per_m"] - 1.0
-            r["wall_ratio"] = r["wall_s"] / ref["wall_s"]
-            test = summaries[r["case"]].get("reference", {}).get("test_peak_load_N", 0.0)
-            r["peak_error_vs_test"] = r["peak_kN"] * 1e3 / test - 1.0 if test else ""
+        rows = [ROW_OF.get(study, row_of)(n, s) for n, s in summaries.items()]
+        if study not in ROW_OF:
+            add_errors(study, rows, summaries)
         write_tables(study, rows, keep)
         if study == "error_runtime":
             plot_error_runtime(rows, keep)
