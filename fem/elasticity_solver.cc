@@ -256,17 +256,18 @@ ElasticitySolver::solve_static(const std::vector<BoundaryCondition>& displacemen
   Vector<double> rhs(n);
 
   const QGauss<3> quadrature(settings_.degree + 1);
+  // The body force's load vector (element_stiffness has its own quadrature).
   FEValues<3> fv(*mapping_, fe_, quadrature,
-                 update_values | update_gradients | update_quadrature_points | update_JxW_values);
+                 update_values | update_quadrature_points | update_JxW_values);
   const unsigned dpc = fe_.n_dofs_per_cell();
   FullMatrix<double> Ke(dpc, dpc);
   Vector<double> fe_rhs(dpc);
   std::vector<types::global_dof_index> indices(dpc);
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    fv.reinit(cell);
     element_stiffness(cell, Ke);
     fe_rhs = 0.0;
-    if (body_force)
+    if (body_force) {
+      fv.reinit(cell);
       for (unsigned q = 0; q < fv.n_quadrature_points; ++q) {
         const Tensor<1, 3> b = body_force(fv.quadrature_point(q));
         for (unsigned i = 0; i < dpc; ++i) {
@@ -274,6 +275,7 @@ ElasticitySolver::solve_static(const std::vector<BoundaryCondition>& displacemen
           fe_rhs(i) += fv.shape_value(i, q) * b[c] * fv.JxW(q);
         }
       }
+    }
     cell->get_dof_indices(indices);
     constraints.distribute_local_to_global(Ke, fe_rhs, indices, K, rhs);
   }
