@@ -7,15 +7,7 @@
 #   columns from the hole to its end split by broken yy bonds) reaches it, and
 #   INTERLAMINAR_PERMILLE_MAX: at most that many per mille of the broken bonds are interlaminar.
 # (CMake compares floating-point strings numerically with LESS / GREATER.)
-file(REMOVE_RECURSE "${WORKDIR}")
-file(MAKE_DIRECTORY "${WORKDIR}")
-execute_process(COMMAND ${FDEM} run ${SCENE} --output out --quiet ${ARGS}
-                WORKING_DIRECTORY "${WORKDIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "fdem run exited ${rc}\n${out}${err}")
-endif()
-message(STATUS "${out}")
-file(READ "${WORKDIR}/out/summary.json" summary)
+include(${CMAKE_CURRENT_LIST_DIR}/run_fdem.cmake)
 string(JSON status GET "${summary}" status)
 if(NOT status STREQUAL "completed")
   message(FATAL_ERROR "status ${status}")

@@ -2,15 +2,7 @@
 # fresh ${WORKDIR} and checks its summary.json: reflected_energy_fraction (the first overlap's)
 # at most REFLECTED_MAX, second_overlap_reflected_fraction at most SECOND_MAX, and |energy_drift|
 # (the coupled leapfrog's invariant from the launched pulse to the end) at most DRIFT_MAX.
-file(REMOVE_RECURSE "${WORKDIR}")
-file(MAKE_DIRECTORY "${WORKDIR}")
-execute_process(COMMAND ${FDEM} run ${SCENE} --output out --quiet ${ARGS}
-                WORKING_DIRECTORY "${WORKDIR}" RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
-if(NOT rc EQUAL 0)
-  message(FATAL_ERROR "fdem run exited ${rc}\n${out}${err}")
-endif()
-message(STATUS "${out}")
-file(READ "${WORKDIR}/out/summary.json" summary)
+include(${CMAKE_CURRENT_LIST_DIR}/run_fdem.cmake)
 foreach(pair "reflected_energy_fraction;${REFLECTED_MAX}" "second_overlap_reflected_fraction;${SECOND_MAX}")
   list(GET pair 0 key)
   list(GET pair 1 max)
