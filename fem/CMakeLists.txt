@@ -3,6 +3,7 @@ add_library(fdem_fem
   orthotropic_elasticity.cc
   elasticity_solver.cc
   plate_mesh.cc
+  stress_concentration.cc
 )
 target_include_directories(fdem_fem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fdem_fem PUBLIC fdem_common)

@@ -192,6 +192,7 @@ void ElasticitySolver::element_stiffness(const DoFHandler<3>::active_cell_iterat
 
 void ElasticitySolver::setup_system() {
   dof_handler_.distribute_dofs(fe_);
+  has_hanging_nodes_ = dof_handler_.get_triangulation().has_hanging_nodes();
   component_of_dof_.assign(dof_handler_.n_dofs(), 0);
   for (unsigned d = 0; d < 3; ++d) {
     std::vector<bool> m(3, false);
@@ -241,8 +242,13 @@ ElasticitySolver::solve_static(const std::vector<BoundaryCondition>& displacemen
                                const std::function<Tensor<1, 3>(const Point<3>&)>& body_force) {
   const auto t0 = std::chrono::steady_clock::now();
   const types::global_dof_index n = dof_handler_.n_dofs();
+  // Hanging nodes (a locally refined mesh) follow their parents' face; a prescribed value on a
+  // hanging node is implied by its parents' (which are on the same boundary).
   AffineConstraints<double> constraints;
+  DoFTools::make_hanging_node_constraints(dof_handler_, constraints);
   for (const auto& [dof, value] : prescribed_values(displacements)) {
+    if (constraints.is_constrained(dof))
+      continue;
     constraints.add_line(dof);
     constraints.set_inhomogeneity(dof, value);
   }
@@ -438,9 +444,17 @@ ExplicitStepBound ElasticitySolver::stable_time_step() {
   return step_bound_;
 }
 
+void ElasticitySolver::require_conforming_mesh(const char* what) const {
+  if (has_hanging_nodes_)
+    throw std::invalid_argument(std::string(what) +
+                                ": the mesh is locally refined (hanging nodes), which the lumped-"
+                                "mass explicit path does not constrain; use a conforming mesh");
+}
+
 void ElasticitySolver::set_explicit_conditions(const std::vector<BoundaryCondition>& velocities,
                                                double damping,
                                                const std::array<bool, 3>& held) {
+  require_conforming_mesh("explicit step");
   if (!(damping >= 0.0))
     throw std::invalid_argument("mass-proportional damping must be >= 0, got " +
                                 std::to_string(damping));
@@ -483,6 +497,7 @@ void ElasticitySolver::set_step_limit(double dt_max) {
 void ElasticitySolver::update_velocities(double dt,
                                          double velocity_scale,
                                          const Vector<double>* damped_by) {
+  require_conforming_mesh("explicit step");
   const double limit = step_limit_ > 0.0 ? step_limit_ : step_bound_.rigorous;
   if (!(dt > 0.0) || dt > limit) {
     std::ostringstream msg;

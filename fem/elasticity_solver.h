@@ -81,10 +81,12 @@ struct ExplicitStepBound {
 /// C : eps with C scaled by the weight alpha(x) at every quadrature point, lumped mass
 /// (Gauss-Lobatto nodal quadrature: diagonal and positive for p = 1 and 2) scaled the same way.
 ///
-/// Static: K u = f with prescribed displacements as constraints (the matrix stays symmetric), CG
-/// preconditioned by Trilinos ML (the six rigid-body modes as its near null space).
+/// Static: K u = f with prescribed displacements and hanging nodes (a locally refined mesh) as
+/// constraints (the matrix stays symmetric), CG preconditioned by Trilinos ML (the six rigid-body
+/// modes as its near null space).
 /// Explicit: M v' = -K u - c M v, leapfrog (v at half steps), prescribed velocities on boundary
-/// components, optional mass-proportional damping c or PFC's local damping.
+/// components, optional mass-proportional damping c or PFC's local damping; conforming meshes
+/// only (a locally refined one is refused with std::invalid_argument).
 class ElasticitySolver {
 public:
   ElasticitySolver(const dealii::Triangulation<3>& triangulation,
@@ -209,6 +211,9 @@ private:
 
   // explicit path
   bool explicit_ready_ = false;
+  bool has_hanging_nodes_ = false; ///< locally refined: the static path constrains them
+  /// Throws std::invalid_argument (naming `what`) on a locally refined mesh.
+  void require_conforming_mesh(const char* what) const;
   dealii::TrilinosWrappers::SparseMatrix stiffness_; ///< K without constraints
   dealii::Vector<double> lumped_mass_;
   ExplicitStepBound step_bound_;

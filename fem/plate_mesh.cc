@@ -46,6 +46,16 @@ void set_plate_boundary_ids(Triangulation<3>& tria, const PlateMeshSpec& s) {
     }
 }
 
+// The coarse O-grid has 8 cells round the hole, so a quarter arc has 2 cells, pi R / 4 each; it is
+// refined globally until the arc cells are at most the element size.
+double coarse_arc_cell(const PlateMeshSpec& s) {
+  return M_PI * 0.5 * s.hole_diameter / 4.0;
+}
+unsigned global_refinements(const PlateMeshSpec& s) {
+  return static_cast<unsigned>(
+      std::max(0.0, std::ceil(std::log2(coarse_arc_cell(s) / s.element_size) - 1e-9)));
+}
+
 } // namespace
 
 void make_plate_mesh(const PlateMeshSpec& s, Triangulation<3>& tria) {
@@ -63,6 +73,11 @@ void make_plate_mesh(const PlateMeshSpec& s, Triangulation<3>& tria) {
   const auto cells = [&](double extent) {
     return std::max(1u, static_cast<unsigned>(std::ceil(extent / s.element_size - 1e-9)));
   };
+  if (s.hole_refinements > 0 && s.hole_diameter == 0.0)
+    throw std::invalid_argument("plate mesh: hole refinements = " +
+                                std::to_string(s.hole_refinements) + " asks for a hole");
+  if (s.hole_refinements > 0)
+    require_positive("refinement radius", s.refinement_radius);
   if (s.hole_diameter == 0.0) {
     GridGenerator::subdivided_hyper_rectangle(
         tria, {cells(s.length), cells(s.width), cells(s.thickness)}, Point<3>(0, 0, 0),
@@ -75,11 +90,9 @@ void make_plate_mesh(const PlateMeshSpec& s, Triangulation<3>& tria) {
   const double a = std::min({2.0 * R, 0.5 * s.width, 0.5 * s.length});
   if (!(a > R * (1.0 + 1e-6)))
     throw std::invalid_argument("plate mesh: the hole leaves no room for the mesh round it");
-  // Coarse mesh: 8 cells round the hole, so a quarter arc has 2 cells, pi R / 4 each. Refine until
-  // the arc cells are at most the element size; the thickness gets as many slices as that size.
-  const unsigned refinements = static_cast<unsigned>(
-      std::max(0.0, std::ceil(std::log2(M_PI * R / 4.0 / s.element_size) - 1e-9)));
-  const double h = M_PI * R / 4.0 / std::pow(2.0, refinements);
+  // The thickness gets as many slices as the arc cells' size.
+  const unsigned refinements = global_refinements(s);
+  const double h = coarse_arc_cell(s) / std::pow(2.0, refinements);
   const unsigned slices = std::max(
       2u, static_cast<unsigned>(std::ceil(s.thickness / h / std::pow(2.0, refinements) - 1e-9)));
   const double cx = 0.5 * s.length, cy = 0.5 * s.width;
@@ -87,6 +100,29 @@ void make_plate_mesh(const PlateMeshSpec& s, Triangulation<3>& tria) {
                                    Point<3>(cx, cy, 0.5 * s.thickness), 0, 1, s.thickness, slices,
                                    false);
   tria.refine_global(refinements);
+  if (s.hole_refinements > 0) {
+    // A hanging node sits where its coarse neighbour's shape functions put it only if the refined
+    // cell places its new vertices as that neighbour's mapping does: flat inside the plate (the
+    // O-grid's transfinite manifold would bend them), the cylinder only on the hole's wall, whose
+    // cells are all refined at every level (so no hanging node lies on it).
+    set_plate_boundary_ids(tria, s);
+    tria.set_all_manifold_ids(numbers::flat_manifold_id);
+    for (const auto& cell : tria.active_cell_iterators())
+      for (const auto f : cell->face_indices())
+        if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == plate_hole)
+          cell->face(f)->set_all_manifold_ids(0); // the face and its lines: plate_with_a_hole's
+                                                  // polar manifold
+  }
+  for (unsigned level = 0; level < s.hole_refinements; ++level) {
+    const double reach = R + s.refinement_radius / std::pow(2.0, level);
+    for (const auto& cell : tria.active_cell_iterators())
+      for (const unsigned v : cell->vertex_indices())
+        if (std::hypot(cell->vertex(v)[0] - cx, cell->vertex(v)[1] - cy) <= reach * (1.0 + 1e-9)) {
+          cell->set_refine_flag();
+          break;
+        }
+    tria.execute_coarsening_and_refinement(); // keeps one hanging node per face at most
+  }
   set_plate_boundary_ids(tria, s);
   const BoundingBox<3> box = GridTools::compute_bounding_box(tria);
   const auto [lo, hi] = box.get_boundary_points();
@@ -98,6 +134,12 @@ void make_plate_mesh(const PlateMeshSpec& s, Triangulation<3>& tria) {
         << "), not the requested box";
     throw std::logic_error(msg.str());
   }
+}
+
+double hole_wall_cell_size(const PlateMeshSpec& s) {
+  if (!(s.hole_diameter > 0.0) || !(s.element_size > 0.0))
+    return 0.0;
+  return coarse_arc_cell(s) / std::pow(2.0, global_refinements(s) + s.hole_refinements);
 }
 
 namespace {

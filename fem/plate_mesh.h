@@ -30,12 +30,22 @@ struct PlateMeshSpec {
   double thickness = 0.0;
   double hole_diameter = 0.0; ///< 0: no hole
   double element_size = 0.0;  ///< target edge length (m); at the hole, the arc is resolved finer
+  /// Local refinement round the hole (hanging nodes): level k = 1..n halves every cell with a
+  /// vertex within refinement_radius / 2^(k-1) of the hole's wall, so each level halves the cells
+  /// at the wall and the refined ring narrows with them. 0: none.
+  unsigned hole_refinements = 0;
+  double refinement_radius = 0.0; ///< m, from the hole's wall (> 0 when hole_refinements > 0)
 };
+
+/// Edge length of the cells along the hole's wall (a quarter arc's length over its cells) of the
+/// mesh make_plate_mesh builds for `spec`; 0 without a hole.
+double hole_wall_cell_size(const PlateMeshSpec& spec);
 
 /// Builds the mesh: a box subdivided to the element size, or, with a hole, deal.II's
 /// plate_with_a_hole (a transfinite O-grid round the hole, a cylindrical manifold on its wall)
-/// refined globally until the hole's quarter arc has at least element-size resolution. Throws
-/// std::invalid_argument naming the entry for an impossible geometry.
+/// refined globally until the hole's quarter arc has at least element-size resolution, then
+/// locally round the hole (`hole_refinements`). Throws std::invalid_argument naming the entry for
+/// an impossible geometry or refinement.
 void make_plate_mesh(const PlateMeshSpec& spec, dealii::Triangulation<3>& tria);
 
 /// One piece of a plate's far field: the box [x_begin, x_end] x [y_begin, y_end] x [z_begin,

@@ -16,6 +16,19 @@ inline OrthotropicElasticConstants extren500() {
   return m;
 }
 
+/// T300/5208 unidirectional carbon/epoxy (Tsai and Hahn), a strongly orthotropic lamina (E1/E2 =
+/// 17.6), as in apps/scenes/materials/t300_5208.prm.
+inline OrthotropicElasticConstants t300_5208() {
+  OrthotropicElasticConstants m;
+  m.E1 = 181e9;
+  m.E2 = m.E3 = 10.3e9;
+  m.G12 = m.G13 = 7.17e9;
+  m.G23 = 3.68e9;
+  m.nu12 = m.nu13 = 0.28;
+  m.nu23 = 0.4;
+  return m;
+}
+
 /// An isotropic solid with Young's modulus E and Poisson ratio nu.
 inline OrthotropicElasticConstants isotropic(double E, double nu) {
   OrthotropicElasticConstants m;

@@ -7,6 +7,7 @@
 #include "common/units.h"
 #include "fem/elasticity_solver.h"
 #include "fem/plate_mesh.h"
+#include "fem/stress_concentration.h"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/numerics/vector_tools.h>
@@ -50,8 +51,14 @@ int run_fem_plate(const input::SceneParameters& scene,
   // --- mesh ------------------------------------------------------------------------------------
   const auto t_mesh = std::chrono::steady_clock::now();
   dealii::Triangulation<3> tria;
-  const fem::PlateMeshSpec spec{g.length, g.width, g.thickness, g.hole_diameter,
-                                scene.mesh.element_size};
+  const fem::PlateMeshSpec spec{g.length,
+                                g.width,
+                                g.thickness,
+                                g.hole_diameter,
+                                scene.mesh.element_size,
+                                scene.mesh.hole_refinements,
+                                scene.mesh.refinement_radius > 0.0 ? scene.mesh.refinement_radius
+                                                                   : 0.5 * g.hole_diameter};
   std::string mesh_source = "generated";
   if (!scene.mesh.file.empty()) {
     const fs::path file = fs::path(scene.mesh.file).is_absolute()
@@ -116,11 +123,12 @@ int run_fem_plate(const input::SceneParameters& scene,
                xg1 = 0.5 * (g.length + scene.loading.gauge_length);
   const double gauge =
       ux_at(xg1, 0.5 * g.width, g.thickness) - ux_at(xg0, 0.5 * g.width, g.thickness);
-  nlohmann::json scf = nullptr, lekhnitskii = nullptr;
+  nlohmann::json scf = nullptr, lekhnitskii = nullptr, finite_width = nullptr;
   if (g.hole_diameter > 0.0) {
     scf = fem::hole_edge_stress_xx(solver, spec) / (F / area); // over the remote gross stress
-    lekhnitskii = 1.0 + std::sqrt(2.0 * (std::sqrt(material.E1 / material.E2) - material.nu12) +
-                                  material.E1 / material.G12);
+    const double K_inf = fem::lekhnitskii_stress_concentration(material);
+    lekhnitskii = K_inf;
+    finite_width = K_inf * fem::tan_finite_width_factor(K_inf, g.hole_diameter / g.width);
   }
   const auto t_out = std::chrono::steady_clock::now();
   fs::create_directories(out);
@@ -143,10 +151,15 @@ int run_fem_plate(const input::SceneParameters& scene,
       {"gauge_modulus_Pa", gauge != 0.0 ? F / area * scene.loading.gauge_length / gauge : 0.0},
       {"stress_concentration_factor", scf},
       {"lekhnitskii_infinite_plate", lekhnitskii},
+      {"lekhnitskii_tan_finite_width", finite_width},
       {"n_fe_dofs", solver.n_dofs()},
       {"n_cells", tria.n_active_cells()},
       {"degree", settings.degree},
       {"element_size_m", scene.mesh.element_size},
+      {"hole_refinements", spec.hole_refinements},
+      {"hole_wall_cell_size_m", scene.mesh.file.empty() && g.hole_diameter > 0.0
+                                    ? nlohmann::json(fem::hole_wall_cell_size(spec))
+                                    : nlohmann::json(nullptr)},
       {"mesh", mesh_source},
       {"solver", {{"cg_iterations", report.iterations}, {"residual", report.residual}}},
       {"grip_mode", scene.loading.grip_mode},
@@ -172,7 +185,8 @@ int run_fem_plate(const input::SceneParameters& scene,
             << " GPa";
   if (g.hole_diameter > 0.0)
     std::cout << "\n  stress concentration " << scf.get<double>()
-              << " (Lekhnitskii, infinite plate: " << lekhnitskii.get<double>() << ")";
+              << " (Lekhnitskii, infinite plate: " << lekhnitskii.get<double>()
+              << "; with Tan's finite-width factor: " << finite_width.get<double>() << ")";
   std::cout << "\n  wall time " << std::setprecision(3) << wall
             << " s\n  results: " << (out / "summary.json").string() << ", "
             << (out / "fem.xdmf").string() << "\n";

@@ -119,6 +119,13 @@ void MeshSection::declare_parameters(dealii::ParameterHandler& prm) {
                     "A gmsh mesh (.msh, format 2.2 or 4.1, hexahedra; physical surfaces 1: x = 0 "
                     "end, 2: x = length end, 3: hole wall, 0: free faces), relative to the scene "
                     "file; empty: generated from Geometry and element size.");
+  prm.declare_entry("hole refinements", "0", Integer(0, 8),
+                    "Levels of local refinement round the hole of a generated mesh (hanging "
+                    "nodes; static fem runs only): level k halves every cell with a vertex within "
+                    "refinement radius / 2^(k-1) of the hole's wall.");
+  prm.declare_entry("refinement radius", "0", Double(0.0, 1.0),
+                    "Reach of the first level of hole refinement from the hole's wall (m); 0: "
+                    "the hole's radius.");
   prm.leave_subsection();
 }
 
@@ -127,6 +134,8 @@ void MeshSection::parse_parameters(dealii::ParameterHandler& prm) {
   element_size = prm.get_double("element size");
   degree = static_cast<unsigned>(prm.get_integer("degree"));
   file = prm.get("file");
+  hole_refinements = static_cast<unsigned>(prm.get_integer("hole refinements"));
+  refinement_radius = prm.get_double("refinement radius");
   prm.leave_subsection();
 }
 
@@ -545,6 +554,18 @@ void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
   std::ostringstream json;
   prm.print_parameters(json, dealii::ParameterHandler::JSON | dealii::ParameterHandler::Short);
   parameters_json = json.str();
+  if (mesh.hole_refinements > 0) {
+    const std::string n = std::to_string(mesh.hole_refinements);
+    if (scene.model != "fem")
+      throw InputError("Mesh/hole refinements = " + n + " applies to Scene/model = fem only (got " +
+                       scene.model + ")");
+    if (!(geometry.hole_diameter > 0.0))
+      throw InputError("Mesh/hole refinements = " + n +
+                       " needs a hole: Geometry/hole diameter = 0");
+    if (!mesh.file.empty())
+      throw InputError("Mesh/hole refinements = " + n +
+                       " refines a generated mesh, not Mesh/file = " + mesh.file);
+  }
   if (scene.specimen == "lap joint") {
     if (scene.model != "dem")
       throw InputError("Scene/specimen = lap joint runs in Scene/model = dem only (got " +

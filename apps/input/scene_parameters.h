@@ -49,9 +49,11 @@ struct LatticeSection {
 
 /// subsection Mesh: the continuum discretisation (Scene/model = fem).
 struct MeshSection {
-  double element_size = 0.002; ///< m; at a hole, the size of the cells along its wall
-  unsigned degree = 1;         ///< FE_Q degree
-  std::string file;            ///< gmsh .msh (relative to the scene file); empty: generated
+  double element_size = 0.002;    ///< m; at a hole, the size of the cells along its wall
+  unsigned degree = 1;            ///< FE_Q degree
+  std::string file;               ///< gmsh .msh (relative to the scene file); empty: generated
+  unsigned hole_refinements = 0;  ///< local refinement levels round the hole (fem, generated)
+  double refinement_radius = 0.0; ///< m from the hole's wall; 0: the hole's radius
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);

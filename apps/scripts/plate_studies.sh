@@ -11,6 +11,9 @@
 #                    (plate_hole_wide_fem) under mesh refinement, FE_Q(1) and FE_Q(2), against
 #                    Lekhnitskii's infinite-plate value
 #   fem_scf_coupon   the same for the paper's 25 mm coupon (plate_hole_fem): its finite-width value
+#   fem_scf_orthotropic  a strongly orthotropic plate (T300/5208, E1/E2 = 17.6) refined locally round
+#                    its hole, 0 to 5 levels (plate_hole_orthotropic_fem)
+#   fem_scf_orthotropic_global  the same plate refined globally (4, 2, 1 mm): what local refinement saves
 #   rate_hole_hold   quasi-static check of the holed plate under the scenes' control (the grip
 #                    holds after each break, Loading/hold after break = 1): 0.5, 0.25, 0.125 m/s
 #   hold_hole        the hold's length: 1, 3 and 10 wave transits
@@ -88,6 +91,13 @@ run_study() {
     fem_scf_p2)
       sweep fem_scf_p2 plate_hole_wide_fem "Mesh/element size" 0.004,0.002,0.001 \
         --set "Mesh/degree=2" --x-scale 1e3 --x-label "element size at the hole (mm), FE_Q(2)" ;;
+    fem_scf_orthotropic)
+      sweep fem_scf_orthotropic plate_hole_orthotropic_fem "Mesh/hole refinements" 0,1,2,3,4,5 \
+        --x-label "levels of refinement round the hole (each halves its cells), FE_Q(2)" ;;
+    fem_scf_orthotropic_global)
+      sweep fem_scf_orthotropic_global plate_hole_orthotropic_fem "Mesh/element size" \
+        0.004,0.002,0.001 --set "Mesh/hole refinements=0" --x-scale 1e3 \
+        --x-label "element size at the hole (mm), refined globally, FE_Q(2)" ;;
     fem_scf_coupon)
       sweep fem_scf_coupon plate_hole_fem "Mesh/element size" 0.002,0.001,0.0005 \
         --set "Mesh/degree=2" --x-scale 1e3 --x-label "element size at the hole (mm), FE_Q(2)" ;;
@@ -132,7 +142,8 @@ run_study() {
         --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)" ;;
     *)
       echo "plate_studies.sh: unknown study '$1' (layers_longitudinal, layers_transverse," \
-        "layers_hole, fig13_xx, fig13_yy, fig14_xy, fem_scf_p1, fem_scf_p2, fem_scf_coupon," \
+        "layers_hole, fig13_xx, fig13_yy, fig14_xy, fem_scf_p1, fem_scf_p2, fem_scf_coupon, fem_scf_orthotropic," \
+        "fem_scf_orthotropic_global," \
         "rate_hole_hold, hold_hole, rate_hole, rate_hole_settled, fig14_xy_settled," \
         "fracture_hole, fracture_hole_layers, fracture_hole_rate, fracture_longitudinal," \
         "fracture_hole_xy)" >&2
@@ -143,7 +154,8 @@ run_study() {
 studies=("$@")
 [[ ${#studies[@]} -gt 0 ]] ||
   studies=(layers_longitudinal layers_transverse layers_hole fig13_xx fig13_yy fig14_xy
-           fem_scf_p1 fem_scf_p2 fem_scf_coupon rate_hole_hold hold_hole rate_hole
+           fem_scf_p1 fem_scf_p2 fem_scf_coupon fem_scf_orthotropic
+           fem_scf_orthotropic_global rate_hole_hold hold_hole rate_hole
            rate_hole_settled fig14_xy_settled fracture_hole fracture_hole_layers fracture_hole_rate
            fracture_longitudinal fracture_hole_xy)
 for s in "${studies[@]}"; do

@@ -174,6 +174,8 @@ def main():
                 "gauge_modulus_Pa": s["gauge_modulus_Pa"],
                 "stress_concentration_factor": s.get("stress_concentration_factor"),
                 "lekhnitskii_infinite_plate": s.get("lekhnitskii_infinite_plate"),
+                "lekhnitskii_tan_finite_width": s.get("lekhnitskii_tan_finite_width"),
+                "hole_wall_cell_size_m": s.get("hole_wall_cell_size_m"),
                 "wall_time_s": s["wall_time_s"], "status": s["status"],
             })
             print("  %d unknowns, stiffness %.5g N/mm, K %s, %.1f s" % (
@@ -273,23 +275,30 @@ def main():
 def write_fem_tables(args, out, scene_name, rows, ok):
     """The continuum runs of a sweep: unknowns, iterations, stiffness, stress concentration."""
     fields = ["value", "n_fe_dofs", "cg_iterations", "stiffness_N_per_m", "gauge_modulus_Pa",
-              "stress_concentration_factor", "lekhnitskii_infinite_plate", "wall_time_s", "status"]
+              "hole_wall_cell_size_m", "stress_concentration_factor", "lekhnitskii_infinite_plate",
+              "lekhnitskii_tan_finite_width", "wall_time_s", "status"]
     csv_path = os.path.join(out, "sweep.csv")
     write_csv(csv_path, fields, rows)
     md_path = os.path.join(out, "sweep.md")
     lines = []
     for r in rows:
         if "n_fe_dofs" not in r:
-            lines.append([r["value"]] + [""] * 6 + [r["status"]])
+            lines.append([r["value"]] + [""] * 8 + [r["status"]])
             continue
-        K, K0 = r["stress_concentration_factor"], r["lekhnitskii_infinite_plate"]
+        K, K0, Kw = (r["stress_concentration_factor"], r["lekhnitskii_infinite_plate"],
+                     r.get("lekhnitskii_tan_finite_width"))
+        h = r.get("hole_wall_cell_size_m")
         lines.append([r["value"], "%d" % r["n_fe_dofs"], "%d" % r["cg_iterations"],
                       "%.5g" % (r["stiffness_N_per_m"] / 1e6), "%.4g" % (r["gauge_modulus_Pa"] / 1e9),
+                      "%.3g" % (1e3 * h) if h is not None else "",
                       "%.4f" % K if K is not None else "",
-                      "%+.2f %%" % (100 * (K / K0 - 1)) if K is not None else "", "%.1f" % r["wall_time_s"]])
+                      "%+.2f %%" % (100 * (K / K0 - 1)) if K is not None else "",
+                      "%+.2f %%" % (100 * (K / Kw - 1)) if K is not None and Kw else "",
+                      "%.1f" % r["wall_time_s"]])
     write_markdown(md_path, args, scene_name,
                    ["value", "unknowns", "CG iterations", "stiffness (N/mm)", "gauge modulus (GPa)",
-                    "stress concentration", "vs Lekhnitskii (infinite plate)", "wall time (s)"], lines)
+                    "cell at the hole (mm)", "stress concentration", "vs Lekhnitskii (infinite plate)",
+                    "vs Lekhnitskii x Tan (finite width)", "wall time (s)"], lines)
     print("sweep: wrote", csv_path, "and", md_path)
     done = [r for r in rows if r.get("stress_concentration_factor") is not None]
     if done:
@@ -298,6 +307,10 @@ def write_fem_tables(args, out, scene_name, rows, ok):
         ax.plot(x, [r["stress_concentration_factor"] for r in done], "o-", label="FE (thickness average)")
         ax.axhline(done[0]["lekhnitskii_infinite_plate"], ls="--", color="k",
                    label="Lekhnitskii, infinite plate %.4g" % done[0]["lekhnitskii_infinite_plate"])
+        if done[0].get("lekhnitskii_tan_finite_width"):
+            ax.axhline(done[0]["lekhnitskii_tan_finite_width"], ls=":", color="k",
+                       label="with Tan's finite-width factor %.4g"
+                       % done[0]["lekhnitskii_tan_finite_width"])
         save_plot(fig, ax, args, "%s: stress concentration at the hole" % scene_name,
                   "stress concentration factor", os.path.join(out, "sweep.png"))
     return 0 if ok else 1

@@ -1,13 +1,20 @@
-# Runs `${FDEM} run ${SCENE} --output out --quiet ${ARGS}` in a fresh ${WORKDIR} and checks its
-# summary.json against physical expectations:
-#   PEAK_STRESS_MIN/MAX (Pa), GAUGE_MODULUS_MIN/MAX (Pa), PEAK_LOAD_MIN/MAX (N),
+# Runs `${FDEM} run ${SCENE} --output out --quiet ${ARGS}` in a fresh ${WORKDIR} (or, with
+# -DSUMMARY=file, reads that summary.json instead: the checks' own tests) and checks its
+# summary.json against physical expectations (a bounded number that is missing, null or not a
+# number fails):
+#   PEAK_STRESS_MIN/MAX (Pa), GAUGE_MODULUS_MIN/MAX (Pa), PEAK_LOAD_MIN/MAX (N, the moving
+#   grip's peak), EQUILIBRIUM_PEAK_LOAD_MIN/MAX (N, the equilibrium reading the docs report),
 #   FIRST_BREAK_CLASS (xx|yy|...), and for a net-section crack BAND_LO, BAND_HI (m) and
 #   BAND_PERMILLE: at least that many per mille of the broken bonds lie at BAND_LO <= x <= BAND_HI;
 #   for a joint, CLEAVAGE_SPLIT_MIN: a plate's joint.cleavage split_fraction (the share of the
 #   columns from the hole to its end split by broken yy bonds) reaches it, and
 #   INTERLAMINAR_PERMILLE_MAX: at most that many per mille of the broken bonds are interlaminar.
 # (CMake compares floating-point strings numerically with LESS / GREATER.)
-include(${CMAKE_CURRENT_LIST_DIR}/run_fdem.cmake)
+if(SUMMARY)
+  file(READ "${SUMMARY}" summary)
+else()
+  include(${CMAKE_CURRENT_LIST_DIR}/run_fdem.cmake)
+endif()
 string(JSON status GET "${summary}" status)
 if(NOT status STREQUAL "completed")
   message(FATAL_ERROR "status ${status}")
@@ -16,9 +23,22 @@ string(JSON stop GET "${summary}" stop_reason)
 if(NOT stop MATCHES "^failure")
   message(FATAL_ERROR "the plate did not fail: ${stop}")
 endif()
+# A checked number must be there and be a number: CMake reads a JSON null (which is how NaN is
+# written) as an empty string, which neither LESS nor GREATER would catch.
+function(get_number out)
+  string(JSON value ERROR_VARIABLE missing GET "${summary}" ${ARGN})
+  string(REPLACE ";" "." key "${ARGN}")
+  if(missing)
+    message(FATAL_ERROR "${key} is missing from summary.json")
+  endif()
+  if(NOT value MATCHES "^[-+]?([0-9]+[.]?[0-9]*|[.][0-9]+)([eE][-+]?[0-9]+)?$")
+    message(FATAL_ERROR "${key} = '${value}' is not a number (null, NaN or text)")
+  endif()
+  set(${out} "${value}" PARENT_SCOPE)
+endfunction()
 function(check_range key lo hi)
   if(NOT "${lo}" STREQUAL "" OR NOT "${hi}" STREQUAL "")
-    string(JSON value GET "${summary}" ${key})
+    get_number(value ${key})
     if((NOT "${lo}" STREQUAL "" AND value LESS lo) OR (NOT "${hi}" STREQUAL "" AND value GREATER hi))
       message(FATAL_ERROR "${key} = ${value} outside [${lo}, ${hi}]")
     endif()
@@ -36,6 +56,7 @@ function(check_share part total sense bound what)
 endfunction()
 check_range(peak_stress_Pa "${PEAK_STRESS_MIN}" "${PEAK_STRESS_MAX}")
 check_range(peak_load_N "${PEAK_LOAD_MIN}" "${PEAK_LOAD_MAX}")
+check_range(equilibrium_peak_load_N "${EQUILIBRIUM_PEAK_LOAD_MIN}" "${EQUILIBRIUM_PEAK_LOAD_MAX}")
 check_range(gauge_modulus_Pa "${GAUGE_MODULUS_MIN}" "${GAUGE_MODULUS_MAX}")
 if(FIRST_BREAK_CLASS)
   string(JSON cls GET "${summary}" first_break class)
@@ -63,8 +84,8 @@ if(BAND_LO)
               "cross the net section band [${BAND_LO}, ${BAND_HI}] m")
 endif()
 if(CLEAVAGE_SPLIT_MIN)
-  string(JSON lower GET "${summary}" joint cleavage lower split_fraction)
-  string(JSON upper GET "${summary}" joint cleavage upper split_fraction)
+  get_number(lower joint cleavage lower split_fraction)
+  get_number(upper joint cleavage upper split_fraction)
   set(split ${lower})
   if(upper GREATER lower)
     set(split ${upper})
@@ -75,7 +96,7 @@ if(CLEAVAGE_SPLIT_MIN)
   endif()
 endif()
 if(INTERLAMINAR_PERMILLE_MAX)
-  string(JSON total GET "${summary}" broken_bonds total)
-  string(JSON inter GET "${summary}" broken_bonds interlaminar)
+  get_number(total broken_bonds total)
+  get_number(inter broken_bonds interlaminar)
   check_share(${inter} ${total} AT_MOST ${INTERLAMINAR_PERMILLE_MAX} "are interlaminar")
 endif()

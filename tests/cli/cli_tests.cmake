@@ -59,9 +59,9 @@ fdem_cli_test(bad_lattice unit 2 "lattice kind 'hex' is not known"
 #  - the holed plate breaks across the hole (net section): nine in ten broken bonds lie within the
 #    hole's radius plus two ball diameters (5 + 4.3 mm) of its centre line (the crack runs along
 #    the lattice, a row or two off the hole's axis; the grips are 50 mm away), the first is an xy
-#    bond (the paper's Section 3.4),
-#    and the capacity lies between the net section at the plain strength (15 mm x 6.4 mm x
-#    308.8 MPa = 29.6 kN) and that divided by Lekhnitskii's orthotropic concentration factor (3.98).
+#    bond (the paper's Section 3.4), and the capacity (the equilibrium reading) lies between the
+#    net section at the plain strength (15 mm x 6.4 mm x 308.8 MPa = 29.6 kN) and that divided
+#    by Lekhnitskii's orthotropic concentration factor (3.98).
 function(fdem_plate_test name scene)
   cmake_parse_arguments(T "" "" "CHECKS;SETS" ${ARGN})
   add_test(NAME validation.${name}
@@ -91,17 +91,18 @@ fdem_plate_test(plate_transverse_coarse plate_transverse
          -DPEAK_STRESS_MIN=86.2e6 -DPEAK_STRESS_MAX=102.4e6)
 fdem_plate_test(plate_hole_coarse plate_hole
   SETS ${COARSE}
-  CHECKS -DPEAK_LOAD_MIN=7.44e3 -DPEAK_LOAD_MAX=29.6e3 -DFIRST_BREAK_CLASS=xy
+  CHECKS -DEQUILIBRIUM_PEAK_LOAD_MIN=7.44e3 -DEQUILIBRIUM_PEAK_LOAD_MAX=29.6e3 -DFIRST_BREAK_CLASS=xy
          -DBAND_LO=0.0907 -DBAND_HI=0.1093 -DBAND_PERMILLE=900)
 
 # fdem run refuses before any work, and writes nothing.
-# The 25 mm joint at 3 layers: it fails within 25 % of the test's 16.8 kN (a coarse lattice; the
+# The 25 mm joint at 3 layers: its capacity (the equilibrium reading, as the docs report it) lies
+# within 25 % of the test's 16.8 kN (a coarse lattice; the
 # calibrated resolution is 5 layers), breaks in the lap, around the bolt, and fails as its tests:
 # a plate cleaves between the hole and its end (split over at least 90 % of the columns) with little
 # interlaminar failure (at most 15 % of the broken bonds; the 40 mm joint's is 31 %).
 fdem_plate_test(joint_e25_coarse joint_e25
   SETS --set "Lattice/layers through thickness=3" --set Output/snapshots=0 --set Output/plots=false
-  CHECKS -DPEAK_LOAD_MIN=12.6e3 -DPEAK_LOAD_MAX=21.0e3
+  CHECKS -DEQUILIBRIUM_PEAK_LOAD_MIN=12.6e3 -DEQUILIBRIUM_PEAK_LOAD_MAX=21.0e3
          -DBAND_LO=0.086 -DBAND_HI=0.136 -DBAND_PERMILLE=950
          -DCLEAVAGE_SPLIT_MIN=0.9 -DINTERLAMINAR_PERMILLE_MAX=150)
 
@@ -191,6 +192,26 @@ fdem_cli_test(run_fracture_energy_below_brittle unit 2
 fdem_cli_test(run_grips_do_not_fit unit 2 "Loading/grip length = 0.15 m: two grips do not fit"
               run ${HOLE} --set "Loading/grip length=0.15" --output out)
 
+# check_run.cmake's own checks, on a made-up summary.json: a number in its bounds passes, one
+# outside them fails, and a null (NaN is written as null), a non-number or a missing entry fails
+# whatever the bounds (CMake reads a null as an empty string, which no comparison catches).
+function(check_run_test name regex)
+  add_test(NAME unit.check_run_${name}
+           COMMAND ${CMAKE_COMMAND} -DSUMMARY=${DATA}/summaries/failed_plate.json ${ARGN}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_run.cmake)
+  set_tests_properties(unit.check_run_${name} PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "${regex}")
+endfunction()
+check_run_test(in_range "peak_load_N = 18950.0 within \\[18e3, 20e3\\]"
+               -DPEAK_LOAD_MIN=18e3 -DPEAK_LOAD_MAX=20e3)
+check_run_test(out_of_range "peak_load_N = 18950.0 outside \\[19e3, 20e3\\]"
+               -DPEAK_LOAD_MIN=19e3 -DPEAK_LOAD_MAX=20e3)
+check_run_test(null "equilibrium_peak_load_N = '' is not a number"
+               -DEQUILIBRIUM_PEAK_LOAD_MIN=0 -DEQUILIBRIUM_PEAK_LOAD_MAX=1e9)
+check_run_test(nan_text "gauge_modulus_Pa = 'NaN' is not a number" -DGAUGE_MODULUS_MIN=0)
+check_run_test(missing "peak_stress_Pa is missing from summary.json" -DPEAK_STRESS_MAX=1e9)
+check_run_test(null_share "broken_bonds.interlaminar = '' is not a number"
+               -DINTERLAMINAR_PERMILLE_MAX=150)
+
 # The continuum plates (Scene/model = fem), coarse: the plain plate's gauge modulus is E1 (17.46 GPa)
 # to four digits; the holed coupon reports its stress concentration; a gmsh mesh from meshes/plate.geo
 # gives the same plate; a bad mesh file, or one without the loaded end, is refused by name.
@@ -200,6 +221,22 @@ fdem_cli_test(fem_plain_plate validation 0 "gauge modulus 17\\.46 GPa"
 fdem_cli_test(fem_hole_coupon validation 0 "stress concentration [0-9.]+ \\(Lekhnitskii, infinite plate: 3\\.98"
               run ${SCENES}/plate_hole_fem.prm --set "Mesh/element size=0.002" --set "Mesh/degree=1"
               --output out)
+# Local refinement round the hole: the orthotropic scene at one level runs and reports Lekhnitskii's
+# value with Tan's finite-width factor; refinement without a hole, on a gmsh file or in another
+# model is refused by name.
+fdem_cli_test(fem_hole_refined unit 0
+              "stress concentration [0-9.]+ \\(Lekhnitskii, infinite plate: 6\\.75[0-9]*; with Tan's finite-width factor: 6\\.82"
+              run ${SCENES}/plate_hole_orthotropic_fem.prm --set "Mesh/hole refinements=1" --output out)
+fdem_cli_test(fem_refinement_without_hole unit 2
+              "Mesh/hole refinements = 2 needs a hole: Geometry/hole diameter = 0"
+              run ${SCENES}/plate_longitudinal_fem.prm --set "Mesh/hole refinements=2" --output out)
+fdem_cli_test(fem_refinement_of_a_file unit 2
+              "Mesh/hole refinements = 1 refines a generated mesh, not Mesh/file = plate.msh"
+              run ${SCENES}/plate_hole_fem.prm --set "Mesh/hole refinements=1" --set "Mesh/file=plate.msh"
+              --output out)
+fdem_cli_test(fem_refinement_in_dem unit 2
+              "Mesh/hole refinements = 1 applies to Scene/model = fem only \\(got dem\\)"
+              run ${HOLE} --set "Mesh/hole refinements=1" --output out)
 fdem_cli_test(fem_bad_mesh_file unit 2 "Mesh/file: mesh file '.*no_such\\.msh' cannot be opened"
               run ${SCENES}/plate_longitudinal_fem.prm --set "Mesh/file=no_such.msh" --output out)
 if(FDEM_GMSH)
