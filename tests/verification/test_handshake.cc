@@ -299,8 +299,9 @@ TEST(HybridBar, FullMultipliersConserveTheLeapfrogInvariant) {
   EXPECT_LT(lumped.drift, 0.0) << "the lumped correction can only take energy out";
 }
 
-// Grows or not: the largest speed of a ball over steps 2000-3000 against that over the first
-// 1000, from a small random start (stable: of order one; unstable: without bound).
+// Grows or not: the largest speed of any dof over 3000 steps against that of the small random
+// start (stable: of order one; unstable: without bound, until the state overflows or, past the
+// unbreakable bonds' 1e30 Pa, the lattice flies apart at a constant speed).
 double growth(const BarSpec& s, double factor) {
   Bar bar(s);
   bar.couple();
@@ -327,17 +328,17 @@ double growth(const BarSpec& s, double factor) {
       a = std::isfinite(v) ? std::max(a, std::abs(v)) : std::numeric_limits<double>::infinity();
     return a;
   };
-  double early = 0.0, late = 0.0;
+  const double start = speed();
+  double peak = 0.0;
   try {
     for (int n = 0; n < 3000; ++n) {
       bar.model->step();
-      (n < 1000 ? early : late) =
-          std::max(n < 1000 ? early : late, n < 2000 && n >= 1000 ? 0.0 : speed());
+      peak = std::max(peak, speed());
     }
   } catch (const std::runtime_error&) { // the state overflowed: it grew without bound
     return std::numeric_limits<double>::infinity();
   }
-  return late / early;
+  return peak / start;
 }
 
 double growth(MultiplierKind kind, double factor) {
@@ -358,9 +359,9 @@ TEST(HybridBar, CoupledStepBoundIsSharp) {
 // The coupled system's stability matrix: E1/E2 = 50, elements of 1 to 8 ball spacings, overlaps
 // from one element to 8 spacings. Full multipliers, weight floors 1e-3 and 0.5: at the automatic
 // step (Solver/safety factor 0.8 of the coupled bound) every case stays bounded over 3000
-// undamped steps from random velocities and spins; at 1.1 x the bound the cases it binds grow
-// (elements of one spacing, whose floor-weighted nodes set it; from 2 spacings on it is the
-// lattice's own bound, which this bar's random start did not excite past within 3000 steps).
+// undamped steps from random velocities and spins, and at 1.1 x the bound every case grows
+// (with elements of one spacing the floor-weighted nodes set the bound, from 2 spacings on the
+// lattice's own modes).
 // Lumped multipliers are not the projection the bound is found for: with floors of 1e-3 and 1e-2
 // they grow even at 0.3 x the bound, so the hybrid model takes them only with a floor of 0.25 or
 // more (Coupling/weight floor), where every case is bounded at the automatic step.
@@ -387,12 +388,18 @@ TEST(HybridBar, StabilityMatrixStiffAnisotropy) {
         s.floor = floor;
         s.kind = kind;
         const double at_auto = growth(s, 0.8);
-        const bool binds = kind == MultiplierKind::full && e == 1;
+        const bool binds = kind == MultiplierKind::full;
         const double above = binds ? growth(s, 1.1) : 0.0;
+        char at_above[48] = "";
+        if (binds)
+          std::snprintf(at_above, sizeof at_above, ", x %.3g at 1.1", above);
         std::printf("[ measured ] elements %d, overlap %d, floor %g, %s: amplitude x %.3g at 0.8 "
-                    "of the bound, x %.3g at 1.1\n",
-                    e, w, floor, coupling::name(kind), at_auto, above);
-        EXPECT_LT(at_auto, 10.0);
+                    "of the bound%s\n",
+                    e, w, floor, coupling::name(kind), at_auto, at_above);
+        // Bounded: the conserved energy caps a ball's speed; it gathers in the floor-weighted balls
+        // at most by the root of their mass ratio to the rest (30 at a floor of 1e-3). Unstable
+        // growth is exponential (1e33 and more here).
+        EXPECT_LT(at_auto, 30.0);
         if (binds) {
           EXPECT_GT(above, 1e3);
         }
