@@ -190,7 +190,39 @@ Handshake::Handshake(fem::ElasticitySolver& continuum,
   // Always factorised: the coupled pair's stable step projects exactly whatever the kind.
   cholesky_ = std::make_unique<MultiplierSolver>(A);
   if (kind == MultiplierKind::full) {
-    factor_nonzeros_ = cholesky_->factor_nonzeros();
+    // The step's solve through the Woodbury identity on the continuum's side,
+    //   A^-1 = M_D - M_D N' S^-1 N'^T M_D,  S = M_C' + N'^T M_D N',
+    // N' the columns of N whose dof has a mass (a prescribed dof's inverse mass is 0: it adds
+    // nothing to A). S has a row per continuum dof the overlap touches, several balls per node:
+    // its factor is a fraction of A's, and the rest is two products with N.
+    mass_D_ = inv_mass_D_.cwiseInverse();
+    std::vector<int> compact(static_cast<std::size_t>(N_.cols()), -1);
+    std::vector<double> touched_mass;
+    std::vector<Triplet> kept_w;
+    compact_column_.assign(static_cast<std::size_t>(N_.nonZeros()), -1);
+    for (int r = 0; r < rows; ++r)
+      for (int k = N_.outerIndexPtr()[r]; k < N_.outerIndexPtr()[r + 1]; ++k) {
+        const int c = N_.innerIndexPtr()[k];
+        if (inv_mass_C_[c] == 0.0)
+          continue;
+        if (compact[static_cast<std::size_t>(c)] < 0) {
+          compact[static_cast<std::size_t>(c)] = static_cast<int>(touched_mass.size());
+          touched_mass.push_back(1.0 / inv_mass_C_[c]);
+        }
+        compact_column_[static_cast<std::size_t>(k)] = compact[static_cast<std::size_t>(c)];
+        kept_w.emplace_back(r, compact[static_cast<std::size_t>(c)], N_.valuePtr()[k]);
+      }
+    const auto n_touched = static_cast<int>(touched_mass.size());
+    Eigen::SparseMatrix<double> Nw(rows, n_touched);
+    Nw.setFromTriplets(kept_w.begin(), kept_w.end());
+    Eigen::SparseMatrix<double> S = Nw.transpose() * mass_D_.asDiagonal() * Nw;
+    for (int c = 0; c < n_touched; ++c)
+      S.coeffRef(c, c) += touched_mass[static_cast<std::size_t>(c)];
+    S.makeCompressed();
+    woodbury_ = std::make_unique<MultiplierSolver>(S);
+    z_.resize(n_touched);
+    t_.resize(rows);
+    factor_nonzeros_ = woodbury_->factor_nonzeros();
   } else {
     lumped_ = Eigen::VectorXd::Zero(rows);
     for (int k = 0; k < A.outerSize(); ++k)
@@ -215,6 +247,10 @@ void Handshake::solve(Eigen::VectorXd& rhs) const {
 }
 
 void Handshake::correct(dem::Particles& p, dealii::Vector<double>& vC) {
+  if (kind_ == MultiplierKind::full) {
+    correct_by_woodbury(p, vC);
+    return;
+  }
   const auto rows = static_cast<Eigen::Index>(row_particle_.size());
   for (Eigen::Index r = 0; r < rows; ++r) {
     double Nv = 0.0;
@@ -230,6 +266,47 @@ void Handshake::correct(dem::Particles& p, dealii::Vector<double>& vC) {
     (d < 3 ? p.v[3 * q + d] : p.w[3 * q + d - 3]) -= inv_mass_D_[r] * mu;
     for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N_, r); it; ++it)
       vC[static_cast<global_dof_index>(it.col())] += inv_mass_C_[it.col()] * it.value() * mu;
+  }
+}
+
+// mu = A^-1 g through A^-1 = M_D - M_D N' S^-1 N'^T M_D, in two passes over N's rows:
+//  1. g = v_D - N v_C, t = M_D g, z = N'^T t;   then z <- S^-1 z;
+//  2. mu = t - M_D N' z, so v_D - M_D^-1 mu = N v_C + N' z, and v_C += M_C^-1 N^T mu.
+// Where a heavy ball meets light, floor-weighted nodes, t and M_D N' z nearly cancel: the
+// constraint then holds to round-off times the weights' ratio (1e3 at a floor of 1e-3).
+void Handshake::correct_by_woodbury(dem::Particles& p, dealii::Vector<double>& vC) {
+  const auto rows = static_cast<std::size_t>(N_.rows());
+  const int* start = N_.outerIndexPtr();
+  const int* col = N_.innerIndexPtr();
+  const double* val = N_.valuePtr();
+  const int* compact = compact_column_.data();
+  double* z = z_.data();
+  double* Nv = t_.data(); // N v_C per row, kept for pass 2
+  z_.setZero();
+  for (std::size_t r = 0; r < rows; ++r) {
+    double sum = 0.0;
+    for (int k = start[r]; k < start[r + 1]; ++k)
+      sum += val[k] * vC[static_cast<global_dof_index>(col[k])];
+    Nv[r] = sum;
+    const double t = mass_D_[static_cast<Eigen::Index>(r)] * (row_velocity(p, r) - sum);
+    g_[static_cast<Eigen::Index>(r)] = t;
+    for (int k = start[r]; k < start[r + 1]; ++k)
+      if (compact[k] >= 0)
+        z[compact[k]] += val[k] * t;
+  }
+  woodbury_->solve(z_);
+  for (std::size_t r = 0; r < rows; ++r) {
+    double Nz = 0.0;
+    for (int k = start[r]; k < start[r + 1]; ++k)
+      if (compact[k] >= 0)
+        Nz += val[k] * z[compact[k]];
+    const auto R = static_cast<Eigen::Index>(r);
+    const double mu = g_[R] - mass_D_[R] * Nz;
+    const std::uint8_t d = row_dof_[r];
+    const std::uint32_t q = row_particle_[r];
+    (d < 3 ? p.v[3 * q + d] : p.w[3 * q + d - 3]) = Nv[r] + Nz;
+    for (int k = start[r]; k < start[r + 1]; ++k)
+      vC[static_cast<global_dof_index>(col[k])] += inv_mass_C_[col[k]] * val[k] * mu;
   }
 }
 

@@ -45,6 +45,8 @@ interpolation_rows(const fem::ElasticitySolver& continuum,
 
 /// The constraint v_D = N v_C for the constrained particles and its Lagrange multipliers:
 ///   A mu = v_D - N v_C,  A = N M_C^-1 N^T + M_D^-1,  v_D -= M_D^-1 mu,  v_C += M_C^-1 N^T mu,
+/// (`full` solves it each step as A^-1 = M_D - M_D N S^-1 N^T M_D, S = M_C + N^T M_D N: S has a
+/// row per continuum dof of the overlap, a few times fewer than A's per ball),
 /// with M_D the particles' (weighted) masses and moments of inertia and M_C the continuum's
 /// (weighted) lumped mass. A continuum dof a boundary prescribes has no inverse mass (its velocity
 /// is the boundary's), and a particle dof a boundary prescribes is not constrained (its row is
@@ -91,17 +93,23 @@ public:
   const std::vector<std::uint32_t>& constrained() const { return constrained_; }
   MultiplierKind kind() const { return kind_; }
   OverlapRotations rotations() const { return rotations_; }
-  /// Non-zeros of N and of A's Cholesky factor (full) or of its diagonal (lumped).
+  /// Non-zeros of N and of the factor the step solves with (full: that of S = M_C' + N'^T M_D N',
+  /// the Woodbury identity's continuum-side matrix) or of A's diagonal (lumped).
   std::size_t n_nonzeros_N() const { return static_cast<std::size_t>(N_.nonZeros()); }
   std::size_t n_nonzeros_factor() const { return factor_nonzeros_; }
   /// Independent blocks of A and the distinct factors among them (MultiplierSolver).
   std::size_t n_blocks() const { return cholesky_->n_blocks(); }
   std::size_t n_factors() const { return cholesky_->n_factors(); }
   /// Threads for the multipliers' solve (one per distinct factor at most).
-  void set_threads(int threads) { cholesky_->set_threads(threads); }
+  void set_threads(int threads) {
+    cholesky_->set_threads(threads);
+    if (woodbury_)
+      woodbury_->set_threads(threads);
+  }
 
 private:
   void solve(Eigen::VectorXd& rhs_to_mu) const;
+  void correct_by_woodbury(dem::Particles& particles, dealii::Vector<double>& continuum_velocity);
   double row_velocity(const dem::Particles& p, std::size_t r) const;
 
   std::vector<std::uint32_t> constrained_;
@@ -113,7 +121,12 @@ private:
   Eigen::VectorXd inv_mass_D_;                     ///< per row
   Eigen::VectorXd inv_mass_C_;                     ///< per continuum dof
   Eigen::SparseMatrix<double, Eigen::RowMajor> N_; ///< active rows x continuum dofs
-  std::unique_ptr<MultiplierSolver> cholesky_;
+  std::unique_ptr<MultiplierSolver> cholesky_;     ///< A's factor: the stable step's projection
+  // full: the step's solve by the Woodbury identity (correct_by_woodbury())
+  Eigen::VectorXd mass_D_;                     ///< per row, 1 / inv_mass_D_
+  std::vector<int> compact_column_;            ///< per non-zero of N_: its column in S, or -1
+  std::unique_ptr<MultiplierSolver> woodbury_; ///< S = M_C' + N'^T M_D N'
+  Eigen::VectorXd t_, z_;
   Eigen::VectorXd lumped_;
   std::size_t factor_nonzeros_ = 0;
   // work vectors of correct()

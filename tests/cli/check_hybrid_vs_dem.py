@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Runs a plate's pure-DEM scene and its hybrid twin with the same overrides and checks the hybrid
 against the DEM run: initial stiffness within --stiffness, peak within --peak (relative), the
-first bond to break of the same class within one ball spacing of the DEM's. Prints both runs'
+first bond to break of the same class within one ball spacing of the DEM's or of its mirror image
+across the plate's mid-planes (the plates are symmetric). Prints both runs'
 numbers and wall times.
 
 usage: check_hybrid_vs_dem.py FDEM DEM_SCENE HYBRID_SCENE WORKDIR [--stiffness 0.01] [--peak 0.02]
@@ -55,10 +56,18 @@ def main():
     compare("peak", "peak_load_N", a.peak)
     fd, fh = d["first_break"], h["first_break"]
     spacing = 2.0 * d["lattice"]["radius_m"]
-    dist = math.dist([fd["x_m"], fd["y_m"], fd["z_m"]], [fh["x_m"], fh["y_m"], fh["z_m"]])
+    # The plates are symmetric about their mid-planes (x = L/2, y = W/2, z = T/2): a bond and its
+    # mirror images carry the same stress, and which of them breaks first is round-off's choice.
+    g = d["geometry"]
+    extent = [g["length_m"], g["width_m"], g["thickness_m"]]
+    at_d = [fd["x_m"], fd["y_m"], fd["z_m"]]
+    images = [[e - c if m else c for c, e, m in zip(at_d, extent, flips)]
+              for flips in [(a, b, c) for a in (0, 1) for b in (0, 1) for c in (0, 1)]]
+    dist = min(math.dist(im, [fh["x_m"], fh["y_m"], fh["z_m"]]) for im in images)
     print(f"first break: hybrid {fh['class']} at ({1e3 * fh['x_m']:.2f}, {1e3 * fh['y_m']:.2f}, "
           f"{1e3 * fh['z_m']:.2f}) mm, DEM {fd['class']} at ({1e3 * fd['x_m']:.2f}, "
-          f"{1e3 * fd['y_m']:.2f}, {1e3 * fd['z_m']:.2f}) mm: {dist / spacing:.2f} spacings apart")
+          f"{1e3 * fd['y_m']:.2f}, {1e3 * fd['z_m']:.2f}) mm: {dist / spacing:.2f} spacings from it "
+          f"or its mirror image")
     if fh["class"] != fd["class"] or dist > spacing * (1 + 1e-9):
         failures.append("first break")
     print(f"wall time: hybrid {h['wall_time_s']:.1f} s, DEM {d['wall_time_s']:.1f} s "
