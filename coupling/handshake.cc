@@ -220,7 +220,10 @@ Handshake::Handshake(fem::ElasticitySolver& continuum,
       S.coeffRef(c, c) += touched_mass[static_cast<std::size_t>(c)];
     S.makeCompressed();
     woodbury_ = std::make_unique<MultiplierSolver>(S);
-    z_.resize(n_touched);
+    for (int& c : compact_column_)
+      if (c < 0)
+        c = n_touched; // the spare entry: keeps the passes free of branches
+    z_.resize(n_touched + 1);
     t_.resize(rows);
     factor_nonzeros_ = woodbury_->factor_nonzeros();
   } else {
@@ -279,34 +282,37 @@ void Handshake::correct_by_woodbury(dem::Particles& p, dealii::Vector<double>& v
   const int* start = N_.outerIndexPtr();
   const int* col = N_.innerIndexPtr();
   const double* val = N_.valuePtr();
-  const int* compact = compact_column_.data();
+  const int* compact = compact_column_.data(); // a prescribed dof's: the spare last entry of z
+  const double* inv_mC = inv_mass_C_.data();
+  const double* mD = mass_D_.data();
+  double* v = vC.begin();
   double* z = z_.data();
   double* Nv = t_.data(); // N v_C per row, kept for pass 2
+  double* tg = g_.data();
   z_.setZero();
   for (std::size_t r = 0; r < rows; ++r) {
     double sum = 0.0;
     for (int k = start[r]; k < start[r + 1]; ++k)
-      sum += val[k] * vC[static_cast<global_dof_index>(col[k])];
+      sum += val[k] * v[col[k]];
     Nv[r] = sum;
-    const double t = mass_D_[static_cast<Eigen::Index>(r)] * (row_velocity(p, r) - sum);
-    g_[static_cast<Eigen::Index>(r)] = t;
+    const double t = mD[r] * (row_velocity(p, r) - sum);
+    tg[r] = t;
     for (int k = start[r]; k < start[r + 1]; ++k)
-      if (compact[k] >= 0)
-        z[compact[k]] += val[k] * t;
+      z[compact[k]] += val[k] * t;
   }
+  z[z_.size() - 1] = 0.0;
   woodbury_->solve(z_);
+  z[z_.size() - 1] = 0.0;
   for (std::size_t r = 0; r < rows; ++r) {
     double Nz = 0.0;
     for (int k = start[r]; k < start[r + 1]; ++k)
-      if (compact[k] >= 0)
-        Nz += val[k] * z[compact[k]];
-    const auto R = static_cast<Eigen::Index>(r);
-    const double mu = g_[R] - mass_D_[R] * Nz;
+      Nz += val[k] * z[compact[k]];
+    const double mu = tg[r] - mD[r] * Nz;
     const std::uint8_t d = row_dof_[r];
     const std::uint32_t q = row_particle_[r];
     (d < 3 ? p.v[3 * q + d] : p.w[3 * q + d - 3]) = Nv[r] + Nz;
     for (int k = start[r]; k < start[r + 1]; ++k)
-      vC[static_cast<global_dof_index>(col[k])] += inv_mass_C_[col[k]] * val[k] * mu;
+      v[col[k]] += inv_mC[col[k]] * val[k] * mu;
   }
 }
 
