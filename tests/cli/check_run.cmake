@@ -2,8 +2,9 @@
 # -DSUMMARY=file, reads that summary.json instead: the checks' own tests) and checks its
 # summary.json against physical expectations (a bounded number that is missing, null or not a
 # number fails):
-#   PEAK_STRESS_MIN/MAX (Pa), GAUGE_MODULUS_MIN/MAX (Pa), PEAK_LOAD_MIN/MAX (N, the moving
-#   grip's peak), EQUILIBRIUM_PEAK_LOAD_MIN/MAX (N, the equilibrium reading the docs report),
+#   PEAK_STRESS_MIN/MAX (Pa) and PEAK_LOAD_MIN/MAX (N): the moving grip's peak;
+#   EQUILIBRIUM_PEAK_STRESS_MIN/MAX (Pa) and EQUILIBRIUM_PEAK_LOAD_MIN/MAX (N): the equilibrium
+#   reading, which the docs report; GAUGE_MODULUS_MIN/MAX (Pa),
 #   FIRST_BREAK_CLASS (xx|yy|...), and for a net-section crack BAND_LO, BAND_HI (m) and
 #   BAND_PERMILLE: at least that many per mille of the broken bonds lie at BAND_LO <= x <= BAND_HI;
 #   for a joint, CLEAVAGE_SPLIT_MIN: a plate's joint.cleavage split_fraction (the share of the
@@ -57,6 +58,8 @@ endfunction()
 check_range(peak_stress_Pa "${PEAK_STRESS_MIN}" "${PEAK_STRESS_MAX}")
 check_range(peak_load_N "${PEAK_LOAD_MIN}" "${PEAK_LOAD_MAX}")
 check_range(equilibrium_peak_load_N "${EQUILIBRIUM_PEAK_LOAD_MIN}" "${EQUILIBRIUM_PEAK_LOAD_MAX}")
+check_range(equilibrium_peak_stress_Pa "${EQUILIBRIUM_PEAK_STRESS_MIN}"
+            "${EQUILIBRIUM_PEAK_STRESS_MAX}")
 check_range(gauge_modulus_Pa "${GAUGE_MODULUS_MIN}" "${GAUGE_MODULUS_MAX}")
 if(FIRST_BREAK_CLASS)
   string(JSON cls GET "${summary}" first_break class)

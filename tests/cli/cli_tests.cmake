@@ -52,10 +52,11 @@ fdem_cli_test(bad_lattice unit 2 "lattice kind 'hex' is not known"
 #  - stiffness: the gauge modulus (load / gauge displacement x gauge length / area) is E1 or E2
 #    within 3 % (the lattice reproduces them within 0.2 % in the virtual tests; the rest is the
 #    finite section's edge columns and the gauge's discreteness);
-#  - strength: no higher than the affine estimate at which the first bond of the controlling class
-#    breaks (xx: sigma_x = 330 MPa E1 / (kn_xx 2R) = 308.8 MPa; yy: 55 MPa E2 / (kn_yy 2R) =
-#    101.4 MPa; +1 % for the discrete load steps), and no lower than 85 % of it (the grips' and the
-#    edges' stress concentrations are milder than that);
+#  - strength (the equilibrium reading, as the docs report it): no higher than the affine
+#    estimate at which the first bond of the controlling class breaks (xx: sigma_x = 330 MPa E1 /
+#    (kn_xx 2R) = 308.8 MPa; yy: 55 MPa E2 / (kn_yy 2R) = 101.4 MPa; +1 % for the discrete load
+#    steps), and no lower than 85 % of it (the grips' and the edges' stress concentrations are
+#    milder than that);
 #  - the holed plate breaks across the hole (net section): nine in ten broken bonds lie within the
 #    hole's radius plus two ball diameters (5 + 4.3 mm) of its centre line (the crack runs along
 #    the lattice, a row or two off the hole's axis; the grips are 50 mm away), the first is an xy
@@ -84,11 +85,11 @@ set(COARSE --set "Lattice/layers through thickness=3" --set Output/snapshots=2 -
 fdem_plate_test(plate_longitudinal_coarse plate_longitudinal
   SETS ${COARSE} --set "Solver/moment contribution factor=0"
   CHECKS -DGAUGE_MODULUS_MIN=16.94e9 -DGAUGE_MODULUS_MAX=17.98e9
-         -DPEAK_STRESS_MIN=262.5e6 -DPEAK_STRESS_MAX=311.9e6 -DFIRST_BREAK_CLASS=xx)
+         -DEQUILIBRIUM_PEAK_STRESS_MIN=262.5e6 -DEQUILIBRIUM_PEAK_STRESS_MAX=311.9e6 -DFIRST_BREAK_CLASS=xx)
 fdem_plate_test(plate_transverse_coarse plate_transverse
   SETS ${COARSE} --set "Solver/moment contribution factor=0"
   CHECKS -DGAUGE_MODULUS_MIN=5.354e9 -DGAUGE_MODULUS_MAX=5.686e9
-         -DPEAK_STRESS_MIN=86.2e6 -DPEAK_STRESS_MAX=102.4e6)
+         -DEQUILIBRIUM_PEAK_STRESS_MIN=86.2e6 -DEQUILIBRIUM_PEAK_STRESS_MAX=102.4e6)
 fdem_plate_test(plate_hole_coarse plate_hole
   SETS ${COARSE}
   CHECKS -DEQUILIBRIUM_PEAK_LOAD_MIN=7.44e3 -DEQUILIBRIUM_PEAK_LOAD_MAX=29.6e3 -DFIRST_BREAK_CLASS=xy
