@@ -91,11 +91,11 @@ TEST(PlateStiffness, PlainPlateGivesE1TimesAreaOverLength) {
 
 // Lekhnitskii: an infinite orthotropic plate with a circular hole, loaded along axis 1, has
 // K = 1 + sqrt(2 (sqrt(E1/E2) - nu12) + E1/G12) at the hole's edge. The plate here is 10 hole
-// diameters wide and long; its finite width raises the gross-stress factor by about 1 % (Tan's
-// correction (2 + (1 - D/W)^3) / (3 (1 - D/W)) = 1.011 at D/W = 0.1). The edge stress is the
-// thickness average (the plane-stress value the formula is for).
+// diameters wide and 30 long (as plate_hole_wide_fem); its finite width raises the gross-stress
+// factor by Tan's correction, 1.011 at D/W = 0.1. The edge stress is the thickness average (the
+// plane-stress value the formula is for).
 double stress_concentration(unsigned degree, double element_size) {
-  const PlateMeshSpec s{0.100, 0.100, 0.0064, 0.010, element_size};
+  const PlateMeshSpec s{0.300, 0.100, 0.0064, 0.010, element_size};
   Triangulation<3> tria;
   make_plate_mesh(s, tria);
   ElasticitySettings settings;
@@ -109,10 +109,12 @@ double stress_concentration(unsigned degree, double element_size) {
 
 TEST(HoleStressConcentration, WidePlateWithinThreePercentOfLekhnitskii) {
   const double K_inf = lekhnitskii_stress_concentration(test_materials::extren500());
+  const double K_ref = K_inf * tan_finite_width_factor(K_inf, 0.1);
   const double K2 = stress_concentration(2, 0.002);
-  std::printf("[ measured ] wide plate, p = 2, 2 mm at the hole: K = %.4f, Lekhnitskii %.4f\n", K2,
-              K_inf);
-  EXPECT_NEAR(K2 / K_inf, 1.0, 0.03) << "p = 2: K = " << K2 << ", Lekhnitskii " << K_inf;
+  std::printf("[ measured ] wide plate, p = 2, 2 mm at the hole: K = %.4f, Lekhnitskii %.4f, "
+              "with Tan's finite-width factor %.4f\n",
+              K2, K_inf, K_ref);
+  EXPECT_NEAR(K2 / K_ref, 1.0, 0.03) << "p = 2: K = " << K2 << ", Lekhnitskii x Tan " << K_ref;
 }
 
 // The closed forms themselves: an isotropic plate's 3; Tan's factor is Heywood's for it and 1 at
