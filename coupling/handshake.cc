@@ -224,14 +224,12 @@ Handshake::Handshake(fem::ElasticitySolver& continuum,
       if (c < 0)
         c = n_touched; // the spare entry: keeps the passes free of branches
     z_.resize(n_touched + 1);
-    t_.resize(rows);
-    factor_nonzeros_ = woodbury_->factor_nonzeros();
+    Nv_.resize(rows);
   } else {
     lumped_ = Eigen::VectorXd::Zero(rows);
     for (int k = 0; k < A.outerSize(); ++k)
       for (Eigen::SparseMatrix<double>::InnerIterator it(A, k); it; ++it)
         lumped_[it.row()] += std::abs(it.value());
-    factor_nonzeros_ = static_cast<std::size_t>(rows);
   }
   g_.resize(rows);
 }
@@ -240,13 +238,6 @@ double Handshake::row_velocity(const dem::Particles& p, std::size_t r) const {
   const std::uint8_t d = row_dof_[r];
   const std::uint32_t q = row_particle_[r];
   return d < 3 ? p.v[3 * q + d] : p.w[3 * q + d - 3];
-}
-
-void Handshake::solve(Eigen::VectorXd& rhs) const {
-  if (kind_ == MultiplierKind::full)
-    cholesky_->solve(rhs);
-  else
-    rhs = rhs.cwiseQuotient(lumped_);
 }
 
 void Handshake::correct(dem::Particles& p, dealii::Vector<double>& vC) {
@@ -261,7 +252,7 @@ void Handshake::correct(dem::Particles& p, dealii::Vector<double>& vC) {
       Nv += it.value() * vC[static_cast<global_dof_index>(it.col())];
     g_[r] = row_velocity(p, static_cast<std::size_t>(r)) - Nv;
   }
-  solve(g_); // g_ now holds mu
+  g_ = g_.cwiseQuotient(lumped_); // mu
   for (Eigen::Index r = 0; r < rows; ++r) {
     const double mu = g_[r];
     const std::uint8_t d = row_dof_[r];
@@ -287,27 +278,25 @@ void Handshake::correct_by_woodbury(dem::Particles& p, dealii::Vector<double>& v
   const double* mD = mass_D_.data();
   double* v = vC.begin();
   double* z = z_.data();
-  double* Nv = t_.data(); // N v_C per row, kept for pass 2
-  double* tg = g_.data();
+  double* Nv = Nv_.data(); // N v_C per row, kept for pass 2
+  double* t = g_.data();   // M_D (v_D - N v_C) per row
   z_.setZero();
   for (std::size_t r = 0; r < rows; ++r) {
     double sum = 0.0;
     for (int k = start[r]; k < start[r + 1]; ++k)
       sum += val[k] * v[col[k]];
     Nv[r] = sum;
-    const double t = mD[r] * (row_velocity(p, r) - sum);
-    tg[r] = t;
+    t[r] = mD[r] * (row_velocity(p, r) - sum);
     for (int k = start[r]; k < start[r + 1]; ++k)
-      z[compact[k]] += val[k] * t;
+      z[compact[k]] += val[k] * t[r];
   }
-  z[z_.size() - 1] = 0.0;
+  z[z_.size() - 1] = 0.0; // the spare entry (S's solve leaves it alone)
   woodbury_->solve(z_);
-  z[z_.size() - 1] = 0.0;
   for (std::size_t r = 0; r < rows; ++r) {
     double Nz = 0.0;
     for (int k = start[r]; k < start[r + 1]; ++k)
       Nz += val[k] * z[compact[k]];
-    const double mu = tg[r] - mD[r] * Nz;
+    const double mu = t[r] - mD[r] * Nz;
     const std::uint8_t d = row_dof_[r];
     const std::uint32_t q = row_particle_[r];
     (d < 3 ? p.v[3 * q + d] : p.w[3 * q + d - 3]) = Nv[r] + Nz;

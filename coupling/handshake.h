@@ -96,10 +96,13 @@ public:
   /// Non-zeros of N and of the factor the step solves with (full: that of S = M_C' + N'^T M_D N',
   /// the Woodbury identity's continuum-side matrix) or of A's diagonal (lumped).
   std::size_t n_nonzeros_N() const { return static_cast<std::size_t>(N_.nonZeros()); }
-  std::size_t n_nonzeros_factor() const { return factor_nonzeros_; }
-  /// Independent blocks of A and the distinct factors among them (MultiplierSolver).
-  std::size_t n_blocks() const { return cholesky_->n_blocks(); }
-  std::size_t n_factors() const { return cholesky_->n_factors(); }
+  std::size_t n_nonzeros_factor() const {
+    return woodbury_ ? woodbury_->factor_nonzeros() : static_cast<std::size_t>(lumped_.size());
+  }
+  /// Independent blocks and distinct factors (MultiplierSolver) of the matrix the step solves
+  /// with: S (full) or A (lumped: A's blocks, though only its diagonal is used).
+  std::size_t n_blocks() const { return (woodbury_ ? woodbury_ : cholesky_)->n_blocks(); }
+  std::size_t n_factors() const { return (woodbury_ ? woodbury_ : cholesky_)->n_factors(); }
   /// Threads for the multipliers' solve (one per distinct factor at most).
   void set_threads(int threads) {
     cholesky_->set_threads(threads);
@@ -108,7 +111,6 @@ public:
   }
 
 private:
-  void solve(Eigen::VectorXd& rhs_to_mu) const;
   void correct_by_woodbury(dem::Particles& particles, dealii::Vector<double>& continuum_velocity);
   double row_velocity(const dem::Particles& p, std::size_t r) const;
 
@@ -123,12 +125,12 @@ private:
   Eigen::SparseMatrix<double, Eigen::RowMajor> N_; ///< active rows x continuum dofs
   std::unique_ptr<MultiplierSolver> cholesky_;     ///< A's factor: the stable step's projection
   // full: the step's solve by the Woodbury identity (correct_by_woodbury())
-  Eigen::VectorXd mass_D_;                     ///< per row, 1 / inv_mass_D_
-  std::vector<int> compact_column_;            ///< per non-zero of N_: its column in S, or -1
+  Eigen::VectorXd mass_D_;          ///< per row, 1 / inv_mass_D_
+  std::vector<int> compact_column_; ///< per non-zero of N_: its column in S, or (a prescribed
+                                    ///< dof's) the spare last entry of z_
   std::unique_ptr<MultiplierSolver> woodbury_; ///< S = M_C' + N'^T M_D N'
-  Eigen::VectorXd t_, z_;
+  Eigen::VectorXd Nv_, z_;                     ///< work vectors of correct_by_woodbury()
   Eigen::VectorXd lumped_;
-  std::size_t factor_nonzeros_ = 0;
   // work vectors of correct()
   Eigen::VectorXd g_;
 };

@@ -100,12 +100,12 @@ void make_plate_mesh(const PlateMeshSpec& s, Triangulation<3>& tria) {
                                    Point<3>(cx, cy, 0.5 * s.thickness), 0, 1, s.thickness, slices,
                                    false);
   tria.refine_global(refinements);
+  set_plate_boundary_ids(tria, s); // the local refinement's children inherit them
   if (s.hole_refinements > 0) {
     // A hanging node sits where its coarse neighbour's shape functions put it only if the refined
     // cell places its new vertices as that neighbour's mapping does: flat inside the plate (the
     // O-grid's transfinite manifold would bend them), the cylinder only on the hole's wall, whose
     // cells are all refined at every level (so no hanging node lies on it).
-    set_plate_boundary_ids(tria, s);
     tria.set_all_manifold_ids(numbers::flat_manifold_id);
     for (const auto& cell : tria.active_cell_iterators())
       for (const auto f : cell->face_indices())
@@ -123,7 +123,6 @@ void make_plate_mesh(const PlateMeshSpec& s, Triangulation<3>& tria) {
         }
     tria.execute_coarsening_and_refinement(); // keeps one hanging node per face at most
   }
-  set_plate_boundary_ids(tria, s);
   const BoundingBox<3> box = GridTools::compute_bounding_box(tria);
   const auto [lo, hi] = box.get_boundary_points();
   if (std::abs(lo[0]) > 1e-9 || std::abs(lo[1]) > 1e-9 || std::abs(lo[2]) > 1e-9 ||

@@ -16,9 +16,8 @@ double lekhnitskii_stress_concentration(const OrthotropicElasticConstants& m);
 /// hole of diameter D in a strip of width W: K / K_inf, both over the remote (gross) stress,
 ///   K_inf / K = 3 (1 - l) / (2 + (1 - l)^3) + (l M)^6 (K_inf - 3) (1 - (l M)^2) / 2, l = D / W,
 ///   M^2 = (sqrt(1 - 8 (3 (1 - l) / (2 + (1 - l)^3) - 1)) - 1) / (2 l^2).
-/// Its isotropic part is Heywood's; the formula is an approximation (a few per cent at D/W = 0.5
-/// against Tan's own finite-element values), exact as l -> 0. Throws std::invalid_argument for
-/// D/W outside [0, 1).
+/// Its isotropic part is Heywood's; the formula is an approximation, exact as l -> 0. Throws
+/// std::invalid_argument for D/W outside [0, 1).
 double tan_finite_width_factor(double K_inf, double diameter_over_width);
 
 } // namespace fdem::fem

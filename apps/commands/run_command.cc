@@ -26,7 +26,8 @@ the particles and out, Wave section). A joint's bolt is a free rigid body (shank
 balls through frictional contact, its plates meet through contact in the lap, and its
 deformation is measured across the lap (Loading/gauge length, centred on the bolt).
 dem: the lattice, its contact stiffness (the paper's Eq. 8 / Eq. 6), the bond strengths, the grips
-and the time step come from the scene file. fem: the mesh (Mesh: generated, or a gmsh file), the
+and the time step come from the scene file. fem: the mesh (Mesh: generated, optionally refined
+round a hole, or a gmsh file), the
 element degree, the grip mode and the end displacement (Loading/max grip displacement; 0: 0.1 %
 of the length). hybrid: the particle model's entries, and Coupling (region, overlap, elements,
 weights, multipliers, rotations, the continuum's constants). `fdem template scene` prints every
@@ -65,8 +66,8 @@ balance, and the coupling's and the continuum's time. The wave test writes summa
 (reflected_energy_fraction at the first overlap, second_overlap_reflected_fraction,
 energy_drift) and energy.csv (the energy in the left elements, the particles and overlaps, the
 right elements, per step).
-fem writes summary.json (stiffness, gauge modulus, the stress concentration factor at a hole and
-Lekhnitskii's value, unknowns, CG iterations, wall time) and fem.xdmf / fem.h5 (displacement_m,
+fem writes summary.json (stiffness, gauge modulus, the stress concentration factor at a hole,
+Lekhnitskii's value and that with Tan's finite-width factor, unknowns, CG iterations, wall time) and fem.xdmf / fem.h5 (displacement_m,
 stress_*_Pa) for ParaView.
 
 options:

@@ -442,9 +442,11 @@ void CouplingSection::declare_parameters(dealii::ParameterHandler& prm) {
                     "The least weight either model keeps in the overlap, in (0, 0.5]: no mass or "
                     "stiffness vanishes.");
   prm.declare_entry("multipliers", "full", Selection("full|lumped"),
-                    "How the handshake's Lagrange multipliers are found: full (sparse Cholesky "
-                    "of A = N M_C^-1 N^T + M_D^-1: the constraint holds to round-off and the "
-                    "undamped energy is conserved) or lumped (A's absolute row sums: cheaper, the "
+                    "How the handshake's Lagrange multipliers are found: full (A mu = g exactly, "
+                    "A = N M_C^-1 N^T + M_D^-1, solved through the Woodbury identity with the "
+                    "sparse Cholesky factor of S = M_C + N^T M_D N: the constraint holds to "
+                    "round-off times the weights' ratio and the undamped energy is conserved) or "
+                    "lumped (A's absolute row sums: cheaper, the "
                     "constraint holds only approximately and energy is lost; it needs a weight "
                     "floor of 0.25 or more, below which it is unstable).");
   prm.declare_entry("overlap rotations", "free", Selection("free|tied"),

@@ -2,13 +2,14 @@
 """Runs a plate's pure-DEM scene and its hybrid twin with the same overrides and checks the hybrid
 against the DEM run: initial stiffness within --stiffness, peak within --peak (relative), the
 first bond to break of the same class within one ball spacing of the DEM's or of its mirror image
-across the plate's mid-planes (the plates are symmetric). Prints both runs'
-numbers and wall times.
+across the plate's mid-planes (the plates are symmetric). Prints both runs' numbers and wall
+times.
 
 usage: check_hybrid_vs_dem.py FDEM DEM_SCENE HYBRID_SCENE WORKDIR [--stiffness 0.01] [--peak 0.02]
                               [--set S/E=V]...
 """
 import argparse
+import itertools
 import json
 import math
 import os
@@ -62,7 +63,7 @@ def main():
     extent = [g["length_m"], g["width_m"], g["thickness_m"]]
     at_d = [fd["x_m"], fd["y_m"], fd["z_m"]]
     images = [[e - c if m else c for c, e, m in zip(at_d, extent, flips)]
-              for flips in [(a, b, c) for a in (0, 1) for b in (0, 1) for c in (0, 1)]]
+              for flips in itertools.product((False, True), repeat=3)]
     dist = min(math.dist(im, [fh["x_m"], fh["y_m"], fh["z_m"]]) for im in images)
     print(f"first break: hybrid {fh['class']} at ({1e3 * fh['x_m']:.2f}, {1e3 * fh['y_m']:.2f}, "
           f"{1e3 * fh['z_m']:.2f}) mm, DEM {fd['class']} at ({1e3 * fd['x_m']:.2f}, "

@@ -97,8 +97,8 @@ fdem_plate_test(plate_hole_coarse plate_hole
 
 # fdem run refuses before any work, and writes nothing.
 # The 25 mm joint at 3 layers: its capacity (the equilibrium reading, as the docs report it) lies
-# within 25 % of the test's 16.8 kN (a coarse lattice; the
-# calibrated resolution is 5 layers), breaks in the lap, around the bolt, and fails as its tests:
+# within 25 % of the test's 16.8 kN (a coarse lattice; the calibrated resolution is 5 layers), it
+# breaks in the lap, around the bolt, and fails as its tests:
 # a plate cleaves between the hole and its end (split over at least 90 % of the columns) with little
 # interlaminar failure (at most 15 % of the broken bonds; the 40 mm joint's is 31 %).
 fdem_plate_test(joint_e25_coarse joint_e25
