@@ -84,11 +84,15 @@ include(cli/cli_tests.cmake)
 include(snapshot_tests.cmake OPTIONAL)
 
 # The study scripts' own logic (apps/scripts): the interlaminar fit's rule on made-up sweeps whose
-# answer is known by construction, and its errors on bad input; the sweep's table and its
-# --resume with a stand-in fdem. Debian's python3 (as the plots).
+# answer is known by construction, and its errors on bad input; the strength calibration's search
+# on made-up curves; the sweep's table and its --resume with a stand-in fdem. Debian's python3 (as
+# the plots).
 add_test(NAME scripts.fit_interlaminar
          COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_fit_interlaminar.py)
 set_tests_properties(scripts.fit_interlaminar PROPERTIES LABELS unit)
+add_test(NAME scripts.calibrate_strengths
+         COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_calibrate_strengths.py)
+set_tests_properties(scripts.calibrate_strengths PROPERTIES LABELS unit)
 add_test(NAME scripts.sweep
          COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_sweep.py)
 set_tests_properties(scripts.sweep PROPERTIES LABELS unit)

@@ -34,9 +34,9 @@ the nine constants the lattice delivers beside the material's: its stiffness wit
 to rotate (what a virtual material test on a block of it measures; Eq. 6 is rotation-free, so
 the paper lattice's G13 and G23 come out 35 % low). The hybrid model's continuum takes these.
 
-FILE is a material file (only `subsection Material`, e.g. apps/scenes/materials/extren500.prm) or
-a scene file (has `subsection Scene`); for a scene, the radius, lattice and radius multiplier come
-from its Lattice and Geometry sections.
+FILE is a material file (`subsection Material` and optionally `Bond strength`, e.g.
+apps/scenes/materials/extren500.prm) or a scene file (has `subsection Scene`); for a scene, the
+radius, lattice and radius multiplier come from its Lattice and Geometry sections.
 
 options:
   --radius R_m        ball radius in metres (default: the scene's thickness / (2 layers); for a

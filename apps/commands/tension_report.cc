@@ -217,20 +217,22 @@ void print_tension_report(const input::SceneParameters& scene,
   const double peak = s["peak_load_N"].get<double>();
   const double test = scene.reference.test_peak_load;
   std::cout << scene.scene.name << ": " << s["status"].get<std::string>() << ", "
-            << s["stop_reason"].get<std::string>() << "\n  peak load " << std::setprecision(4)
-            << peak / units::kN << " kN, peak stress " << peak / area / units::MPa << " MPa";
-  if (test > 0.0)
-    std::cout << " (test " << test / units::kN << " kN: " << std::showpos << 100 * (peak / test - 1)
-              << std::noshowpos << " %)";
+            << s["stop_reason"].get<std::string>() << std::setprecision(4);
+  // The capacity of every specimen is the equilibrium reading; the moving grip's peak beside it.
   if (!s["equilibrium_peak_load_N"].is_null()) {
     const double eq = s["equilibrium_peak_load_N"].get<double>();
-    std::cout << "\n  equilibrium peak " << eq / units::kN << " kN";
+    std::cout << "\n  capacity (equilibrium reading) " << eq / units::kN << " kN, "
+              << eq / area / units::MPa << " MPa";
     if (test > 0.0)
-      std::cout << " (" << std::showpos << 100 * (eq / test - 1) << std::noshowpos << " %)";
-    std::cout << ", grips differ by " << std::setprecision(2)
-              << 100 * s["grip_imbalance_at_peak"].get<double>() << " % at the peak"
-              << std::setprecision(4);
+      std::cout << " (test " << test / units::kN << " kN: " << std::showpos << 100 * (eq / test - 1)
+                << std::noshowpos << " %)";
+  } else {
+    std::cout << "\n  capacity: no equilibrium reading (the run is shorter than its window)";
   }
+  std::cout << "\n  moving grip's peak " << peak / units::kN << " kN, " << peak / area / units::MPa
+            << " MPa, grips differ by " << std::setprecision(2)
+            << 100 * s["grip_imbalance_at_peak"].get<double>() << " % there"
+            << std::setprecision(4);
   const auto& broken = s["broken_bonds"];
   std::cout << "\n  gauge modulus " << s["gauge_modulus_Pa"].get<double>() / units::GPa << " GPa, "
             << broken["total"].get<std::size_t>() << " broken bonds";

@@ -621,9 +621,11 @@ MaterialFile MaterialFile::read(const std::filesystem::path& file,
                                 const std::vector<ParameterOverride>& overrides) {
   dealii::ParameterHandler prm;
   MaterialParameters::declare_parameters(prm);
+  BondStrengthSection::declare_parameters(prm);
   parse_parameter_file(prm, file, overrides);
   MaterialFile m;
   m.material.parse_parameters(prm);
+  m.bond_strength.parse_parameters(prm);
   return m;
 }
 

@@ -216,9 +216,10 @@ struct SceneParameters {
                               const std::vector<ParameterOverride>& overrides);
 };
 
-/// A material file: only subsection Material.
+/// A material file: subsection Material and, for the particle model, subsection Bond strength.
 struct MaterialFile {
   MaterialParameters material;
+  BondStrengthSection bond_strength;
   static MaterialFile read(const std::filesystem::path& file,
                            const std::vector<ParameterOverride>& overrides);
 };

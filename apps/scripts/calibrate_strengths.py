@@ -1,116 +1,407 @@
 #!/usr/bin/env python3
-"""The paper's strength calibration (its Sections 3.3 and 3.4) as a command.
+"""The material's strength calibration, the paper's chain (its Sections 3.3, 3.4 and 4.2), as a command.
 
 Usage:
-    /usr/bin/python3 apps/scripts/calibrate_strengths.py [--scenes DIR] [--set "S/e=v"]...
-        [--tolerance 0.01] [--output DIR] [--fdem build/apps/fdem]
+    /usr/bin/python3 apps/scripts/calibrate_strengths.py [--steps coupons interlaminar predict]
+        [--scenes DIR] [--set "S/e=v"]... [--tolerance 0.01] [--output DIR] [--fdem build/apps/fdem]
 
-Fits, in the paper's order,
-  1. Bond strength/xx/normal strength  to the longitudinal plate's test strength (293.0 MPa),
-  2. Bond strength/yy/normal strength  to the transverse plate's test strength   (95.4 MPa),
-  3. Bond strength/xy/normal strength  to the holed plate's test capacity        (21.6 kN),
-each by secant iterations on the scene's peak (the paper finds plate strength linear in
-sigma_nxx and sigma_nyy, its Fig. 13, and the holed-plate capacity rising with sigma_nxy on the
-branch where the xy bonds break first, its Fig. 14), starting from the paper's Table 3. Each fitted
-strength is carried into the next fit. The targets are the scenes' `Reference/test peak load`.
-Every run is a full `fdem run`; `--set` applies to all of them (e.g. the grip mode, beta, or a
-coarser lattice for a quick look).
+From a clean start (every fitted entry set on each run's command line, starting from the paper's
+Table 3 and Section 4.2 with brittle bonds, so the material file's current values play no part;
+steps run without xx, yy or hole take the material file as shipped):
 
-Writes DIR/calibration.csv (one row per run: step, entry, value, peak, target, relative error),
-DIR/fitted_strengths.prm (a Bond strength subsection to include in a scene) and prints a table of
-the fitted strengths against the paper's Table 3. Exit status 0 when every fit is within the
-tolerance, 1 otherwise.
+coupons       1. Bond strength/xx/normal strength   to the longitudinal plate (293.0 MPa),
+              2. Bond strength/yy/normal strength   to the transverse plate   (95.4 MPa),
+              3. Bond strength/xy/normal strength   to the holed plate        (21.6 kN),
+                 brittle, on the paper's Fig. 14 curve (which rises and then falls: when its top
+                 lies below the test, xy stays at the top),
+              4. Bond strength/xx/fracture energy   to the holed plate, when 3. leaves it more
+                 than the tolerance below its test (the xx bonds soften; the plain plates, which
+                 fail where their first bonds reach their strength, hardly move),
+              then the three coupons again with everything fitted (a plain plate that left the
+              tolerance has its class fitted once more; the holed plate is then only read);
+interlaminar  the paper's Figs. 19 and 20 with the fitted in-plane strengths: the 25 mm joint
+              against sigma_nzz (20, 40, 60, 100 MPa; sigma_szz out of the way), the 40 mm joint
+              against sigma_szz (20, 60, 100, 150 MPa), and the paper's knee rule
+              (apps/scripts/fit_interlaminar.py) on each; about an hour a run at one thread;
+predict       the two joints with everything fitted, untouched;
+layers        the five at 3 and 7 ball layers with everything fitted (5: the runs above): whether
+              the material converges (7-layer joints take hours).
+
+Each reading is the scenes' capacity, the equilibrium reading (summary.json
+equilibrium_peak_load_N: the mean of both grips' reactions over one wave transit). Each fit is by
+secant steps on a possibly non-monotonic curve: bracketed, it interpolates; beyond the points it
+extrapolates from the two nearest the target; a curve that tops out below the target (or bottoms out
+above it) is located by a parabola through the best point and its neighbours, and its best point is
+kept. The targets are the scenes' `Reference/test peak load`. Every run is a full `fdem run`;
+`--set` applies to all of them (a coarser lattice for a quick look, or a candidate's physics).
+
+Writes DIR/calibration.csv (one row per run: step, scene, entry, value, capacity, target, error),
+DIR/fitted_strengths.prm (a Bond strength subsection: the material file's block), DIR/table.md (the
+fitted values against the paper's, the five targets with the fitted set when `check` and `predict`
+ran, the capacities by resolution when `layers` ran) and prints them; --keep copies those and the
+predicted joints' pictures and summaries to a second directory. Exit status 0 when every fit is within the tolerance, 1 otherwise, 2 when a run
+fails.
 """
 
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
 
-TABLE3 = {"xx": 330e6, "yy": 55e6, "xy": 50e6}
-FITS = [("plate_longitudinal", "xx"), ("plate_transverse", "yy"), ("plate_hole", "xy")]
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import fit_interlaminar  # noqa: E402
+
+# The clean start: the paper's Table 3 (in-plane), Section 4.2 (interlaminar), brittle bonds.
+START = {
+    "Bond strength/xx/normal strength": 330e6,
+    "Bond strength/yy/normal strength": 55e6,
+    "Bond strength/xy/normal strength": 50e6,
+    "Bond strength/xx/fracture energy": 0.0,
+    "Bond strength/interlaminar/normal strength": 60e6,
+    "Bond strength/interlaminar/cohesion": 100e6,
+}
+PAPER = {"Bond strength/xx/normal strength": "330 MPa (Table 3)",
+         "Bond strength/yy/normal strength": "55 MPa (Table 3)",
+         "Bond strength/xy/normal strength": "50 MPa (Table 3)",
+         "Bond strength/xx/fracture energy": "none (brittle bonds)",
+         "Bond strength/interlaminar/normal strength": "60 MPa (Section 4.2)",
+         "Bond strength/interlaminar/cohesion": "100 MPa (Section 4.2)"}
+# The start of the fracture energy's fit (J/m^2 of bond section): the order of glass-fibre
+# laminates' translaminar toughness; the fit does not depend on it beyond the runs it takes.
+FRACTURE_ENERGY_START = 20e3
+# An interlaminar strength "sufficiently big to maintain integrity" (the paper, Fig. 19).
+OUT_OF_THE_WAY = 1e10
+FIG14 = [30e6, 40e6, 50e6, 60e6]
+FIG19 = [20e6, 40e6, 60e6, 100e6]
+FIG20 = [20e6, 60e6, 100e6, 150e6]
+COUPONS = ["xx", "yy", "hole", "check"]
+STEPS = COUPONS + ["interlaminar", "predict", "layers"]
+SCENES = ["plate_longitudinal", "plate_transverse", "plate_hole", "joint_e25", "joint_e40"]
 
 
-def run(fdem, scene, sets, out):
-    cmd = [fdem, "run", scene, "--quiet", "--output", out]
-    for s in sets:
-        cmd += ["--set", s]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    path = os.path.join(out, "summary.json")
-    if proc.returncode != 0 or not os.path.exists(path):
-        sys.stderr.write(proc.stdout + proc.stderr)
-        raise SystemExit("calibrate_strengths.py: fdem run %s failed" % scene)
-    with open(path) as f:
-        return json.load(f)
+class Chain:
+    def __init__(self, args):
+        self.args = args
+        self.values = dict(START)
+        self.rows = []
+        self.ok = True
+        self.readings = {}  # scene -> summary of its run with the final values
+        self.by_layers = {}  # scene -> {layers: capacity}
+        self.pictures = {}  # scene -> run directory whose pictures --keep copies
+
+    def run(self, step, scene, overrides=None, tag=None, plots=False):
+        values = dict(self.values)
+        values.update(overrides or {})
+        name = "%s_%d" % (scene, len(self.rows))
+        out = os.path.join(self.args.output, "runs", name)
+        cmd = [self.args.fdem, "run", os.path.join(self.args.scenes, scene + ".prm"), "--quiet",
+               "--output", out, "--set", "Output/snapshots=0",
+               "--set", "Output/plots=%s" % ("true" if plots else "false")]
+        for entry, v in values.items():
+            cmd += ["--set", "%s=%r" % (entry, v)]
+        for s in self.args.set:
+            cmd += ["--set", s]
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        path = os.path.join(out, "summary.json")
+        if proc.returncode != 0 or not os.path.exists(path):
+            sys.stderr.write(proc.stdout + proc.stderr)
+            print("calibrate_strengths.py: fdem run %s failed (%s)" % (scene, " ".join(cmd)),
+                  file=sys.stderr)
+            sys.exit(2)
+        with open(path) as f:
+            s = json.load(f)
+        capacity = s.get("equilibrium_peak_load_N")
+        target = s["reference"]["test_peak_load_N"]
+        if capacity is None or not target:
+            print("calibrate_strengths.py: %s gave no equilibrium reading or has no "
+                  "Reference/test peak load (%s)" % (scene, path), file=sys.stderr)
+            sys.exit(2)
+        err = capacity / target - 1.0
+        entry = tag or ""
+        value = values.get(tag, "") if tag else ""
+        self.rows.append((step, scene, entry, value, capacity, target, err, s.get("wall_time_s"),
+                          out))
+        print("%-12s %-18s %-42s %11s -> %8.4g kN (test %.4g kN, %+.2f %%) %5.0f s" % (
+            step, scene, entry, "%.4g" % value if value != "" else "", capacity / 1e3,
+            target / 1e3, 100 * err, s.get("wall_time_s", 0)), flush=True)
+        return capacity, target, s
+
+    def fit(self, step, scene, entry, start, first_factor=(0.8, 1.25), known=None):
+        """Fits `entry` so that `scene` reads its test, from `start` or from a point already run
+        (`known`: value, capacity, target); keeps the best point."""
+        points = []  # (value, capacity)
+        value = start
+        target = None
+        if known is not None:
+            points.append(known[:2])
+            target = known[2]
+            value = next_value(points, target, first_factor)
+        for _ in range(self.args.max_runs):
+            capacity, target, _s = self.run(step, scene, {entry: value}, tag=entry)
+            points.append((value, capacity))
+            if abs(capacity / target - 1) <= self.args.tolerance:
+                break
+            value = next_value(points, target, first_factor)
+            if value is None:
+                break
+        best = min(points, key=lambda p: abs(p[1] / target - 1))
+        self.values[entry] = best[0]
+        within = abs(best[1] / target - 1) <= self.args.tolerance
+        return best, target, within
+
+    def xx(self, known=None):
+        entry = "Bond strength/xx/normal strength"
+        self.ok &= self.fit("xx", "plate_longitudinal", entry, self.values[entry], known=known)[2]
+
+    def yy(self, known=None):
+        entry = "Bond strength/yy/normal strength"
+        self.ok &= self.fit("yy", "plate_transverse", entry, self.values[entry], known=known)[2]
+
+    def hole(self):
+        """xy on the paper's Fig. 14 (a scan, as the curve rises and falls and is flat near its
+        top), then the xx bonds' fracture energy when the top lies short of the test."""
+        xy = "Bond strength/xy/normal strength"
+        energy = "Bond strength/xx/fracture energy"
+        points = []
+        target = None
+        for v in FIG14:
+            capacity, target, _s = self.run("hole", "plate_hole", {xy: v}, tag=xy)
+            points.append((v, capacity))
+        best = min(points, key=lambda p: abs(p[1] / target - 1))
+        pts = sorted(points)
+        bracket = [(a, b) for a, b in zip(pts, pts[1:]) if (a[1] - target) * (b[1] - target) < 0]
+        if bracket:
+            # the rising branch crosses the test (the paper's case): secant inside the bracket
+            (a, ca), (b, cb) = bracket[0]
+            self.values[xy] = a + (target - ca) * (b - a) / (cb - ca)
+            self.ok &= self.fit("hole", "plate_hole", xy, self.values[xy])[2]
+            return
+        self.values[xy] = best[0]
+        i = pts.index(best)
+        if 0 < i < len(pts) - 1:
+            vertex = next_value(pts[i - 1:i + 2], target, (0.8, 1.25))
+            if vertex is not None:
+                capacity, target, _s = self.run("hole", "plate_hole", {xy: vertex}, tag=xy)
+                if abs(capacity / target - 1) < abs(best[1] / target - 1):
+                    self.values[xy] = vertex
+                    best = (vertex, capacity)
+        if abs(best[1] / target - 1) > self.args.tolerance:
+            # xy sits at the top of Fig. 14; the xx bonds soften to close the rest
+            self.ok &= self.fit("hole", "plate_hole", energy, FRACTURE_ENERGY_START,
+                                first_factor=(0.5, 2.0))[2]
+
+    def check(self):
+        """The three coupons with everything fitted; a plain plate that left the tolerance has its
+        class fitted once more."""
+        for scene, cls in (("plate_longitudinal", "xx"), ("plate_transverse", "yy")):
+            capacity, target, s = self.run("check", scene)
+            if abs(capacity / target - 1) > self.args.tolerance:
+                entry = "Bond strength/%s/normal strength" % cls
+                getattr(self, cls)(known=(self.values[entry], capacity, target))
+                capacity, target, s = self.run("check", scene)
+            self.readings[scene] = s
+        capacity, target, s = self.run("check", "plate_hole")
+        if abs(capacity / target - 1) > self.args.tolerance:
+            # not refitted: that would move the plain plates again; said, and the exit status says it
+            print("  the holed plate left the tolerance after the plain plates' refit (%+.2f %%)"
+                  % (100 * (capacity / target - 1)))
+            self.ok = False
+        self.readings["plate_hole"] = s
+
+    def interlaminar(self):
+        normal = "Bond strength/interlaminar/normal strength"
+        shear = "Bond strength/interlaminar/cohesion"
+        for scene, entry, sweep, other, paper in (
+                ("joint_e25", normal, FIG19, {shear: OUT_OF_THE_WAY}, 60e6),
+                ("joint_e40", shear, FIG20, {}, 100e6)):
+            points = []
+            for v in sweep:
+                overrides = dict(other)
+                overrides[entry] = v
+                capacity, target, _s = self.run("interlaminar", scene, overrides, tag=entry)
+                points.append((v, capacity, capacity / target - 1))
+            value, capacity, _err, how = fit_interlaminar.fit(points, 0.03, paper)
+            print("  %s by the paper's rule: %.0f MPa (%s)" % (entry, value / 1e6, how))
+            self.values[entry] = value
+
+    def predict(self):
+        for scene in ("joint_e25", "joint_e40"):
+            capacity, target, s = self.run("predict", scene, plots=True)
+            self.readings[scene] = s
+            self.pictures[scene] = self.rows[-1][-1]
+
+    def layers(self):
+        """The five at 3 and 7 ball layers (5 is the calibration's): does the material converge?"""
+        entry = "Lattice/layers through thickness"
+        for scene in self.args.specimens:
+            for n in self.args.layers:
+                capacity, _target, _s = self.run("layers", scene, {entry: n}, tag=entry)
+                self.by_layers.setdefault(scene, {})[n] = capacity
+            if scene in self.readings:
+                self.by_layers[scene][5] = self.readings[scene]["equilibrium_peak_load_N"]
+
+    def write(self):
+        out = self.args.output
+        with open(os.path.join(out, "calibration.csv"), "w") as f:
+            f.write("step,scene,entry,value,equilibrium_peak_load_N,test_N,relative_error,"
+                    "wall_time_s,output\n")
+            for r in self.rows:
+                f.write(",".join(str(x) for x in r) + "\n")
+        with open(os.path.join(out, "fitted_strengths.prm"), "w") as f:
+            f.write("# written by apps/scripts/calibrate_strengths.py --steps %s%s%s\n" % (
+                " ".join(self.args.steps), "".join(" --start %s" % s for s in self.args.start),
+                "".join(' --set "%s"' % s for s in self.args.set)))
+            f.write("subsection Bond strength\n")
+            by_class = {}
+            for entry, v in self.values.items():
+                _, cls, name = entry.split("/")
+                by_class.setdefault(cls, []).append((name, v))
+            for cls, entries in by_class.items():
+                f.write("  subsection %s\n" % cls)
+                for name, v in entries:
+                    f.write("    set %s = %.6g\n" % (name, v))
+                f.write("  end\n")
+            f.write("end\n")
+        lines = ["| entry | fitted | paper |", "|---|---|---|"]
+        for entry, v in self.values.items():
+            unit, scale = ("kJ/m^2", 1e3) if "energy" in entry else ("MPa", 1e6)
+            lines.append("| %s | %.4g %s | %s |" % (entry, v / scale, unit, PAPER[entry]))
+        if self.readings:
+            lines += ["", "| specimen | test | paper's DEM | this model | error | broken bonds | "
+                      "interlaminar | cleavage split | wall time, steps |",
+                      "|---|---|---|---|---|---|---|---|---|"]
+            for scene in SCENES:
+                if scene in self.readings:
+                    lines.append(five_target_row(scene, self.readings[scene]))
+        if self.by_layers:
+            lines += ["", "| specimen | 3 layers | 5 layers | 7 layers | 5 to 7 |",
+                      "|---|---|---|---|---|"]
+            for scene, c in self.by_layers.items():
+                cells = ["%.2f kN" % (c[n] / 1e3) if n in c else "not run" for n in (3, 5, 7)]
+                change = "%+.1f %%" % (100 * (c[7] / c[5] - 1)) if 5 in c and 7 in c else ""
+                lines.append("| %s | %s | %s |" % (scene, " | ".join(cells), change))
+        with open(os.path.join(out, "table.md"), "w") as f:
+            f.write("\n".join(lines) + "\n")
+        print("\n" + "\n".join(lines))
+        print("wrote %s/{calibration.csv,fitted_strengths.prm,table.md}" % out)
+        if self.args.keep:
+            os.makedirs(self.args.keep, exist_ok=True)
+            for f in ("calibration.csv", "fitted_strengths.prm", "table.md"):
+                shutil.copy(os.path.join(out, f), os.path.join(self.args.keep, f))
+            for scene, run_dir in self.pictures.items():
+                for f in ("load_displacement.png", "damage_top.png", "damage_side.png",
+                          "damage_sections.png", "summary.json"):
+                    if os.path.exists(os.path.join(run_dir, f)):
+                        shutil.copy(os.path.join(run_dir, f),
+                                    os.path.join(self.args.keep, "%s_%s" % (scene, f)))
+            print("copied the tables and the predicted joints' pictures to", self.args.keep)
+
+
+def five_target_row(scene, s):
+    """One specimen's row of the five-target table, from its summary.json."""
+    ref = s["reference"]
+    test, paper, c = ref["test_peak_load_N"], ref.get("paper_dem_peak_load_N"), s["equilibrium_peak_load_N"]
+    broken = s["broken_bonds"]
+    by_class = ", ".join("%s %d" % kv for kv in sorted(broken["by_class"].items()))
+    split = ""
+    if s.get("joint"):
+        split = ", ".join("%s %d of %d" % (plate, v["split_columns"], v["columns"])
+                          for plate, v in sorted(s["joint"]["cleavage"].items()))
+    return "| %s | %.2f kN | %s | %.2f kN | %+.1f %% | %d (%s) | %d | %s | %.0f s, %d |" % (
+        scene, test / 1e3, "%.2f kN" % (paper / 1e3) if paper else "", c / 1e3,
+        100 * (c / test - 1), broken["total"], by_class, broken["interlaminar"], split,
+        s.get("wall_time_s", 0), s["steps"])
+
+
+def next_value(points, target, first_factor):
+    """The next strength to try, to six digits (as the material file holds it), or None when the
+    curve tops (bottoms) out short of the target."""
+    v = _next_value(points, target, first_factor)
+    return None if v is None else float("%.6g" % v)
+
+
+def _next_value(points, target, first_factor):
+    pts = sorted(points)
+    if len(pts) == 1:
+        v, c = pts[0]
+        lo, hi = first_factor
+        return min(hi * v, max(lo * v, v * target / c))
+    best = min(range(len(pts)), key=lambda i: abs(pts[i][1] - target))
+    # a bracket next to the best point: interpolate
+    for i in (best - 1, best):
+        if 0 <= i < len(pts) - 1:
+            (a, ca), (b, cb) = pts[i], pts[i + 1]
+            if (ca - target) * (cb - target) < 0:
+                return a + (target - ca) * (b - a) / (cb - ca)
+    below = pts[best][1] < target
+    if 0 < best < len(pts) - 1:
+        # the best point is an extremum short of the target: locate it, or stop there
+        (x0, y0), (x1, y1), (x2, y2) = pts[best - 1:best + 2]
+        d = (x0 - x1) * (x0 - x2) * (x1 - x2)
+        a = (x2 * (y1 - y0) + x1 * (y0 - y2) + x0 * (y2 - y1)) / d
+        b = (x2 * x2 * (y0 - y1) + x1 * x1 * (y2 - y0) + x0 * x0 * (y1 - y2)) / d
+        if a == 0 or (a < 0) != below:
+            return None
+        vertex = min(x2, max(x0, -b / (2 * a)))
+        if min(abs(vertex - x) for x, _ in pts) <= 0.01 * abs(x1):
+            return None
+        return vertex
+    # the best point at an end: extrapolate from it and its neighbour, at most doubling the step
+    (vb, cb) = pts[best]
+    (vn, cn) = pts[1] if best == 0 else pts[-2]
+    outward = vb - vn
+    if abs(cb - cn) <= 1e-3 * abs(cb):
+        # flat between them: go on the way the last run went, twice as far
+        (vl, _), (vp, _) = points[-1], points[-2]
+        return max(0.25 * vl, vl + 2 * (vl - vp))
+    if cb != cn:
+        step = (target - cb) * (vb - vn) / (cb - cn)
+        if step * outward > 0:
+            return max(0.25 * vb, vb + max(-2 * abs(outward), min(2 * abs(outward), step)))
+    return max(0.25 * vb, vb + outward)
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--scenes", default=os.path.join(here, "..", "scenes"))
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--steps", nargs="+", choices=STEPS + ["coupons"], default=["coupons", "predict"],
+                    help="coupons = xx yy hole check (default: coupons predict)")
+    ap.add_argument("--start", action="append", default=[], metavar="ENTRY=VALUE",
+                    help="start a fitted entry here instead of the paper's value (to go on from "
+                         "an interrupted chain)")
+    ap.add_argument("--layers", type=lambda s: [int(x) for x in s.split(",")], default=[3, 7],
+                    help="the layers step's resolutions (default 3,7)")
+    ap.add_argument("--specimens", nargs="+", choices=SCENES, default=SCENES,
+                    help="the layers step's specimens (default: all five)")
+    ap.add_argument("--scenes", default=os.path.join(HERE, "..", "scenes"))
     ap.add_argument("--set", action="append", default=[])
-    ap.add_argument("--tolerance", type=float, default=0.01, help="relative, on the peak (default 0.01)")
-    ap.add_argument("--max-runs", type=int, default=6, help="per strength")
+    ap.add_argument("--tolerance", type=float, default=0.01,
+                    help="relative, on the capacity (default 0.01)")
+    ap.add_argument("--max-runs", type=int, default=6, help="per fitted entry (default 6)")
     ap.add_argument("--output", default=os.path.join("results", "strength_calibration"))
-    ap.add_argument("--fdem", default=os.path.join(here, "..", "..", "build", "apps", "fdem"))
+    ap.add_argument("--keep", default=None, metavar="DIR",
+                    help="also copy the tables and the predicted joints' pictures and summaries "
+                         "there (apps/validation/material for the README's)")
+    ap.add_argument("--fdem", default=os.path.join(HERE, "..", "..", "build", "apps", "fdem"))
     args = ap.parse_args()
     os.makedirs(args.output, exist_ok=True)
-
-    fitted = {}
-    rows = []
-    ok = True
-    for scene_name, cls in FITS:
-        scene = os.path.join(args.scenes, scene_name + ".prm")
-        entry = "Bond strength/%s/normal strength" % cls
-        carried = ["Bond strength/%s/normal strength=%r" % (c, v) for c, v in fitted.items()]
-        history = []  # (strength, peak)
-        value = TABLE3[cls]
-        target = None
-        for k in range(args.max_runs):
-            out = os.path.join(args.output, "%s_%d" % (scene_name, k))
-            s = run(args.fdem, scene, args.set + carried + ["%s=%r" % (entry, value)], out)
-            target = s["reference"]["test_peak_load_N"]
-            if not target:
-                raise SystemExit("calibrate_strengths.py: %s has no Reference/test peak load" % scene)
-            peak = s["peak_load_N"]
-            err = peak / target - 1.0
-            rows.append((scene_name, entry, value, peak, target, err))
-            print("%-20s %-34s %10.4g Pa -> peak %8.4g kN (target %.4g kN, %+.2f %%)" % (
-                scene_name, entry, value, peak / 1e3, target / 1e3, 100 * err), flush=True)
-            history.append((value, peak))
-            if abs(err) <= args.tolerance:
-                break
-            if len(history) == 1:
-                new = value * target / peak  # proportional: peak ~ strength
-            else:
-                (s0, p0), (s1, p1) = history[-2], history[-1]
-                new = s1 + (target - p1) * (s1 - s0) / (p1 - p0) if p1 != p0 else s1 * target / p1
-            value = max(1e5, new)
-        else:
-            ok = False
-        # the fit, or (when the peak cannot reach the target, e.g. on top of the holed plate's
-        # non-monotonic xy curve, the paper's Fig. 14) the best try
-        best = min((r for r in rows if r[1] == entry), key=lambda r: abs(r[5]))
-        fitted[cls] = best[2]
-
-    with open(os.path.join(args.output, "calibration.csv"), "w") as f:
-        f.write("scene,entry,value_Pa,peak_load_N,target_N,relative_error\n")
-        for r in rows:
-            f.write("%s,%s,%r,%r,%r,%r\n" % r)
-    with open(os.path.join(args.output, "fitted_strengths.prm"), "w") as f:
-        f.write("# Bond strengths fitted by apps/scripts/calibrate_strengths.py to the paper's tests\n")
-        f.write("# (with: %s)\n" % (" ".join(args.set) or "the scenes as shipped"))
-        f.write("subsection Bond strength\n")
-        for cls, v in fitted.items():
-            f.write("  subsection %s\n    set normal strength = %.6g\n  end\n" % (cls, v))
-        f.write("end\n")
-    print("\nfitted strengths against the paper's Table 3:")
-    for cls, v in fitted.items():
-        print("  sigma_n%s = %7.2f MPa   (Table 3: %5.1f MPa, %+.1f %%)" % (
-            cls, v / 1e6, TABLE3[cls] / 1e6, 100 * (v / TABLE3[cls] - 1)))
-    print("wrote", os.path.join(args.output, "calibration.csv"), "and fitted_strengths.prm")
-    return 0 if ok else 1
+    steps = [s for s in STEPS if s in args.steps or (s in COUPONS and "coupons" in args.steps)]
+    chain = Chain(args)
+    if not any(s in steps for s in ("xx", "yy", "hole")):
+        # nothing to fit in-plane: the runs take the material file as shipped
+        chain.values = {}
+    for s in args.start:
+        entry, _, value = s.partition("=")
+        if entry not in START:
+            ap.error("--start %s: %s is not a fitted entry (%s)" % (s, entry, ", ".join(START)))
+        chain.values[entry] = float(value)
+    for step in steps:
+        getattr(chain, step)()
+    chain.write()
+    return 0 if chain.ok else 1
 
 
 if __name__ == "__main__":

@@ -36,10 +36,15 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 QUICK = ["Output/snapshots=0", "Output/plots=false"]
+# These studies compare the coupling with its pure-DEM twin and were made with the plate scenes'
+# own strengths until 2026-12-18 (fitted one by one, brittle; now the one material's,
+# materials/extren500.prm): they pin them, so that their tables stay what they say.
+PLATES_FIT = ["Bond strength/xx/normal strength=318.6e6", "Bond strength/yy/normal strength=54.4e6",
+              "Bond strength/xy/normal strength=44.7e6", "Bond strength/xx/fracture energy=0"]
 
 
 def case(name, scene, sets=()):
-    return {"name": name, "scene": scene, "sets": list(QUICK) + list(sets)}
+    return {"name": name, "scene": scene, "sets": list(QUICK) + PLATES_FIT + list(sets)}
 
 
 STUDIES = {

@@ -102,6 +102,14 @@ sweep() { # study scene entry values [sweep.py options...]
   done
 }
 
+# Every study here was made with the joint scenes' own strengths until 2026-12-18 (fitted to the
+# two joints: xx 330 MPa softening with 20 kJ/m^2, yy 50 MPa, xy 50 MPa; now the one material's,
+# materials/extren500.prm, and the joints are its prediction: calibrate_strengths.py predict):
+# every control below starts with them pinned.
+joints_fit=(--set "Bond strength/xx/normal strength=330e6"
+            --set "Bond strength/xx/fracture energy=20e3"
+            --set "Bond strength/yy/normal strength=50e6"
+            --set "Bond strength/xy/normal strength=50e6")
 # Every study but capacity_*, restart_*, yy_strength_*, *_cleavage and fig20_e40_yy50 was made
 # with Table 3's yy strength, 55 MPa, the scenes' until 2026-12-17 (now 50 MPa, at which the 25 mm
 # joint cleaves): they pin it.
@@ -109,12 +117,12 @@ yy55=(--set "Bond strength/yy/normal strength=55e6")
 # The hold with the restart at the start-up ramp's rate (the scenes' control until 2026-12-16),
 # spelled out so that --resume never takes a run made under another; below it the control before
 # the hold (README, Quasi-static), and its kinetic-energy setting at 1e-6.
-hold=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
+hold=("${joints_fit[@]}" --set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
       --set "Loading/restart ramp=0" "${yy55[@]}")
 # The scenes' control since 2026-12-16: the restart over one transit; and with the yy strength
 # pinned at 55 MPa, for the studies made with it.
-hold_restart1=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
-               --set "Loading/restart ramp=1")
+hold_restart1=("${joints_fit[@]}" --set "Loading/hold after break=1"
+               --set "Loading/equilibrium ratio=0" --set "Loading/restart ramp=1")
 restart1_yy55=("${hold_restart1[@]}" "${yy55[@]}")
 # Every study but the scenes' own checks (capacity_*, restart_*, rate_e*_hold, bolt_mass_e40,
 # time_step_e40) was made with the Gershgorin step, the scenes' until they took the Lanczos one
@@ -123,8 +131,10 @@ gershgorin=(--set "Solver/time step bound=gershgorin")
 hold_gershgorin=("${hold[@]}" "${gershgorin[@]}")
 # Those studies were made with the brittle bond, which the scenes had until 2026-12-16: they pin it.
 brittle=(--set "Bond strength/xx/fracture energy=0" "${gershgorin[@]}" "${yy55[@]}")
-legacy=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-4" "${brittle[@]}")
-settled=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-6" "${brittle[@]}")
+legacy=("${joints_fit[@]}" --set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-4"
+        "${brittle[@]}")
+settled=("${joints_fit[@]}" --set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-6"
+         "${brittle[@]}")
 # The plate scenes' in-plane strengths (fitted to the three plate tests, apps/scenes/plate_hole.prm)
 # in place of Table 3's, the calibration that the xx fracture energy was fitted with.
 plates_fit=(--set "Bond strength/xx/normal strength=318.6e6"
@@ -149,7 +159,7 @@ run_study() {
         damage_sections ;;
     capacity_e25_settled)
       sweep capacity_e25_settled joint_e25 "Loading/equilibrium ratio" 1e-6 \
-        --set "Loading/hold after break=0" "${brittle[@]}" ;;
+        "${joints_fit[@]}" --set "Loading/hold after break=0" "${brittle[@]}" ;;
     literal_e25)
       sweep literal_e25 joint_e25 "Joint/lap length" 0.025 "${legacy[@]}" \
         --set "Geometry/length=0.111" --set "Loading/gauge length=0.045"

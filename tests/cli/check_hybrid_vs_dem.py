@@ -1,9 +1,9 @@
 #!/usr/bin/python3
 """Runs a plate's pure-DEM scene and its hybrid twin with the same overrides and checks the hybrid
-against the DEM run: initial stiffness within --stiffness, peak within --peak (relative), the
-first bond to break of the same class within one ball spacing of the DEM's or of its mirror image
-across the plate's mid-planes (the plates are symmetric). Prints both runs' numbers and wall
-times.
+against the DEM run: initial stiffness within --stiffness, capacity (the equilibrium reading, as
+the docs report it) within --peak (relative), the first bond to break of the same class within one
+ball spacing of the DEM's or of its mirror image across the plate's mid-planes (the plates are
+symmetric). Prints both runs' numbers and wall times.
 
 usage: check_hybrid_vs_dem.py FDEM DEM_SCENE HYBRID_SCENE WORKDIR [--stiffness 0.01] [--peak 0.02]
                               [--set S/E=V]...
@@ -54,7 +54,7 @@ def main():
             failures.append(what)
 
     compare("initial stiffness", "initial_stiffness_N_per_m", a.stiffness)
-    compare("peak", "peak_load_N", a.peak)
+    compare("capacity (equilibrium reading)", "equilibrium_peak_load_N", a.peak)
     fd, fh = d["first_break"], h["first_break"]
     spacing = 2.0 * d["lattice"]["radius_m"]
     # The plates are symmetric about their mid-planes (x = L/2, y = W/2, z = T/2): a bond and its

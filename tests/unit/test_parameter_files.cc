@@ -106,7 +106,31 @@ TEST(ParameterFiles, SceneIncludesMaterialRelativeToItself) {
   const auto sections = top_level_subsections(scene);
   EXPECT_NE(std::find(sections.begin(), sections.end(), "Scene"), sections.end());
   EXPECT_NE(std::find(sections.begin(), sections.end(), "Material"), sections.end());
-  EXPECT_EQ(top_level_subsections(extren), std::vector<std::string>{"Material"});
+  EXPECT_EQ(top_level_subsections(extren), (std::vector<std::string>{"Material", "Bond strength"}));
+}
+
+// One material for the five specimens: each of the paper's particle scenes takes every bond
+// class's strengths and fracture energies from the material file and overrides none of them.
+TEST(ParameterFiles, ThePapersFiveScenesTakeTheirStrengthsFromTheMaterialFile) {
+  const auto material = MaterialFile::read(extren, {}).bond_strength;
+  const auto same = [](const BondStrengthSection::Strength& a,
+                       const BondStrengthSection::Strength& b) {
+    return a.normal == b.normal && a.cohesion == b.cohesion &&
+           a.friction_angle == b.friction_angle && a.fracture_energy == b.fracture_energy &&
+           a.shear_fracture_energy == b.shear_fracture_energy;
+  };
+  for (const char* name :
+       {"plate_longitudinal", "plate_transverse", "plate_hole", "joint_e25", "joint_e40",
+        "plate_hole_hybrid", "plate_longitudinal_hybrid", "plate_transverse_hybrid"}) {
+    SCOPED_TRACE(name);
+    const auto scene =
+        SceneParameters::read(source_dir / "apps/scenes" / (std::string(name) + ".prm"), {});
+    for (std::size_t c = 0; c < material.by_class.size(); ++c)
+      EXPECT_TRUE(same(scene.strength.by_class[c], material.by_class[c])) << "class " << c;
+    EXPECT_TRUE(same(scene.strength.interlaminar, material.interlaminar));
+  }
+  // and the material file is not the declarations' defaults (the paper's Table 3, brittle)
+  EXPECT_GT(material.by_class[0].fracture_energy, 0.0);
 }
 
 TEST(ParameterFiles, TransverselyIsotropicShorthandDerivesTheRest) {
