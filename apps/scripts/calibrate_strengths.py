@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The material's strength calibration, the paper's chain (its Sections 3.3, 3.4 and 4.2), as a command.
+"""The material's strength calibration, the paper's chain (Sections 3.3, 3.4, 4.2), as a command.
 
 Usage:
     /usr/bin/python3 apps/scripts/calibrate_strengths.py [--steps coupons interlaminar predict]
@@ -39,8 +39,8 @@ Writes DIR/calibration.csv (one row per run: step, scene, entry, value, capacity
 DIR/fitted_strengths.prm (a Bond strength subsection: the material file's block), DIR/table.md (the
 fitted values against the paper's, the five targets with the fitted set when `check` and `predict`
 ran, the capacities by resolution when `layers` ran) and prints them; --keep copies those and the
-predicted joints' pictures and summaries to a second directory. Exit status 0 when every fit is within the tolerance, 1 otherwise, 2 when a run
-fails.
+predicted joints' pictures and summaries to a second directory. Exit status 0 when every fit is
+within the tolerance, 1 otherwise, 2 when a run fails.
 """
 
 import argparse
@@ -142,15 +142,17 @@ class Chain:
         for _ in range(self.args.max_runs):
             capacity, target, _s = self.run(step, scene, {entry: value}, tag=entry)
             points.append((value, capacity))
-            if abs(capacity / target - 1) <= self.args.tolerance:
+            if self.within(capacity, target):
                 break
             value = next_value(points, target, first_factor)
             if value is None:
                 break
-        best = min(points, key=lambda p: abs(p[1] / target - 1))
+        best = closest(points, target)
         self.values[entry] = best[0]
-        within = abs(best[1] / target - 1) <= self.args.tolerance
-        return best, target, within
+        return best, target, self.within(best[1], target)
+
+    def within(self, capacity, target):
+        return abs(capacity / target - 1) <= self.args.tolerance
 
     def xx(self, known=None):
         entry = "Bond strength/xx/normal strength"
@@ -170,13 +172,12 @@ class Chain:
         for v in FIG14:
             capacity, target, _s = self.run("hole", "plate_hole", {xy: v}, tag=xy)
             points.append((v, capacity))
-        best = min(points, key=lambda p: abs(p[1] / target - 1))
+        best = closest(points, target)
         pts = sorted(points)
         bracket = [(a, b) for a, b in zip(pts, pts[1:]) if (a[1] - target) * (b[1] - target) < 0]
         if bracket:
             # the rising branch crosses the test (the paper's case): secant inside the bracket
-            (a, ca), (b, cb) = bracket[0]
-            self.values[xy] = a + (target - ca) * (b - a) / (cb - ca)
+            self.values[xy] = interpolate(*bracket[0], target)
             self.ok &= self.fit("hole", "plate_hole", xy, self.values[xy])[2]
             return
         self.values[xy] = best[0]
@@ -185,10 +186,9 @@ class Chain:
             vertex = next_value(pts[i - 1:i + 2], target, (0.8, 1.25))
             if vertex is not None:
                 capacity, target, _s = self.run("hole", "plate_hole", {xy: vertex}, tag=xy)
-                if abs(capacity / target - 1) < abs(best[1] / target - 1):
-                    self.values[xy] = vertex
-                    best = (vertex, capacity)
-        if abs(best[1] / target - 1) > self.args.tolerance:
+                best = closest([best, (vertex, capacity)], target)
+                self.values[xy] = best[0]
+        if not self.within(best[1], target):
             # xy sits at the top of Fig. 14; the xx bonds soften to close the rest
             self.ok &= self.fit("hole", "plate_hole", energy, FRACTURE_ENERGY_START,
                                 first_factor=(0.5, 2.0))[2]
@@ -198,14 +198,14 @@ class Chain:
         class fitted once more."""
         for scene, cls in (("plate_longitudinal", "xx"), ("plate_transverse", "yy")):
             capacity, target, s = self.run("check", scene)
-            if abs(capacity / target - 1) > self.args.tolerance:
+            if not self.within(capacity, target):
                 entry = "Bond strength/%s/normal strength" % cls
                 getattr(self, cls)(known=(self.values[entry], capacity, target))
                 capacity, target, s = self.run("check", scene)
             self.readings[scene] = s
         capacity, target, s = self.run("check", "plate_hole")
-        if abs(capacity / target - 1) > self.args.tolerance:
-            # not refitted: that would move the plain plates again; said, and the exit status says it
+        if not self.within(capacity, target):
+            # not refitted (that would move the plain plates again): said, and in the exit status
             print("  the holed plate left the tolerance after the plain plates' refit (%+.2f %%)"
                   % (100 * (capacity / target - 1)))
             self.ok = False
@@ -277,10 +277,12 @@ class Chain:
                 if scene in self.readings:
                     lines.append(five_target_row(scene, self.readings[scene]))
         if self.by_layers:
-            lines += ["", "| specimen | 3 layers | 5 layers | 7 layers | 5 to 7 |",
-                      "|---|---|---|---|---|"]
+            resolutions = sorted({n for c in self.by_layers.values() for n in c})
+            lines += ["", "| specimen | %s | 5 to 7 |" % " | ".join("%d layers" % n
+                                                            for n in resolutions),
+                      "|---|" + "---|" * (len(resolutions) + 1)]
             for scene, c in self.by_layers.items():
-                cells = ["%.2f kN" % (c[n] / 1e3) if n in c else "not run" for n in (3, 5, 7)]
+                cells = ["%.2f kN" % (c[n] / 1e3) if n in c else "not run" for n in resolutions]
                 change = "%+.1f %%" % (100 * (c[7] / c[5] - 1)) if 5 in c and 7 in c else ""
                 lines.append("| %s | %s | %s |" % (scene, " | ".join(cells), change))
         with open(os.path.join(out, "table.md"), "w") as f:
@@ -303,7 +305,8 @@ class Chain:
 def five_target_row(scene, s):
     """One specimen's row of the five-target table, from its summary.json."""
     ref = s["reference"]
-    test, paper, c = ref["test_peak_load_N"], ref.get("paper_dem_peak_load_N"), s["equilibrium_peak_load_N"]
+    test, paper = ref["test_peak_load_N"], ref.get("paper_dem_peak_load_N")
+    c = s["equilibrium_peak_load_N"]
     broken = s["broken_bonds"]
     by_class = ", ".join("%s %d" % kv for kv in sorted(broken["by_class"].items()))
     split = ""
@@ -314,6 +317,17 @@ def five_target_row(scene, s):
         scene, test / 1e3, "%.2f kN" % (paper / 1e3) if paper else "", c / 1e3,
         100 * (c / test - 1), broken["total"], by_class, broken["interlaminar"], split,
         s.get("wall_time_s", 0), s["steps"])
+
+
+def closest(points, target):
+    """The (value, capacity) point whose capacity is nearest the target (the first of equals)."""
+    return min(points, key=lambda p: abs(p[1] / target - 1))
+
+
+def interpolate(a, b, target):
+    """The value at which the line through points a and b, (value, capacity), reads the target."""
+    (x0, c0), (x1, c1) = a, b
+    return x0 + (target - c0) * (x1 - x0) / (c1 - c0)
 
 
 def next_value(points, target, first_factor):
@@ -333,9 +347,8 @@ def _next_value(points, target, first_factor):
     # a bracket next to the best point: interpolate
     for i in (best - 1, best):
         if 0 <= i < len(pts) - 1:
-            (a, ca), (b, cb) = pts[i], pts[i + 1]
-            if (ca - target) * (cb - target) < 0:
-                return a + (target - ca) * (b - a) / (cb - ca)
+            if (pts[i][1] - target) * (pts[i + 1][1] - target) < 0:
+                return interpolate(pts[i], pts[i + 1], target)
     below = pts[best][1] < target
     if 0 < best < len(pts) - 1:
         # the best point is an extremum short of the target: locate it, or stop there
@@ -357,17 +370,17 @@ def _next_value(points, target, first_factor):
         # flat between them: go on the way the last run went, twice as far
         (vl, _), (vp, _) = points[-1], points[-2]
         return max(0.25 * vl, vl + 2 * (vl - vp))
-    if cb != cn:
-        step = (target - cb) * (vb - vn) / (cb - cn)
-        if step * outward > 0:
-            return max(0.25 * vb, vb + max(-2 * abs(outward), min(2 * abs(outward), step)))
+    step = interpolate(pts[best], (vn, cn), target) - vb
+    if step * outward > 0:
+        return max(0.25 * vb, vb + max(-2 * abs(outward), min(2 * abs(outward), step)))
     return max(0.25 * vb, vb + outward)
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--steps", nargs="+", choices=STEPS + ["coupons"], default=["coupons", "predict"],
+    ap.add_argument("--steps", nargs="+", choices=STEPS + ["coupons"],
+                    default=["coupons", "predict"],
                     help="coupons = xx yy hole check (default: coupons predict)")
     ap.add_argument("--start", action="append", default=[], metavar="ENTRY=VALUE",
                     help="start a fitted entry here instead of the paper's value (to go on from "
