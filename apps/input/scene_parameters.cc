@@ -5,6 +5,7 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
+#include <cmath>
 #include <limits>
 #include <sstream>
 
@@ -170,6 +171,13 @@ void BondStrengthSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("interlaminar");
   declare("60e6", "100e6", "bonds joining two laminae (any class)");
   prm.leave_subsection();
+  prm.declare_entry(
+      "calibrated ball radius", "0", Double(0.0, 1.0),
+      "Ball radius R of the lattice these strengths were calibrated on (m). A bonded lattice's "
+      "strengths hold for its ball size only (the stress at a notch or a crack tip, which breaks "
+      "the first bonds, depends on it), so a particle scene whose R = Geometry/thickness / "
+      "(2 Lattice/layers through thickness) differs from it by more than 0.1 % is refused. 0: "
+      "not tied to a resolution (strengths set for a study, or a resolution study itself).");
   prm.leave_subsection();
 }
 
@@ -190,6 +198,7 @@ void BondStrengthSection::parse_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("interlaminar");
   read(interlaminar);
   prm.leave_subsection();
+  calibrated_ball_radius = prm.get_double("calibrated ball radius");
   prm.leave_subsection();
 }
 
@@ -556,6 +565,19 @@ void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
   std::ostringstream json;
   prm.print_parameters(json, dealii::ParameterHandler::JSON | dealii::ParameterHandler::Short);
   parameters_json = json.str();
+  const double r_cal = strength.calibrated_ball_radius;
+  if (scene.model != "fem" && r_cal > 0.0 && std::abs(ball_radius() / r_cal - 1.0) > 1e-3) {
+    std::ostringstream msg;
+    msg << "Bond strength/calibrated ball radius = " << r_cal
+        << " m: the strengths belong to that lattice, but this scene's balls have R = "
+           "Geometry/thickness / (2 Lattice/layers through thickness) = "
+        << geometry.thickness << " / (2 x " << lattice.layers << ") = " << ball_radius()
+        << " m. Run at " << geometry.thickness / (2.0 * r_cal)
+        << " layers through thickness, or set Bond strength/calibrated ball radius = 0 to use "
+           "these strengths at this resolution as a study (its capacities are not the "
+           "material's).";
+    throw InputError(msg.str());
+  }
   if (mesh.hole_refinements > 0) {
     const std::string n = std::to_string(mesh.hole_refinements);
     if (scene.model != "fem")

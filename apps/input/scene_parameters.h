@@ -71,6 +71,8 @@ struct BondStrengthSection {
   };
   std::array<Strength, 6> by_class{}; ///< xx yy zz xy xz yz
   Strength interlaminar{};
+  /// Ball radius of the lattice the strengths were calibrated on (m); 0: not tied to one.
+  double calibrated_ball_radius = 0.0;
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);

@@ -16,7 +16,8 @@ coupons       1. Bond strength/xx/normal strength   to the longitudinal plate (2
                  lies below the test, xy stays at the top),
               4. Bond strength/xx/fracture energy   to the holed plate, when 3. leaves it more
                  than the tolerance below its test (the xx bonds soften; the plain plates, which
-                 fail where their first bonds reach their strength, hardly move),
+                 fail where their first bonds reach their strength, hardly move; --softening xy
+                 fits the xy bonds' fracture energy instead),
               then the three coupons again with everything fitted (a plain plate that left the
               tolerance has its class fitted once more; the holed plate is then only read);
 interlaminar  the paper's Figs. 19 and 20 with the fitted in-plane strengths: the 25 mm joint
@@ -38,12 +39,15 @@ kept. The targets are the scenes' `Reference/test peak load`. Every run is a ful
 Writes DIR/calibration.csv (one row per run: step, scene, entry, value, capacity, target, error),
 DIR/fitted_strengths.prm (a Bond strength subsection: the material file's block), DIR/table.md (the
 fitted values against the paper's, the five targets with the fitted set when `check` and `predict`
-ran, the capacities by resolution when `layers` ran) and prints them; --keep copies those and the
+ran, the capacities by resolution when `layers` ran), DIR/scans.png (the paper's Figs. 14, 19 and 20
+as run: the brittle xy scan, the two interlaminar scans; --plot CSV draws it again from a
+calibration.csv) and prints them; --keep copies those and the
 predicted joints' pictures and summaries to a second directory. Exit status 0 when every fit is
 within the tolerance, 1 otherwise, 2 when a run fails.
 """
 
 import argparse
+import csv
 import json
 import os
 import shutil
@@ -60,6 +64,7 @@ START = {
     "Bond strength/yy/normal strength": 55e6,
     "Bond strength/xy/normal strength": 50e6,
     "Bond strength/xx/fracture energy": 0.0,
+    "Bond strength/xy/fracture energy": 0.0,
     "Bond strength/interlaminar/normal strength": 60e6,
     "Bond strength/interlaminar/cohesion": 100e6,
 }
@@ -67,6 +72,7 @@ PAPER = {"Bond strength/xx/normal strength": "330 MPa (Table 3)",
          "Bond strength/yy/normal strength": "55 MPa (Table 3)",
          "Bond strength/xy/normal strength": "50 MPa (Table 3)",
          "Bond strength/xx/fracture energy": "none (brittle bonds)",
+         "Bond strength/xy/fracture energy": "none (brittle bonds)",
          "Bond strength/interlaminar/normal strength": "60 MPa (Section 4.2)",
          "Bond strength/interlaminar/cohesion": "100 MPa (Section 4.2)"}
 # The start of the fracture energy's fit (J/m^2 of bond section): the order of glass-fibre
@@ -166,7 +172,7 @@ class Chain:
         """xy on the paper's Fig. 14 (a scan, as the curve rises and falls and is flat near its
         top), then the xx bonds' fracture energy when the top lies short of the test."""
         xy = "Bond strength/xy/normal strength"
-        energy = "Bond strength/xx/fracture energy"
+        energy = "Bond strength/%s/fracture energy" % self.args.softening
         points = []
         target = None
         for v in FIG14:
@@ -238,7 +244,9 @@ class Chain:
         entry = "Lattice/layers through thickness"
         for scene in self.args.specimens:
             for n in self.args.layers:
-                capacity, _target, _s = self.run("layers", scene, {entry: n}, tag=entry)
+                # the material's strengths are tied to its 5-layer lattice: taken here as a study
+                overrides = {entry: n, "Bond strength/calibrated ball radius": 0}
+                capacity, _target, _s = self.run("layers", scene, overrides, tag=entry)
                 self.by_layers.setdefault(scene, {})[n] = capacity
             if scene in self.readings:
                 self.by_layers[scene][5] = self.readings[scene]["equilibrium_peak_load_N"]
@@ -288,10 +296,14 @@ class Chain:
         with open(os.path.join(out, "table.md"), "w") as f:
             f.write("\n".join(lines) + "\n")
         print("\n" + "\n".join(lines))
-        print("wrote %s/{calibration.csv,fitted_strengths.prm,table.md}" % out)
+        plotted = plot_scans(self.rows, os.path.join(out, "scans.png"))
+        print("wrote %s/{calibration.csv,fitted_strengths.prm,table.md%s}" % (
+            out, ",scans.png" if plotted else ""))
         if self.args.keep:
             os.makedirs(self.args.keep, exist_ok=True)
-            for f in ("calibration.csv", "fitted_strengths.prm", "table.md"):
+            for f in ("calibration.csv", "fitted_strengths.prm", "table.md", "scans.png"):
+                if not os.path.exists(os.path.join(out, f)):
+                    continue
                 shutil.copy(os.path.join(out, f), os.path.join(self.args.keep, f))
             for scene, run_dir in self.pictures.items():
                 for f in ("load_displacement.png", "damage_top.png", "damage_side.png",
@@ -317,6 +329,54 @@ def five_target_row(scene, s):
         scene, test / 1e3, "%.2f kN" % (paper / 1e3) if paper else "", c / 1e3,
         100 * (c / test - 1), broken["total"], by_class, broken["interlaminar"], split,
         s.get("wall_time_s", 0), s["steps"])
+
+
+# The paper's figures among the chain's scans: (step, scene, entry) -> figure title.
+SCANS = [
+    ("hole", "plate_hole", "Bond strength/xy/normal strength",
+     "Fig. 14: holed plate, brittle xy scan"),
+    ("interlaminar", "joint_e25", "Bond strength/interlaminar/normal strength",
+     "Fig. 19: 25 mm joint, sigma_szz out of the way"),
+    ("interlaminar", "joint_e40", "Bond strength/interlaminar/cohesion",
+     "Fig. 20: 40 mm joint"),
+]
+
+
+def scan_points(rows, step, scene, entry):
+    """The (value, capacity, test) of one scan's runs, sorted, from the chain's rows."""
+    pts = sorted((float(r[3]), r[4], r[5]) for r in rows
+                 if r[0] == step and r[1] == scene and r[2] == entry and r[3] != "")
+    return pts
+
+
+def plot_scans(rows, path):
+    """The paper's Figs. 14, 19 and 20 as the chain ran them (capacity against the swept strength,
+    the test beside it): one panel per scan that has runs. False when none has, or no matplotlib."""
+    scans = [(title, entry, scan_points(rows, step, scene, entry))
+             for step, scene, entry, title in SCANS]
+    scans = [s for s in scans if s[2]]
+    if not scans:
+        return False
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("calibrate_strengths.py: no matplotlib, no scans.png", file=sys.stderr)
+        return False
+    fig, axes = plt.subplots(1, len(scans), figsize=(4.6 * len(scans), 3.8), squeeze=False)
+    for ax, (title, entry, pts) in zip(axes[0], scans):
+        ax.plot([p[0] / 1e6 for p in pts], [p[1] / 1e3 for p in pts], "o-", label="this model")
+        ax.axhline(pts[0][2] / 1e3, color="k", ls="--", lw=1, label="test")
+        ax.set_xlabel("%s (MPa)" % entry.replace("Bond strength/", ""))
+        ax.set_ylabel("capacity, equilibrium reading (kN)")
+        ax.set_title(title, fontsize=9)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return True
 
 
 def closest(points, target):
@@ -391,6 +451,12 @@ def main():
                     help="the layers step's specimens (default: all five)")
     ap.add_argument("--scenes", default=os.path.join(HERE, "..", "scenes"))
     ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--softening", choices=["xx", "xy"], default="xx",
+                    help="the bond class whose fracture energy closes the holed plate's gap to its "
+                         "test when Fig. 14's top lies short of it (default xx, the material's; xy: "
+                         "the class the holed plate and the 25 mm joint break most)")
+    ap.add_argument("--plot", metavar="CSV", default=None,
+                    help="only draw DIR/scans.png from a calibration.csv already written")
     ap.add_argument("--tolerance", type=float, default=0.01,
                     help="relative, on the capacity (default 0.01)")
     ap.add_argument("--max-runs", type=int, default=6, help="per fitted entry (default 6)")
@@ -401,6 +467,12 @@ def main():
     ap.add_argument("--fdem", default=os.path.join(HERE, "..", "..", "build", "apps", "fdem"))
     args = ap.parse_args()
     os.makedirs(args.output, exist_ok=True)
+    if args.plot:
+        with open(args.plot, newline="") as f:
+            rows = [(r["step"], r["scene"], r["entry"], r["value"],
+                     float(r["equilibrium_peak_load_N"]), float(r["test_N"]))
+                    for r in csv.DictReader(f)]
+        return 0 if plot_scans(rows, os.path.join(args.output, "scans.png")) else 1
     steps = [s for s in STEPS if s in args.steps or (s in COUPONS and "coupons" in args.steps)]
     chain = Chain(args)
     if not any(s in steps for s in ("xx", "yy", "hole")):

@@ -43,6 +43,11 @@ PLATES_FIT = ["Bond strength/xx/normal strength=318.6e6", "Bond strength/yy/norm
               "Bond strength/xy/normal strength=44.7e6", "Bond strength/xx/fracture energy=0"]
 
 
+# The material's strengths are tied to its 5-layer lattice; the resolution study takes them at 3
+# and 7 layers as a study.
+ANY_LATTICE = "Bond strength/calibrated ball radius=0"
+
+
 def case(name, scene, sets=()):
     return {"name": name, "scene": scene, "sets": list(QUICK) + PLATES_FIT + list(sets)}
 
@@ -57,9 +62,9 @@ STUDIES = {
         case("transverse_hybrid", "plate_transverse_hybrid"),
     ],
     "error_runtime": [
-        case("dem_3", "plate_hole", ["Lattice/layers through thickness=3"]),
+        case("dem_3", "plate_hole", ["Lattice/layers through thickness=3", ANY_LATTICE]),
         case("dem_5", "plate_hole"),
-        case("dem_7", "plate_hole", ["Lattice/layers through thickness=7"]),
+        case("dem_7", "plate_hole", ["Lattice/layers through thickness=7", ANY_LATTICE]),
     ]
     + [
         case(f"hybrid_{int(size * 1e3)}mm_e{e}", "plate_hole_hybrid",

@@ -131,6 +131,9 @@ gershgorin=(--set "Solver/time step bound=gershgorin")
 hold_gershgorin=("${hold[@]}" "${gershgorin[@]}")
 # Those studies were made with the brittle bond, which the scenes had until 2026-12-16: they pin it.
 brittle=(--set "Bond strength/xx/fracture energy=0" "${gershgorin[@]}" "${yy55[@]}")
+# The material's strengths are tied to its 5-layer lattice (Bond strength/calibrated ball radius);
+# the studies at other resolutions take them there as a study.
+any_lattice=(--set "Bond strength/calibrated ball radius=0")
 legacy=("${joints_fit[@]}" --set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-4"
         "${brittle[@]}")
 settled=("${joints_fit[@]}" --set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-6"
@@ -187,10 +190,10 @@ run_study() {
         --x-scale 1e9 --x-label "time step (ns; 0: automatic, 196 ns), bolt 0.03 kg" ;;
     rate_e25_settled)
       sweep rate_e25_settled joint_e25 "Loading/grip velocity" 0.5,0.25 \
-        --set "Lattice/layers through thickness=3" "${settled[@]}" \
+        --set "Lattice/layers through thickness=3" "${any_lattice[@]}" "${settled[@]}" \
         --x-label "grip velocity (m/s), 3 layers, equilibrium ratio 1e-6" ;;
     layers_e25)
-      sweep layers_e25 joint_e25 "Lattice/layers through thickness" 3,5,7 "${legacy[@]}" \
+      sweep layers_e25 joint_e25 "Lattice/layers through thickness" 3,5,7 "${legacy[@]}" "${any_lattice[@]}" \
         --x-label "ball layers through the thickness" ;;
     fig19_e25)
       sweep fig19_e25 joint_e25 "Bond strength/interlaminar/normal strength" \
@@ -257,14 +260,14 @@ run_study() {
         "$keep/fig20_e40_shipped.csv" | tee "$keep/fit_interlaminar.txt" ;;
     layers_e25_shipped)
       sweep layers_e25_shipped joint_e25 "Lattice/layers through thickness" 3,5,7 \
-        "${restart1_yy55[@]}" --x-label "ball layers through the thickness" ;;
+        "${restart1_yy55[@]}" "${any_lattice[@]}" --x-label "ball layers through the thickness" ;;
     fig20_e40_yy50)
       sweep fig20_e40_yy50 joint_e40 "Bond strength/interlaminar/cohesion" 60e6,100e6,150e6 \
         "${hold_restart1[@]}" \
         --x-scale 1e-6 --x-label "interlaminar shear strength sigma_szz (MPa), sigma_nzz 60 MPa, yy 50 MPa" ;;
     layers_e25_cleavage)
       sweep layers_e25_cleavage joint_e25 "Lattice/layers through thickness" 3,5 \
-        "${hold_restart1[@]}" --x-label "ball layers through the thickness, yy 50 MPa" ;;
+        "${hold_restart1[@]}" "${any_lattice[@]}" --x-label "ball layers through the thickness, yy 50 MPa" ;;
     fracture_rate_e25)
       sweep fracture_rate_e25 joint_e25 "Loading/grip velocity" 0.5,0.25 "${hold_gershgorin[@]}" \
         --set "Bond strength/xx/fracture energy=35e3" \

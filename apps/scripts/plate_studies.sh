@@ -71,6 +71,9 @@ plates_fit=(--set "Bond strength/xx/normal strength=318.6e6"
             --set "Bond strength/yy/normal strength=54.4e6"
             --set "Bond strength/xy/normal strength=44.7e6"
             --set "Bond strength/xx/fracture energy=0")
+# The material's strengths are tied to its 5-layer lattice (Bond strength/calibrated ball radius);
+# the studies at other resolutions take them there as a study.
+any_lattice=(--set "Bond strength/calibrated ball radius=0")
 legacy=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-4" "${plates_fit[@]}")
 settled=(--set "Loading/hold after break=0" --set "Loading/equilibrium ratio=1e-6" "${plates_fit[@]}")
 
@@ -136,6 +139,7 @@ run_study() {
         --x-label "sigma_nxy (MPa), xx fracture energy 35 kJ/m^2" ;;
     fracture_hole_layers)
       sweep fracture_hole_layers plate_hole "Lattice/layers through thickness" 3,5,7 "${hold[@]}" "${plates_fit[@]}" \
+        "${any_lattice[@]}" \
         --set "Bond strength/xx/fracture energy=35e3" "${quick[@]}" \
         --x-label "ball layers through the thickness, xx fracture energy 35 kJ/m^2" ;;
     fracture_hole_rate)

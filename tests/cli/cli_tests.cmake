@@ -78,9 +78,12 @@ function(fdem_plate_test name scene)
   set_tests_properties(validation.${name} PROPERTIES LABELS validation TIMEOUT 600 PROCESSORS 2
                        RUN_SERIAL TRUE)
 endfunction()
+# 3 ball layers: a coarser lattice than the material's (5), so its strengths are taken as a study
+# (the material file ties them to its ball radius; the run is refused otherwise).
+set(AT_3_LAYERS --set "Lattice/layers through thickness=3" --set "Bond strength/calibrated ball radius=0")
 # The paper's Table 3 strengths and brittle bonds (the bounds above are for bonds that break at
 # their strength), pinned here so that the bounds hold whatever the material file ships.
-set(COARSE --set "Lattice/layers through thickness=3" --set Output/snapshots=2 --set Output/plots=false
+set(COARSE ${AT_3_LAYERS} --set Output/snapshots=2 --set Output/plots=false
     --set "Bond strength/xx/normal strength=330e6" --set "Bond strength/yy/normal strength=55e6"
     --set "Bond strength/xy/normal strength=50e6" --set "Bond strength/xx/fracture energy=0")
 fdem_plate_test(plate_longitudinal_coarse plate_longitudinal
@@ -101,7 +104,7 @@ fdem_plate_test(plate_hole_coarse plate_hole
 # plain strength, 15 mm x 6.4 mm x 308.8 MPa x 315.5 / 330 = 28.3 kN: a softening bond carries no
 # more than its strength; and that over Lekhnitskii's 3.98), and the first bond to break an xy bond.
 fdem_plate_test(plate_hole_material_coarse plate_hole
-  SETS --set "Lattice/layers through thickness=3" --set Output/snapshots=0 --set Output/plots=false
+  SETS ${AT_3_LAYERS} --set Output/snapshots=0 --set Output/plots=false
   CHECKS -DEQUILIBRIUM_PEAK_LOAD_MIN=7.11e3 -DEQUILIBRIUM_PEAK_LOAD_MAX=28.3e3 -DFIRST_BREAK_CLASS=xy)
 
 # The 25 mm joint at 3 layers with the one material, as shipped (its prediction): its capacity
@@ -112,7 +115,7 @@ fdem_plate_test(plate_hole_material_coarse plate_hole
 # tests' clean cleavage split is not asserted: the material predicts shear-out bands with a
 # partial split (README, One material for the five specimens).
 fdem_plate_test(joint_e25_coarse joint_e25
-  SETS --set "Lattice/layers through thickness=3" --set Output/snapshots=0 --set Output/plots=false
+  SETS ${AT_3_LAYERS} --set Output/snapshots=0 --set Output/plots=false
   CHECKS -DEQUILIBRIUM_PEAK_LOAD_MIN=12.6e3 -DEQUILIBRIUM_PEAK_LOAD_MAX=21.0e3
          -DBAND_LO=0.086 -DBAND_HI=0.136 -DBAND_PERMILLE=950 -DINTERLAMINAR_PERMILLE_MAX=150)
 
@@ -123,7 +126,12 @@ fdem_cli_test(run_joint_washer_inside_hole unit 2 "Joint/washer diameter = 0.008
 fdem_cli_test(run_joint_without_hole unit 2 "lap joint needs the bolt hole: Geometry/hole diameter = 0"
               run ${JOINT} --set "Geometry/hole diameter=0" --output out)
 fdem_cli_test(run_joint_short_gauge unit 2 "Loading/gauge length = 0.04 m: the joint's gauge spans the lap"
-              run ${JOINT} --set "Loading/gauge length=0.04" --set "Lattice/layers through thickness=2" --output out)
+              run ${JOINT} --set "Loading/gauge length=0.04" --set "Lattice/layers through thickness=2"
+                  --set "Bond strength/calibrated ball radius=0" --output out)
+# the material's strengths belong to its 5-layer lattice: another resolution is refused, by name
+fdem_cli_test(run_other_resolution unit 2
+              "Bond strength/calibrated ball radius = 0.00064 m: the strengths belong to that lattice, but this scene's balls have R = Geometry/thickness / \\(2 Lattice/layers through thickness\\) = 0.0064 / \\(2 x 3\\)"
+              run ${JOINT} --set "Lattice/layers through thickness=3" --output out)
 fdem_cli_test(run_joint_fem unit 2 "Scene/specimen = lap joint runs in Scene/model = dem only"
               run ${JOINT} --set "Scene/model=fem" --output out)
 
@@ -160,7 +168,8 @@ add_test(NAME validation.hybrid_hole_against_dem
                  $<TARGET_FILE:fdem> ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole.prm
                  ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole_hybrid.prm
                  ${CMAKE_CURRENT_BINARY_DIR}/validation_work/hybrid_hole_against_dem
-                 --stiffness 0.01 --peak 0.02 --set "Lattice/layers through thickness=3")
+                 --stiffness 0.01 --peak 0.02 --set "Lattice/layers through thickness=3"
+                 --set "Bond strength/calibrated ball radius=0")
 set_tests_properties(validation.hybrid_hole_against_dem PROPERTIES LABELS validation TIMEOUT 600
                      PROCESSORS 2 RUN_SERIAL TRUE)
 

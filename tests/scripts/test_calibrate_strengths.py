@@ -67,5 +67,22 @@ class NextValue(unittest.TestCase):
         self.assertGreater(v, 0.0)
 
 
+
+class Scans(unittest.TestCase):
+    def test_a_scan_takes_its_own_runs_only_sorted(self):
+        # rows as the chain writes them: step, scene, entry, value, capacity, test
+        xy = "Bond strength/xy/normal strength"
+        energy = "Bond strength/xx/fracture energy"
+        rows = [("hole", "plate_hole", xy, 40e6, 19.2e3, 21.6e3),
+                ("hole", "plate_hole", xy, 30e6, 17.8e3, 21.6e3),
+                ("hole", "plate_hole", energy, 20e3, 19.3e3, 21.6e3),
+                ("check", "plate_hole", "", "", 21.4e3, 21.6e3),
+                ("xx", "plate_longitudinal", xy, 40e6, 75e3, 75e3)]
+        self.assertEqual(calibrate_strengths.scan_points(rows, "hole", "plate_hole", xy),
+                         [(30e6, 17.8e3, 21.6e3), (40e6, 19.2e3, 21.6e3)])
+        self.assertEqual(calibrate_strengths.scan_points(
+            rows, "interlaminar", "joint_e25", "Bond strength/interlaminar/normal strength"), [])
+
+
 if __name__ == "__main__":
     unittest.main()

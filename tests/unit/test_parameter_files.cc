@@ -133,6 +133,33 @@ TEST(ParameterFiles, ThePapersFiveScenesTakeTheirStrengthsFromTheMaterialFile) {
   EXPECT_GT(material.by_class[0].fracture_energy, 0.0);
 }
 
+// The material's strengths belong to the lattice they were calibrated on (5 layers of the 6.4 mm
+// plates, R = 0.64 mm): the five scenes are on it, another resolution is refused by name unless
+// the run says it is a study.
+TEST(ParameterFiles, TheMaterialsStrengthsAreRefusedOnAnotherLattice) {
+  const double r_cal = MaterialFile::read(extren, {}).bond_strength.calibrated_ball_radius;
+  EXPECT_DOUBLE_EQ(r_cal, 0.64e-3);
+  const fs::path scenes = source_dir / "apps/scenes";
+  for (const char* name : {"plate_longitudinal", "plate_transverse", "plate_hole", "joint_e25",
+                           "joint_e40", "plate_hole_hybrid"}) {
+    SCOPED_TRACE(name);
+    const auto p = SceneParameters::read(scenes / (std::string(name) + ".prm"), {});
+    EXPECT_NEAR(p.ball_radius(), r_cal, 1e-3 * r_cal);
+  }
+  const fs::path joint = scenes / "joint_e25.prm";
+  const auto msg =
+      error_of([&] { SceneParameters::read(joint, sets({"Lattice/layers through thickness=3"})); });
+  EXPECT_NE(msg.find("Bond strength/calibrated ball radius = 0.00064 m"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("0.0064 / (2 x 3) = 0.00106667 m"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("Run at 5 layers through thickness"), std::string::npos) << msg;
+  const auto study = SceneParameters::read(joint, sets({"Lattice/layers through thickness=3",
+                                                        "Bond strength/calibrated ball radius=0"}));
+  EXPECT_EQ(study.lattice.layers, 3u);
+  // the continuum has no bonds: its scenes are not tied to a lattice
+  EXPECT_NO_THROW(SceneParameters::read(scenes / "plate_hole_fem.prm",
+                                        sets({"Lattice/layers through thickness=3"})));
+}
+
 TEST(ParameterFiles, TransverselyIsotropicShorthandDerivesTheRest) {
   const auto m =
       MaterialFile::read(extren,
