@@ -4,6 +4,7 @@
 Usage:
     /usr/bin/python3 apps/scripts/calibrate_strengths.py [--steps coupons interlaminar predict]
         [--scenes DIR] [--set "S/e=v"]... [--tolerance 0.01] [--output DIR] [--fdem build/apps/fdem]
+        [--softening xx|xy] [--reuse SUMMARY.json...] [--keep DIR] [--plot CALIBRATION.csv]
 
 From a clean start (every fitted entry set on each run's command line, starting from the paper's
 Table 3 and Section 4.2 with brittle bonds, so the material file's current values play no part;
@@ -110,9 +111,15 @@ class Chain:
             cmd += ["--set", "%s=%r" % (entry, v)]
         for s in self.args.set:
             cmd += ["--set", s]
-        proc = subprocess.run(cmd, capture_output=True, text=True)
-        path = os.path.join(out, "summary.json")
-        if proc.returncode != 0 or not os.path.exists(path):
+        sets = ["%s=%r" % kv for kv in values.items()] + list(self.args.set)
+        reused = find_reusable(self.args.reuse, os.path.join(self.args.scenes, scene + ".prm"), sets)
+        if reused:
+            out = os.path.dirname(reused)
+            print("  reusing %s (the same scene and entries)" % reused)
+        else:
+            proc = subprocess.run(cmd, capture_output=True, text=True)
+        path = reused or os.path.join(out, "summary.json")
+        if not reused and (proc.returncode != 0 or not os.path.exists(path)):
             sys.stderr.write(proc.stdout + proc.stderr)
             print("calibrate_strengths.py: fdem run %s failed (%s)" % (scene, " ".join(cmd)),
                   file=sys.stderr)
@@ -331,6 +338,71 @@ def five_target_row(scene, s):
         s.get("wall_time_s", 0), s["steps"])
 
 
+def read_prm(path, into=None):
+    """The entries a parameter file sets, following its includes: {"Sub/section/entry": "value"}
+    (the text as written; deal.II's own parsing stays in fdem)."""
+    into = {} if into is None else into
+    stack = []
+    with open(path) as f:
+        for line in f:
+            line = line.split("#", 1)[0].strip()
+            if not line:
+                continue
+            word, _, rest = line.partition(" ")
+            if word == "include":
+                read_prm(os.path.join(os.path.dirname(path), rest.strip()), into)
+            elif word == "subsection":
+                stack.append(rest.strip())
+            elif word == "end":
+                stack.pop()
+            elif word == "set":
+                key, _, value = rest.partition("=")
+                into["/".join(stack + [key.strip()])] = value.strip()
+    return into
+
+
+# Entries that do not change a run's result (output, threads, an input check): not compared.
+NOT_COMPARED = ("Output/", "Solver/threads", "Bond strength/calibrated ball radius")
+
+
+def same_value(a, b):
+    """Equal as numbers to the six digits the material file holds, else as text."""
+    try:
+        x, y = float(a), float(b)
+    except ValueError:
+        return a.strip() == b.strip()
+    return abs(x - y) <= 1e-5 * max(abs(x), abs(y))
+
+
+def find_reusable(summaries, scene_file, sets):
+    """The first of the given summary.json files made from this scene with every entry that the
+    scene, its includes and `sets` give (output and threads aside), or None."""
+    if not summaries:
+        return None
+    wanted = read_prm(scene_file)
+    for s in sets:
+        entry, _, value = s.partition("=")
+        wanted[entry] = value
+    for path in summaries:
+        with open(path) as f:
+            summary = json.load(f)
+        parameters = summary.get("parameters", {})
+
+        def lookup(entry):
+            node = parameters
+            for part in entry.split("/"):
+                if not isinstance(node, dict) or part not in node:
+                    return None
+                node = node[part]
+            return node
+
+        if all(entry.startswith(NOT_COMPARED) or
+               (lookup(entry) is not None and same_value(lookup(entry), value))
+               for entry, value in wanted.items()):
+            return path
+    return None
+
+
 # The paper's figures among the chain's scans: (step, scene, entry) -> figure title.
 SCANS = [
     ("hole", "plate_hole", "Bond strength/xy/normal strength",
@@ -464,6 +536,11 @@ def main():
     ap.add_argument("--keep", default=None, metavar="DIR",
                     help="also copy the tables and the predicted joints' pictures and summaries "
                          "there (apps/validation/material for the README's)")
+    ap.add_argument("--reuse", nargs="+", default=[], metavar="SUMMARY",
+                    help="summary.json files of runs already made: a run of the chain made from the "
+                         "same scene with the same entries (every entry the scene file, its "
+                         "includes and the --set give, numbers to 1e-5 relative; output and "
+                         "threads aside) is read from there instead of run again")
     ap.add_argument("--fdem", default=os.path.join(HERE, "..", "..", "build", "apps", "fdem"))
     args = ap.parse_args()
     os.makedirs(args.output, exist_ok=True)

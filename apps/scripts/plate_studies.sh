@@ -84,15 +84,15 @@ run_study() {
         "${quick[@]}" --x-label "grip velocity (m/s), hold after break 1, the one material" ;;
     fig13_xx)
       sweep fig13_xx plate_longitudinal "Bond strength/xx/normal strength" \
-        280e6,300e6,315.509e6,340e6,360e6 "${hold[@]}" --resume --y stress --x-scale 1e-6 \
+        290e6,315.509e6,340e6 "${hold[@]}" --resume --y stress --x-scale 1e-6 \
         --x-label "sigma_nxx (MPa)" ;;
     fig13_yy)
       sweep fig13_yy plate_transverse "Bond strength/yy/normal strength" \
-        45e6,50e6,55e6,60e6,65e6 "${hold[@]}" --resume --y stress --x-scale 1e-6 \
+        45e6,55e6,65e6 "${hold[@]}" --resume --y stress --x-scale 1e-6 \
         --x-label "sigma_nyy (MPa)" ;;
     fig14_xy)
       sweep fig14_xy plate_hole "Bond strength/xy/normal strength" \
-        30e6,35e6,40e6,44.7e6,50e6,55e6,60e6,70e6 "${hold[@]}" --resume --x-scale 1e-6 \
+        30e6,40e6,50e6,60e6 "${hold[@]}" --resume --x-scale 1e-6 \
         --x-label "sigma_nxy (MPa)" ;;
     fem_scf_p1)
       sweep fem_scf_p1 plate_hole_wide_fem "Mesh/element size" 0.004,0.002,0.001,0.0005 \

@@ -84,5 +84,42 @@ class Scans(unittest.TestCase):
             rows, "interlaminar", "joint_e25", "Bond strength/interlaminar/normal strength"), [])
 
 
+
+class Reuse(unittest.TestCase):
+    """A run is reused only when every entry the scene, its includes and the --set give matches."""
+
+    def setUp(self):
+        import json
+        import tempfile
+        self.dir = tempfile.mkdtemp()
+        with open(os.path.join(self.dir, "material.prm"), "w") as f:
+            f.write("subsection Bond strength\n  subsection xx\n    set normal strength = 315.509e6"
+                    "  # six digits\n  end\n  set calibrated ball radius = 0.64e-3\nend\n")
+        self.scene = os.path.join(self.dir, "scene.prm")
+        with open(self.scene, "w") as f:
+            f.write("include material.prm\nsubsection Scene\n  set name = s\nend\n"
+                    "subsection Output\n  set snapshots = 10\nend\n")
+        # a summary as fdem writes it: every entry, the strength to full precision, no ball
+        # radius entry (an older run), other output settings
+        self.summary = os.path.join(self.dir, "summary.json")
+        with open(self.summary, "w") as f:
+            json.dump({"parameters": {
+                "Scene": {"name": "s"}, "Output": {"snapshots": "0"},
+                "Bond strength": {"xx": {"normal strength": "315508846.6945753"},
+                                  "interlaminar": {"cohesion": "100000000.0"}}}}, f)
+
+    def test_the_same_entries_reuse_the_run(self):
+        self.assertEqual(calibrate_strengths.read_prm(self.scene)["Bond strength/xx/normal strength"],
+                         "315.509e6")
+        self.assertEqual(calibrate_strengths.find_reusable(
+            [self.summary], self.scene, ["Bond strength/interlaminar/cohesion=1e8"]), self.summary)
+
+    def test_another_value_or_an_entry_the_run_lacks_runs_again(self):
+        for sets in (["Bond strength/interlaminar/cohesion=6e7"],
+                     ["Bond strength/xx/normal strength=316e6"],
+                     ["Bond strength/xy/normal strength=40e6"]):
+            self.assertIsNone(calibrate_strengths.find_reusable([self.summary], self.scene, sets))
+
+
 if __name__ == "__main__":
     unittest.main()
