@@ -112,7 +112,8 @@ class Chain:
         for s in self.args.set:
             cmd += ["--set", s]
         sets = ["%s=%r" % kv for kv in values.items()] + list(self.args.set)
-        reused = find_reusable(self.args.reuse, os.path.join(self.args.scenes, scene + ".prm"), sets)
+        scene_file = os.path.join(self.args.scenes, scene + ".prm")
+        reused = find_reusable(self.args.reuse, scene_file, sets)
         if reused:
             out = os.path.dirname(reused)
             print("  reusing %s (the same scene and entries)" % reused)
@@ -524,9 +525,10 @@ def main():
     ap.add_argument("--scenes", default=os.path.join(HERE, "..", "scenes"))
     ap.add_argument("--set", action="append", default=[])
     ap.add_argument("--softening", choices=["xx", "xy"], default="xx",
-                    help="the bond class whose fracture energy closes the holed plate's gap to its "
-                         "test when Fig. 14's top lies short of it (default xx, the material's; xy: "
-                         "the class the holed plate and the 25 mm joint break most)")
+                    help="the bond class whose fracture energy closes the holed plate's gap to "
+                         "its test when Fig. 14's top lies short of it (default xx, the "
+                         "material's; xy: the class the holed plate and the 25 mm joint break "
+                         "most)")
     ap.add_argument("--plot", metavar="CSV", default=None,
                     help="only draw DIR/scans.png from a calibration.csv already written")
     ap.add_argument("--tolerance", type=float, default=0.01,
@@ -537,8 +539,8 @@ def main():
                     help="also copy the tables and the predicted joints' pictures and summaries "
                          "there (apps/validation/material for the README's)")
     ap.add_argument("--reuse", nargs="+", default=[], metavar="SUMMARY",
-                    help="summary.json files of runs already made: a run of the chain made from the "
-                         "same scene with the same entries (every entry the scene file, its "
+                    help="summary.json files of runs already made: a run of the chain made from "
+                         "the same scene with the same entries (every entry the scene file, its "
                          "includes and the --set give, numbers to 1e-5 relative; output and "
                          "threads aside) is read from there instead of run again")
     ap.add_argument("--fdem", default=os.path.join(HERE, "..", "..", "build", "apps", "fdem"))

@@ -109,8 +109,8 @@ class Reuse(unittest.TestCase):
                                   "interlaminar": {"cohesion": "100000000.0"}}}}, f)
 
     def test_the_same_entries_reuse_the_run(self):
-        self.assertEqual(calibrate_strengths.read_prm(self.scene)["Bond strength/xx/normal strength"],
-                         "315.509e6")
+        entries = calibrate_strengths.read_prm(self.scene)
+        self.assertEqual(entries["Bond strength/xx/normal strength"], "315.509e6")
         self.assertEqual(calibrate_strengths.find_reusable(
             [self.summary], self.scene, ["Bond strength/interlaminar/cohesion=1e8"]), self.summary)
 
