@@ -58,6 +58,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import fit_interlaminar  # noqa: E402
+import sweep  # noqa: E402
 
 # The clean start: the paper's Table 3 (in-plane), Section 4.2 (interlaminar), brittle bonds.
 START = {
@@ -366,40 +367,22 @@ def read_prm(path, into=None):
 NOT_COMPARED = ("Output/", "Solver/threads", "Bond strength/calibrated ball radius")
 
 
-def same_value(a, b):
-    """Equal as numbers to the six digits the material file holds, else as text."""
-    try:
-        x, y = float(a), float(b)
-    except ValueError:
-        return a.strip() == b.strip()
-    return abs(x - y) <= 1e-5 * max(abs(x), abs(y))
-
-
 def find_reusable(summaries, scene_file, sets):
-    """The first of the given summary.json files made from this scene with every entry that the
-    scene, its includes and `sets` give (output and threads aside), or None."""
+    """The first of the given summary.json files of a completed run made from this scene with
+    every entry that the scene, its includes and `sets` give (output and threads aside; numbers
+    to the six digits the material file holds), or None."""
     if not summaries:
         return None
     wanted = read_prm(scene_file)
     for s in sets:
         entry, _, value = s.partition("=")
         wanted[entry] = value
+    items = ["%s=%s" % kv for kv in wanted.items() if not kv[0].startswith(NOT_COMPARED)]
     for path in summaries:
         with open(path) as f:
             summary = json.load(f)
-        parameters = summary.get("parameters", {})
-
-        def lookup(entry):
-            node = parameters
-            for part in entry.split("/"):
-                if not isinstance(node, dict) or part not in node:
-                    return None
-                node = node[part]
-            return node
-
-        if all(entry.startswith(NOT_COMPARED) or
-               (lookup(entry) is not None and same_value(lookup(entry), value))
-               for entry, value in wanted.items()):
+        if summary.get("status") == "completed" and sweep.has_entries(
+                summary.get("parameters", {}), items, rtol=1e-5):
             return path
     return None
 

@@ -66,8 +66,13 @@ def completed_with(summary_path, entry, value, sets):
         return False
     if s.get("status") != "completed":
         return False
-    params = s.get("parameters") or {}
-    for item in ["%s=%s" % (entry, value)] + list(sets):
+    return has_entries(s.get("parameters") or {}, ["%s=%s" % (entry, value)] + list(sets))
+
+
+def has_entries(params, items, rtol=0.0):
+    """Whether a summary's `parameters` hold every "Sub/section/entry=value" of `items`: numbers
+    equal as numbers (within `rtol` relative), anything else as text."""
+    for item in items:
         key, _, want = item.partition("=")
         node = params
         for part in key.split("/"):
@@ -76,7 +81,8 @@ def completed_with(summary_path, entry, value, sets):
         if got is None:
             return False
         try:
-            if float(got) != float(want):
+            x, y = float(got), float(want)
+            if abs(x - y) > rtol * max(abs(x), abs(y)):
                 return False
         except ValueError:
             if str(got).strip() != want.strip():

@@ -103,7 +103,7 @@ class Reuse(unittest.TestCase):
         # radius entry (an older run), other output settings
         self.summary = os.path.join(self.dir, "summary.json")
         with open(self.summary, "w") as f:
-            json.dump({"parameters": {
+            json.dump({"status": "completed", "parameters": {
                 "Scene": {"name": "s"}, "Output": {"snapshots": "0"},
                 "Bond strength": {"xx": {"normal strength": "315508846.6945753"},
                                   "interlaminar": {"cohesion": "100000000.0"}}}}, f)
