@@ -17,8 +17,10 @@ add_library(fdem_commands
   commands/run_command.cc
   commands/particle_setup.cc
   commands/tension_report.cc
+  commands/joint_report.cc
   commands/particle_run.cc
   commands/hybrid_run.cc
+  commands/hybrid_joint_run.cc
   commands/wave_run.cc
   commands/fem_plate_run.cc
 )

@@ -20,8 +20,9 @@ far field, a bridging-domain handshake).
 commands:
   run SCENE.prm        run a scene and write its results (summary.json, curves, snapshots,
                        plots): a plate's or a lap joint's tension test in the particle model, a
-                       plate's elastic test in the continuum, a plate's tension test or the wave
-                       test in the hybrid model (particles where it breaks, elements elsewhere)
+                       plate's elastic test in the continuum, a plate's or a lap joint's tension
+                       test or the wave test in the hybrid model (particles where it breaks,
+                       elements elsewhere)
   calibrate FILE.prm   contact stiffness of the lattice from a material's elastic constants
                        (the paper's Eq. 6 and 8), as a Table 2-like table or --json, and the
                        nine constants the lattice delivers beside the material's

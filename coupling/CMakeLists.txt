@@ -2,6 +2,7 @@
 add_library(fdem_coupling
   bridging_domain.cc
   handshake.cc
+  hybrid_lap_joint.cc
   hybrid_plate.cc
   hybrid_model.cc
   hybrid_tension.cc

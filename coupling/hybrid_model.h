@@ -82,6 +82,7 @@ public:
   fem::ElasticitySolver& continuum() { return continuum_; }
   const fem::ElasticitySolver& continuum() const { return continuum_; }
   Handshake& handshake() { return handshake_; }
+  const Handshake& handshake() const { return handshake_; }
 
 private:
   dem::BondedParticleSimulation& particles_;

@@ -9,33 +9,69 @@
 
 namespace fdem::coupling {
 
+void check_element_size(double element_size, const BridgingDomainSpec& d) {
+  if (!(element_size > 0.0)) {
+    std::ostringstream msg;
+    msg << "Coupling/element size = " << element_size << " m must be positive";
+    throw InputError(msg.str());
+  }
+  if (element_size > d.overlap_width * (1.0 + 1e-9)) {
+    std::ostringstream msg;
+    msg << "Coupling/element size = " << element_size << " m is larger than the overlap is "
+        << "wide (Coupling/overlap width = " << d.overlap_width << " m): the overlap needs at "
+        << "least one element across";
+    throw InputError(msg.str());
+  }
+}
+
+void put_band_on_lattice_planes(double o, double h, double& element_size, BridgingDomainSpec& d) {
+  const double m = std::max(1.0, std::round(element_size / h));
+  element_size = m * h;
+  d.overlap_width = std::max(1.0, std::round(d.overlap_width / element_size)) * element_size;
+  d.x0 = o + std::round((d.x0 - o) / h) * h;
+  d.x1 = o + std::round((d.x1 - o) / h) * h;
+}
+
+std::vector<std::uint32_t>
+apply_bridging_weights(const BridgingDomain& domain, dem::Particles& p, dem::Bonds& b) {
+  b.weight.resize(b.size());
+  // The largest weight among each ball's bonds: its rotation's (below).
+  std::vector<double> heaviest_bond(p.size(), 0.0);
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    const auto i = b.i[k], j = b.j[k];
+    b.weight[k] = domain.particle_weight(0.5 * (p.x0[3 * i] + p.x0[3 * j]),
+                                         0.5 * (p.x0[3 * i + 1] + p.x0[3 * j + 1]));
+    heaviest_bond[i] = std::max(heaviest_bond[i], b.weight[k]);
+    heaviest_bond[j] = std::max(heaviest_bond[j], b.weight[k]);
+  }
+  std::vector<std::uint32_t> constrained;
+  for (std::size_t q = 0; q < p.size(); ++q) {
+    const double x = p.x0[3 * q], y = p.x0[3 * q + 1];
+    const double wp = domain.particle_weight(x, y);
+    p.mass[q] *= wp;
+    // A ball's rotation has no partner in the continuum, and no ball may turn faster than in the
+    // whole lattice: its moment of inertia keeps the largest of its own weight and its bonds'.
+    // (At the continuum's edge a ball keeps the floor while its bonds, half a spacing in, keep
+    // half a spacing of the ramp: with the floor alone it would turn sqrt(that / floor) times
+    // faster than the bulk, and no constraint holds a free rotation.)
+    p.inertia[q] *= std::max(wp, heaviest_bond[q]);
+    if (domain.in_overlap(x, y))
+      constrained.push_back(static_cast<std::uint32_t>(q));
+  }
+  return constrained;
+}
+
 HybridPlate build_hybrid_plate(const HybridPlateSpec& asked) {
   BridgingDomain{asked.domain}; // its own checks first: width, floor, order
   HybridPlateSpec s = asked;
   BridgingDomainSpec& d = s.domain;
   const dem::PlateGeometry& g = s.geometry;
-  if (!(s.element_size > 0.0)) {
-    std::ostringstream msg;
-    msg << "Coupling/element size = " << s.element_size << " m must be positive";
-    throw InputError(msg.str());
-  }
-  if (s.element_size > d.overlap_width * (1.0 + 1e-9)) {
-    std::ostringstream msg;
-    msg << "Coupling/element size = " << s.element_size << " m is larger than the overlap is "
-        << "wide (Coupling/overlap width = " << d.overlap_width << " m): the overlap needs at "
-        << "least one element across";
-    throw InputError(msg.str());
-  }
+  check_element_size(s.element_size, d);
   if (d.region == RegionKind::band) {
     // On the lattice's planes: the balls along x are at o + i h (build_plate_lattice).
     const double h = g.thickness / s.lattice.layers;
     const long n_x = std::lround(g.length / h);
-    const double o = 0.5 * (g.length - (n_x - 1) * h);
-    const double m = std::max(1.0, std::round(s.element_size / h));
-    s.element_size = m * h;
-    d.overlap_width = std::max(1.0, std::round(d.overlap_width / s.element_size)) * s.element_size;
-    d.x0 = o + std::round((d.x0 - o) / h) * h;
-    d.x1 = o + std::round((d.x1 - o) / h) * h;
+    put_band_on_lattice_planes(0.5 * (g.length - (n_x - 1) * h), h, s.element_size, d);
   }
   const double w = d.overlap_width;
   std::ostringstream msg;
@@ -81,31 +117,7 @@ HybridPlate build_hybrid_plate(const HybridPlateSpec& asked) {
                      std::to_string(L.radius) + " m)");
   const double spacing = 2.0 * L.radius;
   h.ball_mass = s.density * spacing * spacing * spacing;
-  auto& p = L.particles;
-  auto& b = L.bonds;
-  b.weight.resize(b.size());
-  // The largest weight among each ball's bonds: its rotation's (below).
-  std::vector<double> heaviest_bond(p.size(), 0.0);
-  for (std::size_t k = 0; k < b.size(); ++k) {
-    const auto i = b.i[k], j = b.j[k];
-    b.weight[k] = domain.particle_weight(0.5 * (p.x0[3 * i] + p.x0[3 * j]),
-                                         0.5 * (p.x0[3 * i + 1] + p.x0[3 * j + 1]));
-    heaviest_bond[i] = std::max(heaviest_bond[i], b.weight[k]);
-    heaviest_bond[j] = std::max(heaviest_bond[j], b.weight[k]);
-  }
-  for (std::size_t q = 0; q < p.size(); ++q) {
-    const double x = p.x0[3 * q], y = p.x0[3 * q + 1];
-    const double wp = domain.particle_weight(x, y);
-    p.mass[q] *= wp;
-    // A ball's rotation has no partner in the continuum, and no ball may turn faster than in the
-    // whole lattice: its moment of inertia keeps the largest of its own weight and its bonds'.
-    // (At the continuum's edge a ball keeps the floor while its bonds, half a spacing in, keep
-    // half a spacing of the ramp: with the floor alone it would turn sqrt(that / floor) times
-    // faster than the bulk, and no constraint holds a free rotation.)
-    p.inertia[q] *= std::max(wp, heaviest_bond[q]);
-    if (domain.in_overlap(x, y))
-      h.constrained.push_back(static_cast<std::uint32_t>(q));
-  }
+  h.constrained = apply_bridging_weights(domain, L.particles, L.bonds);
 
   // The far field: two graded pieces beside a band, or the plate round a centred disc.
   if (d.region == RegionKind::band) {

@@ -43,6 +43,22 @@ struct HybridPlate {
   double element_size = 0.0; ///< of the overlap's cells as built, m
 };
 
+/// Throws InputError naming Coupling/element size when it is not positive or exceeds the
+/// overlap's width.
+void check_element_size(double element_size, const BridgingDomainSpec& domain);
+
+/// A band on the lattice's planes, whose balls along x stand at o + i h: the element size to the
+/// nearest whole number of spacings h (at least one), the overlap width to the nearest whole number
+/// of elements (at least one), the band's edges x0, x1 to the nearest plane.
+void put_band_on_lattice_planes(double o, double h, double& element_size, BridgingDomainSpec& d);
+
+/// The weights of the bridging domain on a particle model cut to its region: each ball's mass
+/// times its particle weight, its moment of inertia times the largest of that and its bonds'
+/// weights (no ball turns faster than in the whole lattice), each bond's weight (Bonds::weight) at
+/// its midpoint. Returns the balls in the closed overlap, which the handshake constrains.
+std::vector<std::uint32_t>
+apply_bridging_weights(const BridgingDomain& domain, dem::Particles& p, dem::Bonds& b);
+
 /// Builds the hybrid plate. Throws InputError naming the Coupling entry and the value when the
 /// particle region or its overlap leaves the plate, a band leaves the hole outside its
 /// particle-only part, the region holds no particle, or the elements are longer than the

@@ -54,6 +54,7 @@ public:
   std::size_t overlap_breaks() const { return overlap_breaks_; }
   /// Called once, at the first bond that breaks in the overlap.
   std::function<void(const DamageEvent&)> on_first_overlap_break;
+  HybridModel& model() { return model_; }
   /// Work done by the moving grip so far (J).
   double external_work() const { return work_; }
 

@@ -10,8 +10,10 @@
 
 namespace fdem::dem {
 
-LapJointLattice
-build_lap_joint_lattice(const LapJointGeometry& g, const LatticeSpec& spec, double density) {
+LapJointLattice build_lap_joint_lattice(const LapJointGeometry& g,
+                                        const LatticeSpec& spec,
+                                        double density,
+                                        const std::function<bool(double, double, double)>& keep) {
   const auto positive = [](const char* entry, double v) {
     if (!(v > 0.0)) {
       std::ostringstream msg;
@@ -41,8 +43,12 @@ build_lap_joint_lattice(const LapJointGeometry& g, const LatticeSpec& spec, doub
                             g.hole_diameter, hole_x,  0.5 * g.width};
   const PlateGeometry upper{plate_length,    g.width,        g.thickness,
                             g.hole_diameter, hole_x - shift, 0.5 * g.width};
-  const PlateLattice a = build_plate_lattice(lower, spec, density);
-  const PlateLattice b = build_plate_lattice(upper, spec, density);
+  using Keep = std::function<bool(double, double, double)>;
+  const PlateLattice a = build_plate_lattice(lower, spec, density, keep);
+  const PlateLattice b = build_plate_lattice(
+      upper, spec, density,
+      keep ? Keep([&](double x, double y, double z) { return keep(x + shift, y, z + g.thickness); })
+           : Keep());
 
   LapJointLattice j;
   j.radius = a.radius;

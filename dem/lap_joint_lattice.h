@@ -5,6 +5,7 @@
 #include "dem/vec3.h"
 
 #include <cstdint>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -42,10 +43,15 @@ struct LapJointLattice {
 
 /// Both plates' lattices (build_plate_lattice each, the same radius and lattice kind), the upper
 /// one shifted into place by F rounded to whole ball spacings (at most R off), so the balls of the
-/// two plates stand in columns across the lap. Throws InputError naming the entry for an impossible
+/// two plates stand in columns across the lap. `keep(x, y, z)`, if given, selects the balls kept
+/// (by their centre in the joint's frame: the hybrid model keeps those of its particle region); a
+/// bond is kept where both its balls are. Throws InputError naming the entry for an impossible
 /// joint.
 LapJointLattice
-build_lap_joint_lattice(const LapJointGeometry& g, const LatticeSpec& spec, double density);
+build_lap_joint_lattice(const LapJointGeometry& g,
+                        const LatticeSpec& spec,
+                        double density,
+                        const std::function<bool(double, double, double)>& keep = {});
 
 /// How far each ball reaches towards the bolt's shank (a radius of the hole's diameter): the
 /// balls of the hole's wall (those with an in-plane face neighbour position inside the hole) reach

@@ -101,18 +101,139 @@ void choose_continuum_constants(HybridSetup& h,
 fem::ElasticitySettings continuum_settings(const HybridSetup& h,
                                            const input::SceneParameters& scene,
                                            const ParticleSetup& particles,
-                                           const coupling::HybridPlate& plate) {
+                                           const coupling::BridgingDomain& domain,
+                                           const std::vector<const dem::PlateLattice*>& plates) {
   fem::ElasticitySettings s;
   s.degree = scene.mesh.degree;
-  const coupling::BridgingDomain* domain = &plate.domain;
-  s.weight = [domain](const Point<3>& p) { return domain->continuum_weight(p[0], p[1]); };
+  const coupling::BridgingDomain* d = &domain;
+  s.weight = [d](const Point<3>& p) { return d->continuum_weight(p[0], p[1]); };
   if (scene.coupling.continuum_constants == "lattice") {
-    const auto lc = coupling::lattice_continuum(h.continuum_constants.stiffness(), particles.kind,
-                                                particles.stiffness.springs, plate.lattice);
-    s.stiffness = lc.stiffness;
-    s.subdivisions = lc.subdivisions;
+    // Each plate's surface rows, the plate a point lies in told by its height.
+    std::vector<std::pair<double, coupling::LatticeContinuum>> by_plate;
+    for (const dem::PlateLattice* L : plates)
+      by_plate.emplace_back(L->origin[2] + (L->cells[2] - 0.5) * 2.0 * L->radius,
+                            coupling::lattice_continuum(h.continuum_constants.stiffness(),
+                                                        particles.kind, particles.stiffness.springs,
+                                                        *L));
+    const auto of = [by_plate](const Point<3>& p) -> const coupling::LatticeContinuum& {
+      for (const auto& [top, lc] : by_plate)
+        if (p[2] <= top)
+          return lc;
+      return by_plate.back().second;
+    };
+    s.stiffness = [of](const Point<3>& p) { return of(p).stiffness(p); };
+    s.subdivisions = [of](const Point<3>& lo, const Point<3>& hi) {
+      return of(0.5 * (lo + hi)).subdivisions(lo, hi);
+    };
   }
   return s;
+}
+
+double hybrid_time_step(const input::SceneParameters& scene,
+                        const coupling::CoupledStepBound& bound) {
+  const double alpha = scene.solver.local_damping;
+  const double limit = alpha > 0.0 ? bound.damped : bound.undamped;
+  if (scene.solver.time_step > limit) {
+    std::ostringstream msg;
+    msg << "Solver/time step = " << scene.solver.time_step << " s is above " << limit
+        << " s, the stable step of the coupled pair (Lanczos on the projected mass-scaled "
+        << "stiffness of both models" << (alpha > 0.0 ? ", under local damping" : "")
+        << "): refused. Use at most " << limit << " s, or 0 for the automatic step";
+    throw InputError(msg.str());
+  }
+  return scene.solver.time_step > 0.0 ? scene.solver.time_step : scene.solver.safety * limit;
+}
+
+FeGripDofs set_fe_grips(fem::ElasticitySolver& fe,
+                        const input::SceneParameters& scene,
+                        double length,
+                        const std::vector<double>& jaw_heights) {
+  // The grips: the end faces (and, with a grip length, the jaws' faces' nodes within it), along x
+  // (axial) or in every direction (clamped); the moving one at 1 m/s times the grip speed.
+  const bool clamped = scene.loading.grip_mode == "clamped";
+  const std::array<bool, 3> held{{true, clamped, clamped}};
+  const double grip = scene.loading.grip_length, L = length;
+  const auto unit_x = [](const Point<3>&) { return dealii::Tensor<1, 3>({1.0, 0.0, 0.0}); };
+  std::vector<fem::BoundaryCondition> grips = {{fem::plate_fixed_end, held, {}, {}},
+                                               {fem::plate_loaded_end, held, unit_x, {}}};
+  if (grip > 0.0) {
+    const double tol = 1e-9 * scene.geometry.thickness;
+    const auto in_grip = [=](bool moving) {
+      return [=](const Point<3>& p) {
+        bool on_jaw = false;
+        for (const double z : jaw_heights)
+          on_jaw = on_jaw || std::abs(p[2] - z) < tol;
+        return on_jaw && (moving ? p[0] > L - grip - tol : p[0] < grip + tol);
+      };
+    };
+    grips.push_back({fem::plate_surface, held, {}, in_grip(false)});
+    grips.push_back({fem::plate_surface, held, unit_x, in_grip(true)});
+  }
+  fe.set_explicit_conditions(grips, 0.0);
+  FeGripDofs dofs;
+  std::map<global_dof_index, Point<3>> support;
+  dealii::DoFTools::map_dofs_to_support_points(fe.mapping(), fe.dof_handler(), support);
+  std::vector<bool> is_x(fe.n_dofs(), false);
+  for (const auto i : dealii::DoFTools::extract_dofs(
+           fe.dof_handler(), dealii::ComponentMask(std::vector<bool>{true, false, false})))
+    is_x[i] = true;
+  for (const auto i : fe.prescribed_dofs())
+    if (is_x[i])
+      (support.at(i)[0] > 0.5 * L ? dofs.moving : dofs.fixed).push_back(i);
+  return dofs;
+}
+
+coupling::GaugePoint
+gauge_point(const dem::Particles& p, const fem::ElasticitySolver& fe, const Point<3>& x) {
+  coupling::GaugePoint g;
+  for (std::size_t q = 0; q < p.size(); ++q)
+    if (std::abs(p.x0[3 * q] - x[0]) < 1e-9 && std::abs(p.x0[3 * q + 1] - x[1]) < 1e-9 &&
+        std::abs(p.x0[3 * q + 2] - x[2]) < 1e-9) {
+      g.particle = static_cast<std::int64_t>(q);
+      return g;
+    }
+  const auto rows = coupling::interpolation_rows(fe, {x});
+  g.continuum_row = rows.row(0);
+  return g;
+}
+
+nlohmann::json coupling_json(const HybridSetup& hs,
+                             const input::SceneParameters& scene,
+                             const coupling::BridgingDomainSpec& built,
+                             double spacing,
+                             double element_size,
+                             coupling::HybridModel& model,
+                             const coupling::Handshake& handshake) {
+  const auto& sim = model.particles();
+  return {{"region", coupling::name(built.region)},
+          {"band_x_m", built.region == coupling::RegionKind::band
+                           ? nlohmann::json{built.x0, built.x1}
+                           : nlohmann::json()},
+          {"axis_m", built.region == coupling::RegionKind::around_axis
+                         ? nlohmann::json{built.cx, built.cy}
+                         : nlohmann::json()},
+          {"particle_radius_m", built.region == coupling::RegionKind::around_axis
+                                    ? nlohmann::json(built.radius)
+                                    : nlohmann::json()},
+          {"overlap_width_m", built.overlap_width},
+          {"overlap_width_spacings", built.overlap_width / spacing},
+          {"element_size_m", element_size},
+          {"far_element_size_m", scene.coupling.far_element_size},
+          {"weight_shape", coupling::name(built.shape)},
+          {"weight_floor", built.floor},
+          {"multipliers", coupling::name(hs.kind)},
+          {"overlap_rotations", coupling::name(hs.rotations)},
+          {"continuum_constants", scene.coupling.continuum_constants},
+          {"lattice_constants", constants_json(hs.lattice_constants)},
+          {"input_constants", constants_json(hs.input_constants)},
+          {"max_velocity_residual_m_per_s", model.max_velocity_residual()},
+          {"final_displacement_residual_m",
+           handshake.displacement_residual(sim.particles(), model.continuum().displacement())},
+          {"multiplier_rows", handshake.n_rows()},
+          {"nonzeros_N", handshake.n_nonzeros_N()},
+          {"nonzeros_factor", handshake.n_nonzeros_factor()},
+          {"multiplier_blocks", handshake.n_blocks()},
+          {"multiplier_factors", handshake.n_factors()}};
 }
 
 namespace {
@@ -141,23 +262,127 @@ Point<3> gauge_ball(const dem::PlateLattice& lattice, const dem::PlateGeometry& 
   return at;
 }
 
-coupling::GaugePoint gauge_point(const coupling::HybridPlate& plate,
-                                 const fem::ElasticitySolver& fe,
-                                 const Point<3>& x) {
-  coupling::GaugePoint g;
-  const auto& p = plate.lattice.particles;
-  for (std::size_t q = 0; q < p.size(); ++q)
-    if (std::abs(p.x0[3 * q] - x[0]) < 1e-9 && std::abs(p.x0[3 * q + 1] - x[1]) < 1e-9 &&
-        std::abs(p.x0[3 * q + 2] - x[2]) < 1e-9) {
-      g.particle = static_cast<std::int64_t>(q);
-      return g;
-    }
-  const auto rows = coupling::interpolation_rows(fe, {x});
-  g.continuum_row = rows.row(0);
-  return g;
+} // namespace
+
+double wave_transit(const ParticleSetup& setup, double length, double spacing, double ball_mass) {
+  double kn_max = 0.0;
+  for (const auto& t : setup.types)
+    kn_max = std::max(kn_max, t.kn_area);
+  return length / (spacing * std::sqrt(kn_max / ball_mass));
 }
 
-} // namespace
+void print_hybrid_start(const input::SceneParameters& scene,
+                        const coupling::HybridModel& model,
+                        std::size_t n_overlap,
+                        std::size_t n_cells,
+                        const coupling::CoupledStepBound& bound) {
+  const auto& sim = model.particles();
+  const double alpha = scene.solver.local_damping;
+  std::cerr << "fdem run " << scene.scene.name << ": hybrid, " << sim.particles().size()
+            << " particles (" << n_overlap << " in the overlap), " << sim.bonds().size()
+            << " bonds, " << model.continuum().n_dofs() << " FE unknowns (" << n_cells
+            << " hexahedra, FE_Q(" << scene.mesh.degree << ")), time step " << model.time_step()
+            << " s (coupled pair's stable step " << (alpha > 0.0 ? bound.damped : bound.undamped)
+            << " s, Lanczos, " << bound.iterations << " iterations), " << sim.settings().threads
+            << " thread(s)\n";
+}
+
+std::unique_ptr<ParticleSnapshotSeries>
+wire_hybrid_test(TensionLoading& test,
+                 coupling::HybridGrippedSpecimen& specimen,
+                 const input::SceneParameters& scene,
+                 const fs::path& out,
+                 bool quiet,
+                 std::chrono::steady_clock::time_point start) {
+  specimen.on_first_overlap_break = [](const DamageEvent& e) {
+    std::cerr << "fdem run: warning: the damage has reached the overlap: a bond broke at ("
+              << e.x / units::mm << ", " << e.y / units::mm << ", " << e.z / units::mm
+              << ") mm, where the particles are constrained to the continuum (widen the particle "
+                 "region: Coupling/size)\n";
+  };
+  std::unique_ptr<ParticleSnapshotSeries> series;
+  if (scene.output.snapshots > 0) {
+    series = std::make_unique<ParticleSnapshotSeries>(out);
+    test.snapshot_count = scene.output.snapshots;
+    coupling::HybridModel* model = &specimen.model();
+    ParticleSnapshotSeries* to = series.get();
+    test.on_snapshot = [model, to] {
+      ParticleSnapshot s = snapshot_of(model->particles());
+      s.mesh = model->continuum().mesh_snapshot();
+      to->write(s);
+    };
+  }
+  test.progress_every = scene.output.progress_interval;
+  if (!quiet)
+    test.on_progress = progress_printer(start);
+  return series;
+}
+
+nlohmann::json hybrid_summary(const input::SceneParameters& scene,
+                              const HybridSetup& hs,
+                              const coupling::BridgingDomainSpec& built,
+                              double element_size,
+                              coupling::HybridModel& model,
+                              const coupling::Handshake& handshake,
+                              const coupling::HybridGrippedSpecimen& specimen,
+                              const coupling::CoupledStepBound& bound,
+                              const TensionTestResult& result,
+                              std::size_t n_cells,
+                              double wall,
+                              double loop_wall) {
+  auto& sim = model.particles();
+  auto& fe = model.continuum();
+  const double alpha = scene.solver.local_damping;
+  const double kinetic = sim.kinetic_energy() + fe.kinetic_energy();
+  const double strain = sim.bond_strain_energy() + fe.strain_energy();
+  const double steps = std::max<double>(1.0, static_cast<double>(result.steps));
+  const double spacing = 2.0 * scene.ball_radius();
+  return {
+      {"n_particles", sim.particles().size()},
+      {"n_bonds", sim.bonds().size()},
+      {"n_fe_dofs", fe.n_dofs()},
+      {"n_fe_cells", n_cells},
+      {"n_overlap_particles", handshake.n_constrained()},
+      {"overlap_breaks", specimen.overlap_breaks()},
+      {"time_step_s", model.time_step()},
+      {"stable_time_step_s", alpha > 0.0 ? bound.damped : bound.undamped},
+      {"stable_time_step_bound", "coupled lanczos"},
+      {"coupled_stable_step",
+       {{"lambda_max_per_s2", bound.lambda_max},
+        {"undamped_s", bound.undamped},
+        {"damped_s", bound.damped},
+        {"lanczos_iterations", bound.iterations},
+        {"continuum_alone_rigorous_s", fe.stable_time_step().rigorous}}},
+      {"threads", sim.settings().threads},
+      {"wall_time_s", wall},
+      {"performance",
+       {{"time_loop_s", loop_wall},
+        {"setup_s", wall - loop_wall},
+        {"bond_updates", sim.bond_updates()},
+        {"bond_updates_per_s", sim.bond_updates() / std::max(loop_wall, 1e-9)},
+        {"coupling_s", model.coupling_seconds()},
+        {"continuum_s", model.continuum_seconds()},
+        {"coupling_time_per_step_s", model.coupling_seconds() / steps},
+        {"time_per_step_s", loop_wall / steps}}},
+      {"coupling", coupling_json(hs, scene, built, spacing, element_size, model, handshake)},
+      {"energy",
+       {{"external_work_J", specimen.external_work()},
+        {"kinetic_J", kinetic},
+        {"strain_J", strain},
+        {"dissipated_J", specimen.external_work() - kinetic - strain}}},
+  };
+}
+
+std::string hybrid_report_line(const coupling::HybridModel& model,
+                               const coupling::HybridGrippedSpecimen& specimen,
+                               double loop_wall) {
+  std::ostringstream line;
+  line << "hybrid: " << model.handshake().n_constrained() << " balls in the overlap, "
+       << model.continuum().n_dofs() << " FE unknowns, coupling " << std::setprecision(3)
+       << 100.0 * model.coupling_seconds() / std::max(loop_wall, 1e-9) << " % of the time loop, "
+       << specimen.overlap_breaks() << " bonds broken in the overlap";
+  return line.str();
+}
 
 int run_hybrid(const input::SceneParameters& scene,
                const fs::path& out,
@@ -171,6 +396,8 @@ int run_hybrid(const input::SceneParameters& scene,
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   if (scene.scene.specimen == "wave")
     return run_wave(scene, out, quiet, start);
+  if (scene.scene.specimen == "lap joint")
+    return run_hybrid_lap_joint(scene, out, quiet, start);
 
   const auto& g = scene.geometry;
   ParticleSetup setup = particle_setup(scene);
@@ -183,42 +410,11 @@ int run_hybrid(const input::SceneParameters& scene,
   const coupling::BridgingDomain& domain = plate.domain;
 
   // The continuum on the far-field mesh, its weight the domain's.
-  const fem::ElasticitySettings fs_settings = continuum_settings(hs, scene, setup, plate);
   fem::ElasticitySolver fe(
       *plate.mesh, fem::ElasticSolid{hs.continuum_constants.stiffness(), scene.material.density},
-      fs_settings);
-  // The grips: the end faces (and, with a grip length, the top and bottom faces' nodes within it),
-  // along x (axial) or in every direction (clamped); the moving one at 1 m/s times the grip speed.
-  const bool clamped = scene.loading.grip_mode == "clamped";
-  const std::array<bool, 3> held{{true, clamped, clamped}};
-  const double grip = scene.loading.grip_length, T = g.thickness, L = g.length;
-  const auto unit_x = [](const Point<3>&) { return dealii::Tensor<1, 3>({1.0, 0.0, 0.0}); };
-  std::vector<fem::BoundaryCondition> grips = {{fem::plate_fixed_end, held, {}, {}},
-                                               {fem::plate_loaded_end, held, unit_x, {}}};
-  if (grip > 0.0) {
-    const double tol = 1e-9 * T;
-    const auto in_grip = [=](bool moving) {
-      return [=](const Point<3>& p) {
-        return (std::abs(p[2]) < tol || std::abs(p[2] - T) < tol) &&
-               (moving ? p[0] > L - grip - tol : p[0] < grip + tol);
-      };
-    };
-    grips.push_back({fem::plate_surface, held, {}, in_grip(false)});
-    grips.push_back({fem::plate_surface, held, unit_x, in_grip(true)});
-  }
-  fe.set_explicit_conditions(grips, 0.0);
-  std::vector<global_dof_index> moving_dofs, fixed_dofs;
-  {
-    std::map<global_dof_index, Point<3>> support;
-    dealii::DoFTools::map_dofs_to_support_points(fe.mapping(), fe.dof_handler(), support);
-    std::vector<bool> is_x(fe.n_dofs(), false);
-    for (const auto i : dealii::DoFTools::extract_dofs(
-             fe.dof_handler(), dealii::ComponentMask(std::vector<bool>{true, false, false})))
-      is_x[i] = true;
-    for (const auto i : fe.prescribed_dofs())
-      if (is_x[i])
-        (support.at(i)[0] > 0.5 * L ? moving_dofs : fixed_dofs).push_back(i);
-  }
+      continuum_settings(hs, scene, setup, domain, {&plate.lattice}));
+  const double T = g.thickness, L = g.length, grip = scene.loading.grip_length;
+  const FeGripDofs grips = set_fe_grips(fe, scene, L, {0.0, T});
 
   // The handshake, then the pair's stable step.
   const std::vector<std::uint8_t> no_grips(plate.lattice.particles.size(), 0);
@@ -228,22 +424,10 @@ int run_hybrid(const input::SceneParameters& scene,
   dem::MassScaledStiffness A(plate.lattice.particles);
   A.add_bonds(plate.lattice.particles, plate.lattice.bonds, setup.types, setup.contact_kn,
               setup.contact_ks);
-  const double alpha = scene.solver.local_damping;
   const coupling::CoupledStepBound bound =
-      coupling::coupled_stable_step(A, no_grips, fe, handshake, alpha);
-  const double limit = alpha > 0.0 ? bound.damped : bound.undamped;
-  if (scene.solver.time_step > limit) {
-    std::ostringstream msg;
-    msg << "Solver/time step = " << scene.solver.time_step << " s is above " << limit
-        << " s, the stable step of the coupled pair (Lanczos on the projected mass-scaled "
-        << "stiffness of both models" << (alpha > 0.0 ? ", under local damping" : "")
-        << "): refused. Use at most " << limit << " s, or 0 for the automatic step";
-    throw InputError(msg.str());
-  }
+      coupling::coupled_stable_step(A, no_grips, fe, handshake, scene.solver.local_damping);
   dem::SimulationSettings settings = setup.settings;
-  settings.time_step =
-      scene.solver.time_step > 0.0 ? scene.solver.time_step : scene.solver.safety * limit;
-  const fem::ExplicitStepBound fe_stable_step = fe.stable_time_step();
+  settings.time_step = hybrid_time_step(scene, bound);
   dem::BondedParticleSimulation sim(plate.lattice.particles, plate.lattice.bonds, setup.types,
                                     settings);
   coupling::HybridModel model(sim, fe, handshake, bound);
@@ -256,52 +440,25 @@ int run_hybrid(const input::SceneParameters& scene,
         << " m does not fit between the grips (free length " << L - 2.0 * grip << " m)";
     throw InputError(msg.str());
   }
+  const auto& balls = plate.lattice.particles;
   const std::array<coupling::GaugePoint, 2> gauge = {
-      gauge_point(plate, fe,
+      gauge_point(balls, fe,
                   gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L - loading.gauge_length))),
-      gauge_point(plate, fe,
+      gauge_point(balls, fe,
                   gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L + loading.gauge_length)))};
-  double kn_max = 0.0;
-  for (const auto& t : setup.types)
-    kn_max = std::max(kn_max, t.kn_area);
   const double spacing = 2.0 * plate.lattice.radius;
-  const double transit = L / (spacing * std::sqrt(kn_max / plate.ball_mass));
-  coupling::HybridGrippedSpecimen specimen(model, domain, moving_dofs, fixed_dofs, gauge, transit,
+  coupling::HybridGrippedSpecimen specimen(model, domain, grips.moving, grips.fixed, gauge,
+                                           wave_transit(setup, L, spacing, plate.ball_mass),
                                            L - 2.0 * grip);
   TensionLoading test(specimen, loading);
 
   // --- work ------------------------------------------------------------------------------------
   fs::create_directories(out);
   fs::remove_all(out / "snapshots");
-  const std::size_t n_particles = sim.particles().size(), n_bonds = sim.bonds().size();
-  if (!quiet) {
-    std::cerr << "fdem run " << scene.scene.name << ": hybrid, " << n_particles << " particles ("
-              << plate.constrained.size() << " in the overlap), " << n_bonds << " bonds, "
-              << fe.n_dofs() << " FE unknowns (" << plate.mesh->n_active_cells()
-              << " hexahedra, FE_Q(" << scene.mesh.degree << ")), time step " << settings.time_step
-              << " s (coupled pair's stable step " << limit << " s, Lanczos, " << bound.iterations
-              << " iterations), " << settings.threads << " thread(s)\n";
-  }
-  specimen.on_first_overlap_break = [&](const DamageEvent& e) {
-    std::cerr << "fdem run: warning: the damage has reached the overlap: a bond broke at ("
-              << e.x / units::mm << ", " << e.y / units::mm << ", " << e.z / units::mm
-              << ") mm, where the particles are constrained to the continuum (widen the particle "
-                 "region: Coupling/size)\n";
-  };
-  std::unique_ptr<ParticleSnapshotSeries> series;
-  if (scene.output.snapshots > 0) {
-    series = std::make_unique<ParticleSnapshotSeries>(out);
-    test.snapshot_count = scene.output.snapshots;
-    test.on_snapshot = [&] {
-      ParticleSnapshot s = snapshot_of(sim);
-      s.mesh = fe.mesh_snapshot();
-      series->write(s);
-    };
-  }
-  test.progress_every = scene.output.progress_interval;
   if (!quiet)
-    test.on_progress = progress_printer(start);
-
+    print_hybrid_start(scene, model, plate.constrained.size(), plate.mesh->n_active_cells(), bound);
+  std::unique_ptr<ParticleSnapshotSeries> series =
+      wire_hybrid_test(test, specimen, scene, out, quiet, start);
   const auto [result, status, error, loop_wall] = run_tension_test([&] { return test.run(); });
   const double wall = seconds_since(start);
 
@@ -313,71 +470,10 @@ int run_hybrid(const input::SceneParameters& scene,
   nlohmann::json summary =
       tension_summary(scene, "hybrid", status, error, result, tally,
                       first_break_json(result, sim.bonds()), sim.softening_bond_count());
-  const coupling::BridgingDomainSpec& built = domain.spec();
-  const double kinetic = sim.kinetic_energy() + fe.kinetic_energy();
-  const double strain = sim.bond_strain_energy() + fe.strain_energy();
-  const double steps = std::max<double>(1.0, static_cast<double>(result.steps));
+  summary.update(hybrid_summary(scene, hs, domain.spec(), plate.element_size, model, handshake,
+                                specimen, bound, result, plate.mesh->n_active_cells(), wall,
+                                loop_wall));
   summary.update({
-      {"n_particles", n_particles},
-      {"n_bonds", n_bonds},
-      {"n_fe_dofs", fe.n_dofs()},
-      {"n_fe_cells", plate.mesh->n_active_cells()},
-      {"n_overlap_particles", plate.constrained.size()},
-      {"overlap_breaks", specimen.overlap_breaks()},
-      {"time_step_s", settings.time_step},
-      {"stable_time_step_s", limit},
-      {"stable_time_step_bound", "coupled lanczos"},
-      {"coupled_stable_step",
-       {{"lambda_max_per_s2", bound.lambda_max},
-        {"undamped_s", bound.undamped},
-        {"damped_s", bound.damped},
-        {"lanczos_iterations", bound.iterations},
-        {"continuum_alone_rigorous_s", fe_stable_step.rigorous}}},
-      {"threads", settings.threads},
-      {"wall_time_s", wall},
-      {"performance",
-       {{"time_loop_s", loop_wall},
-        {"setup_s", wall - loop_wall},
-        {"bond_updates", sim.bond_updates()},
-        {"bond_updates_per_s", sim.bond_updates() / std::max(loop_wall, 1e-9)},
-        {"coupling_s", model.coupling_seconds()},
-        {"continuum_s", model.continuum_seconds()},
-        {"coupling_time_per_step_s", model.coupling_seconds() / steps},
-        {"time_per_step_s", loop_wall / steps}}},
-      {"coupling",
-       {{"region", coupling::name(built.region)},
-        {"band_x_m", built.region == coupling::RegionKind::band ? nlohmann::json{built.x0, built.x1}
-                                                                : nlohmann::json()},
-        {"axis_m", built.region == coupling::RegionKind::around_axis
-                       ? nlohmann::json{built.cx, built.cy}
-                       : nlohmann::json()},
-        {"particle_radius_m", built.region == coupling::RegionKind::around_axis
-                                  ? nlohmann::json(built.radius)
-                                  : nlohmann::json()},
-        {"overlap_width_m", built.overlap_width},
-        {"overlap_width_spacings", built.overlap_width / spacing},
-        {"element_size_m", plate.element_size},
-        {"far_element_size_m", scene.coupling.far_element_size},
-        {"weight_shape", coupling::name(built.shape)},
-        {"weight_floor", built.floor},
-        {"multipliers", coupling::name(hs.kind)},
-        {"overlap_rotations", coupling::name(hs.rotations)},
-        {"continuum_constants", scene.coupling.continuum_constants},
-        {"lattice_constants", constants_json(hs.lattice_constants)},
-        {"input_constants", constants_json(hs.input_constants)},
-        {"max_velocity_residual_m_per_s", model.max_velocity_residual()},
-        {"final_displacement_residual_m",
-         handshake.displacement_residual(sim.particles(), fe.displacement())},
-        {"multiplier_rows", handshake.n_rows()},
-        {"nonzeros_N", handshake.n_nonzeros_N()},
-        {"nonzeros_factor", handshake.n_nonzeros_factor()},
-        {"multiplier_blocks", handshake.n_blocks()},
-        {"multiplier_factors", handshake.n_factors()}}},
-      {"energy",
-       {{"external_work_J", specimen.external_work()},
-        {"kinetic_J", kinetic},
-        {"strain_J", strain},
-        {"dissipated_J", specimen.external_work() - kinetic - strain}}},
       {"geometry",
        {{"length_m", g.length},
         {"width_m", g.width},
@@ -393,15 +489,10 @@ int run_hybrid(const input::SceneParameters& scene,
   write_json_atomically(out / "summary.json", summary);
 
   const bool plotted = scene.output.plots && write_plots(out);
-  std::ostringstream line;
-  line << "hybrid: " << plate.constrained.size() << " balls in the overlap, " << fe.n_dofs()
-       << " FE unknowns, coupling " << std::setprecision(3)
-       << 100.0 * model.coupling_seconds() / std::max(loop_wall, 1e-9) << " % of the time loop, "
-       << specimen.overlap_breaks() << " bonds broken in the overlap" << std::setprecision(4);
   print_tension_report(
-      scene, summary, {line.str()},
-      std::to_string(n_particles) + " particles, " + std::to_string(n_bonds) + " bonds, " +
-          std::to_string(fe.n_dofs()) + " FE unknowns",
+      scene, summary, {hybrid_report_line(model, specimen, loop_wall)},
+      std::to_string(sim.particles().size()) + " particles, " + std::to_string(sim.bonds().size()) +
+          " bonds, " + std::to_string(fe.n_dofs()) + " FE unknowns",
       out, plotted ? " (plots: load_displacement.png, damage_map.png, layout.png)" : "");
   return status == "completed" ? 0 : 1;
 }

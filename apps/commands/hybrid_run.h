@@ -2,14 +2,21 @@
 
 #include "apps/commands/particle_setup.h"
 #include "apps/input/scene_parameters.h"
+#include "common/particle_snapshot.h"
+#include "common/tension_loading.h"
 #include "coupling/handshake.h"
+#include "coupling/hybrid_model.h"
 #include "coupling/hybrid_plate.h"
+#include "coupling/hybrid_tension.h"
 #include "fem/elasticity_solver.h"
 
 #include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
 
 namespace fdem::app {
 
@@ -33,17 +40,87 @@ void choose_continuum_constants(HybridSetup& h,
                                 const input::SceneParameters& scene,
                                 const ParticleSetup& particles);
 
-/// The continuum's settings on a hybrid plate: FE_Q(Mesh/degree), the domain's weight and, with
-/// Coupling/continuum constants = lattice, the lattice's surface rows
-/// (coupling::lattice_continuum).
+/// The continuum's settings on a hybrid specimen: FE_Q(Mesh/degree), the domain's weight and, with
+/// Coupling/continuum constants = lattice, each plate's surface rows (coupling::lattice_continuum;
+/// `plates`: the grids of the plates, bottom one first, a point's plate told by its height).
 fem::ElasticitySettings continuum_settings(const HybridSetup& h,
                                            const input::SceneParameters& scene,
                                            const ParticleSetup& particles,
-                                           const coupling::HybridPlate& plate);
+                                           const coupling::BridgingDomain& domain,
+                                           const std::vector<const dem::PlateLattice*>& plates);
 
-/// Scene/model = hybrid: a plate's tension test (Scene/specimen = plate) or the wave test
-/// (Scene/specimen = wave) with particles in the Coupling region and elements elsewhere. Writes
-/// the results to `out`; returns the exit code (0, or 1 if the run was aborted).
+/// Solver/time step, or the safety factor times the coupled pair's stable step (damped where
+/// Solver/local damping > 0). Throws InputError naming the entry for a step above that limit.
+double hybrid_time_step(const input::SceneParameters& scene,
+                        const coupling::CoupledStepBound& bound);
+
+/// The continuum's x dofs that its grips prescribe.
+struct FeGripDofs {
+  std::vector<dealii::types::global_dof_index> moving, fixed;
+};
+/// The continuum's grips: its end faces (boundary ids plate_fixed_end at x = 0, plate_loaded_end
+/// at x = length) and, with a Loading/grip length, the nodes of the jaws' faces (z at one of
+/// `jaw_heights`) within it of each end, held along x (Loading/grip mode = axial) or in every
+/// direction (clamped); the moving one at 1 m/s (the loading scales it).
+FeGripDofs set_fe_grips(fem::ElasticitySolver& fe,
+                        const input::SceneParameters& scene,
+                        double length,
+                        const std::vector<double>& jaw_heights);
+
+/// A gauge's target point at x: the ball standing there, else the continuum there.
+coupling::GaugePoint
+gauge_point(const dem::Particles& p, const fem::ElasticitySolver& fe, const dealii::Point<3>& x);
+
+/// The loading's wave transit along `length`: the stiffest bond's wave speed in balls of the
+/// unweighted `ball_mass` (as the particle model's).
+double wave_transit(const ParticleSetup& setup, double length, double spacing, double ball_mass);
+
+/// The start line on stderr.
+void print_hybrid_start(const input::SceneParameters& scene,
+                        const coupling::HybridModel& model,
+                        std::size_t n_overlap,
+                        std::size_t n_cells,
+                        const coupling::CoupledStepBound& bound);
+
+/// The overlap's damage warning, the snapshots (Output/snapshots: particles and mesh) and the
+/// progress lines. Returns the snapshot series the test writes to (null without snapshots).
+std::unique_ptr<ParticleSnapshotSeries>
+wire_hybrid_test(TensionLoading& test,
+                 coupling::HybridGrippedSpecimen& specimen,
+                 const input::SceneParameters& scene,
+                 const std::filesystem::path& out,
+                 bool quiet,
+                 std::chrono::steady_clock::time_point start);
+
+/// The hybrid model's part of summary.json: sizes, overlap breaks, the time step and its bound,
+/// performance, the Coupling section as built with the handshake's residuals, the energy balance.
+nlohmann::json hybrid_summary(const input::SceneParameters& scene,
+                              const HybridSetup& hs,
+                              const coupling::BridgingDomainSpec& built,
+                              double element_size,
+                              coupling::HybridModel& model,
+                              const coupling::Handshake& handshake,
+                              const coupling::HybridGrippedSpecimen& specimen,
+                              const coupling::CoupledStepBound& bound,
+                              const TensionTestResult& result,
+                              std::size_t n_cells,
+                              double wall,
+                              double loop_wall);
+
+/// The console report's hybrid line.
+std::string hybrid_report_line(const coupling::HybridModel& model,
+                               const coupling::HybridGrippedSpecimen& specimen,
+                               double loop_wall);
+
+/// Scene/model = hybrid, Scene/specimen = lap joint (hybrid_joint_run.cc).
+int run_hybrid_lap_joint(const input::SceneParameters& scene,
+                         const std::filesystem::path& out,
+                         bool quiet,
+                         std::chrono::steady_clock::time_point start);
+
+/// Scene/model = hybrid: a plate's tension test (Scene/specimen = plate), a lap joint's or the wave
+/// test (Scene/specimen = wave) with particles in the Coupling region and elements elsewhere.
+/// Writes the results to `out`; returns the exit code (0, or 1 if the run was aborted).
 int run_hybrid(const input::SceneParameters& scene,
                const std::filesystem::path& out,
                bool quiet,

@@ -21,7 +21,8 @@ Runs a scene: a tension test of a plate or of a single-bolt lap joint (Scene/spe
 bonded-particle model (Scene/model = dem), a static elastic test of a plate in the continuum
 model (Scene/model = fem), or, in the hybrid model (Scene/model = hybrid: the lattice in the
 Coupling section's region, elements elsewhere, a bridging-domain handshake in the overlap), a
-plate's tension test or the wave test (Scene/specimen = wave: a pulse from the elements through
+plate's or a lap joint's tension test (a joint: particles over the lap, each plate's far field
+and grip in elements) or the wave test (Scene/specimen = wave: a pulse from the elements through
 the particles and out, Wave section). A joint's bolt is a free rigid body (shank and washers) meeting the
 balls through frictional contact, its plates meet through contact in the lap, and its
 deformation is measured across the lap (Loading/gauge length, centred on the bolt).

@@ -70,7 +70,8 @@ int run_wave(const input::SceneParameters& scene,
   const coupling::BridgingDomainSpec& built = plate.domain.spec();
   choose_continuum_constants(hs, scene, setup);
 
-  const fem::ElasticitySettings fs_settings = continuum_settings(hs, scene, setup, plate);
+  const fem::ElasticitySettings fs_settings =
+      continuum_settings(hs, scene, setup, plate.domain, {&plate.lattice});
   const double rho = scene.material.density;
   const Voigt6 C = hs.continuum_constants.stiffness();
   fem::ElasticitySolver fe(*plate.mesh, fem::ElasticSolid{C, rho}, fs_settings);

@@ -22,13 +22,14 @@ void SceneSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("model", "dem", Selection("dem|fem|hybrid"),
                     "dem: particles everywhere; fem: continuum everywhere; hybrid: particles near "
                     "the damage, continuum in the far field, joined by a bridging domain.");
-  prm.declare_entry("specimen", "plate", Selection("plate|lap joint|wave"),
-                    "plate: one plate (Geometry), pulled at its ends. lap joint: two such plates "
-                    "overlapping over Joint/lap length, joined by one bolt through Geometry/hole "
-                    "diameter at the middle of the lap (dem only). wave: a bar (Geometry) whose "
-                    "middle is particles, a pulse (Wave) sent from its elements through the "
-                    "overlap into the particles and out again; reports the energy the overlaps "
-                    "reflect (hybrid only).");
+  prm.declare_entry(
+      "specimen", "plate", Selection("plate|lap joint|wave"),
+      "plate: one plate (Geometry), pulled at its ends. lap joint: two such plates "
+      "overlapping over Joint/lap length, joined by one bolt through Geometry/hole "
+      "diameter at the middle of the lap (dem or hybrid). wave: a bar (Geometry) whose "
+      "middle is particles, a pulse (Wave) sent from its elements through the "
+      "overlap into the particles and out again; reports the energy the overlaps "
+      "reflect (hybrid only).");
   prm.leave_subsection();
 }
 
@@ -419,10 +420,12 @@ void CouplingSection::declare_parameters(dealii::ParameterHandler& prm) {
                     "centre x -+ size along x; around axis: within `size` (in plan) of the "
                     "through-thickness axis at (centre x, centre y), a hole's or a bolt's. "
                     "Elements cover the rest of the plate, and both cover the overlap around "
-                    "the particle region.");
+                    "the particle region. A lap joint takes a band only, across both plates: it "
+                    "must hold the lap (both plates' ends, the bolt and its washers) and its "
+                    "overlaps stay out of the grips.");
   prm.declare_entry("centre x", "-1", Double(-1.0, 10.0),
                     "x of the band's middle or of the axis (m); negative: the plate's centre (the "
-                    "hole's).");
+                    "hole's), or a lap joint's bolt axis.");
   prm.declare_entry("centre y", "-1", Double(-1.0, 10.0),
                     "y of the axis (m, around axis only); negative: the plate's centre.");
   prm.declare_entry("size", "0.015", Double(0.0, 10.0),
@@ -591,8 +594,8 @@ void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
                        " refines a generated mesh, not Mesh/file = " + mesh.file);
   }
   if (scene.specimen == "lap joint") {
-    if (scene.model != "dem")
-      throw InputError("Scene/specimen = lap joint runs in Scene/model = dem only (got " +
+    if (scene.model == "fem")
+      throw InputError("Scene/specimen = lap joint runs in Scene/model = dem or hybrid (got " +
                        scene.model + ")");
     if (!(geometry.hole_diameter > 0.0))
       throw InputError("Scene/specimen = lap joint needs the bolt hole: Geometry/hole diameter "

@@ -24,7 +24,10 @@ coupons       1. Bond strength/xx/normal strength   to the longitudinal plate (2
 interlaminar  the paper's Figs. 19 and 20 with the fitted in-plane strengths: the 25 mm joint
               against sigma_nzz (20, 40, 60, 100 MPa; sigma_szz out of the way), the 40 mm joint
               against sigma_szz (20, 60, 100, 150 MPa), and the paper's knee rule
-              (apps/scripts/fit_interlaminar.py) on each; about an hour a run at one thread;
+              (apps/scripts/fit_interlaminar.py) on each; about an hour a run at one thread.
+              The paper weighs the failure modes too: of Fig. 20's plateau (the knee and above)
+              sigma_szz is the smallest with which the 25 mm joint keeps its tests' "no visible
+              delamination" (at most 15 % of its broken bonds interlaminar), one run each;
 predict       the two joints with everything fitted, untouched;
 layers        the five at 3 and 7 ball layers with everything fitted (5: the runs above): whether
               the material converges (7-layer joints take hours).
@@ -85,6 +88,9 @@ OUT_OF_THE_WAY = 1e10
 FIG14 = [30e6, 40e6, 50e6, 60e6]
 FIG19 = [20e6, 40e6, 60e6, 100e6]
 FIG20 = [20e6, 60e6, 100e6, 150e6]
+# The paper's 25 mm joint shows "no visible delamination" (Section 4.3): at most this share of its
+# broken bonds interlaminar (the bound tests/cli/cli_tests.cmake's joint_e25_coarse holds it to).
+NO_DELAMINATION = 0.15
 COUPONS = ["xx", "yy", "hole", "check"]
 STEPS = COUPONS + ["interlaminar", "predict", "layers"]
 SCENES = ["plate_longitudinal", "plate_transverse", "plate_hole", "joint_e25", "joint_e40"]
@@ -241,6 +247,29 @@ class Chain:
             value, capacity, _err, how = fit_interlaminar.fit(points, 0.03, paper)
             print("  %s by the paper's rule: %.0f MPa (%s)" % (entry, value / 1e6, how))
             self.values[entry] = value
+            if entry == shear:
+                self.values[entry] = self.intact_25mm_joint([v for v, _c, _e in points
+                                                             if v >= value])
+
+    def intact_25mm_joint(self, plateau):
+        """The paper picks sigma_szz "after comparing both the load capacity and the failure
+        modes" (Section 4.2): of Fig. 20's plateau (the knee and the points above it, where the
+        40 mm joint's capacity no longer rises), the smallest sigma_szz with which the 25 mm joint
+        keeps its tests' mode, no visible delamination (at most NO_DELAMINATION of its broken
+        bonds interlaminar). None does: the knee, said."""
+        shear = "Bond strength/interlaminar/cohesion"
+        for v in plateau:
+            _capacity, _target, s = self.run("interlaminar", "joint_e25", {shear: v}, tag=shear)
+            b = s["broken_bonds"]
+            share = b["interlaminar"] / max(1, b["total"])
+            print("  the 25 mm joint at sigma_szz = %.0f MPa: %d of %d broken bonds interlaminar "
+                  "(%.1f %%)" % (v / 1e6, b["interlaminar"], b["total"], 100 * share))
+            if share <= NO_DELAMINATION:
+                print("  %s by the paper's rule with the failure modes: %.0f MPa" % (shear,
+                                                                                     v / 1e6))
+                return v
+        print("  the 25 mm joint delaminates on all of Fig. 20's plateau: the knee stays")
+        return plateau[0]
 
     def predict(self):
         for scene in ("joint_e25", "joint_e40"):
@@ -260,14 +289,9 @@ class Chain:
             if scene in self.readings:
                 self.by_layers[scene][5] = self.readings[scene]["equilibrium_peak_load_N"]
 
-    def write(self):
-        out = self.args.output
-        with open(os.path.join(out, "calibration.csv"), "w") as f:
-            f.write("step,scene,entry,value,equilibrium_peak_load_N,test_N,relative_error,"
-                    "wall_time_s,output\n")
-            for r in self.rows:
-                f.write(",".join(str(x) for x in r) + "\n")
-        with open(os.path.join(out, "fitted_strengths.prm"), "w") as f:
+    def write_fitted(self, path):
+        """The fitted Bond strength block, as the material file holds it."""
+        with open(path, "w") as f:
             f.write("# written by apps/scripts/calibrate_strengths.py --steps %s%s%s\n" % (
                 " ".join(self.args.steps), "".join(" --start %s" % s for s in self.args.start),
                 "".join(' --set "%s"' % s for s in self.args.set)))
@@ -282,12 +306,28 @@ class Chain:
                     f.write("    set %s = %.6g\n" % (name, v))
                 f.write("  end\n")
             f.write("end\n")
-        lines = ["| entry | fitted | paper |", "|---|---|---|"]
+
+    def write(self):
+        out = self.args.output
+        with open(os.path.join(out, "calibration.csv"), "w") as f:
+            f.write("step,scene,entry,value,equilibrium_peak_load_N,test_N,relative_error,"
+                    "wall_time_s,output\n")
+            for r in self.rows:
+                f.write(",".join(str(x) for x in r) + "\n")
+        fitted = os.path.join(out, "fitted_strengths.prm")
+        if not self.values:
+            # nothing fitted: the runs took the material file as shipped
+            if os.path.exists(fitted):
+                os.remove(fitted)
+        else:
+            self.write_fitted(fitted)
+        lines = ["| entry | fitted | paper |", "|---|---|---|"] if self.values else []
         for entry, v in self.values.items():
             unit, scale = ("kJ/m^2", 1e3) if "energy" in entry else ("MPa", 1e6)
             lines.append("| %s | %.4g %s | %s |" % (entry, v / scale, unit, PAPER[entry]))
         if self.readings:
-            lines += ["", "| specimen | test | paper's DEM | this model | error | broken bonds | "
+            lines += [""] if lines else []
+            lines += ["| specimen | test | paper's DEM | this model | error | broken bonds | "
                       "interlaminar | cleavage split | wall time, steps |",
                       "|---|---|---|---|---|---|---|---|---|"]
             for scene in SCENES:
@@ -306,14 +346,16 @@ class Chain:
             f.write("\n".join(lines) + "\n")
         print("\n" + "\n".join(lines))
         plotted = plot_scans(self.rows, os.path.join(out, "scans.png"))
-        print("wrote %s/{calibration.csv,fitted_strengths.prm,table.md%s}" % (
-            out, ",scans.png" if plotted else ""))
+        print("wrote %s/{calibration.csv,%stable.md%s}" % (
+            out, "fitted_strengths.prm," if self.values else "", ",scans.png" if plotted else ""))
         if self.args.keep:
             os.makedirs(self.args.keep, exist_ok=True)
             for f in ("calibration.csv", "fitted_strengths.prm", "table.md", "scans.png"):
                 if not os.path.exists(os.path.join(out, f)):
                     continue
-                shutil.copy(os.path.join(out, f), os.path.join(self.args.keep, f))
+                # a run that fits nothing (the material as shipped) leaves the chain's record
+                kept = "prediction.csv" if f == "calibration.csv" and not self.values else f
+                shutil.copy(os.path.join(out, f), os.path.join(self.args.keep, kept))
             for scene, run_dir in self.pictures.items():
                 for f in ("load_displacement.png", "damage_top.png", "damage_side.png",
                           "damage_sections.png", "summary.json"):

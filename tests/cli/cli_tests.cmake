@@ -132,7 +132,7 @@ fdem_cli_test(run_joint_short_gauge unit 2 "Loading/gauge length = 0.04 m: the j
 fdem_cli_test(run_other_resolution unit 2
               "Bond strength/calibrated ball radius = 0.00064 m: the strengths belong to that lattice, but this scene's balls have R = Geometry/thickness / \\(2 Lattice/layers through thickness\\) = 0.0064 / \\(2 x 3\\)"
               run ${JOINT} --set "Lattice/layers through thickness=3" --output out)
-fdem_cli_test(run_joint_fem unit 2 "Scene/specimen = lap joint runs in Scene/model = dem only"
+fdem_cli_test(run_joint_fem unit 2 "Scene/specimen = lap joint runs in Scene/model = dem or hybrid"
               run ${JOINT} --set "Scene/model=fem" --output out)
 
 set(HOLE ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole.prm)
@@ -173,6 +173,26 @@ add_test(NAME validation.hybrid_hole_against_dem
 set_tests_properties(validation.hybrid_hole_against_dem PROPERTIES LABELS validation TIMEOUT 600
                      PROCESSORS 2 RUN_SERIAL TRUE)
 
+# The hybrid 25 mm joint against its pure-DEM twin at 3 layers, the one material and the same
+# loading. Bounds: the capacity (equilibrium reading) within 2 % and the first break of the DEM's
+# class within a ball spacing of it or its images (the issue's targets for the hybrid joints);
+# the failure mode, each plate's cleavage split and the interlaminar share, within 0.15 (one or
+# two of the 9 ball columns the split is counted over, the round-off's choice of which
+# neighbouring bond breaks first once the split runs); the initial stiffness within 5 % (the
+# elements hold each grip by its jaws' faces where the lattice holds every ball, and bend with
+# two linear elements through the thickness at 3 layers: README, The hybrid lap joints, has the
+# full-resolution numbers).
+add_test(NAME validation.hybrid_joint_against_dem
+         COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_hybrid_vs_dem.py
+                 $<TARGET_FILE:fdem> ${PROJECT_SOURCE_DIR}/apps/scenes/joint_e25.prm
+                 ${PROJECT_SOURCE_DIR}/apps/scenes/joint_e25_hybrid.prm
+                 ${CMAKE_CURRENT_BINARY_DIR}/validation_work/hybrid_joint_against_dem
+                 --stiffness 0.05 --peak 0.02 --mode 0.15
+                 --set "Lattice/layers through thickness=3"
+                 --set "Bond strength/calibrated ball radius=0")
+set_tests_properties(validation.hybrid_joint_against_dem PROPERTIES LABELS validation TIMEOUT 900
+                     PROCESSORS 2 RUN_SERIAL TRUE)
+
 # The hybrid model's Coupling section: each bad entry refused by name and value, nothing written.
 set(HOLE_HYBRID ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole_hybrid.prm)
 fdem_cli_test(run_hybrid_zero_overlap unit 2
@@ -202,8 +222,16 @@ fdem_cli_test(run_hybrid_lumped_light_floor unit 2
               run ${HOLE_HYBRID} --set "Coupling/multipliers=lumped" --output out)
 fdem_cli_test(run_hybrid_unknown_multipliers unit 2 "multipliers.*exact|exact.*multipliers"
               run ${HOLE_HYBRID} --set "Coupling/multipliers=exact" --output out)
-fdem_cli_test(run_hybrid_joint unit 2 "Scene/specimen = lap joint runs in Scene/model = dem only"
-              run ${JOINT} --set "Scene/model=hybrid" --output out)
+set(JOINT_HYBRID ${PROJECT_SOURCE_DIR}/apps/scenes/joint_e25_hybrid.prm)
+fdem_cli_test(run_hybrid_joint_band_misses_the_lap unit 2
+              "Coupling/size: the particle-only band .* must hold the lap"
+              run ${JOINT_HYBRID} --set "Coupling/size=0.02" --output out)
+fdem_cli_test(run_hybrid_joint_band_reaches_a_grip unit 2
+              "Coupling: the particle band .* reaches a grip \\(Loading/grip length = 0.05 m"
+              run ${JOINT_HYBRID} --set "Coupling/size=0.06" --output out)
+fdem_cli_test(run_hybrid_joint_around_axis unit 2
+              "Coupling/region = around axis: a lap joint's particle region is a band"
+              run ${JOINT_HYBRID} --set "Coupling/region=around axis" --output out)
 fdem_cli_test(run_bad_grip_mode unit 2 "Loading/grip mode=vice.*vice"
               run ${HOLE} --set "Loading/grip mode=vice" --output out)
 fdem_cli_test(run_fracture_energy_below_brittle unit 2

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <system_error>
 #include <unistd.h>
 
 using namespace fdem;
@@ -18,10 +19,19 @@ namespace {
 const fs::path source_dir = FDEM_SOURCE_DIR;
 const fs::path extren = source_dir / "apps/scenes/materials/extren500.prm";
 
+// The tests' scratch files, removed when the test program exits.
+struct ScratchDirectory {
+  fs::path path = fs::temp_directory_path() / ("fdem_prm_" + std::to_string(::getpid()));
+  ~ScratchDirectory() {
+    std::error_code ignored;
+    fs::remove_all(path, ignored);
+  }
+};
+
 fs::path write_temp(const std::string& name, const std::string& text) {
-  const fs::path dir = fs::temp_directory_path() / ("fdem_prm_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  const fs::path p = dir / name;
+  static const ScratchDirectory scratch;
+  fs::create_directories(scratch.path);
+  const fs::path p = scratch.path / name;
   std::ofstream(p) << text;
   return p;
 }
@@ -119,9 +129,9 @@ TEST(ParameterFiles, ThePapersFiveScenesTakeTheirStrengthsFromTheMaterialFile) {
            a.friction_angle == b.friction_angle && a.fracture_energy == b.fracture_energy &&
            a.shear_fracture_energy == b.shear_fracture_energy;
   };
-  for (const char* name :
-       {"plate_longitudinal", "plate_transverse", "plate_hole", "joint_e25", "joint_e40",
-        "plate_hole_hybrid", "plate_longitudinal_hybrid", "plate_transverse_hybrid"}) {
+  for (const char* name : {"plate_longitudinal", "plate_transverse", "plate_hole", "joint_e25",
+                           "joint_e40", "plate_hole_hybrid", "plate_longitudinal_hybrid",
+                           "plate_transverse_hybrid", "joint_e25_hybrid", "joint_e40_hybrid"}) {
     SCOPED_TRACE(name);
     const auto scene =
         SceneParameters::read(source_dir / "apps/scenes" / (std::string(name) + ".prm"), {});
@@ -140,8 +150,9 @@ TEST(ParameterFiles, TheMaterialsStrengthsAreRefusedOnAnotherLattice) {
   const double r_cal = MaterialFile::read(extren, {}).bond_strength.calibrated_ball_radius;
   EXPECT_DOUBLE_EQ(r_cal, 0.64e-3);
   const fs::path scenes = source_dir / "apps/scenes";
-  for (const char* name : {"plate_longitudinal", "plate_transverse", "plate_hole", "joint_e25",
-                           "joint_e40", "plate_hole_hybrid"}) {
+  for (const char* name :
+       {"plate_longitudinal", "plate_transverse", "plate_hole", "joint_e25", "joint_e40",
+        "plate_hole_hybrid", "joint_e25_hybrid", "joint_e40_hybrid"}) {
     SCOPED_TRACE(name);
     const auto p = SceneParameters::read(scenes / (std::string(name) + ".prm"), {});
     EXPECT_NEAR(p.ball_radius(), r_cal, 1e-3 * r_cal);

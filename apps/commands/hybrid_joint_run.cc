@@ -1,0 +1,203 @@
+// fdem run for Scene/model = hybrid, Scene/specimen = lap joint: the joint's lap in particles
+// (bolt, washers, plate-on-plate contact and interlaminar bonds as in the pure particle model),
+// each plate's far field and grip in elements, the bridging-domain handshake between them.
+#include "apps/commands/hybrid_run.h"
+#include "apps/commands/joint_report.h"
+#include "apps/commands/particle_setup.h"
+#include "apps/commands/tension_report.h"
+#include "common/errors.h"
+#include "common/results_writer.h"
+#include "coupling/hybrid_lap_joint.h"
+#include "dem/bolt_assembly.h"
+#include "dem/lap_joint_model.h"
+#include "dem/spectral_time_step.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+namespace fdem::app {
+
+namespace fs = std::filesystem;
+using dealii::Point;
+
+namespace {
+
+// The grid of one plate of the joint (origin, cells, radius; no balls): what the continuum's
+// surface rows are found from (coupling::lattice_continuum).
+dem::PlateLattice plate_grid(const dem::LapJointGeometry& g, unsigned layers, double z0) {
+  dem::PlateLattice L;
+  L.radius = g.thickness / (2.0 * layers);
+  const double h = 2.0 * L.radius;
+  const double length = g.free_length + g.lap_length;
+  L.cells = {static_cast<int>(std::lround(length / h)), static_cast<int>(std::lround(g.width / h)),
+             static_cast<int>(layers)};
+  L.origin = {0.5 * (length - (L.cells[0] - 1) * h), 0.5 * (g.width - (L.cells[1] - 1) * h),
+              z0 + L.radius};
+  return L;
+}
+
+} // namespace
+
+int run_hybrid_lap_joint(const input::SceneParameters& scene,
+                         const fs::path& out,
+                         bool quiet,
+                         std::chrono::steady_clock::time_point start) {
+  const auto& g = scene.geometry;
+  if (!scene.contact.enabled)
+    throw InputError("Contact/enabled = false: a lap joint's plates and bolt meet through "
+                     "contact, so a joint needs it");
+  if (scene.solver.density_scaling)
+    throw InputError("Solver/density scaling = true is not available in the hybrid model (the "
+                     "coupled pair's step is found for the masses as weighted): use false");
+  ParticleSetup setup = particle_setup(scene);
+  HybridSetup hs = hybrid_setup(scene, setup);
+  const dem::LapJointGeometry jg{g.width, g.thickness, g.hole_diameter, scene.joint.lap_length,
+                                 g.length - scene.joint.lap_length};
+  // The band's middle: Coupling/centre x, or the bolt's axis.
+  const double bolt_x = jg.free_length + 0.5 * jg.lap_length;
+  coupling::HybridLapJointSpec spec;
+  spec.geometry = jg;
+  spec.lattice = setup.lattice;
+  spec.density = scene.material.density;
+  spec.domain = hs.plate.domain;
+  if (scene.coupling.centre_x < 0.0) {
+    spec.domain.x0 = bolt_x - scene.coupling.size;
+    spec.domain.x1 = bolt_x + scene.coupling.size;
+  }
+  spec.element_size = hs.plate.element_size;
+  spec.far_element_size = hs.plate.far_element_size;
+  spec.growth = hs.plate.growth;
+  spec.grip_length = scene.loading.grip_length;
+  spec.washer_diameter = scene.joint.washer_diameter;
+  coupling::HybridLapJoint joint = coupling::build_hybrid_lap_joint(spec); // checks the region
+  choose_continuum_constants(hs, scene, setup);
+  const coupling::BridgingDomain& domain = joint.domain;
+  dem::LapJointLattice& lap = joint.lattice;
+  dem::Particles& balls = lap.particles;
+  const double Lj = joint.joint_length, T = g.thickness, grip = scene.loading.grip_length;
+
+  // The continuum on both plates' far fields; the grips on each plate's jaws.
+  const dem::PlateLattice lower_grid = plate_grid(jg, scene.lattice.layers, 0.0);
+  const dem::PlateLattice upper_grid = plate_grid(jg, scene.lattice.layers, T);
+  fem::ElasticitySolver fe(
+      *joint.mesh, fem::ElasticSolid{hs.continuum_constants.stiffness(), scene.material.density},
+      continuum_settings(hs, scene, setup, domain, {&lower_grid, &upper_grid}));
+  const FeGripDofs grips = set_fe_grips(fe, scene, Lj, {0.0, T, 2.0 * T});
+
+  // The bolt, as in the particle model's joint (dem::build_lap_joint_model): fitted to the hole
+  // as drilled, its contacts with the plates' balls, all in the particle-only band.
+  const auto& contact = *setup.settings.contact;
+  dem::RigidBolt shank;
+  shank.centre = lap.bolt_axis;
+  shank.radius = 0.5 * g.hole_diameter;
+  shank.half_length = g.thickness;
+  shank.washer_radius = 0.5 * scene.joint.washer_diameter;
+  const double r = shank.radius, bolt_length = 2.0 * shank.half_length, m = scene.joint.bolt_mass;
+  dem::BoltAssembly bolt(
+      shank,
+      dem::BoltAssembly::Inertia{m, 0.5 * m * r * r,
+                                 m * (3.0 * r * r + bolt_length * bolt_length) / 12.0},
+      dem::LinearContactCoefficients{contact.kn, contact.ks, scene.joint.bolt_friction}, balls,
+      dem::hole_wall_reach(lap, g.hole_diameter));
+
+  // The handshake, then the pair's stable step with the joint's own contacts (plate on plate,
+  // the bolt and its contacts) in the particle model's operator.
+  const std::vector<std::uint8_t> no_grips(balls.size(), 0);
+  coupling::Handshake handshake(fe, balls, joint.constrained, no_grips, hs.kind, hs.rotations);
+  handshake.set_threads(static_cast<int>(scene.solver.threads));
+  dem::MassScaledStiffness A(balls);
+  A.add_bonds(balls, lap.bonds, setup.types, contact.kn, contact.ks);
+  for (const auto& [lower, upper] : dem::interface_contact_pairs(lap))
+    A.add_springs(lower, upper, dem::Vec3{0.0, 0.0, 1.0}, dem::Vec3{0.0, 0.0, balls.radius[lower]},
+                  dem::Vec3{0.0, 0.0, -balls.radius[upper]}, contact.kn, contact.ks);
+  bolt.add_contact_springs(balls, A);
+  const coupling::CoupledStepBound bound =
+      coupling::coupled_stable_step(A, no_grips, fe, handshake, scene.solver.local_damping);
+  dem::SimulationSettings settings = setup.settings;
+  settings.time_step = hybrid_time_step(scene, bound);
+  dem::BondedParticleSimulation sim(balls, lap.bonds, setup.types, settings);
+  sim.add_body(&bolt);
+  coupling::HybridModel model(sim, fe, handshake, bound);
+
+  // The loading: the particle model's control with the continuum's grips, and the joint's gauge
+  // where the particle model's joint puts it (its target balls, found on the whole joint's
+  // lattice; where the particle band does not reach them, the continuum there).
+  const dem::TensionTestSettings loading = tension_settings(scene.loading);
+  const dem::LapJointLattice whole = dem::build_lap_joint_lattice(jg, setup.lattice, spec.density);
+  const dem::TensionSpecimen pure = dem::lap_joint_specimen(whole, jg, loading); // checks the gauge
+  std::array<coupling::GaugePoint, 2> gauge;
+  for (int side = 0; side < 2; ++side) {
+    const auto q = pure.gauge[side];
+    gauge[side] = gauge_point(balls, fe,
+                              Point<3>(whole.particles.x0[3 * q], whole.particles.x0[3 * q + 1],
+                                       whole.particles.x0[3 * q + 2]));
+  }
+  const double spacing = 2.0 * lap.radius;
+  coupling::HybridGrippedSpecimen specimen(model, domain, grips.moving, grips.fixed, gauge,
+                                           wave_transit(setup, Lj, spacing, joint.ball_mass),
+                                           Lj - 2.0 * grip);
+  TensionLoading test(specimen, loading);
+  double tilt_at_peak = 0.0;
+  dem::Vec3 shift_at_peak;
+  test.on_new_peak = [&] {
+    tilt_at_peak = bolt.tilt();
+    shift_at_peak = bolt.bolt().centre - lap.bolt_axis;
+  };
+
+  // --- work ------------------------------------------------------------------------------------
+  fs::create_directories(out);
+  fs::remove_all(out / "snapshots");
+  if (!quiet)
+    print_hybrid_start(scene, model, joint.constrained.size(), joint.mesh->n_active_cells(), bound);
+  std::unique_ptr<ParticleSnapshotSeries> series =
+      wire_hybrid_test(test, specimen, scene, out, quiet, start);
+  const auto [result, status, error, loop_wall] = run_tension_test([&] { return test.run(); });
+  const double wall = seconds_since(start);
+
+  // --- results ---------------------------------------------------------------------------------
+  write_load_displacement(out, result, g.width * g.thickness);
+  const BrokenBondTally tally = write_broken_bonds(
+      out, result, sim.bonds(), [&](std::size_t k) { return int(lap.plate[sim.bonds().i[k]]); });
+  nlohmann::json geometry = {{"length_m", g.length},
+                             {"width_m", g.width},
+                             {"thickness_m", g.thickness},
+                             {"hole_diameter_m", g.hole_diameter}};
+  const nlohmann::json joint_json =
+      joint_results(scene, lap, bolt, 1.0, tilt_at_peak, shift_at_peak, sim, result, geometry, out);
+  nlohmann::json summary =
+      tension_summary(scene, "hybrid", status, error, result, tally,
+                      first_break_json(result, sim.bonds()), sim.softening_bond_count());
+  summary.update(hybrid_summary(scene, hs, domain.spec(), joint.element_size, model, handshake,
+                                specimen, bound, result, joint.mesh->n_active_cells(), wall,
+                                loop_wall));
+  const std::uint64_t contact_updates = sim.contact_updates() + bolt.contact_updates();
+  summary["performance"]["contact_updates"] = contact_updates;
+  summary["performance"]["contact_updates_per_s"] = contact_updates / std::max(loop_wall, 1e-9);
+  summary.update({
+      {"geometry", geometry},
+      {"lattice", {{"kind", dem::name(setup.kind)}, {"radius_m", setup.radius}}},
+      {"joint", joint_json},
+  });
+  write_json_atomically(out / "summary.json", summary);
+
+  const bool plotted = scene.output.plots && write_plots(out);
+  std::ostringstream line;
+  line << "joint: " << tally.interlaminar << " broken interlaminar bonds (delamination), bolt tilt "
+       << std::setprecision(3) << tilt_at_peak * 180.0 / M_PI << " deg at the peak, "
+       << bolt.tilt() * 180.0 / M_PI << " deg at the end";
+  print_tension_report(scene, summary, {hybrid_report_line(model, specimen, loop_wall), line.str()},
+                       std::to_string(sim.particles().size()) + " particles, " +
+                           std::to_string(sim.bonds().size()) + " bonds, " +
+                           std::to_string(fe.n_dofs()) + " FE unknowns",
+                       out,
+                       plotted ? " (plots: load_displacement.png, damage_map.png, "
+                                 "damage_top.png, damage_side.png, damage_sections.png)"
+                               : "");
+  return status == "completed" ? 0 : 1;
+}
+
+} // namespace fdem::app
