@@ -122,9 +122,12 @@ TensionTestResult TensionLoading::run() {
     const bool past_peak = control_.stop_travel_after_peak > 0.0 && !r.broken.empty() &&
                            grip_u - r.grip_displacement_at_peak > control_.stop_travel_after_peak;
     const bool last = failed || at_limit || out_of_steps || past_peak;
-    if (s % record_every == 0 || last || !damage.empty())
+    if (s % record_every == 0 || last || !damage.empty()) {
       r.curve.push_back({sp.steps_done(), static_cast<double>(sp.steps_done()) * dt, grip_u,
                          gauge(), load, load_fixed, sp.broken_count()});
+      if (on_record)
+        on_record(r.curve.back());
+    }
     if (on_snapshot && snapshot_count > 0 && next_snapshot < snapshot_count &&
         grip_u >= max_displacement_ * next_snapshot / snapshot_count) {
       on_snapshot();

@@ -147,6 +147,8 @@ public:
   std::size_t snapshot_count = 0;
   /// Called at each step that sets a new peak load.
   std::function<void()> on_new_peak;
+  /// Called with each point as it is added to the curve (TensionTestResult::curve).
+  std::function<void(const CurvePoint&)> on_record;
 
   TensionTestResult run();
 

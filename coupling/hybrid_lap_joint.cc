@@ -33,7 +33,8 @@ HybridLapJoint build_hybrid_lap_joint(const HybridLapJointSpec& asked) {
   // end in the lap must lie strictly inside, a plane away.
   const double first_upper = shift + o, last_lower = o + static_cast<double>(n_x - 1) * h;
   const double bolt_x = g.free_length + 0.5 * g.lap_length;
-  const double washer_r = 0.5 * s.washer_diameter;
+  // The pattern's extent along x, washers included (dem::bolt_axes checks the pattern itself).
+  const double washer_r = 0.5 * s.washer_diameter + 0.5 * (g.bolt_columns - 1.0) * g.pitch;
   std::ostringstream msg;
   if (d.x0 > first_upper - h + 1e-9 * h || d.x1 < last_lower + h - 1e-9 * h)
     msg << "Coupling/size: the particle-only band [" << d.x0 << ", " << d.x1 << "] m (on the "
@@ -43,7 +44,8 @@ HybridLapJoint build_hybrid_lap_joint(const HybridLapJointSpec& asked) {
         << " m about the bolt's axis)";
   else if (washer_r > 0.0 && (bolt_x - washer_r < d.x0 || bolt_x + washer_r > d.x1))
     msg << "Coupling/size: the particle-only band [" << d.x0 << ", " << d.x1 << "] m cuts a "
-        << "washer (x = " << bolt_x - washer_r << " to " << bolt_x + washer_r << " m)";
+        << "washer (the bolts' washers reach x = " << bolt_x - washer_r << " to "
+        << bolt_x + washer_r << " m)";
   else if (d.x0 - w < s.grip_length - 1e-12 || d.x1 + w > joint_length - s.grip_length + 1e-12)
     msg << "Coupling: the particle band [" << d.x0 << ", " << d.x1 << "] m with its overlap of "
         << w << " m on each side reaches a grip (Loading/grip length = " << s.grip_length

@@ -69,6 +69,7 @@ void BoltAssembly::add_contact_forces(Particles& p, double dt) {
   const double kn = law_.coefficients().kn, ks = law_.coefficients().ks;
   force_ = {};
   torque_ = {};
+  force_by_plate_ = {};
   n_shank_ = n_washer_ = 0;
   updates_ += balls_.size() * (bolt_.washer_radius > 0.0 ? 3 : 1);
   for (std::size_t c = 0; c < balls_.size(); ++c) {
@@ -76,12 +77,14 @@ void BoltAssembly::add_contact_forces(Particles& p, double dt) {
     const Vec3 x = Vec3::load(&p.x[3 * q]), v = Vec3::load(&p.v[3 * q]),
                w = Vec3::load(&p.w[3 * q]);
     const double R = p.radius[q];
+    Vec3& from_plate = force_by_plate_[plate_.empty() ? 0 : (plate_[q] != 0)];
     const auto apply = [&](const BoltContactUpdate& u) {
       if (!u.ball.touching)
         return false;
       u.ball.force_i.add_to(&p.f[3 * q]);
       u.ball.torque_i.add_to(&p.t[3 * q]);
       force_ += u.force_on_bolt;
+      from_plate += u.force_on_bolt;
       torque_ += u.torque_on_bolt;
       return true;
     };

@@ -5,7 +5,9 @@
 #include "dem/rigid_bolt.h"
 #include "dem/spectral_time_step.h"
 
+#include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace fdem::dem {
@@ -46,6 +48,12 @@ public:
   /// Resultant contact force and moment (about the centre) on the bolt at the last step.
   const Vec3& force() const { return force_; }
   const Vec3& torque() const { return torque_; }
+  /// Each ball's plate (0 lower, 1 upper; by ball index), so that force_by_plate splits the
+  /// contact force by the plate it comes from. Empty (the default): every ball counts as plate 0.
+  void set_ball_plates(std::vector<std::uint8_t> plates) { plate_ = std::move(plates); }
+  /// The contact force on the bolt from each plate's balls at the last step: in a lap joint each
+  /// plate bears on the bolt, and the x part of the pulled plate's is the load the bolt carries.
+  const std::array<Vec3, 2>& force_by_plate() const { return force_by_plate_; }
   std::size_t touching_shank() const { return n_shank_; }
   std::size_t touching_washers() const { return n_washer_; }
   const std::vector<std::uint32_t>& candidates() const { return balls_; }
@@ -78,6 +86,8 @@ private:
   std::vector<std::uint32_t> balls_; ///< candidates, ascending
   std::vector<double> fs_;           ///< per candidate: shear force of shank, washer +, washer -
   Vec3 force_, torque_;
+  std::vector<std::uint8_t> plate_;      ///< per ball (empty: all 0)
+  std::array<Vec3, 2> force_by_plate_{}; ///< from the lower, the upper plate's balls
   std::size_t n_shank_ = 0, n_washer_ = 0;
   unsigned since_rebuild_ = 0;
   std::uint64_t updates_ = 0;

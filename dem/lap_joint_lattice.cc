@@ -10,6 +10,53 @@
 
 namespace fdem::dem {
 
+double LapJointGeometry::end_distance() const {
+  return 0.5 * (lap_length - (bolt_columns - 1.0) * pitch);
+}
+
+double LapJointGeometry::edge_distance() const {
+  return 0.5 * (width - (bolt_rows - 1.0) * gauge);
+}
+
+std::vector<Vec3> bolt_axes(const LapJointGeometry& g) {
+  std::ostringstream msg;
+  const double D = g.hole_diameter;
+  if (g.bolt_rows == 0 || g.bolt_columns == 0)
+    msg << "Joint/bolt rows = " << g.bolt_rows << ", bolt columns = " << g.bolt_columns
+        << ": a joint needs at least one bolt";
+  else if (g.bolt_columns > 1 && !(g.pitch > D))
+    msg << "Joint/pitch = " << g.pitch << " m: the holes of neighbouring columns meet (the pitch "
+        << "must exceed Geometry/hole diameter = " << D << " m)";
+  else if (g.bolt_rows > 1 && !(g.gauge > D))
+    msg << "Joint/gauge = " << g.gauge << " m: the holes of neighbouring rows meet (the gauge "
+        << "must exceed Geometry/hole diameter = " << D << " m)";
+  else if (g.bolt_columns > 1 && g.washer_diameter > 0.0 && !(g.pitch > g.washer_diameter))
+    msg << "Joint/pitch = " << g.pitch << " m: neighbouring bolts' washers meet (Joint/washer "
+        << "diameter = " << g.washer_diameter << " m)";
+  else if (g.bolt_rows > 1 && g.washer_diameter > 0.0 && !(g.gauge > g.washer_diameter))
+    msg << "Joint/gauge = " << g.gauge << " m: neighbouring bolts' washers meet (Joint/washer "
+        << "diameter = " << g.washer_diameter << " m)";
+  else if (!(g.end_distance() > 0.5 * D))
+    msg << "Joint/lap length = " << g.lap_length << " m with " << g.bolt_columns
+        << " bolt columns at Joint/pitch = " << g.pitch << " m: the end distance, "
+        << g.end_distance() << " m, leaves the end holes outside the lap (it must exceed the "
+        << "hole's radius, " << 0.5 * D << " m)";
+  else if (!(g.edge_distance() > 0.5 * D))
+    msg << "Geometry/width = " << g.width << " m with " << g.bolt_rows
+        << " bolt rows at Joint/gauge = " << g.gauge << " m: the edge distance, "
+        << g.edge_distance() << " m, puts the outer holes across the plate's edge (it must "
+        << "exceed the hole's radius, " << 0.5 * D << " m)";
+  if (!msg.str().empty())
+    throw InputError(msg.str());
+  std::vector<Vec3> axes;
+  const double cx = g.free_length + 0.5 * g.lap_length, cy = 0.5 * g.width;
+  for (unsigned j = 0; j < g.bolt_rows; ++j)
+    for (unsigned i = 0; i < g.bolt_columns; ++i)
+      axes.push_back({cx + (i - 0.5 * (g.bolt_columns - 1.0)) * g.pitch,
+                      cy + (j - 0.5 * (g.bolt_rows - 1.0)) * g.gauge, g.thickness});
+  return axes;
+}
+
 LapJointLattice build_lap_joint_lattice(const LapJointGeometry& g,
                                         const LatticeSpec& spec,
                                         double density,
@@ -39,10 +86,14 @@ LapJointLattice build_lap_joint_lattice(const LapJointGeometry& g,
   // layer on the lower plate's top layer; the hole stays where it is in both.
   const double h = g.thickness / spec.layers;
   const double shift = std::round(g.free_length / h) * h;
-  const PlateGeometry lower{plate_length,    g.width, g.thickness,
-                            g.hole_diameter, hole_x,  0.5 * g.width};
-  const PlateGeometry upper{plate_length,    g.width,        g.thickness,
-                            g.hole_diameter, hole_x - shift, 0.5 * g.width};
+  const std::vector<Vec3> axes = bolt_axes(g);
+  PlateGeometry lower{plate_length, g.width, g.thickness, g.hole_diameter, axes[0].x, axes[0].y};
+  PlateGeometry upper{plate_length,    g.width,           g.thickness,
+                      g.hole_diameter, axes[0].x - shift, axes[0].y};
+  for (std::size_t k = 1; k < axes.size(); ++k) {
+    lower.more_holes.push_back({axes[k].x, axes[k].y});
+    upper.more_holes.push_back({axes[k].x - shift, axes[k].y});
+  }
   using Keep = std::function<bool(double, double, double)>;
   const PlateLattice a = build_plate_lattice(lower, spec, density, keep);
   const PlateLattice b = build_plate_lattice(
@@ -54,6 +105,7 @@ LapJointLattice build_lap_joint_lattice(const LapJointGeometry& g,
   j.radius = a.radius;
   j.n_lower = a.particles.size();
   j.bolt_axis = {hole_x, 0.5 * g.width, g.thickness};
+  j.bolt_axes = axes;
   j.upper_shift = shift;
   j.plate_length = plate_length;
   j.thickness = g.thickness;
@@ -78,14 +130,16 @@ LapJointLattice build_lap_joint_lattice(const LapJointGeometry& g,
 std::vector<double> hole_wall_reach(const LapJointLattice& j, double hole_diameter) {
   const auto& p = j.particles;
   const double r_hole = 0.5 * hole_diameter, h = 2.0 * j.radius;
-  const auto inside = [&](double x, double y) {
-    return std::hypot(x - j.bolt_axis.x, y - j.bolt_axis.y) < r_hole;
-  };
+  const std::vector<Vec3> one = {j.bolt_axis};
+  const std::vector<Vec3>& axes = j.bolt_axes.empty() ? one : j.bolt_axes;
   std::vector<double> reach(p.radius);
-  for (std::size_t q = 0; q < p.size(); ++q) {
-    const double x = p.x0[3 * q], y = p.x0[3 * q + 1];
-    if (inside(x + h, y) || inside(x - h, y) || inside(x, y + h) || inside(x, y - h))
-      reach[q] = std::hypot(x - j.bolt_axis.x, y - j.bolt_axis.y) - r_hole;
+  for (const Vec3& a : axes) {
+    const auto inside = [&](double x, double y) { return std::hypot(x - a.x, y - a.y) < r_hole; };
+    for (std::size_t q = 0; q < p.size(); ++q) {
+      const double x = p.x0[3 * q], y = p.x0[3 * q + 1];
+      if (inside(x + h, y) || inside(x - h, y) || inside(x, y + h) || inside(x, y - h))
+        reach[q] = std::hypot(x - a.x, y - a.y) - r_hole;
+    }
   }
   return reach;
 }
@@ -175,8 +229,16 @@ CleavageSplit cleavage_split(const LapJointLattice& j,
                              int plate,
                              const Bonds& bonds,
                              const std::vector<BrokenBondRecord>& broken) {
+  return cleavage_split(j, hole_diameter, plate, bonds, broken, j.bolt_axis);
+}
+
+CleavageSplit cleavage_split(const LapJointLattice& j,
+                             double hole_diameter,
+                             int plate,
+                             const Bonds& bonds,
+                             const std::vector<BrokenBondRecord>& broken,
+                             const Vec3& c) {
   const double a = 0.5 * hole_diameter, R = j.radius;
-  const Vec3 c = j.bolt_axis;
   // The bearing side's strip: x beyond the hole's edge towards the plate's free end.
   const bool towards_plus = plate == 0;
   const auto in_strip = [&](double x, double y) {

@@ -26,7 +26,20 @@ struct LapJointGeometry {
   double hole_diameter = 0.010;
   double lap_length = 0.050;  ///< the overlap
   double free_length = 0.086; ///< F
+  /// The bolt pattern, centred in the lap and across the width: `columns` along the load (x),
+  /// `pitch` apart, and `rows` across it (y), `gauge` apart. One bolt: the single-bolt joint.
+  unsigned bolt_rows = 1, bolt_columns = 1;
+  double pitch = 0.0, gauge = 0.0; ///< m (used with more than one column, row)
+  double washer_diameter = 0.0;    ///< m, for the check that no two bolts' washers meet
+  double end_distance() const;     ///< end bolt axis to each plate's end in the lap
+  double edge_distance() const;    ///< outer row's axis to the plate's edge
 };
+
+/// The bolts' axes at the plates' interface (z = T), along x then across y. Throws InputError
+/// naming the Joint entry when a hole leaves the lap or the plate (end or edge distance at most
+/// the hole's radius), two holes meet (pitch or gauge at most the diameter) or two bolts' washers
+/// do (pitch or gauge at most the washer diameter).
+std::vector<Vec3> bolt_axes(const LapJointGeometry& g);
 
 struct LapJointLattice {
   Particles particles;             ///< the lower plate's balls, then the upper plate's
@@ -34,9 +47,11 @@ struct LapJointLattice {
   std::vector<std::uint8_t> plate; ///< per ball: 0 lower, 1 upper
   std::size_t n_lower = 0;         ///< balls of the lower plate (indices [0, n_lower))
   double radius = 0.0;
-  Vec3 bolt_axis;            ///< the hole's axis at the plates' interface (z = T)
-  double upper_shift = 0.0;  ///< the upper plate spans x in [shift, shift + F + E]
-  double plate_length = 0.0; ///< F + E
+  Vec3 bolt_axis;              ///< the pattern's centre at the plates' interface (z = T): one
+                               ///< bolt's axis
+  std::vector<Vec3> bolt_axes; ///< every bolt's (bolt_axes)
+  double upper_shift = 0.0;    ///< the upper plate spans x in [shift, shift + F + E]
+  double plate_length = 0.0;   ///< F + E
   double thickness = 0.0;
   double width = 0.0;
 };
@@ -53,9 +68,9 @@ build_lap_joint_lattice(const LapJointGeometry& g,
                         double density,
                         const std::function<bool(double, double, double)>& keep = {});
 
-/// How far each ball reaches towards the bolt's shank (a radius of the hole's diameter): the
-/// balls of the hole's wall (those with an in-plane face neighbour position inside the hole) reach
-/// exactly to the hole's circle, r - D/2 for a centre at r from the axis; every other ball by its
+/// How far each ball reaches towards a bolt's shank (a radius of the hole's diameter): the
+/// balls of a hole's wall (those with an in-plane face neighbour position inside the hole) reach
+/// exactly to the hole's circle, r - D/2 for a centre at r from its axis; every other ball by its
 /// radius. The cut lattice's wall is ragged (centres between D/2 and D/2 + 2R from the axis);
 /// with these reaches the bolt fits the hole as drilled, touching every wall ball without force at
 /// the start, so that bearing spreads round the hole as in the plate rather than on the one or two
@@ -90,12 +105,19 @@ struct CleavageSplit {
 };
 
 /// The cleavage split of `plate` (0 lower, 1 upper) from the broken bonds of a test (`bonds` the
-/// simulation's, whose ball indices are the lattice's).
+/// simulation's, whose ball indices are the lattice's), behind the bolt at `axis` (the pattern's
+/// centre by default: the single bolt's).
 CleavageSplit cleavage_split(const LapJointLattice& lattice,
                              double hole_diameter,
                              int plate,
                              const Bonds& bonds,
                              const std::vector<BrokenBondRecord>& broken);
+CleavageSplit cleavage_split(const LapJointLattice& lattice,
+                             double hole_diameter,
+                             int plate,
+                             const Bonds& bonds,
+                             const std::vector<BrokenBondRecord>& broken,
+                             const Vec3& axis);
 
 /// The joint's tension test: the lower plate's far end (x < grip length) held, the upper plate's
 /// far end pulled; the deformation across the lap as the test's gauge measures it, between a

@@ -7,6 +7,28 @@
 
 namespace fdem::dem {
 
+std::vector<std::unique_ptr<BoltAssembly>> make_bolts(const LapJointLattice& lattice,
+                                                      const LapJointGeometry& g,
+                                                      const BoltSpec& b,
+                                                      const LinearContactCoefficients& contact) {
+  const std::vector<double> reach = hole_wall_reach(lattice, g.hole_diameter);
+  std::vector<std::unique_ptr<BoltAssembly>> bolts;
+  for (const Vec3& axis : lattice.bolt_axes) {
+    RigidBolt shank;
+    shank.centre = axis;
+    shank.radius = 0.5 * g.hole_diameter;
+    shank.half_length = g.thickness;
+    shank.washer_radius = 0.5 * b.washer_diameter;
+    const double r = shank.radius, L = 2.0 * shank.half_length;
+    bolts.push_back(std::make_unique<BoltAssembly>(
+        shank,
+        BoltAssembly::Inertia{b.mass, 0.5 * b.mass * r * r, b.mass * (3.0 * r * r + L * L) / 12.0},
+        LinearContactCoefficients{contact.kn, contact.ks, b.friction}, lattice.particles, reach));
+    bolts.back()->set_ball_plates(lattice.plate);
+  }
+  return bolts;
+}
+
 LapJointModel build_lap_joint_model(const LapJointGeometry& g,
                                     const LatticeSpec& spec,
                                     double density,
@@ -18,32 +40,25 @@ LapJointModel build_lap_joint_model(const LapJointGeometry& g,
   LapJointModel m;
   m.lattice = build_lap_joint_lattice(g, spec, density);
   const Particles& p = m.lattice.particles;
-
-  RigidBolt shank;
-  shank.centre = m.lattice.bolt_axis;
-  shank.radius = 0.5 * g.hole_diameter;
-  shank.half_length = g.thickness;
-  shank.washer_radius = 0.5 * b.washer_diameter;
-  const double r = shank.radius, L = 2.0 * shank.half_length;
-  m.bolt = std::make_unique<BoltAssembly>(
-      shank,
-      BoltAssembly::Inertia{b.mass, 0.5 * b.mass * r * r, b.mass * (3.0 * r * r + L * L) / 12.0},
-      LinearContactCoefficients{contact.kn, contact.ks, b.friction}, p,
-      hole_wall_reach(m.lattice, g.hole_diameter));
+  m.bolts = make_bolts(m.lattice, g, b, contact);
 
   m.stable = compute_stable_time_step(p, m.lattice.bonds, types, contact.kn, contact.ks);
   add_interface_gershgorin_rows(m.lattice, contact.kn, contact.ks, m.stable.bound);
-  double bolt_row = m.bolt->add_gershgorin_rows(p, m.stable.bound);
+  std::vector<double> bolt_rows;
+  for (const auto& bolt : m.bolts)
+    bolt_rows.push_back(bolt->add_gershgorin_rows(p, m.stable.bound));
   const auto worst = std::max_element(m.stable.bound.begin(), m.stable.bound.end());
   m.stable.limiting_particle = static_cast<std::size_t>(worst - m.stable.bound.begin());
-  // The whole joint's mass-scaled stiffness: bonds, plate on plate, the bolt and its contacts.
+  const double bolt_row = *std::max_element(bolt_rows.begin(), bolt_rows.end());
+  // The whole joint's mass-scaled stiffness: bonds, plate on plate, the bolts and their contacts.
   const auto joint_operator = [&] {
     MassScaledStiffness A(p);
     A.add_bonds(p, m.lattice.bonds, types, contact.kn, contact.ks);
     for (const auto& [lower, upper] : interface_contact_pairs(m.lattice))
       A.add_springs(lower, upper, Vec3{0.0, 0.0, 1.0}, Vec3{0.0, 0.0, p.radius[lower]},
                     Vec3{0.0, 0.0, -p.radius[upper]}, contact.kn, contact.ks);
-    m.bolt->add_contact_springs(p, A);
+    for (const auto& bolt : m.bolts)
+      bolt->add_contact_springs(p, A);
     return A;
   };
   if (method == StableStepMethod::lanczos) {
@@ -51,15 +66,21 @@ LapJointModel build_lap_joint_model(const LapJointGeometry& g,
     refine_with_lanczos(m.stable, joint_operator(), local_damping);
     return m;
   }
-  if (bolt_row > *worst) {
-    // The bolt's row falls at least as 1 / sqrt(mass) (every term has the bolt's mass or moment
-    // of inertia under a root or alone).
-    m.bolt_mass_scale = std::pow(bolt_row / *worst, 2) * 1.01;
-    m.bolt->scale_inertia(m.bolt_mass_scale);
-    std::vector<double> scratch(p.size(), 0.0);
-    bolt_row = m.bolt->add_gershgorin_rows(p, scratch);
+  double slowest_bolt = 0.0;
+  for (std::size_t k = 0; k < m.bolts.size(); ++k) {
+    if (bolt_rows[k] > *worst) {
+      // The bolt's row falls at least as 1 / sqrt(mass) (every term has the bolt's mass or
+      // moment of inertia under a root or alone).
+      const double scale = std::pow(bolt_rows[k] / *worst, 2) * 1.01;
+      m.bolts[k]->scale_inertia(scale);
+      m.bolt_mass_scale = std::max(m.bolt_mass_scale, scale);
+      std::vector<double> scratch(p.size(), 0.0);
+      bolt_rows[k] = m.bolts[k]->add_gershgorin_rows(p, scratch);
+    }
+    slowest_bolt = std::max(slowest_bolt, bolt_rows[k]);
   }
-  m.stable.critical = m.stable.gershgorin_critical = 2.0 / std::sqrt(std::max(*worst, bolt_row));
+  m.stable.critical = m.stable.gershgorin_critical =
+      2.0 / std::sqrt(std::max(*worst, slowest_bolt));
   find_damped_limit(m.stable, joint_operator(), local_damping);
   return m;
 }

@@ -5,6 +5,7 @@
 #include "dem/stable_time_step.h"
 
 #include <memory>
+#include <vector>
 
 namespace fdem::dem {
 
@@ -27,10 +28,19 @@ struct BoltSpec {
 /// damping `local_damping` (find_damped_limit).
 struct LapJointModel {
   LapJointLattice lattice;
-  std::unique_ptr<BoltAssembly> bolt;
-  double bolt_mass_scale = 1.0;
+  /// One per bolt of the pattern (LapJointLattice::bolt_axes), each its own rigid body with its
+  /// washers; the first is the single-bolt joint's.
+  std::vector<std::unique_ptr<BoltAssembly>> bolts;
+  double bolt_mass_scale = 1.0; ///< the largest of the bolts'
   StableTimeStep stable;
 };
+
+/// One BoltAssembly per axis of the lattice's pattern, fitted to its hole as drilled
+/// (hole_wall_reach), each ball's plate told to it (BoltAssembly::force_by_plate).
+std::vector<std::unique_ptr<BoltAssembly>> make_bolts(const LapJointLattice& lattice,
+                                                      const LapJointGeometry& geometry,
+                                                      const BoltSpec& bolt,
+                                                      const LinearContactCoefficients& contact);
 
 /// `contact`: the ball-ball contact law's default coefficients (plate on plate); the bolt's
 /// contacts take the same stiffness with the bolt's friction.

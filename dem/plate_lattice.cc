@@ -2,6 +2,7 @@
 
 #include "common/errors.h"
 
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -46,9 +47,16 @@ PlateLattice build_plate_lattice(const PlateGeometry& g,
   }
   // Centre the lattice in the plate box.
   L.origin = {0.5 * (g.length - (L.cells[0] - 1) * h), 0.5 * (g.width - (L.cells[1] - 1) * h), R};
-  const double hx = g.hole_x >= 0.0 ? g.hole_x : 0.5 * g.length;
-  const double hy = g.hole_y >= 0.0 ? g.hole_y : 0.5 * g.width;
+  std::vector<std::array<double, 2>> holes = {
+      {g.hole_x >= 0.0 ? g.hole_x : 0.5 * g.length, g.hole_y >= 0.0 ? g.hole_y : 0.5 * g.width}};
+  holes.insert(holes.end(), g.more_holes.begin(), g.more_holes.end());
   const double hole_r2 = 0.25 * g.hole_diameter * g.hole_diameter;
+  const auto in_a_hole = [&](double x, double y) {
+    for (const auto& [hx, hy] : holes)
+      if ((x - hx) * (x - hx) + (y - hy) * (y - hy) < hole_r2)
+        return true;
+    return false;
+  };
 
   const double mass = density * h * h * h;
   const double inertia = 0.4 * mass * R * R;
@@ -61,7 +69,7 @@ PlateLattice build_plate_lattice(const PlateGeometry& g,
     for (int iy = 0; iy < L.cells[1]; ++iy)
       for (int ix = 0; ix < L.cells[0]; ++ix) {
         const double x = L.origin[0] + ix * h, y = L.origin[1] + iy * h, z = L.origin[2] + iz * h;
-        if (hole_r2 > 0.0 && (x - hx) * (x - hx) + (y - hy) * (y - hy) < hole_r2)
+        if (hole_r2 > 0.0 && in_a_hole(x, y))
           continue;
         if (keep && !keep(x, y, z))
           continue;

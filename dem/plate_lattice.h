@@ -20,6 +20,9 @@ struct PlateGeometry {
   double hole_diameter = 0.0; ///< 0: no hole
   double hole_x = -1.0;       ///< hole centre; negative: the plate's centre
   double hole_y = -1.0;
+  /// More holes of the same diameter, centres (x, y) in m (a bolt pattern's; the first hole is
+  /// still (hole_x, hole_y)).
+  std::vector<std::array<double, 2>> more_holes{};
 };
 
 struct LatticeSpec {

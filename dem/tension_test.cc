@@ -110,6 +110,7 @@ TensionTestResult TensionTest::run() {
   if (on_snapshot)
     loading_.on_snapshot = [this] { on_snapshot(sim_); };
   loading_.on_new_peak = on_new_peak;
+  loading_.on_record = on_record;
   return loading_.run();
 }
 

@@ -103,6 +103,8 @@ public:
   std::size_t snapshot_count = 0;
   /// Called at each step that sets a new peak load.
   std::function<void()> on_new_peak;
+  /// Called with each point of the curve as it is recorded.
+  std::function<void(const CurvePoint&)> on_record;
 
   TensionTestResult run();
 

@@ -212,6 +212,21 @@ ElasticitySolver::prescribed_values(const std::vector<BoundaryCondition>& condit
   for (const auto& bc : conditions) {
     const TensorFunctionAdaptor f(bc.value);
     std::map<types::global_dof_index, double> these;
+    if (bc.boundary == every_node) {
+      // Every node where `where` holds: the value at its support point, per component.
+      if (support.empty())
+        DoFTools::map_dofs_to_support_points(*mapping_, dof_handler_, support);
+      for (const auto& [dof, p] : support) {
+        const unsigned c = component_of_dof_[dof];
+        if (bc.components[c] && (!bc.where || bc.where(p)))
+          these[dof] = bc.value ? bc.value(p)[c] : 0.0;
+      }
+      if (these.empty())
+        throw std::invalid_argument("no node of the mesh lies where a condition on every node "
+                                    "asks");
+      values.insert(these.begin(), these.end());
+      continue;
+    }
     VectorTools::interpolate_boundary_values(*mapping_, dof_handler_, bc.boundary, f, these,
                                              mask_of(bc.components));
     if (bc.where && !these.empty()) {

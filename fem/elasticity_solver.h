@@ -14,10 +14,10 @@
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/fe/fe_system.h>
 #include <deal.II/fe/fe_values.h>
-#include <deal.II/lac/full_matrix.h>
 #include <deal.II/fe/mapping_q.h>
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/vector.h>
 
@@ -37,7 +37,12 @@ struct ElasticSolid {
   double density = 0.0; ///< kg/m^3
 };
 
-/// A displacement (static) or velocity (explicit) prescribed on some components of a boundary.
+/// The BoundaryCondition::boundary that selects every node of the mesh (with `where`: a region of
+/// the solid, as a grip that holds a plate's whole end).
+constexpr dealii::types::boundary_id every_node = dealii::numbers::invalid_boundary_id;
+
+/// A displacement (static) or velocity (explicit) prescribed on some components of a boundary
+/// (or, with boundary = every_node, of the nodes where `where` holds).
 struct BoundaryCondition {
   dealii::types::boundary_id boundary = 0;
   std::array<bool, 3> components{{true, true, true}};

@@ -55,8 +55,7 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
                      "coupled pair's step is found for the masses as weighted): use false");
   ParticleSetup setup = particle_setup(scene);
   HybridSetup hs = hybrid_setup(scene, setup);
-  const dem::LapJointGeometry jg{g.width, g.thickness, g.hole_diameter, scene.joint.lap_length,
-                                 g.length - scene.joint.lap_length};
+  const dem::LapJointGeometry jg = joint_geometry(scene);
   // The band's middle: Coupling/centre x, or the bolt's axis.
   const double bolt_x = jg.free_length + 0.5 * jg.lap_length;
   coupling::HybridLapJointSpec spec;
@@ -86,23 +85,14 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   fem::ElasticitySolver fe(
       *joint.mesh, fem::ElasticSolid{hs.continuum_constants.stiffness(), scene.material.density},
       continuum_settings(hs, scene, setup, domain, {&lower_grid, &upper_grid}));
-  const FeGripDofs grips = set_fe_grips(fe, scene, Lj, {0.0, T, 2.0 * T});
+  const FeGripDofs grips = set_fe_grips(fe, scene, Lj, {0.0, T, 2.0 * T}, FeGripHold::every_node);
 
-  // The bolt, as in the particle model's joint (dem::build_lap_joint_model): fitted to the hole
-  // as drilled, its contacts with the plates' balls, all in the particle-only band.
+  // The bolts, as in the particle model's joint (dem::make_bolts): each fitted to its hole as
+  // drilled, their contacts with the plates' balls all in the particle-only band.
   const auto& contact = *setup.settings.contact;
-  dem::RigidBolt shank;
-  shank.centre = lap.bolt_axis;
-  shank.radius = 0.5 * g.hole_diameter;
-  shank.half_length = g.thickness;
-  shank.washer_radius = 0.5 * scene.joint.washer_diameter;
-  const double r = shank.radius, bolt_length = 2.0 * shank.half_length, m = scene.joint.bolt_mass;
-  dem::BoltAssembly bolt(
-      shank,
-      dem::BoltAssembly::Inertia{m, 0.5 * m * r * r,
-                                 m * (3.0 * r * r + bolt_length * bolt_length) / 12.0},
-      dem::LinearContactCoefficients{contact.kn, contact.ks, scene.joint.bolt_friction}, balls,
-      dem::hole_wall_reach(lap, g.hole_diameter));
+  const std::vector<std::unique_ptr<dem::BoltAssembly>> bolts = dem::make_bolts(
+      lap, jg, {scene.joint.washer_diameter, scene.joint.bolt_mass, scene.joint.bolt_friction},
+      contact);
 
   // The handshake, then the pair's stable step with the joint's own contacts (plate on plate,
   // the bolt and its contacts) in the particle model's operator.
@@ -114,13 +104,18 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   for (const auto& [lower, upper] : dem::interface_contact_pairs(lap))
     A.add_springs(lower, upper, dem::Vec3{0.0, 0.0, 1.0}, dem::Vec3{0.0, 0.0, balls.radius[lower]},
                   dem::Vec3{0.0, 0.0, -balls.radius[upper]}, contact.kn, contact.ks);
-  bolt.add_contact_springs(balls, A);
+  for (const auto& bolt : bolts)
+    bolt->add_contact_springs(balls, A);
   const coupling::CoupledStepBound bound =
       coupling::coupled_stable_step(A, no_grips, fe, handshake, scene.solver.local_damping);
   dem::SimulationSettings settings = setup.settings;
   settings.time_step = hybrid_time_step(scene, bound);
   dem::BondedParticleSimulation sim(balls, lap.bonds, setup.types, settings);
-  sim.add_body(&bolt);
+  std::vector<const dem::BoltAssembly*> watched;
+  for (const auto& bolt : bolts) {
+    sim.add_body(bolt.get());
+    watched.push_back(bolt.get());
+  }
   coupling::HybridModel model(sim, fe, handshake, bound);
 
   // The loading: the particle model's control with the continuum's grips, and the joint's gauge
@@ -141,12 +136,9 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
                                            wave_transit(setup, Lj, spacing, joint.ball_mass),
                                            Lj - 2.0 * grip);
   TensionLoading test(specimen, loading);
-  double tilt_at_peak = 0.0;
-  dem::Vec3 shift_at_peak;
-  test.on_new_peak = [&] {
-    tilt_at_peak = bolt.tilt();
-    shift_at_peak = bolt.bolt().centre - lap.bolt_axis;
-  };
+  BoltWatch watch(watched, lap.bolt_axes);
+  test.on_new_peak = [&] { watch.at_peak(); };
+  test.on_record = [&](const CurvePoint& p) { watch.record(p); };
 
   // --- work ------------------------------------------------------------------------------------
   fs::create_directories(out);
@@ -167,14 +159,16 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
                              {"thickness_m", g.thickness},
                              {"hole_diameter_m", g.hole_diameter}};
   const nlohmann::json joint_json =
-      joint_results(scene, lap, bolt, 1.0, tilt_at_peak, shift_at_peak, sim, result, geometry, out);
+      joint_results(scene, lap, watch, 1.0, sim, result, geometry, out);
   nlohmann::json summary =
       tension_summary(scene, "hybrid", status, error, result, tally,
                       first_break_json(result, sim.bonds()), sim.softening_bond_count());
   summary.update(hybrid_summary(scene, hs, domain.spec(), joint.element_size, model, handshake,
                                 specimen, bound, result, joint.mesh->n_active_cells(), wall,
                                 loop_wall));
-  const std::uint64_t contact_updates = sim.contact_updates() + bolt.contact_updates();
+  std::uint64_t contact_updates = sim.contact_updates();
+  for (const auto& bolt : bolts)
+    contact_updates += bolt->contact_updates();
   summary["performance"]["contact_updates"] = contact_updates;
   summary["performance"]["contact_updates_per_s"] = contact_updates / std::max(loop_wall, 1e-9);
   summary.update({
@@ -185,17 +179,16 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   write_json_atomically(out / "summary.json", summary);
 
   const bool plotted = scene.output.plots && write_plots(out);
-  std::ostringstream line;
-  line << "joint: " << tally.interlaminar << " broken interlaminar bonds (delamination), bolt tilt "
-       << std::setprecision(3) << tilt_at_peak * 180.0 / M_PI << " deg at the peak, "
-       << bolt.tilt() * 180.0 / M_PI << " deg at the end";
-  print_tension_report(scene, summary, {hybrid_report_line(model, specimen, loop_wall), line.str()},
+  std::vector<std::string> lines = {hybrid_report_line(model, specimen, loop_wall)};
+  for (const auto& l : joint_report_lines(summary))
+    lines.push_back(l);
+  print_tension_report(scene, summary, lines,
                        std::to_string(sim.particles().size()) + " particles, " +
                            std::to_string(sim.bonds().size()) + " bonds, " +
                            std::to_string(fe.n_dofs()) + " FE unknowns",
                        out,
                        plotted ? " (plots: load_displacement.png, damage_map.png, "
-                                 "damage_top.png, damage_side.png, damage_sections.png)"
+                                 "damage_top.png, damage_side.png, damage_sections.png, bolt_loads.png)"
                                : "");
   return status == "completed" ? 0 : 1;
 }

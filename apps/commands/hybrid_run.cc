@@ -147,7 +147,8 @@ double hybrid_time_step(const input::SceneParameters& scene,
 FeGripDofs set_fe_grips(fem::ElasticitySolver& fe,
                         const input::SceneParameters& scene,
                         double length,
-                        const std::vector<double>& jaw_heights) {
+                        const std::vector<double>& jaw_heights,
+                        FeGripHold hold) {
   // The grips: the end faces (and, with a grip length, the jaws' faces' nodes within it), along x
   // (axial) or in every direction (clamped); the moving one at 1 m/s times the grip speed.
   const bool clamped = scene.loading.grip_mode == "clamped";
@@ -166,8 +167,18 @@ FeGripDofs set_fe_grips(fem::ElasticitySolver& fe,
         return on_jaw && (moving ? p[0] > L - grip - tol : p[0] < grip + tol);
       };
     };
-    grips.push_back({fem::plate_surface, held, {}, in_grip(false)});
-    grips.push_back({fem::plate_surface, held, unit_x, in_grip(true)});
+    if (hold == FeGripHold::every_node) {
+      // as the particle model's grip, which holds every ball within the grip length
+      const auto within = [=](bool moving) {
+        return
+            [=](const Point<3>& p) { return moving ? p[0] > L - grip - tol : p[0] < grip + tol; };
+      };
+      grips.push_back({fem::every_node, held, {}, within(false)});
+      grips.push_back({fem::every_node, held, unit_x, within(true)});
+    } else {
+      grips.push_back({fem::plate_surface, held, {}, in_grip(false)});
+      grips.push_back({fem::plate_surface, held, unit_x, in_grip(true)});
+    }
   }
   fe.set_explicit_conditions(grips, 0.0);
   FeGripDofs dofs;

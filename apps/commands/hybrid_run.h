@@ -58,14 +58,18 @@ double hybrid_time_step(const input::SceneParameters& scene,
 struct FeGripDofs {
   std::vector<dealii::types::global_dof_index> moving, fixed;
 };
+/// What a continuum grip holds within Loading/grip length of its end: the nodes of the jaws'
+/// faces, or every node (as the particle model's grip holds every ball there).
+enum class FeGripHold { jaw_faces, every_node };
 /// The continuum's grips: its end faces (boundary ids plate_fixed_end at x = 0, plate_loaded_end
-/// at x = length) and, with a Loading/grip length, the nodes of the jaws' faces (z at one of
-/// `jaw_heights`) within it of each end, held along x (Loading/grip mode = axial) or in every
-/// direction (clamped); the moving one at 1 m/s (the loading scales it).
+/// at x = length) and, with a Loading/grip length, the nodes within it of each end (`hold`: those
+/// of the jaws' faces, z at one of `jaw_heights`, or all), held along x (Loading/grip mode =
+/// axial) or in every direction (clamped); the moving one at 1 m/s (the loading scales it).
 FeGripDofs set_fe_grips(fem::ElasticitySolver& fe,
                         const input::SceneParameters& scene,
                         double length,
-                        const std::vector<double>& jaw_heights);
+                        const std::vector<double>& jaw_heights,
+                        FeGripHold hold = FeGripHold::jaw_faces);
 
 /// A gauge's target point at x: the ball standing there, else the continuum there.
 coupling::GaugePoint

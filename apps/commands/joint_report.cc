@@ -1,26 +1,85 @@
 #include "apps/commands/joint_report.h"
 
 #include "apps/commands/tension_report.h"
+#include "common/results_writer.h"
+#include "dem/spring_bolt_estimate.h"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
 
 namespace fdem::app {
 
 namespace fs = std::filesystem;
 
+dem::LapJointGeometry joint_geometry(const input::SceneParameters& scene) {
+  dem::LapJointGeometry g;
+  g.width = scene.geometry.width;
+  g.thickness = scene.geometry.thickness;
+  g.hole_diameter = scene.geometry.hole_diameter;
+  g.lap_length = scene.joint.lap_length;
+  g.free_length = scene.geometry.length - scene.joint.lap_length;
+  g.bolt_rows = scene.joint.bolt_rows;
+  g.bolt_columns = scene.joint.bolt_columns;
+  g.pitch = scene.joint.pitch;
+  g.gauge = scene.joint.gauge;
+  g.washer_diameter = scene.joint.washer_diameter;
+  return g;
+}
+
+BoltWatch::BoltWatch(std::vector<const dem::BoltAssembly*> bolts, std::vector<dem::Vec3> axes)
+    : bolts_(std::move(bolts))
+    , axes_(std::move(axes))
+    , tilt_(bolts_.size(), 0.0)
+    , load_(bolts_.size(), 0.0)
+    , shift_(bolts_.size()) {}
+
+double BoltWatch::load(std::size_t k) const {
+  return bolts_[k]->force_by_plate()[1].x;
+}
+
+void BoltWatch::at_peak() {
+  for (std::size_t k = 0; k < bolts_.size(); ++k) {
+    tilt_[k] = bolts_[k]->tilt();
+    shift_[k] = bolts_[k]->bolt().centre - axes_[k];
+    load_[k] = load(k);
+  }
+}
+
+void BoltWatch::record(const CurvePoint& p) {
+  std::vector<double> loads(bolts_.size());
+  for (std::size_t k = 0; k < bolts_.size(); ++k)
+    loads[k] = load(k);
+  history_.emplace_back(p, std::move(loads));
+}
+
+void BoltWatch::write_csv(const fs::path& file) const {
+  std::ostringstream csv;
+  csv << "step,grip_displacement_m,load_N";
+  for (std::size_t k = 0; k < bolts_.size(); ++k)
+    csv << ",bolt_" << k << "_N";
+  csv << "\n" << std::setprecision(10);
+  for (const auto& [p, loads] : history_) {
+    csv << p.step << "," << p.grip_displacement << "," << p.load;
+    for (const double f : loads)
+      csv << "," << f;
+    csv << "\n";
+  }
+  write_file_atomically(file, csv.str());
+}
+
 nlohmann::json joint_results(const input::SceneParameters& scene,
                              const dem::LapJointLattice& lap,
-                             const dem::BoltAssembly& bolt,
+                             const BoltWatch& bolts,
                              double bolt_mass_scale,
-                             double tilt_at_peak,
-                             const dem::Vec3& shift_at_peak,
                              const dem::BondedParticleSimulation& sim,
                              const TensionTestResult& result,
                              nlohmann::json& geometry,
                              const fs::path& out) {
   const double R = scene.ball_radius();
+  const dem::BoltAssembly& bolt = bolts.bolt(0);
   const dem::RigidBolt& b = bolt.bolt();
-  const dem::LapJointGeometry jg{scene.geometry.width, scene.geometry.thickness,
-                                 scene.geometry.hole_diameter, scene.joint.lap_length,
-                                 scene.geometry.length - scene.joint.lap_length};
+  const dem::LapJointGeometry jg = joint_geometry(scene);
   geometry["lap_length_m"] = jg.lap_length;
   geometry["free_length_m"] = jg.free_length;
   geometry["joint_length_m"] = lap.upper_shift + lap.plate_length;
@@ -55,35 +114,106 @@ nlohmann::json joint_results(const input::SceneParameters& scene,
     (up ? upper_inter : lower_inter) += inter;
   }
   // The cleavage split of each plate (the 25 mm test's mode): from the hole's edge to the
-  // free end on the side the bolt bears on, across the yy bonds.
-  nlohmann::json cleavage_json;
-  for (int side = 0; side < 2; ++side) {
-    const dem::CleavageSplit c =
-        dem::cleavage_split(lap, scene.geometry.hole_diameter, side, sim.bonds(), result.broken);
-    cleavage_json[side == 0 ? "lower" : "upper"] = {{"columns", c.columns},
-                                                    {"split_columns", c.split},
-                                                    {"split_fraction", c.fraction()},
-                                                    {"yy_broken", c.yy_broken}};
+  // free end on the side the bolt bears on, across the yy bonds; per bolt with several.
+  const auto cleavage_at = [&](const dem::Vec3& axis) {
+    nlohmann::json c;
+    for (int side = 0; side < 2; ++side) {
+      const dem::CleavageSplit s = dem::cleavage_split(lap, scene.geometry.hole_diameter, side,
+                                                       sim.bonds(), result.broken, axis);
+      c[side == 0 ? "lower" : "upper"] = {{"columns", s.columns},
+                                          {"split_columns", s.split},
+                                          {"split_fraction", s.fraction()},
+                                          {"yy_broken", s.yy_broken}};
+    }
+    return c;
+  };
+  // Each bolt's load and share at the peak (the moving grip's), and over the run.
+  nlohmann::json per_bolt = nlohmann::json::array(), at_peak = nlohmann::json::array(),
+                 shares = nlohmann::json::array();
+  double carried = 0.0;
+  for (std::size_t k = 0; k < bolts.size(); ++k)
+    carried += bolts.load_at_peak(k);
+  for (std::size_t k = 0; k < bolts.size(); ++k) {
+    const dem::Vec3& d = bolts.shift_at_peak(k);
+    at_peak.push_back(bolts.load_at_peak(k));
+    shares.push_back(carried != 0.0 ? bolts.load_at_peak(k) / carried : 0.0);
+    per_bolt.push_back({{"axis_m", {lap.bolt_axes[k].x, lap.bolt_axes[k].y}},
+                        {"load_at_peak_N", bolts.load_at_peak(k)},
+                        {"tilt_at_peak_deg", bolts.tilt_at_peak(k) * 180.0 / M_PI},
+                        {"displacement_at_peak_m", {d.x, d.y, d.z}},
+                        {"cleavage", cleavage_at(lap.bolt_axes[k])}});
   }
+  // The classical estimate beside them: plates as bars between the columns (E1 over the plates'
+  // section), Huth's fastener flexibility for the bolts (dem/spring_bolt_estimate.h).
+  const double E1 = scene.geometry.roving_direction == "y" ? scene.material.elastic.E2
+                                                           : scene.material.elastic.E1;
+  const double T = scene.geometry.thickness;
+  const dem::HuthFlexibility huth{T, T, scene.geometry.hole_diameter, E1, E1};
+  dem::SpringBoltJoint spring;
+  spring.columns = jg.bolt_columns;
+  spring.rows = jg.bolt_rows;
+  spring.pitch = jg.pitch;
+  spring.EA_upper = spring.EA_lower = E1 * jg.width * T;
+  spring.bolt_flexibility = huth.flexibility();
+  const std::vector<double> column_shares = dem::spring_bolt_shares(spring);
+  nlohmann::json estimate = nlohmann::json::array();
+  for (std::size_t k = 0; k < bolts.size(); ++k)
+    estimate.push_back(column_shares[k % jg.bolt_columns] / jg.bolt_rows);
+  bolts.write_csv(out / "bolt_loads.csv");
   // The final state, for the side view and the section pictures.
   write_particles_final(out, sim.particles(), [&](std::size_t q) { return int(lap.plate[q]); });
+  const dem::Vec3& shift = bolts.shift_at_peak(0);
   return {
       {"bolt",
        {{"radius_m", b.radius},
         {"washer_radius_m", b.washer_radius},
         {"mass_kg", bolt.inertia().mass},
         {"mass_scale", bolt_mass_scale},
-        {"tilt_at_peak_deg", tilt_at_peak * 180.0 / M_PI},
+        {"tilt_at_peak_deg", bolts.tilt_at_peak(0) * 180.0 / M_PI},
         {"tilt_final_deg", bolt.tilt() * 180.0 / M_PI},
-        {"displacement_at_peak_m", {shift_at_peak.x, shift_at_peak.y, shift_at_peak.z}},
+        {"displacement_at_peak_m", {shift.x, shift.y, shift.z}},
         {"contacts_shank_final", bolt.touching_shank()},
         {"contacts_washers_final", bolt.touching_washers()}}},
+      {"bolts", per_bolt},
+      {"bolt_loads",
+       {{"at_peak_N", at_peak},
+        {"shares_at_peak", shares},
+        {"spring_estimate_shares", estimate},
+        {"spring_estimate",
+         {{"method", "plates as bars between the bolt columns, bolts as shear springs of Huth's "
+                     "(1986) fastener flexibility, single shear, a = 2/3, b = 4.2"},
+          {"plate_EA_N", spring.EA_upper},
+          {"E1_Pa", E1},
+          {"bolt_modulus_Pa", huth.Eb},
+          {"bolt_flexibility_m_per_N", spring.bolt_flexibility}}}}},
       {"broken_bonds_by_plate",
        {{"lower", {{"total", result.broken.size() - upper}, {"interlaminar", lower_inter}}},
         {"upper", {{"total", upper}, {"interlaminar", upper_inter}}}}},
       {"sections", {{"longitudinal", longitudinal}, {"transverse", transverse}}},
-      {"cleavage", cleavage_json},
+      // one bolt's (with several, each bolt's is in `bolts`)
+      {"cleavage", bolts.size() == 1 ? cleavage_at(lap.bolt_axis) : nlohmann::json()},
   };
+}
+
+std::vector<std::string> joint_report_lines(const nlohmann::json& summary) {
+  const auto& j = summary["joint"];
+  const auto& b = j["bolt"];
+  std::ostringstream line;
+  line << "joint: " << summary["broken_bonds"]["interlaminar"].get<std::size_t>()
+       << " broken interlaminar bonds (delamination), bolt tilt " << std::setprecision(3)
+       << b["tilt_at_peak_deg"].get<double>() << " deg at the peak, "
+       << b["tilt_final_deg"].get<double>() << " deg at the end";
+  std::vector<std::string> lines = {line.str()};
+  const auto& loads = j["bolt_loads"]["at_peak_N"];
+  if (loads.size() > 1) {
+    std::ostringstream l;
+    l << "bolts at the peak:" << std::setprecision(3);
+    for (std::size_t k = 0; k < loads.size(); ++k)
+      l << (k ? "," : "") << " " << loads[k].get<double>() / 1e3 << " kN ("
+        << 100.0 * j["bolt_loads"]["shares_at_peak"][k].get<double>() << " %)";
+    lines.push_back(l.str());
+  }
+  return lines;
 }
 
 } // namespace fdem::app

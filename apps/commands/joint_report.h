@@ -11,22 +11,58 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace fdem::app {
 
-/// summary.json's `joint` (the bolt, broken bonds by plate and by section, each plate's cleavage
-/// split) from the joint's balls `lap` (the whole joint, or the hybrid's particle region: the
-/// breaks all lie in it), and particles_final.csv with each ball's plate. Adds the joint's lengths
-/// to `geometry`.
+/// The scene's joint (Geometry and Joint): plates, lap and bolt pattern.
+dem::LapJointGeometry joint_geometry(const input::SceneParameters& scene);
+
+/// A joint's bolts watched over a run: each bolt's load (the x force the pulled, upper plate puts
+/// on it: the load it carries from plate to plate), tilt and displacement at the peak, and its
+/// load at every point of the curve (bolt_loads.csv).
+class BoltWatch {
+public:
+  BoltWatch(std::vector<const dem::BoltAssembly*> bolts, std::vector<dem::Vec3> axes);
+  /// Hooked to the test's on_new_peak and on_record.
+  void at_peak();
+  void record(const CurvePoint& p);
+
+  std::size_t size() const { return bolts_.size(); }
+  const dem::BoltAssembly& bolt(std::size_t k) const { return *bolts_[k]; }
+  double load(std::size_t k) const; ///< now, N
+  double tilt_at_peak(std::size_t k) const { return tilt_[k]; }
+  const dem::Vec3& shift_at_peak(std::size_t k) const { return shift_[k]; }
+  double load_at_peak(std::size_t k) const { return load_[k]; }
+  /// bolt_loads.csv: step, grip_displacement_m, load_N, then bolt_<k>_N per bolt.
+  void write_csv(const std::filesystem::path& file) const;
+
+private:
+  std::vector<const dem::BoltAssembly*> bolts_;
+  std::vector<dem::Vec3> axes_;
+  std::vector<double> tilt_, load_;
+  std::vector<dem::Vec3> shift_;
+  std::vector<std::pair<CurvePoint, std::vector<double>>> history_;
+};
+
+/// summary.json's `joint` (the bolt, or the bolts with their loads and shares at the peak, broken
+/// bonds by plate and by section, each plate's cleavage split) from the joint's balls `lap` (the
+/// whole joint, or the hybrid's particle region: the breaks all lie in it), and
+/// particles_final.csv with each ball's plate and bolt_loads.csv. Adds the joint's lengths to
+/// `geometry`.
 nlohmann::json joint_results(const input::SceneParameters& scene,
                              const dem::LapJointLattice& lap,
-                             const dem::BoltAssembly& bolt,
+                             const BoltWatch& bolts,
                              double bolt_mass_scale,
-                             double tilt_at_peak,
-                             const dem::Vec3& shift_at_peak,
                              const dem::BondedParticleSimulation& sim,
                              const TensionTestResult& result,
                              nlohmann::json& geometry,
                              const std::filesystem::path& out);
+
+/// The console report's joint lines: delamination and the bolt's tilt, and with more than one bolt
+/// each bolt's load and share at the peak.
+std::vector<std::string> joint_report_lines(const nlohmann::json& summary);
 
 } // namespace fdem::app

@@ -20,6 +20,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <numeric>
 #include <optional>
 #include <sstream>
 
@@ -34,9 +35,7 @@ int run_particle_test(const input::SceneParameters& scene,
   const bool joint = scene.scene.specimen == "lap joint";
   ParticleSetup setup = particle_setup(scene);
   const dem::PlateGeometry geometry = plate_geometry(scene);
-  const dem::LapJointGeometry joint_geometry{scene.geometry.width, scene.geometry.thickness,
-                                             scene.geometry.hole_diameter, scene.joint.lap_length,
-                                             scene.geometry.length - scene.joint.lap_length};
+  const dem::LapJointGeometry joint_geometry = app::joint_geometry(scene);
   const double R = setup.radius;
   // Only the specimen the scene names is built.
   std::optional<dem::PlateLattice> plate;
@@ -56,7 +55,7 @@ int run_particle_test(const input::SceneParameters& scene,
   dem::SimulationSettings& settings = setup.settings;
   const double contact_kn = setup.contact_kn, contact_ks = setup.contact_ks;
   // The joint: its lattice, its bolt and its stable step (with the joint's own contacts).
-  std::unique_ptr<dem::BoltAssembly> bolt;
+  std::vector<std::unique_ptr<dem::BoltAssembly>> bolts;
   double bolt_mass_scale = 1.0;
   dem::StableTimeStep stable;
   if (joint) {
@@ -65,7 +64,7 @@ int run_particle_test(const input::SceneParameters& scene,
         {scene.joint.washer_diameter, scene.joint.bolt_mass, scene.joint.bolt_friction},
         setup.step_method, scene.solver.local_damping);
     lap = &joint_model->lattice;
-    bolt = std::move(joint_model->bolt);
+    bolts = std::move(joint_model->bolts);
     bolt_mass_scale = joint_model->bolt_mass_scale;
     stable = joint_model->stable;
   } else {
@@ -106,17 +105,19 @@ int run_particle_test(const input::SceneParameters& scene,
       joint ? dem::lap_joint_specimen(*lap, joint_geometry, test_settings)
             : dem::plate_specimen(*plate, geometry, test_settings);
   dem::BondedParticleSimulation sim(particles, bonds, types, settings);
-  if (bolt)
-    sim.add_body(bolt.get());
+  for (const auto& b : bolts)
+    sim.add_body(b.get());
   dem::TensionTest test(sim, specimen, test_settings);
-  // The bolt's state at the peak load.
-  double bolt_tilt_at_peak = 0.0;
-  dem::Vec3 bolt_shift_at_peak;
-  if (bolt)
-    test.on_new_peak = [&] {
-      bolt_tilt_at_peak = bolt->tilt();
-      bolt_shift_at_peak = bolt->bolt().centre - lap->bolt_axis;
-    };
+  // The bolts' state at the peak load and their loads over the run.
+  std::optional<BoltWatch> watch;
+  if (joint) {
+    std::vector<const dem::BoltAssembly*> watched;
+    for (const auto& b : bolts)
+      watched.push_back(b.get());
+    watch.emplace(watched, lap->bolt_axes);
+    test.on_new_peak = [&] { watch->at_peak(); };
+    test.on_record = [&](const CurvePoint& p) { watch->record(p); };
+  }
 
   // --- work ------------------------------------------------------------------------------------
   fs::create_directories(out);
@@ -166,13 +167,15 @@ int run_particle_test(const input::SceneParameters& scene,
                                   {"hole_diameter_m", geometry.hole_diameter}};
   nlohmann::json joint_json = nullptr;
   if (joint)
-    joint_json = joint_results(scene, *lap, *bolt, bolt_mass_scale, bolt_tilt_at_peak,
-                               bolt_shift_at_peak, sim, result, geometry_json, out);
+    joint_json =
+        joint_results(scene, *lap, *watch, bolt_mass_scale, sim, result, geometry_json, out);
   const std::size_t n_softening = sim.softening_bond_count(); // past their strength, unbroken
   nlohmann::json summary = tension_summary(scene, "dem", status, error, result, tally,
                                            first_break_json(result, sim.bonds()), n_softening);
   const std::uint64_t contact_updates =
-      sim.contact_updates() + (bolt ? bolt->contact_updates() : 0);
+      sim.contact_updates() +
+      std::accumulate(bolts.begin(), bolts.end(), std::uint64_t{0},
+                      [](std::uint64_t n, const auto& b) { return n + b->contact_updates(); });
   summary.update({
       {"n_particles", n_particles},
       {"n_bonds", n_bonds},
@@ -206,20 +209,13 @@ int run_particle_test(const input::SceneParameters& scene,
   write_json_atomically(out / "summary.json", summary);
 
   const bool plotted = scene.output.plots && write_plots(out);
-  std::vector<std::string> extra;
-  if (joint) {
-    const auto& b = summary["joint"]["bolt"];
-    std::ostringstream line;
-    line << "joint: " << tally.interlaminar << " broken interlaminar bonds (delamination), "
-         << "bolt tilt " << std::setprecision(3) << b["tilt_at_peak_deg"].get<double>()
-         << " deg at the peak, " << b["tilt_final_deg"].get<double>() << " deg at the end";
-    extra.push_back(line.str());
-  }
+  const std::vector<std::string> extra =
+      joint ? joint_report_lines(summary) : std::vector<std::string>{};
   print_tension_report(
       scene, summary, extra,
       std::to_string(n_particles) + " particles, " + std::to_string(n_bonds) + " bonds", out,
       plotted ? joint ? " (plots: load_displacement.png, damage_map.png, "
-                        "damage_top.png, damage_side.png, damage_sections.png)"
+                        "damage_top.png, damage_side.png, damage_sections.png, bolt_loads.png)"
                       : " (plots: load_displacement.png, damage_map.png)"
               : "");
   return status == "completed" ? 0 : 1;

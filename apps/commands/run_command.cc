@@ -44,13 +44,15 @@ Writes to DIR (default results/<Scene/name>/):
                           step, steps, wall time, the comparison with the scene's Reference, and
                           every input entry as read; performance (bond and contact updates per
                           second); lap joints add joint (the bolt's tilt, displacement and
-                          contacts, broken bonds by plate and by section)
+                          contacts, each bolt's load and share at the peak beside the spring
+                          estimate, broken bonds by plate and by section, cleavage split)
   load_displacement.csv   step,time_s,grip_displacement_m,gauge_displacement_m,load_N,stress_Pa,
                           load_fixed_grip_N,broken_bonds
   broken_bonds.csv        every broken bond: step, midpoint, class, mode, interlaminar, load, plate
                           (0 lower, 1 upper; plates: 0)
   particles_final.csv     lap joints and hybrid plates: every ball's reference position, final
                           displacement, plate
+  bolt_loads.csv          lap joints: step,grip_displacement_m,load_N, then each bolt's load
   particles.xdmf          HDF5 snapshots (snapshots/*.h5) for ParaView: positions, displacements,
                           bond state (hybrid: and the mesh, with displacement, stress, alpha);
                           open particles.xdmf with the "XDMF Reader"
@@ -58,8 +60,8 @@ Writes to DIR (default results/<Scene/name>/):
                           lap joints also damage_top.png (each plate from above),
                           damage_side.png (the deformed joint from the side: its rotation) and
                           damage_sections.png (Output/longitudinal and transverse sections,
-                          broken interlaminar bonds marked: delamination)
-hybrid plates write the same, and layout.png (which region is which); their summary.json adds
+                          broken interlaminar bonds marked: delamination), bolt_loads.png
+hybrid plates and joints write the same, and layout.png (which region is which); their summary.json adds
 n_fe_dofs, n_overlap_particles, overlap_breaks (bonds broken inside the overlap: the particle
 region is too small), coupling (region, overlap, elements, weights, multipliers, rotations, the
 lattice's and the input's constants, the constraint residual), coupled_stable_step, the energy

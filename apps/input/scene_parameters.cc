@@ -384,8 +384,9 @@ void OutputSection::parse_parameters(dealii::ParameterHandler& prm) {
 void JointSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Joint");
   prm.declare_entry("lap length", "0.05", Double(1e-4, 10.0),
-                    "Overlap of the two plates (m); the bolt sits at its middle, on the centre "
-                    "line. Each plate is Geometry/length long, so the joint is 2 length - overlap "
+                    "Overlap of the two plates (m); the bolt (the bolt pattern) sits at its "
+                    "middle, on the centre line. Each plate is Geometry/length long, so the joint "
+                    "is 2 length - overlap "
                     "long. The scenes read the paper's E as the end distance (bolt axis to plate "
                     "end): overlap = 2E (apps/validation/joints/README.md).");
   prm.declare_entry("washer diameter", "0.02", Double(0.0, 10.0),
@@ -401,6 +402,26 @@ void JointSection::declare_parameters(dealii::ParameterHandler& prm) {
                     "bolt's row would limit the stable step; under lanczos it stays as given. "
                     "Not inert: the 40 mm joint carries 3.6 % less with 3.06 x the mass "
                     "(apps/validation/joints/README.md).");
+  prm.declare_entry("bolt rows", "1", Integer(1, 100),
+                    "Bolts across the load (along y), `gauge` apart; the pattern is centred "
+                    "across the width. Each bolt is its own rigid body with its washers.");
+  prm.declare_entry("bolt columns", "1", Integer(1, 100),
+                    "Bolts along the load (along x), `pitch` apart; the pattern is centred in "
+                    "the lap.");
+  prm.declare_entry("pitch", "0", Double(0.0, 10.0),
+                    "Axis to axis along the load (m), with more than one column: it must exceed "
+                    "the hole and the washers.");
+  prm.declare_entry("gauge", "0", Double(0.0, 10.0),
+                    "Axis to axis across the load (m), with more than one row: it must exceed "
+                    "the hole and the washers.");
+  prm.declare_entry("end distance", "0", Double(0.0, 10.0),
+                    "End bolts' axes to each plate's end in the lap (m), (lap length - "
+                    "(columns - 1) pitch) / 2; given (not 0), it is checked against that. It must "
+                    "exceed the hole's radius.");
+  prm.declare_entry("edge distance", "0", Double(0.0, 10.0),
+                    "Outer rows' axes to the plates' edges (m), (width - (rows - 1) gauge) / 2; "
+                    "given (not 0), it is checked against that. It must exceed the hole's "
+                    "radius.");
   prm.leave_subsection();
 }
 
@@ -410,6 +431,12 @@ void JointSection::parse_parameters(dealii::ParameterHandler& prm) {
   washer_diameter = prm.get_double("washer diameter");
   bolt_friction = prm.get_double("bolt friction");
   bolt_mass = prm.get_double("bolt mass");
+  bolt_rows = static_cast<unsigned>(prm.get_integer("bolt rows"));
+  bolt_columns = static_cast<unsigned>(prm.get_integer("bolt columns"));
+  pitch = prm.get_double("pitch");
+  gauge = prm.get_double("gauge");
+  end_distance = prm.get_double("end distance");
+  edge_distance = prm.get_double("edge distance");
   prm.leave_subsection();
 }
 
@@ -612,6 +639,25 @@ void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
       msg << "Joint/washer diameter = " << joint.washer_diameter
           << " m must exceed Geometry/hole diameter = " << geometry.hole_diameter
           << " m (or be 0: no washers)";
+      throw InputError(msg.str());
+    }
+    const double end = 0.5 * (joint.lap_length - (joint.bolt_columns - 1.0) * joint.pitch);
+    const double edge = 0.5 * (geometry.width - (joint.bolt_rows - 1.0) * joint.gauge);
+    const double tol = 1e-6 * geometry.length;
+    if (joint.end_distance > 0.0 && std::abs(joint.end_distance - end) > tol) {
+      std::ostringstream msg;
+      msg << "Joint/end distance = " << joint.end_distance
+          << " m does not fit the plate: " << joint.bolt_columns
+          << " columns at Joint/pitch = " << joint.pitch
+          << " m in Joint/lap length = " << joint.lap_length << " m leave " << end << " m";
+      throw InputError(msg.str());
+    }
+    if (joint.edge_distance > 0.0 && std::abs(joint.edge_distance - edge) > tol) {
+      std::ostringstream msg;
+      msg << "Joint/edge distance = " << joint.edge_distance
+          << " m does not fit the plate: " << joint.bolt_rows
+          << " rows at Joint/gauge = " << joint.gauge
+          << " m across Geometry/width = " << geometry.width << " m leave " << edge << " m";
       throw InputError(msg.str());
     }
     if (loading.grip_length >= geometry.length - joint.lap_length) {

@@ -128,6 +128,9 @@ struct JointSection {
   double washer_diameter = 0.0; ///< m, 0: no washers
   double bolt_friction = 0.5;
   double bolt_mass = 0.0; ///< kg
+  unsigned bolt_rows = 1, bolt_columns = 1;
+  double pitch = 0.0, gauge = 0.0;                ///< m
+  double end_distance = 0.0, edge_distance = 0.0; ///< m, 0: as the pattern leaves them
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);

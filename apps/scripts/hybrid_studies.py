@@ -15,6 +15,14 @@ apps/validation/hybrid/<study>.*. The per-run results stay under results/hybrid_
                 against the overlap's balls, beside the particles' and the continuum's
   fe_grips      the three hybrid plates held over 50 mm at each end in clamped FE grips (the tests'
                 grips, Loading/grip length = 0.05): where they break and what they carry
+  joints        the paper's two joints at 5 layers with the one material, pure DEM and hybrid
+                (joint_e25_hybrid, joint_e40_hybrid): capacity, stiffness, first break, the failure
+                mode by the numbers (broken bonds by class, interlaminar share, each plate's
+                cleavage split, the transverse sections), wall time, the hybrid's errors
+  joint_error_runtime  each joint: pure DEM at 3, 5 and 7 layers; hybrid at 5 layers with three
+                particle bands (JOINT_BANDS) and overlap elements of 2 and 4 ball spacings; the
+                capacity's error against the 5-layer DEM run (the material's resolution) and the
+                test, against wall time (7-layer joints take hours)
   waves         the wave test (wave_hybrid): reflected energy at the first overlap and what is left
                 behind at the second, against the pulse's half-width (1, 2, 4, 8 elements) and the
                 element size (1, 2, 4 ball spacings; overlap 8 spacings), full and lumped
@@ -48,8 +56,18 @@ PLATES_FIT = ["Bond strength/xx/normal strength=318.6e6", "Bond strength/yy/norm
 ANY_LATTICE = "Bond strength/calibrated ball radius=0"
 
 
-def case(name, scene, sets=()):
-    return {"name": name, "scene": scene, "sets": list(QUICK) + PLATES_FIT + list(sets)}
+def case(name, scene, sets=(), pinned=PLATES_FIT):
+    return {"name": name, "scene": scene, "sets": list(QUICK) + list(pinned) + list(sets)}
+
+
+def joint_case(name, scene, sets=()):
+    """A joint with the one material as shipped (nothing pinned)."""
+    return case(name, scene, sets, pinned=())
+
+
+# The joints' particle bands (Coupling/size, m: the least that holds the lap and two more) and
+# their pure-DEM resolutions, for the error against run time.
+JOINT_BANDS = {"e25": (0.027, 0.035, 0.045), "e40": (0.042, 0.05, 0.06)}
 
 
 STUDIES = {
@@ -87,6 +105,24 @@ STUDIES = {
              ["Loading/grip length=0.05", "Loading/grip mode=clamped"])
         for plate in ("hole", "longitudinal", "transverse")
     ],
+    "joints": [
+        joint_case(f"{j}_{model}", f"joint_{j}" + ("_hybrid" if model == "hybrid" else ""))
+        for j in ("e25", "e40")
+        for model in ("dem", "hybrid")
+    ],
+    "joint_error_runtime": [
+        joint_case(f"{j}_dem_{n}", f"joint_{j}",
+                   [f"Lattice/layers through thickness={n}", ANY_LATTICE] if n != 5 else [])
+        for j in ("e25", "e40")
+        for n in (3, 5, 7)
+    ]
+    + [
+        joint_case(f"{j}_hybrid_{int(round(size * 1e3))}mm_e{e}", f"joint_{j}_hybrid",
+                   [f"Coupling/size={size}", f"Coupling/element size={e}"])
+        for j in ("e25", "e40")
+        for size in JOINT_BANDS[j]
+        for e in (2, 4)
+    ],
     "waves": [
         case(f"{pol}_{kind}_e{e}_w{w}", "wave_hybrid",
              [f"Wave/polarisation={pol}", f"Coupling/multipliers={kind}",
@@ -100,7 +136,9 @@ STUDIES = {
 }
 # The pure-DEM case each tension study's errors are measured against, per case (none: fe_grips).
 REFERENCE = {"plates": lambda name: name.split("_")[0] + "_dem",
-             "error_runtime": lambda name: "dem_7"}
+             "error_runtime": lambda name: "dem_7",
+             "joints": lambda name: name.split("_")[0] + "_dem",
+             "joint_error_runtime": lambda name: name.split("_")[0] + "_dem_5"}
 
 
 def run_case(fdem, out, c, resume):
@@ -134,7 +172,7 @@ def row_of(name, s):
     return {
         "case": name,
         "model": s.get("model"),
-        "layers": s.get("lattice", {}).get("balls", ["", "", ""])[2],
+        "layers": (s.get("lattice", {}).get("balls") or ["", "", ""])[2],
         "particles": s.get("n_particles"),
         "fe_dofs": s.get("n_fe_dofs", 0),
         "peak_kN": s["peak_load_N"] / 1e3,
@@ -155,6 +193,21 @@ def row_of(name, s):
         "coupling_share": (perf["coupling_s"] / perf["time_loop_s"]
                            if "coupling_s" in perf else 0.0),
     }
+
+
+def joint_row_of(name, s):
+    """A joint's row: the tension row and its failure mode by the numbers."""
+    r = row_of(name, s)
+    j, b = s["joint"], s["broken_bonds"]
+    r["layers"] = round(s["geometry"]["thickness_m"] / (2 * s["lattice"]["radius_m"]))
+    r["broken_bonds"] = b["total"]
+    r["interlaminar_share"] = b["interlaminar"] / max(1, b["total"])
+    for plate in ("lower", "upper"):
+        c = j["cleavage"][plate]
+        r[f"cleavage_{plate}"] = f"{c['split_columns']} of {c['columns']}"
+    r["broken_by_class"] = " ".join(f"{k} {v}" for k, v in sorted(b["by_class"].items()) if v)
+    r["transverse_sections"] = " ".join(str(t["broken"]) for t in j["sections"]["transverse"])
+    return r
 
 
 def wave_row_of(name, s):
@@ -198,7 +251,10 @@ def cost_row_of(name, s):
 
 
 # The rows of the studies that are not tension tests.
-ROW_OF = {"waves": wave_row_of, "coupling_cost": cost_row_of}
+ROW_OF = {"waves": wave_row_of, "coupling_cost": cost_row_of, "joints": joint_row_of,
+          "joint_error_runtime": joint_row_of}
+# The studies whose rows are tension tests (their errors against the reference are added).
+TENSION_ROWS = (row_of, joint_row_of)
 
 
 def add_errors(study, rows, summaries):
@@ -273,6 +329,40 @@ def plot_error_runtime(rows, keep):
     fig.savefig(os.path.join(keep, "error_runtime.png"), dpi=120)
 
 
+def plot_joint_error_runtime(rows, keep):
+    """Per joint: the capacity's error against the 5-layer pure-DEM run (the material's
+    resolution) against wall time, pure DEM at 3, 5, 7 layers and the hybrids."""
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("hybrid_studies: no matplotlib, no plot", file=sys.stderr)
+        return
+    by = {r["case"]: r for r in rows}
+    for joint in JOINT_BANDS:
+        ref = by.get(f"{joint}_dem_5")
+        if not ref:
+            continue
+        fig, ax = plt.subplots(figsize=(6.4, 4.4))
+        for model, marker in (("dem", "o"), ("hybrid", "s")):
+            pts = [r for r in rows if r["case"].startswith(joint + "_") and r["model"] == model]
+            err = [max(abs(r["equilibrium_peak_kN"] / ref["equilibrium_peak_kN"] - 1.0) * 100,
+                       1e-2) for r in pts]
+            ax.scatter([r["wall_s"] for r in pts], err, marker=marker, label=model)
+            for r, e in zip(pts, err):
+                ax.annotate(r["case"].split("_", 1)[1], (r["wall_s"], e), fontsize=7,
+                            xytext=(3, 3), textcoords="offset points")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("wall time (s, two cores)")
+        ax.set_ylabel("|capacity error| against pure DEM at 5 layers (%)")
+        ax.set_title(f"joint {joint}: error against run time", fontsize=10)
+        ax.legend()
+        fig.tight_layout()
+        fig.savefig(os.path.join(keep, f"joint_error_runtime_{joint}.png"), dpi=120)
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     p.add_argument("studies", nargs="*", default=list(STUDIES))
@@ -291,11 +381,13 @@ def main():
         out = os.path.join(ROOT, "results", "hybrid_studies", study)
         summaries = {c["name"]: run_case(a.fdem, out, c, a.resume) for c in STUDIES[study]}
         rows = [ROW_OF.get(study, row_of)(n, s) for n, s in summaries.items()]
-        if study not in ROW_OF:
+        if ROW_OF.get(study, row_of) in TENSION_ROWS:
             add_errors(study, rows, summaries)
         write_tables(study, rows, keep)
         if study == "error_runtime":
             plot_error_runtime(rows, keep)
+        if study == "joint_error_runtime":
+            plot_joint_error_runtime(rows, keep)
         print(f"hybrid_studies: {study}: {os.path.join(keep, study)}.csv / .md")
 
 

@@ -21,6 +21,9 @@ Reads RESULTS_DIR/summary.json, broken_bonds.csv and particles_final.csv and wri
                                      transverse cuts (y-z at x) in the next, balls and broken bonds
                                      within one ball radius of the cut at their reference positions,
                                      interlaminar (delamination) bonds in red
+    RESULTS_DIR/bolt_loads.png       each bolt's load against the grip displacement (bolt_loads.csv),
+                                     with more than one bolt the spring estimate's share of their sum
+                                     dashed (summary.json joint.bolt_loads); only where the CSV is
 and prints the paths it wrote. F, the magnification of the z displacements in the side view, is
 --magnify or by default a round number (1, 2 or 5 times a power of ten) at or below T / max|u_z|,
 so that the largest z displacement is drawn about one plate thickness T; FX, that of the x
@@ -51,6 +54,7 @@ numpy (packages python3-matplotlib, python3-numpy); a pyenv or venv python3 may 
 """
 
 import argparse
+import csv
 import json
 import math
 import sys
@@ -668,13 +672,49 @@ def plot_damage_sections(plt, data, path):
 
 # --- all of them ---------------------------------------------------------------------------------
 
+# --- bolt_loads.png -------------------------------------------------------------------------------
+
+def plot_bolt_loads(plt, results_dir, path):
+    """Each bolt's load (bolt_loads.csv) against the grip displacement, with the spring estimate's
+    share of the bolts' total as dashed lines (summary.json joint.bolt_loads); False without the
+    CSV (a run made before fdem wrote it)."""
+    d = Path(results_dir)
+    if not (d / "bolt_loads.csv").is_file():
+        return False
+    with open(d / "bolt_loads.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        return False
+    bolts = [c for c in rows[0] if c.startswith("bolt_")]
+    u = [1e3 * float(r["grip_displacement_m"]) for r in rows]
+    loads = {b: [1e-3 * float(r[b]) for r in rows] for b in bolts}
+    total = [sum(loads[b][i] for b in bolts) for i in range(len(rows))]
+    estimate = load_summary_json(d / "summary.json").get("joint", {}).get(
+        "bolt_loads", {}).get("spring_estimate_shares", [])
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    for k, b in enumerate(bolts):
+        line, = ax.plot(u, loads[b], lw=1.2, label=f"bolt {k}")
+        if k < len(estimate) and len(bolts) > 1:
+            ax.plot(u, [estimate[k] * t for t in total], ls="--", lw=0.8, color=line.get_color())
+    ax.set_xlabel("grip displacement (mm)")
+    ax.set_ylabel("bolt load (kN)")
+    ax.set_title("each bolt's load" + (" (dashed: the spring estimate's share of their sum)"
+                                       if len(bolts) > 1 else ""), fontsize=9)
+    ax.legend(fontsize=8)
+    save(fig, path)
+    return True
+
+
 def plot_all(plt, data, results_dir, magnify=None, magnify_x=1.0):
-    """Writes the three joint PNGs into results_dir; returns their paths."""
+    """Writes the joint PNGs into results_dir (bolt_loads.png where bolt_loads.csv is); returns
+    their paths."""
     d = Path(results_dir)
     paths = [d / name for name in OUTPUTS]
     plot_damage_top(plt, data, paths[0])
     plot_damage_side(plt, data, paths[1], magnify, magnify_x)
     plot_damage_sections(plt, data, paths[2])
+    if plot_bolt_loads(plt, d, d / "bolt_loads.png"):
+        paths.append(d / "bolt_loads.png")
     return paths
 
 

@@ -4,11 +4,11 @@ against the DEM run: initial stiffness within --stiffness, capacity (the equilib
 the docs report it) within --peak (relative), the first bond to break of the same class within one
 ball spacing of the DEM's or of its mirror image across the plate's mid-planes (the plates are
 symmetric; a joint: about y = W/2 and under the half turn that swaps its plates); for a lap joint
-also each plate's cleavage split and the interlaminar share within --mode (absolute). Prints both
-runs' numbers and wall times.
+also the plates' cleavage splits (the more and the less split plate) and the interlaminar share
+within --mode (absolute). Prints both runs' numbers and wall times.
 
-usage: check_hybrid_vs_dem.py FDEM DEM_SCENE HYBRID_SCENE WORKDIR [--stiffness 0.01] [--peak 0.02] [--mode 0.1]
-                              [--set S/E=V]...
+usage: check_hybrid_vs_dem.py FDEM DEM_SCENE HYBRID_SCENE WORKDIR [--stiffness 0.01] [--peak 0.02]
+                              [--mode 0.1] [--set S/E=V]...
 """
 import argparse
 import itertools
@@ -90,12 +90,15 @@ def main():
     if fh["class"] != fd["class"] or dist > spacing * (1 + 1e-9):
         failures.append("first break")
     if d.get("joint"):
-        # The failure mode by the numbers: each plate's cleavage split and the interlaminar share
+        # The failure mode by the numbers: the cleavage splits and the interlaminar share
         # of the broken bonds, within --mode (absolute) of the DEM's.
+        # The half turn swaps the plates, so which one splits is round-off's choice too: the
+        # splits are compared as the more and the less split plate's.
         def mode(r):
             j, n = r["joint"], max(1, r["broken_bonds"]["total"])
-            return {"cleavage split, lower plate": j["cleavage"]["lower"]["split_fraction"],
-                    "cleavage split, upper plate": j["cleavage"]["upper"]["split_fraction"],
+            splits = sorted(j["cleavage"][p]["split_fraction"] for p in ("lower", "upper"))
+            return {"cleavage split, the more split plate": splits[1],
+                    "cleavage split, the less split plate": splits[0],
                     "interlaminar share": r["broken_bonds"]["interlaminar"] / n}
         md, mh = mode(d), mode(h)
         for k in md:

@@ -178,10 +178,9 @@ set_tests_properties(validation.hybrid_hole_against_dem PROPERTIES LABELS valida
 # class within a ball spacing of it or its images (the issue's targets for the hybrid joints);
 # the failure mode, each plate's cleavage split and the interlaminar share, within 0.15 (one or
 # two of the 9 ball columns the split is counted over, the round-off's choice of which
-# neighbouring bond breaks first once the split runs); the initial stiffness within 5 % (the
-# elements hold each grip by its jaws' faces where the lattice holds every ball, and bend with
-# two linear elements through the thickness at 3 layers: README, The hybrid lap joints, has the
-# full-resolution numbers).
+# neighbouring bond breaks first once the split runs); the initial stiffness within 5 % (at
+# 3 layers two linear elements through the thickness carry the plates' bending outside the lap;
+# README, The hybrid lap joints, has the 5-layer numbers).
 add_test(NAME validation.hybrid_joint_against_dem
          COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_hybrid_vs_dem.py
                  $<TARGET_FILE:fdem> ${PROJECT_SOURCE_DIR}/apps/scenes/joint_e25.prm
@@ -192,6 +191,31 @@ add_test(NAME validation.hybrid_joint_against_dem
                  --set "Bond strength/calibrated ball radius=0")
 set_tests_properties(validation.hybrid_joint_against_dem PROPERTIES LABELS validation TIMEOUT 900
                      PROCESSORS 2 RUN_SERIAL TRUE)
+
+# Three bolts in a row, hybrid, at 3 layers, loaded elastically (0.5 mm of grip travel, about
+# 2.4 kN a bolt, well below the 5.6 kN of the one-bolt joint's first break): the end bolts'
+# shares within 0.02 of the spring estimate (plates as bars, Huth's fastener flexibility with his
+# constants for bolted composites; 0.02 is the end share's change when that flexibility is
+# divided by three, the spread between Huth's constants for the material classes he fitted, and
+# none are fitted for glass fibre), and the middle bolt carrying less than either end bolt (the
+# estimate's ordering, which even shares fail).
+add_test(NAME validation.hybrid_3bolt_shares_against_spring_estimate
+         COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_bolt_shares.py
+                 $<TARGET_FILE:fdem> ${PROJECT_SOURCE_DIR}/apps/scenes/joint_3bolt_hybrid.prm
+                 ${CMAKE_CURRENT_BINARY_DIR}/validation_work/hybrid_3bolt_shares --bound 0.02
+                 --set "Lattice/layers through thickness=3"
+                 --set "Bond strength/calibrated ball radius=0"
+                 --set "Loading/max grip displacement=0.0005")
+set_tests_properties(validation.hybrid_3bolt_shares_against_spring_estimate PROPERTIES
+                     LABELS validation TIMEOUT 300 PROCESSORS 2 RUN_SERIAL TRUE)
+fdem_cli_test(run_joint_holes_meet unit 2
+              "Joint/pitch = 0.009 m: the holes of neighbouring columns meet"
+              run ${PROJECT_SOURCE_DIR}/apps/scenes/joint_3bolt_hybrid.prm
+              --set "Joint/pitch=0.009" --set "Joint/end distance=0" --output out)
+fdem_cli_test(run_joint_end_distance_mismatch unit 2
+              "Joint/end distance = 0.03 m does not fit the plate: 3 columns at Joint/pitch = 0.03 m"
+              run ${PROJECT_SOURCE_DIR}/apps/scenes/joint_3bolt_hybrid.prm
+              --set "Joint/end distance=0.03" --output out)
 
 # The hybrid model's Coupling section: each bad entry refused by name and value, nothing written.
 set(HOLE_HYBRID ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole_hybrid.prm)

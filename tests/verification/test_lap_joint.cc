@@ -54,7 +54,7 @@ pull_joint(double grip_displacement, double velocity, bool breakable, std::uint6
   ss.verlet_skin = 0.2 * R;
   ss.beta = 0.0;
   BondedParticleSimulation sim(j.model.lattice.particles, j.model.lattice.bonds, types, ss);
-  sim.add_body(j.model.bolt.get());
+  sim.add_body(j.model.bolts[0].get());
   TensionTestSettings ts;
   ts.grip_mode = GripMode::clamped;
   ts.grip_length = 0.05;
@@ -91,13 +91,14 @@ TEST(LapJoint, UnbreakableJointRespondsLinearly) {
   const double k_half = half->load / half->gauge_displacement, k_end = c.back().load / u_end;
   std::printf("unbreakable joint: %.3f kN at %.4f mm, secant stiffness %.4g (half) %.4g (end) "
               "N/m, bolt tilt %.3f deg\n",
-              c.back().load / 1e3, u_end * 1e3, k_half, k_end, j.model.bolt->tilt() * 180.0 / M_PI);
+              c.back().load / 1e3, u_end * 1e3, k_half, k_end,
+              j.model.bolts[0]->tilt() * 180.0 / M_PI);
   // Linear to 2 %: pulled at 0.1 m/s, so that the joint's bending (its slowest mode, a period of
   // a few milliseconds) keeps up with the load; at the plates' 0.5 m/s it lags, and the secant
   // stiffness at half way is 24 % above the final one.
   EXPECT_NEAR(k_half / k_end, 1.0, 0.02);
   // The grips hold the two plates' ends in their planes: the load's eccentricity turns the bolt.
-  EXPECT_GT(j.model.bolt->tilt(), 0.0);
+  EXPECT_GT(j.model.bolts[0]->tilt(), 0.0);
 }
 
 TEST(LapJoint, SymmetricLoadingGivesASymmetricResponse) {
@@ -135,7 +136,7 @@ TEST(LapJoint, SymmetricLoadingGivesASymmetricResponse) {
   // a good fraction of the displacement.
   EXPECT_LT(asym, 1e-3 * umax);
   // The bolt moves along the load only.
-  const Vec3 c = j.model.bolt->bolt().centre - j.model.lattice.bolt_axis;
+  const Vec3 c = j.model.bolts[0]->bolt().centre - j.model.lattice.bolt_axis;
   EXPECT_LT(std::abs(c.y), 1e-4 * std::abs(c.x));
 }
 
@@ -147,10 +148,10 @@ TEST(LapJoint, JointPulledAHundredTimesFasterStaysFinite) {
   ASSERT_NO_THROW(j = pull_joint(1.0, 50.0, true, 4000));
   EXPECT_EQ(j.result.steps, 4000u);
   EXPECT_GT(j.result.broken.size(), 0u);
-  const double v_bolt = j.model.bolt->bolt().velocity.norm();
+  const double v_bolt = j.model.bolts[0]->bolt().velocity.norm();
   std::printf("50 m/s: %zu bonds broken, peak %.3g kN, bolt at %.3g m/s, tilt %.2f deg\n",
               j.result.broken.size(), j.result.peak_load / 1e3, v_bolt,
-              j.model.bolt->tilt() * 180.0 / M_PI);
+              j.model.bolts[0]->tilt() * 180.0 / M_PI);
   EXPECT_TRUE(std::isfinite(v_bolt));
   EXPECT_LT(v_bolt, 5.0 * 50.0);
   for (double x : j.x)

@@ -233,7 +233,7 @@ TEST(LanczosStableStep, AJointWithItsBoltAndContactsIsStableJustBelowIt) {
     ss.contact = contact;
     ss.verlet_skin = 0.2 * R;
     BondedParticleSimulation sim(p, m.lattice.bonds, types, ss);
-    sim.add_body(m.bolt.get());
+    sim.add_body(m.bolts[0].get());
     EXPECT_EQ(grows(sim, 4000), f > 1.0) << f << " x the Lanczos step";
   }
 }
