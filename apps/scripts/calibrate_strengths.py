@@ -358,7 +358,7 @@ class Chain:
                 shutil.copy(os.path.join(out, f), os.path.join(self.args.keep, kept))
             for scene, run_dir in self.pictures.items():
                 for f in ("load_displacement.png", "damage_top.png", "damage_side.png",
-                          "damage_sections.png", "summary.json"):
+                          "damage_sections.png", "bolt_loads.png", "summary.json"):
                     if os.path.exists(os.path.join(run_dir, f)):
                         shutil.copy(os.path.join(run_dir, f),
                                     os.path.join(self.args.keep, "%s_%s" % (scene, f)))
