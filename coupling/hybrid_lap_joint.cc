@@ -21,10 +21,12 @@ HybridLapJoint build_hybrid_lap_joint(const HybridLapJointSpec& asked) {
   check_element_size(s.element_size, d);
   // The joint's balls along x (build_lap_joint_lattice): the lower plate's at o + i h, the upper
   // plate's moved by a whole number of spacings, so on the same planes.
-  const double h = g.thickness / s.lattice.layers;
   const double plate_length = g.free_length + g.lap_length;
-  const long n_x = std::lround(plate_length / h);
-  const double o = 0.5 * (plate_length - static_cast<double>(n_x - 1) * h);
+  const dem::PlateLattice grid =
+      dem::plate_lattice_grid({plate_length, g.width, g.thickness, 0.0}, s.lattice);
+  const double h = 2.0 * grid.radius;
+  const long n_x = grid.cells[0];
+  const double o = grid.origin[0];
   const double shift = std::round(g.free_length / h) * h;
   const double joint_length = shift + plate_length;
   put_band_on_lattice_planes(o, h, s.element_size, d);
@@ -70,11 +72,9 @@ HybridLapJoint build_hybrid_lap_joint(const HybridLapJointSpec& asked) {
 
   // One graded piece per plate, across the lattice's cells (n_y of 2R centred on the plate, the
   // plate's thickness), as beside a plate's band.
-  const long n_y = std::lround(g.width / h);
-  const double y0 = 0.5 * (g.width - static_cast<double>(n_y - 1) * h);
   fem::GradedPieceSpec piece;
-  piece.y_begin = y0 - 0.5 * h;
-  piece.y_end = y0 + (static_cast<double>(n_y) - 0.5) * h;
+  piece.y_begin = grid.origin[1] - 0.5 * h;
+  piece.y_end = grid.origin[1] + (grid.cells[1] - 0.5) * h;
   piece.plate_length = joint_length;
   piece.fine_length = w;
   piece.fine_size = s.element_size;

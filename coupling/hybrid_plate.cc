@@ -69,9 +69,8 @@ HybridPlate build_hybrid_plate(const HybridPlateSpec& asked) {
   check_element_size(s.element_size, d);
   if (d.region == RegionKind::band) {
     // On the lattice's planes: the balls along x are at o + i h (build_plate_lattice).
-    const double h = g.thickness / s.lattice.layers;
-    const long n_x = std::lround(g.length / h);
-    put_band_on_lattice_planes(0.5 * (g.length - (n_x - 1) * h), h, s.element_size, d);
+    const dem::PlateLattice grid = dem::plate_lattice_grid(g, s.lattice);
+    put_band_on_lattice_planes(grid.origin[0], 2.0 * grid.radius, s.element_size, d);
   }
   const double w = d.overlap_width;
   std::ostringstream msg;

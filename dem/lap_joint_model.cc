@@ -29,6 +29,22 @@ std::vector<std::unique_ptr<BoltAssembly>> make_bolts(const LapJointLattice& lat
   return bolts;
 }
 
+MassScaledStiffness
+joint_mass_scaled_stiffness(const LapJointLattice& lattice,
+                            const std::vector<std::unique_ptr<BoltAssembly>>& bolts,
+                            const std::vector<BondType>& types,
+                            const LinearContactCoefficients& contact) {
+  const Particles& p = lattice.particles;
+  MassScaledStiffness A(p);
+  A.add_bonds(p, lattice.bonds, types, contact.kn, contact.ks);
+  for (const auto& [lower, upper] : interface_contact_pairs(lattice))
+    A.add_springs(lower, upper, Vec3{0.0, 0.0, 1.0}, Vec3{0.0, 0.0, p.radius[lower]},
+                  Vec3{0.0, 0.0, -p.radius[upper]}, contact.kn, contact.ks);
+  for (const auto& bolt : bolts)
+    bolt->add_contact_springs(p, A);
+  return A;
+}
+
 LapJointModel build_lap_joint_model(const LapJointGeometry& g,
                                     const LatticeSpec& spec,
                                     double density,
@@ -50,16 +66,8 @@ LapJointModel build_lap_joint_model(const LapJointGeometry& g,
   const auto worst = std::max_element(m.stable.bound.begin(), m.stable.bound.end());
   m.stable.limiting_particle = static_cast<std::size_t>(worst - m.stable.bound.begin());
   const double bolt_row = *std::max_element(bolt_rows.begin(), bolt_rows.end());
-  // The whole joint's mass-scaled stiffness: bonds, plate on plate, the bolts and their contacts.
   const auto joint_operator = [&] {
-    MassScaledStiffness A(p);
-    A.add_bonds(p, m.lattice.bonds, types, contact.kn, contact.ks);
-    for (const auto& [lower, upper] : interface_contact_pairs(m.lattice))
-      A.add_springs(lower, upper, Vec3{0.0, 0.0, 1.0}, Vec3{0.0, 0.0, p.radius[lower]},
-                    Vec3{0.0, 0.0, -p.radius[upper]}, contact.kn, contact.ks);
-    for (const auto& bolt : m.bolts)
-      bolt->add_contact_springs(p, A);
-    return A;
+    return joint_mass_scaled_stiffness(m.lattice, m.bolts, types, contact);
   };
   if (method == StableStepMethod::lanczos) {
     m.stable.critical = 2.0 / std::sqrt(std::max(*worst, bolt_row));

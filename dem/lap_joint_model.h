@@ -42,6 +42,14 @@ std::vector<std::unique_ptr<BoltAssembly>> make_bolts(const LapJointLattice& lat
                                                       const BoltSpec& bolt,
                                                       const LinearContactCoefficients& contact);
 
+/// The joint's mass-scaled stiffness (spectral_time_step.h) at its current geometry: the bonds, the
+/// plate-on-plate contacts in the lap (interface_contact_pairs) and each bolt with its contacts.
+MassScaledStiffness
+joint_mass_scaled_stiffness(const LapJointLattice& lattice,
+                            const std::vector<std::unique_ptr<BoltAssembly>>& bolts,
+                            const std::vector<BondType>& types,
+                            const LinearContactCoefficients& contact);
+
 /// `contact`: the ball-ball contact law's default coefficients (plate on plate); the bolt's
 /// contacts take the same stiffness with the bolt's friction.
 LapJointModel build_lap_joint_model(const LapJointGeometry& geometry,

@@ -27,10 +27,7 @@ std::vector<BondType> make_bond_types(const ContactStiffness& k, const BondStren
   return types;
 }
 
-PlateLattice build_plate_lattice(const PlateGeometry& g,
-                                 const LatticeSpec& spec,
-                                 double density,
-                                 const std::function<bool(double, double, double)>& keep) {
+PlateLattice plate_lattice_grid(const PlateGeometry& g, const LatticeSpec& spec) {
   if (spec.layers == 0 || spec.laminae == 0)
     throw InputError("a plate lattice needs at least one layer and one lamina");
   PlateLattice L;
@@ -47,6 +44,15 @@ PlateLattice build_plate_lattice(const PlateGeometry& g,
   }
   // Centre the lattice in the plate box.
   L.origin = {0.5 * (g.length - (L.cells[0] - 1) * h), 0.5 * (g.width - (L.cells[1] - 1) * h), R};
+  return L;
+}
+
+PlateLattice build_plate_lattice(const PlateGeometry& g,
+                                 const LatticeSpec& spec,
+                                 double density,
+                                 const std::function<bool(double, double, double)>& keep) {
+  PlateLattice L = plate_lattice_grid(g, spec);
+  const double R = L.radius, h = 2.0 * R;
   std::vector<std::array<double, 2>> holes = {
       {g.hole_x >= 0.0 ? g.hole_x : 0.5 * g.length, g.hole_y >= 0.0 ? g.hole_y : 0.5 * g.width}};
   holes.insert(holes.end(), g.more_holes.begin(), g.more_holes.end());

@@ -63,6 +63,10 @@ struct PlateLattice {
   std::vector<std::array<int, 3>> grid_index; ///< per particle
 };
 
+/// The plate's grid alone (radius, cells, origin; no balls): what build_plate_lattice puts its
+/// balls on. Throws InputError for no layer or lamina, or a plate too small for the balls.
+PlateLattice plate_lattice_grid(const PlateGeometry& g, const LatticeSpec& spec);
+
 /// `keep`, if given, keeps only the balls whose centre (x, y, z) it accepts (a particle region:
 /// the bridging domain's), before the bonds are made.
 PlateLattice build_plate_lattice(const PlateGeometry& g,

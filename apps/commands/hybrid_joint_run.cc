@@ -26,17 +26,13 @@ using dealii::Point;
 
 namespace {
 
-// The grid of one plate of the joint (origin, cells, radius; no balls): what the continuum's
-// surface rows are found from (coupling::lattice_continuum).
-dem::PlateLattice plate_grid(const dem::LapJointGeometry& g, unsigned layers, double z0) {
-  dem::PlateLattice L;
-  L.radius = g.thickness / (2.0 * layers);
-  const double h = 2.0 * L.radius;
-  const double length = g.free_length + g.lap_length;
-  L.cells = {static_cast<int>(std::lround(length / h)), static_cast<int>(std::lround(g.width / h)),
-             static_cast<int>(layers)};
-  L.origin = {0.5 * (length - (L.cells[0] - 1) * h), 0.5 * (g.width - (L.cells[1] - 1) * h),
-              z0 + L.radius};
+// The grid of one plate of the joint, its bottom at z0 (no balls): what the continuum's surface
+// rows are found from (coupling::lattice_continuum).
+dem::PlateLattice
+plate_grid(const dem::LapJointGeometry& g, const dem::LatticeSpec& spec, double z0) {
+  dem::PlateLattice L =
+      dem::plate_lattice_grid({g.free_length + g.lap_length, g.width, g.thickness, 0.0}, spec);
+  L.origin[2] += z0;
   return L;
 }
 
@@ -80,8 +76,8 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   const double Lj = joint.joint_length, T = g.thickness, grip = scene.loading.grip_length;
 
   // The continuum on both plates' far fields; the grips on each plate's jaws.
-  const dem::PlateLattice lower_grid = plate_grid(jg, scene.lattice.layers, 0.0);
-  const dem::PlateLattice upper_grid = plate_grid(jg, scene.lattice.layers, T);
+  const dem::PlateLattice lower_grid = plate_grid(jg, setup.lattice, 0.0);
+  const dem::PlateLattice upper_grid = plate_grid(jg, setup.lattice, T);
   fem::ElasticitySolver fe(
       *joint.mesh, fem::ElasticSolid{hs.continuum_constants.stiffness(), scene.material.density},
       continuum_settings(hs, scene, setup, domain, {&lower_grid, &upper_grid}));
@@ -99,13 +95,8 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   const std::vector<std::uint8_t> no_grips(balls.size(), 0);
   coupling::Handshake handshake(fe, balls, joint.constrained, no_grips, hs.kind, hs.rotations);
   handshake.set_threads(static_cast<int>(scene.solver.threads));
-  dem::MassScaledStiffness A(balls);
-  A.add_bonds(balls, lap.bonds, setup.types, contact.kn, contact.ks);
-  for (const auto& [lower, upper] : dem::interface_contact_pairs(lap))
-    A.add_springs(lower, upper, dem::Vec3{0.0, 0.0, 1.0}, dem::Vec3{0.0, 0.0, balls.radius[lower]},
-                  dem::Vec3{0.0, 0.0, -balls.radius[upper]}, contact.kn, contact.ks);
-  for (const auto& bolt : bolts)
-    bolt->add_contact_springs(balls, A);
+  const dem::MassScaledStiffness A =
+      dem::joint_mass_scaled_stiffness(lap, bolts, setup.types, contact);
   const coupling::CoupledStepBound bound =
       coupling::coupled_stable_step(A, no_grips, fe, handshake, scene.solver.local_damping);
   dem::SimulationSettings settings = setup.settings;
@@ -182,14 +173,14 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   std::vector<std::string> lines = {hybrid_report_line(model, specimen, loop_wall)};
   for (const auto& l : joint_report_lines(summary))
     lines.push_back(l);
-  print_tension_report(scene, summary, lines,
-                       std::to_string(sim.particles().size()) + " particles, " +
-                           std::to_string(sim.bonds().size()) + " bonds, " +
-                           std::to_string(fe.n_dofs()) + " FE unknowns",
-                       out,
-                       plotted ? " (plots: load_displacement.png, damage_map.png, "
-                                 "damage_top.png, damage_side.png, damage_sections.png, bolt_loads.png)"
-                               : "");
+  print_tension_report(
+      scene, summary, lines,
+      std::to_string(sim.particles().size()) + " particles, " + std::to_string(sim.bonds().size()) +
+          " bonds, " + std::to_string(fe.n_dofs()) + " FE unknowns",
+      out,
+      plotted ? " (plots: load_displacement.png, damage_map.png, "
+                "damage_top.png, damage_side.png, damage_sections.png, bolt_loads.png)"
+              : "");
   return status == "completed" ? 0 : 1;
 }
 

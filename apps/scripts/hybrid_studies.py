@@ -291,13 +291,21 @@ def write_tables(study, rows, keep):
             f.write("| " + " | ".join(fmt(r[c]) for c in cols) + " |\n")
 
 
-def plot_error_runtime(rows, keep):
+def pyplot():
+    """matplotlib's pyplot on the Agg backend, or None (said on stderr) without matplotlib."""
     try:
         import matplotlib
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
         print("hybrid_studies: no matplotlib, no plot", file=sys.stderr)
+        return None
+    return plt
+
+
+def plot_error_runtime(rows, keep):
+    plt = pyplot()
+    if plt is None:
         return
     by = {r["case"]: r for r in rows}
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.4))
@@ -332,12 +340,8 @@ def plot_error_runtime(rows, keep):
 def plot_joint_error_runtime(rows, keep):
     """Per joint: the capacity's error against the 5-layer pure-DEM run (the material's
     resolution) against wall time, pure DEM at 3, 5, 7 layers and the hybrids."""
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("hybrid_studies: no matplotlib, no plot", file=sys.stderr)
+    plt = pyplot()
+    if plt is None:
         return
     by = {r["case"]: r for r in rows}
     for joint in JOINT_BANDS:
