@@ -53,7 +53,10 @@ BridgingDomain::BridgingDomain(const BridgingDomainSpec& spec)
 double BridgingDomain::signed_distance(double x, double y) const {
   if (spec_.region == RegionKind::band)
     return std::max(spec_.x0 - x, x - spec_.x1);
-  return std::hypot(x - spec_.cx, y - spec_.cy) - spec_.radius;
+  double d = std::hypot(x - spec_.cx, y - spec_.cy);
+  for (const auto& a : spec_.more_axes)
+    d = std::min(d, std::hypot(x - a[0], y - a[1]));
+  return d - spec_.radius;
 }
 
 double BridgingDomain::alpha(double x, double y) const {

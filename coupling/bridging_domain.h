@@ -1,13 +1,16 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <string>
+#include <vector>
 
 namespace fdem::coupling {
 
 /// Where the particles are: a band across the plate (x0 <= x <= x1, every y and z) or the
-/// neighbourhood of a through-thickness axis (a hole's or a bolt's: distance in plan from
-/// (cx, cy) at most `radius`).
+/// neighbourhood of through-thickness axes (a hole's or each bolt's: distance in plan from
+/// (cx, cy) or from one of `more_axes` at most `radius`; a union of discs, its edge the nearest
+/// disc's).
 enum class RegionKind { band, around_axis };
 /// How the continuum's weight alpha rises across the overlap with t = distance into it / width:
 /// linear, alpha = t; smooth, alpha = t^2 (3 - 2 t) (C1 at both edges, so the weighted stiffness
@@ -21,9 +24,10 @@ const char* name(WeightShape s);
 
 struct BridgingDomainSpec {
   RegionKind region = RegionKind::band;
-  double x0 = 0.0, x1 = 0.0;               ///< band: the particle-only region, m
-  double cx = 0.0, cy = 0.0, radius = 0.0; ///< around an axis: the particle-only disc, m
-  double overlap_width = 0.0;              ///< m, beyond the particle-only region's edge
+  double x0 = 0.0, x1 = 0.0;                    ///< band: the particle-only region, m
+  double cx = 0.0, cy = 0.0, radius = 0.0;      ///< around an axis: the particle-only disc, m
+  std::vector<std::array<double, 2>> more_axes; ///< around axes: the other discs' centres, m
+  double overlap_width = 0.0;                   ///< m, beyond the particle-only region's edge
   WeightShape shape = WeightShape::linear;
   double floor = 1e-3; ///< the least weight either model keeps in the overlap, (0, 0.5]
 };

@@ -7,5 +7,7 @@ add_library(fdem_fem
 )
 target_include_directories(fdem_fem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(fdem_fem PUBLIC fdem_common)
+# make_lap_joint_plates_mesh runs gmsh on meshes/lap_joint_plates.geo (FDEM_MESHES_DIR overrides).
+target_compile_definitions(fdem_fem PRIVATE FDEM_MESHES_DIR="${PROJECT_SOURCE_DIR}/meshes")
 target_compile_options(fdem_fem PRIVATE ${FDEM_WARNINGS})
 fdem_use_deal_ii(fdem_fem)

@@ -6,7 +6,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -310,6 +313,111 @@ void read_gmsh_mesh(const std::string& path,
   if (!missing.str().empty())
     throw std::invalid_argument("mesh file '" + path + "' has no boundary with id " +
                                 missing.str() + " (a physical surface with that tag)");
+}
+
+} // namespace fdem::fem
+
+namespace fdem::fem {
+
+std::string lap_joint_plates_geometry_file() {
+  const char* dir = std::getenv("FDEM_MESHES_DIR");
+  return std::string(dir != nullptr && *dir != '\0' ? dir : FDEM_MESHES_DIR) +
+         "/lap_joint_plates.geo";
+}
+
+void make_lap_joint_plates_mesh(const LapJointPlatesMeshSpec& s, Triangulation<3>& tria) {
+  for (int p = 0; p < 2; ++p)
+    if (!(s.x_end[p] > s.x_begin[p]) || !(s.z_end[p] > s.z_begin[p]) || !(s.y_end > s.y_begin)) {
+      std::ostringstream msg;
+      msg << "lap joint plate " << p << ": the box [" << s.x_begin[p] << ", " << s.x_end[p]
+          << "] x [" << s.y_begin << ", " << s.y_end << "] x [" << s.z_begin[p] << ", "
+          << s.z_end[p] << "] m is empty";
+      throw std::invalid_argument(msg.str());
+    }
+  if (!s.holes.empty() && !(s.hole_radius > 0.0))
+    throw std::invalid_argument("lap joint plates: hole radius = " + std::to_string(s.hole_radius) +
+                                " m must be positive");
+  if (!(s.fine_size > 0.0) || s.coarse_size < 0.0 || !(s.growth > 1.0))
+    throw std::invalid_argument("lap joint plates: fine size = " + std::to_string(s.fine_size) +
+                                " m, coarse size = " + std::to_string(s.coarse_size) +
+                                " m, growth = " + std::to_string(s.growth) +
+                                ": need fine > 0, coarse >= 0, growth > 1");
+  const std::string geo = lap_joint_plates_geometry_file();
+  if (!std::filesystem::exists(geo))
+    throw std::runtime_error("the lap joint plates' geometry '" + geo +
+                             "' is missing (set FDEM_MESHES_DIR to the project's meshes/)");
+  // A scratch directory of its own, removed whatever happens.
+  std::string pattern = (std::filesystem::temp_directory_path() / "fdem-gmsh-XXXXXX").string();
+  if (mkdtemp(pattern.data()) == nullptr)
+    throw std::runtime_error("cannot make a scratch directory for gmsh in " +
+                             std::filesystem::temp_directory_path().string());
+  const std::filesystem::path dir = pattern;
+  struct Remove {
+    std::filesystem::path d;
+    ~Remove() {
+      std::error_code ec;
+      std::filesystem::remove_all(d, ec);
+    }
+  } remove{dir};
+
+  const double coarse = s.coarse_size > s.fine_size ? s.coarse_size : s.fine_size;
+  const auto layers = static_cast<unsigned>(
+      std::max(1.0, std::ceil((s.z_end[0] - s.z_begin[0]) / s.fine_size - 1e-9)));
+  std::vector<types::boundary_id> required = {plate_fixed_end, plate_loaded_end};
+  if (!s.holes.empty())
+    required.push_back(plate_interface);
+  for (const int full_quad : {0, 1}) {
+    std::ostringstream cmd;
+    cmd << std::setprecision(17) << "gmsh -3 -nt 1 -format msh2";
+    const auto set = [&](const std::string& name, double v) {
+      cmd << " -setnumber " << name << ' ' << v;
+    };
+    for (int p = 0; p < 2; ++p) {
+      const std::string i = std::to_string(p + 1);
+      set("x0_" + i, s.x_begin[p]);
+      set("x1_" + i, s.x_end[p]);
+      set("z0_" + i, s.z_begin[p]);
+      set("z1_" + i, s.z_end[p]);
+    }
+    set("y0", s.y_begin);
+    set("y1", s.y_end);
+    set("nz", layers);
+    set("n_holes", static_cast<double>(s.holes.size()));
+    for (std::size_t k = 0; k < s.holes.size(); ++k) {
+      set("hx_" + std::to_string(k + 1), s.holes[k][0]);
+      set("hy_" + std::to_string(k + 1), s.holes[k][1]);
+    }
+    set("r", s.holes.empty() ? 0.0 : s.hole_radius);
+    set("h", s.fine_size);
+    set("H", coarse);
+    set("band", s.fine_band);
+    set("grow", std::max((coarse - s.fine_size) / (s.growth - 1.0), s.fine_size));
+    set("full_quad", full_quad);
+    const std::filesystem::path msh = dir / "plates.msh", log = dir / "gmsh.log";
+    std::filesystem::remove(msh);
+    cmd << " '" << geo << "' -o '" << msh.string() << "' > '" << log.string() << "' 2>&1";
+    const int rc = std::system(cmd.str().c_str());
+    if (rc != 0 || !std::filesystem::exists(msh)) {
+      std::ifstream in(log);
+      std::string line, last;
+      while (std::getline(in, line))
+        if (line.find("Error") != std::string::npos || last.empty())
+          last = line;
+      throw std::runtime_error("gmsh failed on '" + geo + "' (exit status " + std::to_string(rc) +
+                               (rc == 127 * 256 ? ": no gmsh on PATH, Debian package gmsh" : "") +
+                               ")" + (last.empty() ? "" : ": " + last));
+    }
+    // Blossom's plain recombination may leave a triangle (a prism once extruded): then once more
+    // with its full-quad variant.
+    try {
+      tria.clear();
+      read_gmsh_mesh(msh.string(), tria, required);
+      return;
+    } catch (const std::invalid_argument&) {
+      if (full_quad == 1)
+        throw;
+    }
+  }
 }
 
 } // namespace fdem::fem

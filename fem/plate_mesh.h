@@ -8,7 +8,9 @@
 #include <deal.II/base/types.h>
 #include <deal.II/grid/tria.h>
 
+#include <array>
 #include <string>
+#include <vector>
 
 namespace fdem::fem {
 
@@ -72,6 +74,34 @@ struct GradedPieceSpec {
 /// Throws std::invalid_argument naming the value for an empty or impossible piece.
 void make_graded_plate_pieces(const std::vector<GradedPieceSpec>& pieces,
                               dealii::Triangulation<3>& tria);
+
+/// The two plates of a lap joint with holes where the particle patches are (one disc per bolt,
+/// the patch's particle-only region), meshed by gmsh from meshes/lap_joint_plates.geo: a
+/// quadrilateral plan extruded through the thickness, cells `fine_size` within `fine_band` of a
+/// hole's wall, growing towards `coarse_size` beyond. The plates touch where they lap but share no
+/// node. Boundary ids: the lower plate's end at x_begin[0] plate_fixed_end, the upper one's at
+/// x_end[1] plate_loaded_end, the holes' walls plate_interface, the rest plate_surface; material
+/// ids 1 (lower) and 2 (upper).
+struct LapJointPlatesMeshSpec {
+  std::array<double, 2> x_begin{}, x_end{}; ///< each plate's extent along x, m
+  std::array<double, 2> z_begin{}, z_end{}; ///< and through the thickness
+  double y_begin = 0.0, y_end = 0.0;        ///< across, both plates
+  std::vector<std::array<double, 2>> holes; ///< the holes' centres (x, y), m
+  double hole_radius = 0.0;
+  double fine_size = 0.0;   ///< m, of the cells within fine_band of a hole's wall
+  double fine_band = 0.0;   ///< m
+  double coarse_size = 0.0; ///< m, of the far cells (0: fine_size everywhere)
+  double growth = 1.3;      ///< of the cells' size from the band outward
+};
+
+/// The .geo file make_lap_joint_plates_mesh runs (the project's meshes/).
+std::string lap_joint_plates_geometry_file();
+
+/// Runs gmsh (the `gmsh` on PATH) on lap_joint_plates_geometry_file() in a scratch directory it
+/// removes again, and reads the mesh. Throws std::invalid_argument naming the value for an empty
+/// plate or a hole of no size, std::runtime_error with gmsh's last message when gmsh is missing
+/// or fails.
+void make_lap_joint_plates_mesh(const LapJointPlatesMeshSpec& spec, dealii::Triangulation<3>& tria);
 
 /// The mesh vertex nearest to p (for point supports).
 dealii::Point<3> nearest_vertex(const dealii::Triangulation<3>& tria, const dealii::Point<3>& p);

@@ -52,14 +52,18 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   ParticleSetup setup = particle_setup(scene);
   HybridSetup hs = hybrid_setup(scene, setup);
   const dem::LapJointGeometry jg = joint_geometry(scene);
-  // The band's middle: Coupling/centre x, or the bolt's axis.
+  // The band's middle: Coupling/centre x, or the bolt's axis; a patch per bolt on its axis.
   const double bolt_x = jg.free_length + 0.5 * jg.lap_length;
   coupling::HybridLapJointSpec spec;
   spec.geometry = jg;
   spec.lattice = setup.lattice;
   spec.density = scene.material.density;
   spec.domain = hs.plate.domain;
-  if (scene.coupling.centre_x < 0.0) {
+  if (spec.domain.region == coupling::RegionKind::around_axis &&
+      (scene.coupling.centre_x >= 0.0 || scene.coupling.centre_y >= 0.0))
+    throw InputError("Coupling/centre x, centre y: a lap joint's particle patches (region = around "
+                     "axis) are centred on its bolts; leave them unset (-1)");
+  if (spec.domain.region == coupling::RegionKind::band && scene.coupling.centre_x < 0.0) {
     spec.domain.x0 = bolt_x - scene.coupling.size;
     spec.domain.x1 = bolt_x + scene.coupling.size;
   }

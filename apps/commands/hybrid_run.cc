@@ -223,6 +223,16 @@ nlohmann::json coupling_json(const HybridSetup& hs,
           {"axis_m", built.region == coupling::RegionKind::around_axis
                          ? nlohmann::json{built.cx, built.cy}
                          : nlohmann::json()},
+          {"axes_m",
+           [&] {
+             nlohmann::json a = nlohmann::json::array();
+             if (built.region == coupling::RegionKind::around_axis) {
+               a.push_back({built.cx, built.cy});
+               for (const auto& c : built.more_axes)
+                 a.push_back({c[0], c[1]});
+             }
+             return a;
+           }()},
           {"particle_radius_m", built.region == coupling::RegionKind::around_axis
                                     ? nlohmann::json(built.radius)
                                     : nlohmann::json()},

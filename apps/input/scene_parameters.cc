@@ -442,17 +442,22 @@ void JointSection::parse_parameters(dealii::ParameterHandler& prm) {
 
 void CouplingSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Coupling");
-  prm.declare_entry("region", "band", Selection("band|around axis"),
-                    "Where the particles are (Scene/model = hybrid). band: across the plate, "
-                    "centre x -+ size along x; around axis: within `size` (in plan) of the "
-                    "through-thickness axis at (centre x, centre y), a hole's or a bolt's. "
-                    "Elements cover the rest of the plate, and both cover the overlap around "
-                    "the particle region. A lap joint takes a band only, across both plates: it "
-                    "must hold the lap (both plates' ends, the bolt and its washers) and its "
-                    "overlaps stay out of the grips.");
+  prm.declare_entry(
+      "region", "band", Selection("band|around axis"),
+      "Where the particles are (Scene/model = hybrid). band: across the plate, "
+      "centre x -+ size along x; around axis: within `size` (in plan) of the "
+      "through-thickness axis at (centre x, centre y), a hole's or a bolt's. "
+      "Elements cover the rest of the plate, and both cover the overlap around "
+      "the particle region. A lap joint takes a band across both plates (it must hold "
+      "the lap: both plates' ends, the bolts and their washers) or, around axis, a "
+      "patch of radius `size` round each bolt (holding its washer; each plate's "
+      "elements are then the plate less the patches, meshed by gmsh from "
+      "meshes/lap_joint_plates.geo, and the two plates' elements do not interact "
+      "where they lap outside the patches); the overlaps stay out of the grips.");
   prm.declare_entry("centre x", "-1", Double(-1.0, 10.0),
                     "x of the band's middle or of the axis (m); negative: the plate's centre (the "
-                    "hole's), or a lap joint's bolt axis.");
+                    "hole's), or a lap joint's bolt axis (a joint's patches are always on its "
+                    "bolts).");
   prm.declare_entry("centre y", "-1", Double(-1.0, 10.0),
                     "y of the axis (m, around axis only); negative: the plate's centre.");
   prm.declare_entry("size", "0.015", Double(0.0, 10.0),

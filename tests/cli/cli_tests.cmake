@@ -208,6 +208,32 @@ add_test(NAME validation.hybrid_3bolt_shares_against_spring_estimate
                  --set "Loading/max grip displacement=0.0005")
 set_tests_properties(validation.hybrid_3bolt_shares_against_spring_estimate PROPERTIES
                      LABELS validation TIMEOUT 300 PROCESSORS 2 RUN_SERIAL TRUE)
+# The same joint with a particle patch round each bolt (12.5 mm: its washer and more than a ball
+# spacing; the plates' elements between the patches do not interact) under the same bound: the
+# estimate has no friction between the plates either.
+add_test(NAME validation.hybrid_3bolt_patches_shares_against_spring_estimate
+         COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_bolt_shares.py
+                 $<TARGET_FILE:fdem> ${PROJECT_SOURCE_DIR}/apps/scenes/joint_3bolt_hybrid.prm
+                 ${CMAKE_CURRENT_BINARY_DIR}/validation_work/hybrid_3bolt_patches_shares --bound 0.02
+                 --set "Lattice/layers through thickness=3"
+                 --set "Bond strength/calibrated ball radius=0"
+                 --set "Loading/max grip displacement=0.0005"
+                 --set "Coupling/region=around axis" --set "Coupling/size=0.0125")
+set_tests_properties(validation.hybrid_3bolt_patches_shares_against_spring_estimate PROPERTIES
+                     LABELS validation TIMEOUT 300 PROCESSORS 2 RUN_SERIAL TRUE)
+fdem_cli_test(run_joint_patch_cuts_washer unit 2
+              "Coupling/size = 0.011 m cuts a washer: each bolt's particle patch must hold its washer"
+              run ${PROJECT_SOURCE_DIR}/apps/scenes/joint_3bolt_hybrid.prm
+              --set "Coupling/region=around axis" --set "Coupling/size=0.011" --output out)
+fdem_cli_test(run_joint_patches_meet unit 2
+              "the patches of bolts 0 and 1 leave a ligament of"
+              run ${PROJECT_SOURCE_DIR}/apps/scenes/joint_3bolt_hybrid.prm
+              --set "Coupling/region=around axis" --set "Coupling/size=0.0145" --output out)
+fdem_cli_test(run_joint_patch_centred_by_hand unit 2
+              "Coupling/centre x, centre y: a lap joint's particle patches .region = around axis. are centred on its bolts"
+              run ${PROJECT_SOURCE_DIR}/apps/scenes/joint_3bolt_hybrid.prm
+              --set "Coupling/region=around axis" --set "Coupling/size=0.0125"
+              --set "Coupling/centre x=0.1" --output out)
 fdem_cli_test(run_joint_holes_meet unit 2
               "Joint/pitch = 0.009 m: the holes of neighbouring columns meet"
               run ${PROJECT_SOURCE_DIR}/apps/scenes/joint_3bolt_hybrid.prm

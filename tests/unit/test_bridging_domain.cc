@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
+#include <vector>
 
 using namespace fdem::coupling;
 
@@ -23,9 +25,11 @@ TEST(BridgingDomain, BandRampsLinearlyOnBothSidesAndPartitionsUnity) {
   EXPECT_NEAR(d.alpha(0.113, 0.01), 0.75, 1e-12);
   EXPECT_DOUBLE_EQ(d.alpha(0.086, 0.0), 1.0);
   EXPECT_DOUBLE_EQ(d.alpha(0.0, 0.0), 1.0);
-  for (double x = 0.0861; x < 0.0899; x += 0.0002)
-    if (d.alpha(x, 0.0) > 1e-3 && d.alpha(x, 0.0) < 1.0 - 1e-3)
+  for (double x = 0.0861; x < 0.0899; x += 0.0002) {
+    if (d.alpha(x, 0.0) > 1e-3 && d.alpha(x, 0.0) < 1.0 - 1e-3) {
       EXPECT_NEAR(d.continuum_weight(x, 0.0) + d.particle_weight(x, 0.0), 1.0, 1e-12) << x;
+    }
+  }
   EXPECT_TRUE(d.in_overlap(0.088, 0.0));
   EXPECT_FALSE(d.in_overlap(0.10, 0.0));
   EXPECT_TRUE(d.has_particles(0.088, 0.0));
@@ -56,6 +60,26 @@ TEST(BridgingDomain, AroundAnAxisRampsWithTheDistanceInPlan) {
   EXPECT_NEAR(d.alpha(0.1 + 0.012 / std::sqrt(2.0), 0.02 + 0.012 / std::sqrt(2.0)), 0.5, 1e-12);
   EXPECT_DOUBLE_EQ(d.alpha(0.1, 0.035), 1.0);
   EXPECT_NEAR(d.distance_from_particle_region(0.1, 0.033), 0.003, 1e-12);
+}
+
+TEST(BridgingDomain, AroundSeveralAxesTheNearestDiscSetsTheWeight) {
+  BridgingDomainSpec s;
+  s.region = RegionKind::around_axis;
+  s.cx = 0.1;
+  s.cy = 0.02;
+  s.more_axes = {{0.14, 0.02}, {0.1, 0.06}};
+  s.radius = 0.01;
+  s.overlap_width = 0.004;
+  const BridgingDomain d(s);
+  for (const auto& [x, y] :
+       std::vector<std::pair<double, double>>{{0.1, 0.02}, {0.14, 0.02}, {0.1, 0.06}})
+    EXPECT_DOUBLE_EQ(d.alpha(x, y), 0.0) << x << ", " << y;
+  // Between the first two discs, 20 mm from each: elements only; 12 mm from the second: ramp.
+  EXPECT_DOUBLE_EQ(d.alpha(0.12, 0.02), 1.0);
+  EXPECT_NEAR(d.alpha(0.128, 0.02), 0.5, 1e-12);
+  EXPECT_NEAR(d.signed_distance(0.1, 0.047), 0.003, 1e-12);
+  EXPECT_TRUE(d.in_overlap(0.1, 0.072));
+  EXPECT_FALSE(d.has_particles(0.14, 0.06)); // 20 mm from the nearest axes
 }
 
 TEST(BridgingDomain, SmoothRampIsC1AtBothEdges) {

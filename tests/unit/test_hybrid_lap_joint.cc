@@ -1,17 +1,23 @@
 // The hybrid lap joint's geometry: its balls are the pure particle joint's within the band, each
 // overlap lies in one plate (so each constrained ball has its own plate's elements), the two
 // far-field pieces cover exactly the lattice's cells outside the band, and a band that misses the
-// lap, cuts a washer or reaches a grip is refused naming the entry.
+// lap, cuts a washer or reaches a grip is refused naming the entry. With a patch per bolt: the
+// balls are the pure joint's round the axes, each plate's mesh is the plate less the discs, the
+// plates share no node, each constrained ball lies in its own plate's elements, and a patch that
+// misses its hole or washer or reaches a grip is refused.
 #include "common/errors.h"
 #include "coupling/hybrid_lap_joint.h"
+#include "fem/plate_mesh.h"
 
 #include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <map>
 #include <string>
 #include <tuple>
+#include <vector>
 
 using namespace fdem;
 using namespace fdem::coupling;
@@ -35,6 +41,30 @@ HybridLapJointSpec joint_e25() {
   s.grip_length = 0.05;
   s.washer_diameter = 0.02;
   return s;
+}
+
+// Four bolts, 2 x 2 (pitch and gauge 40 mm, end and edge distances 25 and 20 mm) in plates 80 mm
+// wide, a patch of 14 mm radius round each bolt.
+HybridLapJointSpec joint_2x2() {
+  HybridLapJointSpec s = joint_e25();
+  s.geometry.width = 0.08;
+  s.geometry.lap_length = 0.09;
+  s.geometry.bolt_rows = 2;
+  s.geometry.bolt_columns = 2;
+  s.geometry.pitch = 0.04;
+  s.geometry.gauge = 0.04;
+  s.geometry.washer_diameter = 0.02;
+  s.domain = {};
+  s.domain.region = RegionKind::around_axis;
+  s.domain.radius = 0.014;
+  const double h = s.geometry.thickness / 3.0;
+  s.domain.overlap_width = 4 * h;
+  return s;
+}
+
+// Distance in plan from (x, y) to the nearest patch axis.
+double d_nearest(const BridgingDomain& d, double x, double y) {
+  return d.signed_distance(x, y) + d.spec().radius;
 }
 
 std::string refusal(const HybridLapJointSpec& s) {
@@ -123,8 +153,95 @@ TEST(HybridLapJoint, RefusesABandThatMissesTheLapCutsAWasherOrReachesAGrip) {
   s = joint_e25();
   s.grip_length = 0.083;
   EXPECT_NE(refusal(s).find("reaches a grip"), std::string::npos) << refusal(s);
-  s = joint_e25();
-  s.domain.region = RegionKind::around_axis;
-  s.domain.radius = 0.02;
-  EXPECT_NE(refusal(s).find("region = around axis"), std::string::npos) << refusal(s);
+}
+
+TEST(HybridLapJoint, APatchPerBoltHoldsThePureJointsBallsRoundEachAxisInBothPlates) {
+  const HybridLapJointSpec s = joint_2x2();
+  const HybridLapJoint j = build_hybrid_lap_joint(s);
+  const dem::LapJointLattice whole = dem::build_lap_joint_lattice(s.geometry, s.lattice, s.density);
+  const BridgingDomain& d = j.domain;
+  ASSERT_EQ(d.spec().more_axes.size(), 3u);
+  const std::vector<dem::Vec3> axes = dem::bolt_axes(s.geometry);
+  // The patches are centred on the bolts, whatever the spec's centre said.
+  EXPECT_DOUBLE_EQ(d.spec().cx, axes[0].x);
+  EXPECT_DOUBLE_EQ(d.spec().more_axes[2][1], axes[3].y);
+  std::size_t in_patches = 0, lower = 0;
+  const auto& w = whole.particles;
+  for (std::size_t q = 0; q < w.size(); ++q)
+    if (d.has_particles(w.x0[3 * q], w.x0[3 * q + 1])) {
+      ++in_patches;
+      lower += whole.plate[q] == 0;
+    }
+  EXPECT_EQ(in_patches, j.lattice.particles.size());
+  EXPECT_EQ(lower, j.lattice.n_lower);
+  // Every patch lies in the lap, so both plates have balls in each: plate-on-plate pairs as in
+  // the whole joint within the patches, and some in each.
+  EXPECT_GT(dem::interface_contact_pairs(j.lattice).size(), 0u);
+  EXPECT_LT(dem::interface_contact_pairs(j.lattice).size(),
+            dem::interface_contact_pairs(whole).size());
+}
+
+TEST(HybridLapJoint, EachPlatesMeshIsThePlateLessThePatchesAndTheTwoShareNoNode) {
+  const HybridLapJointSpec s = joint_2x2();
+  const HybridLapJoint j = build_hybrid_lap_joint(s);
+  const auto& g = s.geometry;
+  const double h = g.thickness / 3.0, r = s.domain.radius;
+  // Each plate from its grip's end to its lattice's end in the lap (the lattice's cells centred
+  // on the plate), across the lattice's cells.
+  const dem::PlateLattice grid =
+      dem::plate_lattice_grid({g.free_length + g.lap_length, g.width, g.thickness, 0.0}, s.lattice);
+  const double plate_length = grid.origin[0] + (grid.cells[0] - 0.5) * h;
+  const double lattice_width = grid.cells[1] * h;
+  // The discs lie inside both plates: each plate less four discs. gmsh's holes are polygons of
+  // chords about an element long, which miss (e / r)^2 / 6 of a disc (1.5 % here).
+  const double holes = 2.0 * g.thickness * 4.0 * M_PI * r * r;
+  const double volume = 2.0 * g.thickness * lattice_width * plate_length - holes;
+  const double e = s.element_size;
+  EXPECT_GT(dealii::GridTools::volume(*j.mesh), volume);
+  EXPECT_LT(dealii::GridTools::volume(*j.mesh), volume + e * e / (6.0 * r * r) * holes);
+  std::map<unsigned, int> plate_of_vertex;
+  std::size_t cells[2] = {0, 0};
+  for (const auto& cell : j.mesh->active_cell_iterators()) {
+    const int plate = static_cast<int>(cell->material_id()) - 1;
+    ASSERT_TRUE(plate == 0 || plate == 1) << cell->material_id();
+    ++cells[plate];
+    const auto c = cell->center();
+    EXPECT_EQ(c[2] > g.thickness, plate == 1);
+    for (const unsigned v : cell->vertex_indices()) {
+      const auto [it, fresh] = plate_of_vertex.emplace(cell->vertex_index(v), plate);
+      EXPECT_EQ(it->second, plate) << "vertex " << cell->vertex_index(v) << " in both plates";
+    }
+    for (const unsigned f : cell->face_indices())
+      if (cell->face(f)->at_boundary() && cell->face(f)->boundary_id() == fem::plate_interface) {
+        const auto p = cell->face(f)->center();
+        EXPECT_NEAR(d_nearest(j.domain, p[0], p[1]), r, 0.05 * r);
+      }
+  }
+  EXPECT_GT(cells[0], 0u);
+  EXPECT_GT(cells[1], 0u);
+  // Each constrained ball lies in an element of its own plate.
+  const auto& p = j.lattice.particles;
+  const dealii::GridTools::Cache<3> cache(*j.mesh);
+  for (const auto q : j.constrained) {
+    const dealii::Point<3> x(p.x0[3 * q], p.x0[3 * q + 1], p.x0[3 * q + 2]);
+    const auto found = dealii::GridTools::find_active_cell_around_point(cache, x).first;
+    ASSERT_TRUE(found.state() == dealii::IteratorState::valid) << "ball " << q;
+    EXPECT_EQ(static_cast<int>(found->material_id()) - 1, j.lattice.plate[q]) << "ball " << q;
+  }
+}
+
+TEST(HybridLapJoint, RefusesAPatchThatCutsAWasherOrReachesAGrip) {
+  HybridLapJointSpec s = joint_2x2();
+  s.domain.radius = 0.006;
+  EXPECT_NE(refusal(s).find("must hold its hole"), std::string::npos) << refusal(s);
+  s.domain.radius = 0.011;
+  EXPECT_NE(refusal(s).find("cuts a washer"), std::string::npos) << refusal(s);
+  s = joint_2x2();
+  s.domain.radius = 0.019; // 2 mm of elements between the patches
+  EXPECT_NE(refusal(s).find("leave a ligament"), std::string::npos) << refusal(s);
+  s.domain.radius = 0.0165; // 3.5 mm from the outer rows' plate edges
+  EXPECT_NE(refusal(s).find("grazes a plate's edge"), std::string::npos) << refusal(s);
+  s = joint_2x2();
+  s.grip_length = 0.09; // the first patch's overlap reaches x = 88.5 mm
+  EXPECT_NE(refusal(s).find("reach a grip"), std::string::npos) << refusal(s);
 }
