@@ -15,6 +15,7 @@ add_library(fdem_dem
   lap_joint_lattice.cc
   lap_joint_model.cc
   spring_bolt_estimate.cc
+  bolt_failure.cc
 )
 target_include_directories(fdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
 find_package(OpenMP REQUIRED)

@@ -2,6 +2,7 @@
 
 #include "apps/commands/tension_report.h"
 #include "common/results_writer.h"
+#include "dem/bolt_failure.h"
 #include "dem/spring_bolt_estimate.h"
 
 #include <cmath>
@@ -127,6 +128,21 @@ nlohmann::json joint_results(const input::SceneParameters& scene,
     }
     return c;
   };
+  // Each bolt's failure mode in each plate, from the bonds broken by the end of the run
+  // (dem/bolt_failure.h: the part of each mode's crack path the broken bonds cross).
+  const auto failure_at = [&](std::size_t k) {
+    nlohmann::json f;
+    for (int side = 0; side < 2; ++side) {
+      const dem::BoltFailure m =
+          dem::bolt_failure(lap, scene.geometry.hole_diameter, side, k, sim.bonds(), result.broken);
+      f[side == 0 ? "lower" : "upper"] = {{"mode", dem::name(m.mode)},
+                                          {"cleavage", m.cleavage},
+                                          {"shear_out", m.shear_out},
+                                          {"net_tension", m.net_tension},
+                                          {"bearing_broken", m.bearing_broken}};
+    }
+    return f;
+  };
   // Each bolt's load and share at the peak (the moving grip's), and over the run.
   nlohmann::json per_bolt = nlohmann::json::array(), at_peak = nlohmann::json::array(),
                  shares = nlohmann::json::array();
@@ -141,7 +157,15 @@ nlohmann::json joint_results(const input::SceneParameters& scene,
                         {"load_at_peak_N", bolts.load_at_peak(k)},
                         {"tilt_at_peak_deg", bolts.tilt_at_peak(k) * 180.0 / M_PI},
                         {"displacement_at_peak_m", {d.x, d.y, d.z}},
-                        {"cleavage", cleavage_at(lap.bolt_axes[k])}});
+                        {"cleavage", cleavage_at(lap.bolt_axes[k])},
+                        {"failure", failure_at(k)}});
+  }
+  // Where the joint broke first: the first broken bond's bolt (the nearest) and plate.
+  nlohmann::json first = nlohmann::json();
+  if (!result.broken.empty()) {
+    const auto& r = result.broken.front();
+    first = {{"bolt", dem::nearest_bolt(lap, r.x, r.y)},
+             {"plate", lap.plate[sim.bonds().i[r.bond]] == 0 ? "lower" : "upper"}};
   }
   // The classical estimate beside them: plates as bars between the columns (E1 over the plates'
   // section), Huth's fastener flexibility for the bolts (dem/spring_bolt_estimate.h).
@@ -175,6 +199,7 @@ nlohmann::json joint_results(const input::SceneParameters& scene,
         {"contacts_shank_final", bolt.touching_shank()},
         {"contacts_washers_final", bolt.touching_washers()}}},
       {"bolts", per_bolt},
+      {"breaks_first", first},
       {"bolt_loads",
        {{"at_peak_N", at_peak},
         {"shares_at_peak", shares},
@@ -213,6 +238,17 @@ std::vector<std::string> joint_report_lines(const nlohmann::json& summary) {
         << 100.0 * j["bolt_loads"]["shares_at_peak"][k].get<double>() << " %)";
     lines.push_back(l.str());
   }
+  std::ostringstream modes;
+  modes << "failure by bolt (lower / upper plate):";
+  const auto& bolts = j["bolts"];
+  for (std::size_t k = 0; k < bolts.size(); ++k)
+    modes << (k ? "," : "") << " " << k << ": "
+          << bolts[k]["failure"]["lower"]["mode"].get<std::string>() << " / "
+          << bolts[k]["failure"]["upper"]["mode"].get<std::string>();
+  if (!j["breaks_first"].is_null())
+    modes << "; first break at bolt " << j["breaks_first"]["bolt"].get<std::size_t>() << ", "
+          << j["breaks_first"]["plate"].get<std::string>() << " plate";
+  lines.push_back(modes.str());
   return lines;
 }
 

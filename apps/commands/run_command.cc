@@ -17,15 +17,16 @@ namespace fdem::app {
 const char* const run_help =
     R"(usage: fdem run SCENE.prm [--output DIR] [--set "Section/entry=value"]... [--quiet]
 
-Runs a scene: a tension test of a plate or of a single-bolt lap joint (Scene/specimen) in the
+Runs a scene: a tension test of a plate or of a lap joint (Scene/specimen) in the
 bonded-particle model (Scene/model = dem), a static elastic test of a plate in the continuum
 model (Scene/model = fem), or, in the hybrid model (Scene/model = hybrid: the lattice in the
 Coupling section's region, elements elsewhere, a bridging-domain handshake in the overlap), a
-plate's or a lap joint's tension test (a joint: particles over the lap, each plate's far field
-and grip in elements) or the wave test (Scene/specimen = wave: a pulse from the elements through
-the particles and out, Wave section). A joint's bolt is a free rigid body (shank and washers) meeting the
-balls through frictional contact, its plates meet through contact in the lap, and its
-deformation is measured across the lap (Loading/gauge length, centred on the bolt).
+plate's or a lap joint's tension test (a joint: particles over the lap or in a patch round each
+bolt, each plate's far field and grip in elements) or the wave test (Scene/specimen = wave: a
+pulse from the elements through the particles and out, Wave section). A joint has one bolt or a
+pattern of them (Joint/bolt rows, bolt columns); each bolt is a free rigid body (shank and
+washers) meeting the balls through frictional contact, the plates meet through contact in the
+lap, and the deformation is measured across the lap (Loading/gauge length, centred on it).
 dem: the lattice, its contact stiffness (the paper's Eq. 8 / Eq. 6), the bond strengths, the grips
 and the time step come from the scene file. fem: the mesh (Mesh: generated, optionally refined
 round a hole, or a gmsh file), the
@@ -43,9 +44,11 @@ Writes to DIR (default results/<Scene/name>/):
                           (and those still softening at the end, with a fracture energy), time
                           step, steps, wall time, the comparison with the scene's Reference, and
                           every input entry as read; performance (bond and contact updates per
-                          second); lap joints add joint (the bolt's tilt, displacement and
-                          contacts, each bolt's load and share at the peak beside the spring
-                          estimate, broken bonds by plate and by section, cleavage split)
+                          second, peak memory); lap joints add joint (the bolt's tilt,
+                          displacement and contacts, each bolt's load and share at the peak
+                          beside the spring estimate, broken bonds by plate and by section,
+                          cleavage split, each bolt's failure mode in each plate, the bolt
+                          nearest the first break)
   load_displacement.csv   step,time_s,grip_displacement_m,gauge_displacement_m,load_N,stress_Pa,
                           load_fixed_grip_N,broken_bonds
   broken_bonds.csv        every broken bond: step, midpoint, class, mode, interlaminar, load, plate

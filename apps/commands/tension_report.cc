@@ -4,6 +4,8 @@
 #include "common/units.h"
 #include "dem/lattice.h"
 
+#include <sys/resource.h>
+
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
@@ -22,6 +24,12 @@ std::string format_duration(double seconds) {
   else
     s << int(seconds / 60) << " min " << int(std::fmod(seconds, 60)) << " s";
   return s.str();
+}
+
+double peak_memory_bytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return 1024.0 * static_cast<double>(u.ru_maxrss); // kB on Linux
 }
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {

@@ -20,6 +20,8 @@ namespace fdem::app {
 
 std::string format_duration(double seconds);
 double seconds_since(std::chrono::steady_clock::time_point t0);
+/// The process's peak resident memory so far (bytes; getrusage's ru_maxrss).
+double peak_memory_bytes();
 
 /// A tension test run: its result, "completed" or "aborted" (a std::runtime_error, its message
 /// in `error`: a non-finite state), and the wall time of the loop, s.

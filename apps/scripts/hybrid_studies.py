@@ -23,6 +23,16 @@ apps/validation/hybrid/<study>.*. The per-run results stay under results/hybrid_
                 particle bands (JOINT_BANDS) and overlap elements of 2 and 4 ball spacings; the
                 capacity's error against the 5-layer DEM run (the material's resolution) and the
                 test, against wall time (7-layer joints take hours)
+  three_bolts   three bolts in a row at 5 layers: pure DEM, hybrid with a band over the lap,
+                hybrid with a 12.5 mm patch per bolt: capacity, the bolts' shares at the peak
+                beside the spring estimate, each bolt's failure mode per plate, the first break's
+                bolt, wall time, memory, the hybrid's errors
+  three_bolts_coarse  the same at 3 layers (the strengths at another lattice: a study)
+  two_by_two    joint_2x2_hybrid and its pure particle twin at 5 layers (the twin takes hours)
+  two_by_two_coarse  the same at 3 layers
+  cost_growth   hybrid joints with a patch per bolt over the first 0.5 mm of grip travel: 1, 3 and
+                4 bolts, and the 2 x 2 joint's plates 0.3, 0.6 and 1.2 m long: time per step
+                (particles, coupling, continuum), setup, memory
   waves         the wave test (wave_hybrid): reflected energy at the first overlap and what is left
                 behind at the second, against the pulse's half-width (1, 2, 4, 8 elements) and the
                 element size (1, 2, 4 ball spacings; overlap 8 spacings), full and lumped
@@ -68,6 +78,20 @@ def joint_case(name, scene, sets=()):
 # The joints' particle bands (Coupling/size, m: the least that holds the lap and two more) and
 # their pure-DEM resolutions, for the error against run time.
 JOINT_BANDS = {"e25": (0.027, 0.035, 0.045), "e40": (0.042, 0.05, 0.06)}
+
+
+# A patch of particles round each bolt (the 2 x 2 scene's own region), and the larger joints.
+PATCH = ["Coupling/region=around axis"]
+THREE_BOLTS = (
+    ("3bolt_dem", "joint_3bolt_hybrid", ["Scene/model=dem"]),
+    ("3bolt_band", "joint_3bolt_hybrid", []),
+    ("3bolt_patches", "joint_3bolt_hybrid", PATCH + ["Coupling/size=0.0125"]),
+)
+TWO_BY_TWO = (
+    ("2x2_dem", "joint_2x2_hybrid", ["Scene/model=dem"]),
+    ("2x2_patches", "joint_2x2_hybrid", []),
+)
+COARSE = ["Lattice/layers through thickness=3", ANY_LATTICE]
 
 
 STUDIES = {
@@ -123,6 +147,26 @@ STUDIES = {
         for size in JOINT_BANDS[j]
         for e in (2, 4)
     ],
+    # The larger joints, pure DEM against hybrid: three bolts in a row (a band over the lap, or a
+    # patch round each bolt) and 2 x 2 (a patch per bolt), at the material's resolution and at 3
+    # layers (a study: the strengths at another lattice).
+    "three_bolts": [joint_case(n, scene, sets) for n, scene, sets in THREE_BOLTS],
+    "three_bolts_coarse": [joint_case(n, scene, sets + COARSE) for n, scene, sets in THREE_BOLTS],
+    "two_by_two": [joint_case(n, scene, sets) for n, scene, sets in TWO_BY_TWO],
+    "two_by_two_coarse": [joint_case(n, scene, sets + COARSE) for n, scene, sets in TWO_BY_TWO],
+    # What a hybrid joint costs against its bolts (1, 3, 4; a patch per bolt) and, at 2 x 2,
+    # against its plates' length: the first 0.5 mm of grip travel (elastic), time per step and
+    # memory.
+    "cost_growth": [
+        joint_case(f"{b}bolt_{int(round(length * 1e3))}mm", scene,
+                   list(PATCH) + ([f"Coupling/size={size}"] if size else [])
+                   + [f"Geometry/length={length}", "Loading/max grip displacement=0.0005"])
+        for b, scene, size, length in ((1, "joint_e40_hybrid", 0.0125, 0.166),
+                                       (3, "joint_3bolt_hybrid", 0.0125, 0.196),
+                                       (4, "joint_2x2_hybrid", None, 0.3),
+                                       (4, "joint_2x2_hybrid", None, 0.6),
+                                       (4, "joint_2x2_hybrid", None, 1.2))
+    ],
     "waves": [
         case(f"{pol}_{kind}_e{e}_w{w}", "wave_hybrid",
              [f"Wave/polarisation={pol}", f"Coupling/multipliers={kind}",
@@ -138,7 +182,10 @@ STUDIES = {
 REFERENCE = {"plates": lambda name: name.split("_")[0] + "_dem",
              "error_runtime": lambda name: "dem_7",
              "joints": lambda name: name.split("_")[0] + "_dem",
-             "joint_error_runtime": lambda name: name.split("_")[0] + "_dem_5"}
+             "joint_error_runtime": lambda name: name.split("_")[0] + "_dem_5",
+             **{study: (lambda name: name.split("_")[0] + "_dem")
+                for study in ("three_bolts", "three_bolts_coarse", "two_by_two",
+                              "two_by_two_coarse")}}
 
 
 def run_case(fdem, out, c, resume):
@@ -210,6 +257,26 @@ def joint_row_of(name, s):
     return r
 
 
+def larger_joint_row_of(name, s):
+    """A multi-bolt joint's row: the tension row, the bolts' shares at the peak beside the spring
+    estimate, each bolt's failure mode in each plate, where it broke first, memory."""
+    r = row_of(name, s)
+    j, b = s["joint"], s["broken_bonds"]
+    loads = j["bolt_loads"]
+    r["layers"] = round(s["geometry"]["thickness_m"] / (2 * s["lattice"]["radius_m"]))
+    r["bolt_shares"] = " ".join(f"{x:.3f}" for x in loads["shares_at_peak"])
+    r["spring_estimate"] = " ".join(f"{x:.3f}" for x in loads["spring_estimate_shares"])
+    r["failure_lower_upper"] = ", ".join(
+        f"{bolt['failure']['lower']['mode']} / {bolt['failure']['upper']['mode']}"
+        for bolt in j["bolts"])
+    first = j.get("breaks_first") or {}
+    r["breaks_first"] = f"bolt {first['bolt']}, {first['plate']}" if first else ""
+    r["broken_bonds"] = b["total"]
+    r["interlaminar_share"] = b["interlaminar"] / max(1, b["total"])
+    r["memory_MB"] = s["performance"].get("peak_memory_bytes", math.nan) / 2**20
+    return r
+
+
 def wave_row_of(name, s):
     cp = s.get("coupling") or {}
     pol, kind, e, w = name.split("_")
@@ -250,11 +317,37 @@ def cost_row_of(name, s):
     }
 
 
+def growth_row_of(name, s):
+    """A hybrid joint's size and cost: bolts, plate length, particles, elements, time per step
+    (particles, coupling, continuum), setup and memory."""
+    perf = s["performance"]
+    steps = s["steps"]
+    coupling = perf["coupling_s"] / steps
+    continuum = perf["continuum_s"] / steps
+    return {
+        "case": name,
+        "bolts": len(s["joint"]["bolts"]),
+        "plate_length_m": s["geometry"]["length_m"],
+        "particles": s["n_particles"],
+        "overlap_particles": s["n_overlap_particles"],
+        "fe_dofs": s["n_fe_dofs"],
+        "ms_per_step": 1e3 * perf["time_per_step_s"],
+        "particles_ms_per_step": 1e3 * (perf["time_per_step_s"] - coupling - continuum),
+        "coupling_ms_per_step": 1e3 * coupling,
+        "continuum_ms_per_step": 1e3 * continuum,
+        "setup_s": perf["setup_s"],
+        "memory_MB": perf.get("peak_memory_bytes", math.nan) / 2**20,
+        "time_step_s": s["time_step_s"],
+    }
+
+
 # The rows of the studies that are not tension tests.
 ROW_OF = {"waves": wave_row_of, "coupling_cost": cost_row_of, "joints": joint_row_of,
-          "joint_error_runtime": joint_row_of}
+          "joint_error_runtime": joint_row_of, "three_bolts": larger_joint_row_of,
+          "three_bolts_coarse": larger_joint_row_of, "two_by_two": larger_joint_row_of,
+          "two_by_two_coarse": larger_joint_row_of, "cost_growth": growth_row_of}
 # The studies whose rows are tension tests (their errors against the reference are added).
-TENSION_ROWS = (row_of, joint_row_of)
+TENSION_ROWS = (row_of, joint_row_of, larger_joint_row_of)
 
 
 def add_errors(study, rows, summaries):
