@@ -115,9 +115,17 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
 
   // The loading: the particle model's control with the continuum's grips, and the joint's gauge
   // where the particle model's joint puts it (its target balls, found on the whole joint's
-  // lattice; where the particle band does not reach them, the continuum there).
+  // lattice near them and in its grips, which is all the pure joint's specimen reads; where the
+  // particle region does not reach them, the continuum there).
   const dem::TensionTestSettings loading = tension_settings(scene.loading);
-  const dem::LapJointLattice whole = dem::build_lap_joint_lattice(jg, setup.lattice, spec.density);
+  const double near = 4.0 * setup.radius, bolt_centre = jg.free_length + 0.5 * jg.lap_length;
+  const double gauge_lo = bolt_centre - 0.5 * loading.gauge_length,
+               gauge_hi = bolt_centre + 0.5 * loading.gauge_length;
+  const dem::LapJointLattice whole =
+      dem::build_lap_joint_lattice(jg, setup.lattice, spec.density, [&](double x, double, double) {
+        return std::abs(x - gauge_lo) < near || std::abs(x - gauge_hi) < near ||
+               x < loading.grip_length + near || x > Lj - loading.grip_length - near;
+      });
   const dem::TensionSpecimen pure = dem::lap_joint_specimen(whole, jg, loading); // checks the gauge
   std::array<coupling::GaugePoint, 2> gauge;
   for (int side = 0; side < 2; ++side) {

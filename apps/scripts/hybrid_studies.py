@@ -31,7 +31,7 @@ apps/validation/hybrid/<study>.*. The per-run results stay under results/hybrid_
   two_by_two    joint_2x2_hybrid and its pure particle twin at 5 layers (the twin takes hours)
   two_by_two_coarse  the same at 3 layers
   cost_growth   hybrid joints with a patch per bolt over the first 0.5 mm of grip travel: 1, 3 and
-                4 bolts, and the 2 x 2 joint's plates 0.3, 0.6 and 1.2 m long: time per step
+                4 bolts, and the 2 x 2 joint's plates 0.3, 0.6 and 1.15 m long: time per step
                 (particles, coupling, continuum), setup, memory
   waves         the wave test (wave_hybrid): reflected energy at the first overlap and what is left
                 behind at the second, against the pulse's half-width (1, 2, 4, 8 elements) and the
@@ -165,7 +165,7 @@ STUDIES = {
                                        (3, "joint_3bolt_hybrid", 0.0125, 0.196),
                                        (4, "joint_2x2_hybrid", None, 0.3),
                                        (4, "joint_2x2_hybrid", None, 0.6),
-                                       (4, "joint_2x2_hybrid", None, 1.2))
+                                       (4, "joint_2x2_hybrid", None, 1.15))
     ],
     "waves": [
         case(f"{pol}_{kind}_e{e}_w{w}", "wave_hybrid",

@@ -279,8 +279,9 @@ fdem_cli_test(run_hybrid_joint_band_misses_the_lap unit 2
 fdem_cli_test(run_hybrid_joint_band_reaches_a_grip unit 2
               "Coupling: the particle band .* reaches a grip \\(Loading/grip length = 0.05 m"
               run ${JOINT_HYBRID} --set "Coupling/size=0.06" --output out)
-fdem_cli_test(run_hybrid_joint_around_axis unit 2
-              "Coupling/region = around axis: a lap joint's particle region is a band"
+# A patch whose edge runs within an element of a plate's end (27 mm round the 25 mm joint's bolt).
+fdem_cli_test(run_hybrid_joint_patch_grazes_an_edge unit 2
+              "Coupling/size = 0.027 m: the patch of bolt 0 grazes a plate's edge"
               run ${JOINT_HYBRID} --set "Coupling/region=around axis" --output out)
 fdem_cli_test(run_bad_grip_mode unit 2 "Loading/grip mode=vice.*vice"
               run ${HOLE} --set "Loading/grip mode=vice" --output out)
