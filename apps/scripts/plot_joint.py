@@ -142,6 +142,11 @@ def read_joint_summary(path):
                            "interlaminar": number(cut, "interlaminar", path, where)})
         out[kind] = parsed
 
+    # Every bolt's axis (a pattern's; older summaries have the one hole's centre only).
+    g["bolt_axes_m"] = [vector(b["axis_m"], 2, path, f"joint.bolts[{i}].axis_m")
+                        for i, b in enumerate(joint.get("bolts") or [])
+                        if isinstance(b, dict) and "axis_m" in b] or [g["hole_center_m"]]
+
     bolt = joint.get("bolt")
     out["tilt_final_deg"] = None
     if isinstance(bolt, dict) and "tilt_final_deg" in bolt:
@@ -330,7 +335,6 @@ def plot_damage_top(plt, data, path):
     s, bonds = data["summary"], data["bonds"]
     g = s["geometry"]
     width = g["width_m"] * MM
-    hx, hy = (c * MM for c in g["hole_center_m"])
     x_lo, x_hi, lap0, lap1 = joint_extent(g)
     boxes = plate_boxes(g)
     margin = 0.03 * (x_hi - x_lo)
@@ -347,12 +351,13 @@ def plot_damage_top(plt, data, path):
             style = (dict(ec="0.2", lw=1.3, ls="-", zorder=4) if q == p
                      else dict(ec="0.55", lw=1.0, ls="--", zorder=1))
             ax.add_patch(Rectangle((x0, 0.0), x1 - x0, width, fill=False, **style))
-        if g["hole_diameter_m"] > 0:
-            ax.add_patch(Circle((hx, hy), g["hole_diameter_m"] * MM / 2, fill=False, ec="0.2",
-                                lw=1.2, zorder=4))
-        if g["washer_diameter_m"] > 0:
-            ax.add_patch(Circle((hx, hy), g["washer_diameter_m"] * MM / 2, fill=False, ec="0.35",
-                                lw=1.0, ls="--", zorder=4))
+        for bx, by in ((c[0] * MM, c[1] * MM) for c in g["bolt_axes_m"]):
+            if g["hole_diameter_m"] > 0:
+                ax.add_patch(Circle((bx, by), g["hole_diameter_m"] * MM / 2, fill=False, ec="0.2",
+                                    lw=1.2, zorder=4))
+            if g["washer_diameter_m"] > 0:
+                ax.add_patch(Circle((bx, by), g["washer_diameter_m"] * MM / 2, fill=False,
+                                    ec="0.35", lw=1.0, ls="--", zorder=4))
 
         mine = bonds["plate"] == p
         n_mode = {m: int((mine & (bonds["mode"] == m)).sum()) for m in MODE_COLOURS}
