@@ -13,6 +13,7 @@
 #include <deal.II/grid/grid_tools_cache.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
@@ -244,4 +245,45 @@ TEST(HybridLapJoint, RefusesAPatchThatCutsAWasherOrReachesAGrip) {
   s = joint_2x2();
   s.grip_length = 0.09; // the first patch's overlap reaches x = 88.5 mm
   EXPECT_NE(refusal(s).find("reach a grip"), std::string::npos) << refusal(s);
+}
+
+TEST(LapJointPlatesMesh, AllHexahedraWhereBlossomLeavesATriangle) {
+  // Three holes 2 mm apart at a ligament (the three-bolt joint with 14 mm patches): gmsh's plain
+  // Blossom recombination leaves triangles there, and the full-quad fallback takes over.
+  fem::LapJointPlatesMeshSpec m;
+  m.x_begin = {0.0, 0.086};
+  m.x_end = {0.196, 0.282};
+  m.z_begin = {0.0, 0.0064};
+  m.z_end = {0.0064, 0.0128};
+  m.y_begin = 0.0;
+  m.y_end = 0.04;
+  m.holes = {{0.111, 0.02}, {0.141, 0.02}, {0.171, 0.02}};
+  m.hole_radius = 0.014;
+  m.fine_size = 0.00427;
+  m.fine_band = 0.0085;
+  m.coarse_size = 0.008;
+  dealii::Triangulation<3> tria;
+  fem::make_lap_joint_plates_mesh(m, tria);
+  EXPECT_TRUE(tria.all_reference_cells_are_hyper_cube());
+  EXPECT_GT(tria.n_active_cells(), 0u);
+  const auto ids = tria.get_boundary_ids();
+  for (const auto id : {fem::plate_fixed_end, fem::plate_loaded_end, fem::plate_interface})
+    EXPECT_NE(std::find(ids.begin(), ids.end(), id), ids.end()) << unsigned(id);
+}
+
+TEST(LapJointPlatesMesh, RefusesAnEmptyPlateNamingIt) {
+  fem::LapJointPlatesMeshSpec m;
+  m.x_begin = {0.0, 0.1};
+  m.x_end = {0.0, 0.2};
+  m.z_end = {0.0064, 0.0128};
+  m.z_begin = {0.0, 0.0064};
+  m.y_end = 0.04;
+  m.fine_size = 0.002;
+  dealii::Triangulation<3> tria;
+  try {
+    fem::make_lap_joint_plates_mesh(m, tria);
+    FAIL() << "an empty plate was meshed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("lap joint plate 0"), std::string::npos) << e.what();
+  }
 }
