@@ -30,6 +30,13 @@ struct BridgingDomainSpec {
   double overlap_width = 0.0;                   ///< m, beyond the particle-only region's edge
   WeightShape shape = WeightShape::linear;
   double floor = 1e-3; ///< the least weight either model keeps in the overlap, (0, 0.5]
+
+  /// Around axes: every disc's centre, (cx, cy) first.
+  std::vector<std::array<double, 2>> axes() const {
+    std::vector<std::array<double, 2>> all = {{cx, cy}};
+    all.insert(all.end(), more_axes.begin(), more_axes.end());
+    return all;
+  }
 };
 
 /// The bridging-domain partition of Xiao and Belytschko (2004): the continuum's weight alpha(x)

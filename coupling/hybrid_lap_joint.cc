@@ -143,6 +143,9 @@ HybridLapJoint build_hybrid_lap_joint(const HybridLapJointSpec& asked) {
   j.ball_mass = s.density * spacing * spacing * spacing;
   j.constrained = apply_bridging_weights(domain, L.particles, L.bonds);
 
+  // Across, each plate's elements cover the lattice's cells (n_y of 2R centred on the plate).
+  const double y_begin = grid.origin[1] - 0.5 * h,
+               y_end = grid.origin[1] + (grid.cells[1] - 0.5) * h;
   if (d.region == RegionKind::around_axis) {
     // Each plate whole but for the patches' particle-only discs (gmsh, meshes/), across the
     // lattice's cells as the band's pieces.
@@ -153,11 +156,9 @@ HybridLapJoint build_hybrid_lap_joint(const HybridLapJointSpec& asked) {
     m.x_end = {o + (static_cast<double>(n_x) - 0.5) * h, joint_length};
     m.z_begin = {0.0, g.thickness};
     m.z_end = {g.thickness, 2.0 * g.thickness};
-    m.y_begin = grid.origin[1] - 0.5 * h;
-    m.y_end = grid.origin[1] + (grid.cells[1] - 0.5) * h;
-    m.holes.push_back({d.cx, d.cy});
-    for (const auto& a : d.more_axes)
-      m.holes.push_back(a);
+    m.y_begin = y_begin;
+    m.y_end = y_end;
+    m.holes = d.axes();
     m.hole_radius = d.radius;
     m.fine_size = s.element_size;
     m.fine_band = w;
@@ -169,8 +170,8 @@ HybridLapJoint build_hybrid_lap_joint(const HybridLapJointSpec& asked) {
   // One graded piece per plate, across the lattice's cells (n_y of 2R centred on the plate, the
   // plate's thickness), as beside a plate's band.
   fem::GradedPieceSpec piece;
-  piece.y_begin = grid.origin[1] - 0.5 * h;
-  piece.y_end = grid.origin[1] + (grid.cells[1] - 0.5) * h;
+  piece.y_begin = y_begin;
+  piece.y_end = y_end;
   piece.plate_length = joint_length;
   piece.fine_length = w;
   piece.fine_size = s.element_size;

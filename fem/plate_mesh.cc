@@ -366,37 +366,39 @@ void make_lap_joint_plates_mesh(const LapJointPlatesMeshSpec& s, Triangulation<3
   std::vector<types::boundary_id> required = {plate_fixed_end, plate_loaded_end};
   if (!s.holes.empty())
     required.push_back(plate_interface);
+  // The geometry's parameters, the same for both tries.
+  std::ostringstream params;
+  params << std::setprecision(17);
+  const auto set = [&](const std::string& name, double v) {
+    params << " -setnumber " << name << ' ' << v;
+  };
+  for (int p = 0; p < 2; ++p) {
+    const std::string i = std::to_string(p + 1);
+    set("x0_" + i, s.x_begin[p]);
+    set("x1_" + i, s.x_end[p]);
+    set("z0_" + i, s.z_begin[p]);
+    set("z1_" + i, s.z_end[p]);
+  }
+  set("y0", s.y_begin);
+  set("y1", s.y_end);
+  set("nz", layers);
+  set("n_holes", static_cast<double>(s.holes.size()));
+  for (std::size_t k = 0; k < s.holes.size(); ++k) {
+    set("hx_" + std::to_string(k + 1), s.holes[k][0]);
+    set("hy_" + std::to_string(k + 1), s.holes[k][1]);
+  }
+  set("r", s.holes.empty() ? 0.0 : s.hole_radius);
+  set("h", s.fine_size);
+  set("H", coarse);
+  set("band", s.fine_band);
+  set("grow", std::max((coarse - s.fine_size) / (s.growth - 1.0), s.fine_size));
+  const std::filesystem::path msh = dir / "plates.msh", log = dir / "gmsh.log";
   for (const int full_quad : {0, 1}) {
-    std::ostringstream cmd;
-    cmd << std::setprecision(17) << "gmsh -3 -nt 1 -format msh2";
-    const auto set = [&](const std::string& name, double v) {
-      cmd << " -setnumber " << name << ' ' << v;
-    };
-    for (int p = 0; p < 2; ++p) {
-      const std::string i = std::to_string(p + 1);
-      set("x0_" + i, s.x_begin[p]);
-      set("x1_" + i, s.x_end[p]);
-      set("z0_" + i, s.z_begin[p]);
-      set("z1_" + i, s.z_end[p]);
-    }
-    set("y0", s.y_begin);
-    set("y1", s.y_end);
-    set("nz", layers);
-    set("n_holes", static_cast<double>(s.holes.size()));
-    for (std::size_t k = 0; k < s.holes.size(); ++k) {
-      set("hx_" + std::to_string(k + 1), s.holes[k][0]);
-      set("hy_" + std::to_string(k + 1), s.holes[k][1]);
-    }
-    set("r", s.holes.empty() ? 0.0 : s.hole_radius);
-    set("h", s.fine_size);
-    set("H", coarse);
-    set("band", s.fine_band);
-    set("grow", std::max((coarse - s.fine_size) / (s.growth - 1.0), s.fine_size));
-    set("full_quad", full_quad);
-    const std::filesystem::path msh = dir / "plates.msh", log = dir / "gmsh.log";
     std::filesystem::remove(msh);
-    cmd << " '" << geo << "' -o '" << msh.string() << "' > '" << log.string() << "' 2>&1";
-    const int rc = std::system(cmd.str().c_str());
+    const std::string cmd = "gmsh -3 -nt 1 -format msh2" + params.str() + " -setnumber full_quad " +
+                            std::to_string(full_quad) + " '" + geo + "' -o '" + msh.string() +
+                            "' > '" + log.string() + "' 2>&1";
+    const int rc = std::system(cmd.c_str());
     if (rc != 0 || !std::filesystem::exists(msh)) {
       std::ifstream in(log);
       std::string line, last;

@@ -216,45 +216,37 @@ nlohmann::json coupling_json(const HybridSetup& hs,
                              coupling::HybridModel& model,
                              const coupling::Handshake& handshake) {
   const auto& sim = model.particles();
-  return {{"region", coupling::name(built.region)},
-          {"band_x_m", built.region == coupling::RegionKind::band
-                           ? nlohmann::json{built.x0, built.x1}
-                           : nlohmann::json()},
-          {"axis_m", built.region == coupling::RegionKind::around_axis
-                         ? nlohmann::json{built.cx, built.cy}
-                         : nlohmann::json()},
-          {"axes_m",
-           [&] {
-             nlohmann::json a = nlohmann::json::array();
-             if (built.region == coupling::RegionKind::around_axis) {
-               a.push_back({built.cx, built.cy});
-               for (const auto& c : built.more_axes)
-                 a.push_back({c[0], c[1]});
-             }
-             return a;
-           }()},
-          {"particle_radius_m", built.region == coupling::RegionKind::around_axis
-                                    ? nlohmann::json(built.radius)
-                                    : nlohmann::json()},
-          {"overlap_width_m", built.overlap_width},
-          {"overlap_width_spacings", built.overlap_width / spacing},
-          {"element_size_m", element_size},
-          {"far_element_size_m", scene.coupling.far_element_size},
-          {"weight_shape", coupling::name(built.shape)},
-          {"weight_floor", built.floor},
-          {"multipliers", coupling::name(hs.kind)},
-          {"overlap_rotations", coupling::name(hs.rotations)},
-          {"continuum_constants", scene.coupling.continuum_constants},
-          {"lattice_constants", constants_json(hs.lattice_constants)},
-          {"input_constants", constants_json(hs.input_constants)},
-          {"max_velocity_residual_m_per_s", model.max_velocity_residual()},
-          {"final_displacement_residual_m",
-           handshake.displacement_residual(sim.particles(), model.continuum().displacement())},
-          {"multiplier_rows", handshake.n_rows()},
-          {"nonzeros_N", handshake.n_nonzeros_N()},
-          {"nonzeros_factor", handshake.n_nonzeros_factor()},
-          {"multiplier_blocks", handshake.n_blocks()},
-          {"multiplier_factors", handshake.n_factors()}};
+  return {
+      {"region", coupling::name(built.region)},
+      {"band_x_m", built.region == coupling::RegionKind::band ? nlohmann::json{built.x0, built.x1}
+                                                              : nlohmann::json()},
+      {"axis_m", built.region == coupling::RegionKind::around_axis
+                     ? nlohmann::json{built.cx, built.cy}
+                     : nlohmann::json()},
+      {"axes_m", built.region == coupling::RegionKind::around_axis ? nlohmann::json(built.axes())
+                                                                   : nlohmann::json::array()},
+      {"particle_radius_m", built.region == coupling::RegionKind::around_axis
+                                ? nlohmann::json(built.radius)
+                                : nlohmann::json()},
+      {"overlap_width_m", built.overlap_width},
+      {"overlap_width_spacings", built.overlap_width / spacing},
+      {"element_size_m", element_size},
+      {"far_element_size_m", scene.coupling.far_element_size},
+      {"weight_shape", coupling::name(built.shape)},
+      {"weight_floor", built.floor},
+      {"multipliers", coupling::name(hs.kind)},
+      {"overlap_rotations", coupling::name(hs.rotations)},
+      {"continuum_constants", scene.coupling.continuum_constants},
+      {"lattice_constants", constants_json(hs.lattice_constants)},
+      {"input_constants", constants_json(hs.input_constants)},
+      {"max_velocity_residual_m_per_s", model.max_velocity_residual()},
+      {"final_displacement_residual_m",
+       handshake.displacement_residual(sim.particles(), model.continuum().displacement())},
+      {"multiplier_rows", handshake.n_rows()},
+      {"nonzeros_N", handshake.n_nonzeros_N()},
+      {"nonzeros_factor", handshake.n_nonzeros_factor()},
+      {"multiplier_blocks", handshake.n_blocks()},
+      {"multiplier_factors", handshake.n_factors()}};
 }
 
 namespace {
