@@ -186,7 +186,7 @@ private:
   // Per-particle list of its bonds (CSR), each entry bond index * 2 + (0: is i, 1: is j).
   std::vector<std::uint32_t> bond_offsets_, bond_entries_;
   std::vector<std::size_t> colour_offsets_; ///< bonds of colour c: [offsets[c], offsets[c + 1])
-  static constexpr std::size_t bond_block = 512; ///< bonds per block of parallel work
+  static constexpr std::size_t bond_block = 128; ///< bonds per block of parallel work
   std::vector<std::size_t> colour_first_block_;  ///< colour c's blocks: [first[c], first[c + 1])
   std::vector<double> block_energy_;             ///< strain energy per block, last step
 

@@ -6,7 +6,8 @@ add_library(fdem_fem
   stress_concentration.cc
 )
 target_include_directories(fdem_fem PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fdem_fem PUBLIC fdem_common)
+find_package(OpenMP REQUIRED)
+target_link_libraries(fdem_fem PUBLIC fdem_common PRIVATE OpenMP::OpenMP_CXX)
 # make_lap_joint_plates_mesh runs gmsh on meshes/lap_joint_plates.geo (FDEM_MESHES_DIR overrides).
 target_compile_definitions(fdem_fem PRIVATE FDEM_MESHES_DIR="${PROJECT_SOURCE_DIR}/meshes")
 target_compile_options(fdem_fem PRIVATE ${FDEM_WARNINGS})

@@ -421,6 +421,16 @@ void ElasticitySolver::assemble_explicit_operators() {
   for (types::global_dof_index i = 0; i < n; ++i)
     if (!(lumped_mass_[i] > 0.0))
       throw std::logic_error("lumped mass not positive at dof " + std::to_string(i));
+  K_start_.assign(n + 1, 0);
+  K_column_.clear();
+  K_value_.clear();
+  for (types::global_dof_index i = 0; i < n; ++i) {
+    for (auto e = stiffness_.begin(i); e != stiffness_.end(i); ++e) {
+      K_column_.push_back(static_cast<unsigned>(e->column()));
+      K_value_.push_back(e->value());
+    }
+    K_start_[i + 1] = K_column_.size();
+  }
 
   step_bound_.rigorous = 2.0 / std::sqrt(lambda_bound);
   explicit_ready_ = true;
@@ -498,8 +508,20 @@ void ElasticitySolver::explicit_step(double dt, double velocity_scale) {
 
 void ElasticitySolver::compute_internal_forces() {
   assemble_explicit_operators();
+  const auto n = static_cast<std::ptrdiff_t>(dof_handler_.n_dofs());
   f_.reinit(dof_handler_.n_dofs(), /*omit_zeroing_entries=*/true);
-  stiffness_.vmult(f_, u_);
+  const std::size_t* start = K_start_.data();
+  const unsigned* column = K_column_.data();
+  const double* value = K_value_.data();
+  const double* u = u_.begin();
+  double* f = f_.begin();
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (std::size_t k = start[i]; k < start[i + 1]; ++k)
+      sum += value[k] * u[column[k]];
+    f[i] = sum;
+  }
   strain_energy_at_step_ = 0.5 * (u_ * f_); // at the level the centred kinetic energy refers to
 }
 

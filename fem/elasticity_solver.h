@@ -131,6 +131,9 @@ public:
   /// each dof's force, f = -K u, less alpha |f| sign(v), as the particle model damps its balls
   /// (dem/local_damping.h). alpha in [0, 1); 0: off (the default).
   void set_local_damping(double alpha);
+  /// Threads for the explicit path's f = K u (rows split among them; each row summed in the
+  /// matrix's order, so the result does not depend on the count). Default 1.
+  void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
   /// One step of length dt, the prescribed velocities times `velocity_scale` (a ramp). Throws
   /// std::invalid_argument if dt exceeds the rigorous stable step, std::runtime_error (naming the
   /// dof) if a displacement becomes non-finite.
@@ -220,6 +223,12 @@ private:
   /// Throws std::invalid_argument (naming `what`) on a locally refined mesh.
   void require_conforming_mesh(const char* what) const;
   dealii::TrilinosWrappers::SparseMatrix stiffness_; ///< K without constraints
+  /// K's rows (compressed sparse rows, copied from stiffness_ once) for the explicit step's
+  /// f = K u on threads_ threads.
+  std::vector<std::size_t> K_start_;
+  std::vector<unsigned> K_column_;
+  std::vector<double> K_value_;
+  int threads_ = 1;
   dealii::Vector<double> lumped_mass_;
   ExplicitStepBound step_bound_;
   std::vector<std::pair<dealii::types::global_dof_index, double>> prescribed_velocity_;

@@ -99,6 +99,7 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   const std::vector<std::uint8_t> no_grips(balls.size(), 0);
   coupling::Handshake handshake(fe, balls, joint.constrained, no_grips, hs.kind, hs.rotations);
   handshake.set_threads(static_cast<int>(scene.solver.threads));
+  fe.set_threads(static_cast<int>(scene.solver.threads));
   const dem::MassScaledStiffness A =
       dem::joint_mass_scaled_stiffness(lap, bolts, setup.types, contact);
   const coupling::CoupledStepBound bound =

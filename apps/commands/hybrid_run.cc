@@ -435,6 +435,7 @@ int run_hybrid(const input::SceneParameters& scene,
   coupling::Handshake handshake(fe, plate.lattice.particles, plate.constrained, no_grips, hs.kind,
                                 hs.rotations);
   handshake.set_threads(static_cast<int>(scene.solver.threads));
+  fe.set_threads(static_cast<int>(scene.solver.threads));
   dem::MassScaledStiffness A(plate.lattice.particles);
   A.add_bonds(plate.lattice.particles, plate.lattice.bonds, setup.types, setup.contact_kn,
               setup.contact_ks);

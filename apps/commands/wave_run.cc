@@ -98,6 +98,7 @@ int run_wave(const input::SceneParameters& scene,
   coupling::Handshake handshake(fe, plate.lattice.particles, plate.constrained, masks, hs.kind,
                                 hs.rotations);
   handshake.set_threads(static_cast<int>(scene.solver.threads));
+  fe.set_threads(static_cast<int>(scene.solver.threads));
   dem::MassScaledStiffness A(plate.lattice.particles);
   A.add_bonds(plate.lattice.particles, plate.lattice.bonds, setup.types, 0.0, 0.0);
   const coupling::CoupledStepBound bound =

@@ -23,13 +23,15 @@ apps/validation/hybrid/<study>.*. The per-run results stay under results/hybrid_
                 particle bands (JOINT_BANDS) and overlap elements of 2 and 4 ball spacings; the
                 capacity's error against the 5-layer DEM run (the material's resolution) and the
                 test, against wall time (7-layer joints take hours)
-  three_bolts   three bolts in a row at 5 layers: pure DEM, hybrid with a band over the lap,
-                hybrid with a 12.5 mm patch per bolt: capacity, the bolts' shares at the peak
-                beside the spring estimate, each bolt's failure mode per plate, the first break's
-                bolt, wall time, memory, the hybrid's errors
-  three_bolts_coarse  the same at 3 layers (the strengths at another lattice: a study)
-  two_by_two    joint_2x2_hybrid and its pure particle twin at 5 layers (the twin takes hours)
-  two_by_two_coarse  the same at 3 layers
+  three_bolts   three bolts in a row at 5 layers: pure DEM and hybrid with a band over the lap:
+                capacity, the bolts' shares at the peak beside the spring estimate, each bolt's
+                failure mode per plate, the first break's bolt, wall time, memory, the hybrid's
+                errors
+  three_bolts_coarse  the same at 3 layers (the strengths at another lattice: a study), and a
+                hybrid with a 12.5 mm patch per bolt
+  two_by_two    joint_2x2_hybrid and its pure particle twin at 5 layers (the twin about 8 hours
+                on two cores)
+  two_by_two_coarse  the same at 3 layers (75 minutes, the twin 63 of them)
   cost_growth   hybrid joints with a patch per bolt over the first 0.5 mm of grip travel: 1, 3 and
                 4 bolts, and the 2 x 2 joint's plates 0.3, 0.6 and 1.15 m long: time per step
                 (particles, coupling, continuum), setup, memory
@@ -41,14 +43,17 @@ apps/validation/hybrid/<study>.*. The per-run results stay under results/hybrid_
 Usage: apps/scripts/hybrid_studies.py [STUDY...] [--resume] [--fdem PATH]
 (default: all; plates takes about 10 minutes on two cores, error_runtime about 15, waves 10,
 fe_grips 4, coupling_cost 2). --resume
-reuses a case's summary.json when its inputs are those asked for. Needs the build (./setup.sh)
+reuses a case's summary.json when its inputs are those asked for, and copies the run of another
+study's case with the same inputs. Needs the build (./setup.sh)
 and matplotlib for the plot.
 """
 import argparse
 import csv
+import glob
 import json
 import math
 import os
+import shutil
 import subprocess
 import sys
 
@@ -75,8 +80,8 @@ def joint_case(name, scene, sets=()):
     return case(name, scene, sets, pinned=())
 
 
-# The joints' particle bands (Coupling/size, m: the least that holds the lap and two more) and
-# their pure-DEM resolutions, for the error against run time.
+# The joints' particle bands (Coupling/size, m: the scenes' own, the least that holds the lap, and
+# two more), for the error against run time.
 JOINT_BANDS = {"e25": (0.027, 0.035, 0.045), "e40": (0.042, 0.05, 0.06)}
 
 
@@ -141,8 +146,11 @@ STUDIES = {
         for n in (3, 5, 7)
     ]
     + [
+        # The scene's own band (the first, elements of 2 spacings) with no --set: the joints
+        # study's run of it, reused under --resume.
         joint_case(f"{j}_hybrid_{int(round(size * 1e3))}mm_e{e}", f"joint_{j}_hybrid",
-                   [f"Coupling/size={size}", f"Coupling/element size={e}"])
+                   [] if (size, e) == (JOINT_BANDS[j][0], 2)
+                   else [f"Coupling/size={size}", f"Coupling/element size={e}"])
         for j in ("e25", "e40")
         for size in JOINT_BANDS[j]
         for e in (2, 4)
@@ -150,7 +158,12 @@ STUDIES = {
     # The larger joints, pure DEM against hybrid: three bolts in a row (a band over the lap, or a
     # patch round each bolt) and 2 x 2 (a patch per bolt), at the material's resolution and at 3
     # layers (a study: the strengths at another lattice).
-    "three_bolts": [joint_case(n, scene, sets) for n, scene, sets in THREE_BOLTS],
+    # At 5 layers without the 12.5 mm patches: at 3 layers they leave the net section's ligaments
+    # in elements and run to the travel limit (an hour and more at 5 layers); patches that hold
+    # the ligaments (a radius an element past the 20 mm edge distance) come within an element of
+    # the plates' ends (25 mm end distance) or cross them in part, leaving slivers of elements:
+    # the band is this joint's region.
+    "three_bolts": [joint_case(n, scene, sets) for n, scene, sets in THREE_BOLTS[:2]],
     "three_bolts_coarse": [joint_case(n, scene, sets + COARSE) for n, scene, sets in THREE_BOLTS],
     "two_by_two": [joint_case(n, scene, sets) for n, scene, sets in TWO_BY_TWO],
     "two_by_two_coarse": [joint_case(n, scene, sets + COARSE) for n, scene, sets in TWO_BY_TWO],
@@ -188,16 +201,33 @@ REFERENCE = {"plates": lambda name: name.split("_")[0] + "_dem",
                               "two_by_two_coarse")}}
 
 
+def same_run(d, asked):
+    """True if the results directory d holds a finished run of the inputs asked for."""
+    stamp, summary = os.path.join(d, "inputs.json"), os.path.join(d, "summary.json")
+    if not (os.path.exists(summary) and os.path.exists(stamp)):
+        return False
+    with open(stamp) as f:
+        return json.load(f) == asked
+
+
 def run_case(fdem, out, c, resume):
     d = os.path.join(out, c["name"])
     summary = os.path.join(d, "summary.json")
     stamp = os.path.join(d, "inputs.json")
     asked = {"scene": c["scene"], "sets": c["sets"]}
-    if resume and os.path.exists(summary) and os.path.exists(stamp):
-        with open(stamp) as f:
-            if json.load(f) == asked:
-                with open(summary) as g:
-                    return json.load(g)
+    if resume:
+        if not same_run(d, asked):
+            # The same run made for another study (the joints' 5-layer runs serve three studies).
+            studies = os.path.dirname(out)
+            for other in sorted(glob.glob(os.path.join(studies, "*", "*"))):
+                if os.path.abspath(other) != os.path.abspath(d) and same_run(other, asked):
+                    print(f"hybrid_studies: {c['name']}: reusing {other}", flush=True)
+                    shutil.rmtree(d, ignore_errors=True)
+                    shutil.copytree(other, d)
+                    break
+        if same_run(d, asked):
+            with open(summary) as g:
+                return json.load(g)
     cmd = [fdem, "run", os.path.join(ROOT, "apps", "scenes", c["scene"] + ".prm"), "--output", d,
            "--quiet"]
     for s in c["sets"]:

@@ -455,7 +455,9 @@ def plot_damage_side(plt, data, path, magnify=None, magnify_x=1.0):
     fz = default_magnification(s, balls) if magnify is None else float(magnify)
     fx = float(magnify_x)
     t, radius = g["thickness_m"] * MM, s["radius_m"] * MM
-    hx, hy = (c * MM for c in g["hole_center_m"])
+    # Every bolt's axis (x); the close-up is the plane of the first bolt's row.
+    axes_x = sorted({round(a[0] * MM, 9) for a in g["bolt_axes_m"]})
+    hy = g["bolt_axes_m"][0][1] * MM
     x_lo, x_hi, lap0, lap1 = joint_extent(g)
     boxes = plate_boxes(g)
 
@@ -468,8 +470,8 @@ def plot_damage_side(plt, data, path, magnify=None, magnify_x=1.0):
         bond_pos = np.zeros((0, 3))
     # The close-up: the balls in the plane of the bolt axis, and the bonds broken there.
     tol = s["radius_m"] * (1 + SECTION_TOL)
-    in_plane = np.abs(balls["x0"][:, 1] - g["hole_center_m"][1]) <= tol
-    bonds_in_plane = np.abs(bonds["xyz"][:, 1] - g["hole_center_m"][1]) <= tol
+    in_plane = np.abs(balls["x0"][:, 1] - hy / MM) <= tol
+    bonds_in_plane = np.abs(bonds["xyz"][:, 1] - hy / MM) <= tol
     everything = np.ones(len(pos), dtype=bool)
 
     def z_limits(x_range, sel):
@@ -520,7 +522,8 @@ def plot_damage_side(plt, data, path, magnify=None, magnify_x=1.0):
             else:
                 draw_balls(ax, pos[m, 0], pos[m, 2], radius, PLATE_COLOURS[p],
                            alpha=0.5 if ax is ax_full else 0.8, linewidths=0, zorder=2)
-        ax.plot([hx, hx], [0.0, 2 * t], color="black", lw=1.4, ls="-.", zorder=5)
+        for hx in axes_x:
+            ax.plot([hx, hx], [0.0, 2 * t], color="black", lw=1.4, ls="-.", zorder=5)
         if bsel.any():
             ax.scatter(bond_pos[bsel, 0], bond_pos[bsel, 2], s=14 if ax is ax_zoom else 8,
                        marker="x", c="black", linewidths=0.8 if ax is ax_zoom else 0.6,
@@ -534,15 +537,19 @@ def plot_damage_side(plt, data, path, magnify=None, magnify_x=1.0):
     ax_full.set_title("the whole joint, all balls seen along y" +
                       (f", z stretched {stretch:.2f}x" if stretch > 1.0 else ", equal scales"),
                       fontsize=10, loc="left")
-    ax_zoom.set_title(f"the lap +- {LAP_MARGIN_M * MM:g} mm: the balls within R of the bolt axis "
-                      f"plane y = {hy:g} mm and the bonds broken there", fontsize=10, loc="left")
+    which = ("the first row's bolt axis plane" if len(g["bolt_axes_m"]) > 1
+             else "the bolt axis plane")
+    ax_zoom.set_title(f"the lap +- {LAP_MARGIN_M * MM:g} mm: the balls within R of {which} "
+                      f"y = {hy:g} mm and the bonds broken there", fontsize=10, loc="left")
 
     handles = [Line2D([], [], ls="none", marker="o", color=PLATE_COLOURS[p], ms=7,
                       label=f"{PLATE_NAMES[p]} plate") for p in (0, 1)]
     handles += [Line2D([], [], ls="none", marker="x", color="black",
                        label=f"broken bond ({len(bond_pos)} in all), moved as its nearest ball"),
                 Line2D([], [], color="0.3", lw=0.9, ls="--", label="undeformed plates"),
-                Line2D([], [], color="black", lw=1.4, ls="-.", label="bolt axis (undeformed)")]
+                Line2D([], [], color="black", lw=1.4, ls="-.",
+                       label="bolt axes (undeformed)" if len(axes_x) > 1
+                       else "bolt axis (undeformed)")]
     fig.legend(handles=handles, loc="lower center", bbox_to_anchor=(0.5, 0.1 / fig_h), ncol=3,
                frameon=False, fontsize=9)
     tilt = s["tilt_final_deg"]
@@ -574,7 +581,7 @@ def plot_damage_sections(plt, data, path):
     radius_m = s["radius_m"]
     radius, t, width = radius_m * MM, g["thickness_m"] * MM, g["width_m"] * MM
     hole_r = g["hole_diameter_m"] * MM / 2
-    hx, hy = (c * MM for c in g["hole_center_m"])
+    holes = [(a[0] * MM, a[1] * MM) for a in g["bolt_axes_m"]]
     _, _, lap0, lap1 = joint_extent(g)
     boxes = plate_boxes(g)
     x_range = (lap0 - LAP_MARGIN_M * MM, lap1 + LAP_MARGIN_M * MM)
@@ -608,11 +615,14 @@ def plot_damage_sections(plt, data, path):
                 for x0, x1, z0, z1 in boxes:
                     ax.plot([x0, x1, x1, x0, x0], [z0, z0, z1, z1, z0], color="0.35", lw=0.8,
                             zorder=2)
-                if abs(at_mm - hy) < hole_r:
-                    half = math.sqrt(hole_r ** 2 - (at_mm - hy) ** 2)
-                    for xe in (hx - half, hx + half):
-                        ax.plot([xe, xe], [0.0, 2 * t], color="0.35", lw=0.8, ls=":", zorder=2)
-                    ax.plot([hx, hx], [0.0, 2 * t], color="black", lw=1.0, ls="-.", zorder=2)
+                for hx, hy in holes:
+                    if abs(at_mm - hy) < hole_r:
+                        half = math.sqrt(hole_r ** 2 - (at_mm - hy) ** 2)
+                        for xe in (hx - half, hx + half):
+                            ax.plot([xe, xe], [0.0, 2 * t], color="0.35", lw=0.8, ls=":",
+                                    zorder=2)
+                        ax.plot([hx, hx], [0.0, 2 * t], color="black", lw=1.0, ls="-.",
+                                zorder=2)
                 ax.set_xlim(*x_range)
                 ax.set_xlabel("x (mm)")
                 label = f"longitudinal y = {at_mm:.4g} mm"
@@ -621,13 +631,15 @@ def plot_damage_sections(plt, data, path):
                     if x0 <= at_mm <= x1:
                         ax.plot([0, width, width, 0, 0], [z0, z0, z1, z1, z0], color="0.35",
                                 lw=0.8, zorder=2)
-                if abs(at_mm - hx) < hole_r:
-                    half = math.sqrt(hole_r ** 2 - (at_mm - hx) ** 2)
-                    for ye in (hy - half, hy + half):
-                        ax.plot([ye, ye], [0.0, 2 * t], color="0.35", lw=0.8, ls=":", zorder=2)
+                for hx, hy in holes:
+                    if abs(at_mm - hx) < hole_r:
+                        half = math.sqrt(hole_r ** 2 - (at_mm - hx) ** 2)
+                        for ye in (hy - half, hy + half):
+                            ax.plot([ye, ye], [0.0, 2 * t], color="0.35", lw=0.8, ls=":",
+                                    zorder=2)
                 ax.set_xlim(-0.04 * width, 1.04 * width)
                 ax.set_xlabel("y (mm)")
-                off = at_mm - hx
+                off = min((at_mm - hx for hx, _ in holes), key=abs)  # from the nearest axis
                 label = f"transverse x = {at_mm:.4g} mm " + (
                     "(the bolt axis)" if abs(off) < 1e-6 * width
                     else f"(bolt axis {'+' if off > 0 else '-'} {abs(off):.3g} mm)")
