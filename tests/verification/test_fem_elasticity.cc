@@ -268,6 +268,27 @@ TEST(ExplicitElasticity, UndampedEnergyDriftsLessThanOneTenthPercentOver10000Ste
   }
 }
 
+TEST(ExplicitElasticity, InternalForceIsTheStiffnessTimesDisplacementOnOneOrTwoThreads) {
+  // The explicit step's f = K u runs over a copy of K's rows on the solver's threads; it must be
+  // Trilinos' own product to the last digit (the same sum order), on any thread count.
+  auto bar = make_bar(1, 40);
+  ElasticitySolver& s = *bar->solver;
+  const double dt = 0.9 * s.stable_time_step().rigorous;
+  for (unsigned n = 0; n < 50; ++n)
+    s.explicit_step(dt);
+  Vector<double> reference(s.displacement().size());
+  s.apply_stiffness(s.displacement(), reference);
+  for (const int threads : {1, 2}) {
+    s.set_threads(threads);
+    s.compute_internal_forces();
+    const Vector<double>& f = s.internal_force();
+    ASSERT_EQ(f.size(), reference.size());
+    ASSERT_GT(reference.linfty_norm(), 0.0);
+    for (unsigned i = 0; i < f.size(); ++i)
+      ASSERT_EQ(f[i], reference[i]) << "dof " << i << " on " << threads << " thread(s)";
+  }
+}
+
 TEST(ExplicitElasticity, StepAboveTheStableOneIsRefusedWithBothNumbers) {
   auto bar = make_bar(1, 10);
   const double dt = bar->solver->stable_time_step().rigorous;
