@@ -573,6 +573,15 @@ def section_counts(bonds, axis, at, radius):
     return sel, int(sel.sum()), int((sel & bonds["interlaminar"]).sum())
 
 
+def hole_chords(holes, at_mm, hole_r, cut_axis):
+    """The holes a section cut crosses (the plane coordinate[cut_axis] = at_mm, mm): for each,
+    its centre along the cut and half its chord."""
+    for centre in holes:
+        d = at_mm - centre[cut_axis]
+        if abs(d) < hole_r:
+            yield centre[1 - cut_axis], math.sqrt(hole_r ** 2 - d ** 2)
+
+
 def plot_damage_sections(plt, data, path):
     from matplotlib.lines import Line2D
 
@@ -615,14 +624,10 @@ def plot_damage_sections(plt, data, path):
                 for x0, x1, z0, z1 in boxes:
                     ax.plot([x0, x1, x1, x0, x0], [z0, z0, z1, z1, z0], color="0.35", lw=0.8,
                             zorder=2)
-                for hx, hy in holes:
-                    if abs(at_mm - hy) < hole_r:
-                        half = math.sqrt(hole_r ** 2 - (at_mm - hy) ** 2)
-                        for xe in (hx - half, hx + half):
-                            ax.plot([xe, xe], [0.0, 2 * t], color="0.35", lw=0.8, ls=":",
-                                    zorder=2)
-                        ax.plot([hx, hx], [0.0, 2 * t], color="black", lw=1.0, ls="-.",
-                                zorder=2)
+                for hx, half in hole_chords(holes, at_mm, hole_r, 1):
+                    for xe in (hx - half, hx + half):
+                        ax.plot([xe, xe], [0.0, 2 * t], color="0.35", lw=0.8, ls=":", zorder=2)
+                    ax.plot([hx, hx], [0.0, 2 * t], color="black", lw=1.0, ls="-.", zorder=2)
                 ax.set_xlim(*x_range)
                 ax.set_xlabel("x (mm)")
                 label = f"longitudinal y = {at_mm:.4g} mm"
@@ -631,12 +636,9 @@ def plot_damage_sections(plt, data, path):
                     if x0 <= at_mm <= x1:
                         ax.plot([0, width, width, 0, 0], [z0, z0, z1, z1, z0], color="0.35",
                                 lw=0.8, zorder=2)
-                for hx, hy in holes:
-                    if abs(at_mm - hx) < hole_r:
-                        half = math.sqrt(hole_r ** 2 - (at_mm - hx) ** 2)
-                        for ye in (hy - half, hy + half):
-                            ax.plot([ye, ye], [0.0, 2 * t], color="0.35", lw=0.8, ls=":",
-                                    zorder=2)
+                for hy, half in hole_chords(holes, at_mm, hole_r, 0):
+                    for ye in (hy - half, hy + half):
+                        ax.plot([ye, ye], [0.0, 2 * t], color="0.35", lw=0.8, ls=":", zorder=2)
                 ax.set_xlim(-0.04 * width, 1.04 * width)
                 ax.set_xlabel("y (mm)")
                 off = min((at_mm - hx for hx, _ in holes), key=abs)  # from the nearest axis
