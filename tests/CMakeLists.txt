@@ -99,6 +99,13 @@ set_tests_properties(scripts.calibrate_strengths PROPERTIES LABELS unit)
 add_test(NAME scripts.sweep
          COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_sweep.py)
 set_tests_properties(scripts.sweep PROPERTIES LABELS unit)
+# docs/parameters.md is generated from `fdem template scene` (apps/scripts/parameter_docs.py), so
+# that the parameter reference cannot drift from the declarations: this fails, naming the first
+# line that differs, until the page is regenerated.
+add_test(NAME Docs.ParametersAgreeWithTheTemplate
+         COMMAND ${FDEM_SCRIPT_PYTHON} ${PROJECT_SOURCE_DIR}/apps/scripts/parameter_docs.py --check
+                 --fdem $<TARGET_FILE:fdem> --output ${PROJECT_SOURCE_DIR}/docs/parameters.md)
+set_tests_properties(Docs.ParametersAgreeWithTheTemplate PROPERTIES LABELS unit)
 
 # Engine dynamics: wave speed, energy conservation.
 include(engine_tests.cmake OPTIONAL)
