@@ -19,10 +19,11 @@ apps/validation/hybrid/<study>.*. The per-run results stay under results/hybrid_
                 (joint_e25_hybrid, joint_e40_hybrid): capacity, stiffness, first break, the failure
                 mode by the numbers (broken bonds by class, interlaminar share, each plate's
                 cleavage split, the transverse sections), wall time, the hybrid's errors
-  joint_error_runtime  each joint: pure DEM at 3, 5 and 7 layers; hybrid at 5 layers with three
-                particle bands (JOINT_BANDS) and overlap elements of 2 and 4 ball spacings; the
-                capacity's error against the 5-layer DEM run (the material's resolution) and the
-                test, against wall time (7-layer joints take hours)
+  joint_error_runtime_e25, joint_error_runtime_e40  one joint each: pure DEM at 3, 5 and 7
+                layers; hybrid at 5 layers with three particle bands (JOINT_BANDS) and overlap
+                elements of 2 and 4 ball spacings; the capacity's error against the 5-layer DEM
+                run (the material's resolution) and the test, against wall time (e25 about 75
+                minutes on two cores, e40 about 2 hours 45)
   three_bolts   three bolts in a row at 5 layers: pure DEM and hybrid with a band over the lap:
                 capacity, the bolts' shares at the peak beside the spring estimate, each bolt's
                 failure mode per plate, the first break's bolt, wall time, memory, the hybrid's
@@ -139,22 +140,20 @@ STUDIES = {
         for j in ("e25", "e40")
         for model in ("dem", "hybrid")
     ],
-    "joint_error_runtime": [
+    # One study per joint (the 40 mm one's 7-layer twin alone takes about 80 minutes).
+    **{f"joint_error_runtime_{j}": [
         joint_case(f"{j}_dem_{n}", f"joint_{j}",
                    [f"Lattice/layers through thickness={n}", ANY_LATTICE] if n != 5 else [])
-        for j in ("e25", "e40")
         for n in (3, 5, 7)
-    ]
-    + [
+    ] + [
         # The scene's own band (the first, elements of 2 spacings) with no --set: the joints
         # study's run of it, reused under --resume.
         joint_case(f"{j}_hybrid_{int(round(size * 1e3))}mm_e{e}", f"joint_{j}_hybrid",
                    [] if (size, e) == (JOINT_BANDS[j][0], 2)
                    else [f"Coupling/size={size}", f"Coupling/element size={e}"])
-        for j in ("e25", "e40")
         for size in JOINT_BANDS[j]
         for e in (2, 4)
-    ],
+    ] for j in ("e25", "e40")},
     # The larger joints, pure DEM against hybrid: three bolts in a row (a band over the lap, or a
     # patch round each bolt) and 2 x 2 (a patch per bolt), at the material's resolution and at 3
     # layers (a study: the strengths at another lattice).
@@ -195,7 +194,8 @@ STUDIES = {
 REFERENCE = {"plates": lambda name: name.split("_")[0] + "_dem",
              "error_runtime": lambda name: "dem_7",
              "joints": lambda name: name.split("_")[0] + "_dem",
-             "joint_error_runtime": lambda name: name.split("_")[0] + "_dem_5",
+             **{f"joint_error_runtime_{j}": (lambda name: name.split("_")[0] + "_dem_5")
+                for j in ("e25", "e40")},
              **{study: (lambda name: name.split("_")[0] + "_dem")
                 for study in ("three_bolts", "three_bolts_coarse", "two_by_two",
                               "two_by_two_coarse")}}
@@ -373,7 +373,8 @@ def growth_row_of(name, s):
 
 # The rows of the studies that are not tension tests.
 ROW_OF = {"waves": wave_row_of, "coupling_cost": cost_row_of, "joints": joint_row_of,
-          "joint_error_runtime": joint_row_of, "three_bolts": larger_joint_row_of,
+          "joint_error_runtime_e25": joint_row_of, "joint_error_runtime_e40": joint_row_of,
+          "three_bolts": larger_joint_row_of,
           "three_bolts_coarse": larger_joint_row_of, "two_by_two": larger_joint_row_of,
           "two_by_two_coarse": larger_joint_row_of, "cost_growth": growth_row_of}
 # The studies whose rows are tension tests (their errors against the reference are added).
@@ -393,6 +394,8 @@ def add_errors(study, rows, summaries):
             r["wall_ratio"] = r["wall_s"] / ref["wall_s"]
         test = summaries[r["case"]].get("reference", {}).get("test_peak_load_N", 0.0)
         r["peak_error_vs_test"] = r["peak_kN"] * 1e3 / test - 1.0 if test else ""
+        r["equilibrium_peak_error_vs_test"] = (r["equilibrium_peak_kN"] * 1e3 / test - 1.0
+                                               if test else "")
 
 
 def write_tables(study, rows, keep):
@@ -513,7 +516,7 @@ def main():
         write_tables(study, rows, keep)
         if study == "error_runtime":
             plot_error_runtime(rows, keep)
-        if study == "joint_error_runtime":
+        if study.startswith("joint_error_runtime_"):
             plot_joint_error_runtime(rows, keep)
         print(f"hybrid_studies: {study}: {os.path.join(keep, study)}.csv / .md")
 
