@@ -65,12 +65,49 @@ endfunction()
 # Warnings for our own code only.
 set(FDEM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer for our own code (deal.II, Trilinos and OpenMPI
+# stay as Debian built them): `./setup.sh test` builds the unit and verification tests so in
+# build-sanitize/ and runs them (setup.sh, the sanitizer step).
+option(FDEM_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(FDEM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # --- libraries -------------------------------------------------------------
 add_subdirectory(common)
 add_subdirectory(dem)
 add_subdirectory(fem)
 add_subdirectory(coupling)
 add_subdirectory(apps)
+
+# --- the installable library -------------------------------------------------
+# `cmake --install build --prefix P` gives the CMake package fdem (P/lib/cmake/fdem): the targets
+# fdem::common, fdem::dem, fdem::fem, fdem::coupling, their headers under P/include/fdem (included
+# as "dem/bonds.h" etc.), and the fdem executable. A research extension builds against it out of
+# the tree (examples/rigid_wall; docs/developer_guide.md, Extending the models).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+foreach(_fdem_lib common dem fem coupling)
+  set_target_properties(fdem_${_fdem_lib} PROPERTIES EXPORT_NAME ${_fdem_lib})
+  install(DIRECTORY ${_fdem_lib}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fdem/${_fdem_lib}
+          FILES_MATCHING PATTERN "*.h")
+endforeach()
+set_target_properties(fdem_hdf5 PROPERTIES EXPORT_NAME hdf5)
+install(FILES ${PROJECT_BINARY_DIR}/generated/common/results_columns.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fdem/common)
+install(TARGETS fdem_common fdem_hdf5 fdem_dem fdem_fem fdem_coupling EXPORT fdemTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fdem)
+install(TARGETS fdem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(EXPORT fdemTargets NAMESPACE fdem:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fdem)
+configure_package_config_file(cmake/fdemConfig.cmake.in ${PROJECT_BINARY_DIR}/fdemConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fdem)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/fdemConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/fdemConfig.cmake ${PROJECT_BINARY_DIR}/fdemConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fdem)
 
 option(FDEM_BUILD_TESTS "Build the test suite" ON)
 if(FDEM_BUILD_TESTS)

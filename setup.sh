@@ -6,7 +6,9 @@
 #   ./setup.sh          install + build
 #   ./setup.sh demo     install + build + run the default scene, plate_hole (prints a summary and
 #                       the results path)
-#   ./setup.sh test     install + build + run the whole test suite (ctest)
+#   ./setup.sh test     install + build + run the whole test suite (ctest), then the unit and
+#                       verification tests built with the address and undefined-behaviour
+#                       sanitizers (build-sanitize/; SANITIZE=0 skips them)
 #
 # Environment: BUILD_DIR (default build), BUILD_TYPE (Release), JOBS (number of cores).
 set -euo pipefail
@@ -16,7 +18,7 @@ cd "$here"
 action="${1:-build}"
 case "$action" in
   build|demo|test) ;;
-  -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+  -h|--help) sed -n '2,15p' "$0"; exit 0 ;;
   *) echo "setup.sh: unknown action '$action' (use build, demo or test)" >&2; exit 2 ;;
 esac
 
@@ -70,7 +72,28 @@ case "$action" in
     "$build_dir/apps/fdem" run apps/scenes/plate_hole.prm
     ;;
   test)
-    cd "$build_dir"
-    ctest --output-on-failure -j "$jobs"
+    (cd "$build_dir" && ctest --output-on-failure -j "$jobs")
+    # The sanitizer step: the engine's unit and verification tests (fdem_unit_tests,
+    # fdem_input_tests, fdem_verification_tests: the particle engine, the input layer, the
+    # coupling's pieces that need no solver) built with AddressSanitizer and
+    # UndefinedBehaviorSanitizer (FDEM_SANITIZE) in their own build directory, and run; any
+    # report fails the step. SANITIZE=0 skips it.
+    if [ "${SANITIZE:-1}" != 0 ]; then
+      san_dir="${SANITIZE_BUILD_DIR:-build-sanitize}"
+      t0=$(date +%s)
+      if [ ! -f "$san_dir/CMakeCache.txt" ]; then
+        cmake -S . -B "$san_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DFDEM_SANITIZE=ON
+      fi
+      cmake --build "$san_dir" -j "$jobs" --target fdem_unit_tests fdem_input_tests \
+        fdem_verification_tests
+      export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1"
+      export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+      export LSAN_OPTIONS="suppressions=$here/tests/sanitizer_leaks.supp"
+      for t in fdem_unit_tests fdem_input_tests fdem_verification_tests; do
+        echo "setup.sh: $t under AddressSanitizer + UndefinedBehaviorSanitizer"
+        (cd "$san_dir/tests" && "./$t" --gtest_brief=1)
+      done
+      echo "setup.sh: sanitizer step done in $(( $(date +%s) - t0 )) s ($san_dir)"
+    fi
     ;;
 esac

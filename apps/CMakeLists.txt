@@ -4,9 +4,11 @@ add_library(fdem_input
   input/parameter_file.cc
   input/material_parameters.cc
   input/scene_parameters.cc
+  input/options.cc
 )
 target_include_directories(fdem_input PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fdem_input PUBLIC fdem_common)
+# The engine's enums and their names (the options' spellings, apps/input/options.h).
+target_link_libraries(fdem_input PUBLIC fdem_coupling fdem_dem fdem_common)
 target_compile_options(fdem_input PRIVATE ${FDEM_WARNINGS})
 fdem_use_deal_ii(fdem_input)
 

@@ -6,8 +6,25 @@ add_library(fdem_common
   lanczos.cc
   tension_loading.cc
 )
-target_include_directories(fdem_common PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fdem_common PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:include/fdem>)
 target_link_libraries(fdem_common PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+
+# The CSV files' columns, stated once in results_columns.txt (the plots read it too): the header
+# common/results_columns.h, one constant `<file>_columns` per file, made when CMake configures
+# (and again whenever the text changes).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${CMAKE_CURRENT_SOURCE_DIR}/results_columns.txt)
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/results_columns.txt _fdem_column_lines
+     REGEX "^[a-z_]+\\.csv: ")
+set(FDEM_RESULTS_COLUMNS "")
+foreach(_fdem_line IN LISTS _fdem_column_lines)
+  string(REGEX MATCH "^([a-z_]+)\\.csv: (.*)$" _fdem_match "${_fdem_line}")
+  string(APPEND FDEM_RESULTS_COLUMNS
+         "/// ${CMAKE_MATCH_1}.csv\ninline constexpr const char* ${CMAKE_MATCH_1}_columns = \"${CMAKE_MATCH_2}\";\n")
+endforeach()
+configure_file(results_columns.h.in ${PROJECT_BINARY_DIR}/generated/common/results_columns.h @ONLY)
+target_include_directories(fdem_common PUBLIC $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>)
 target_compile_options(fdem_common PRIVATE ${FDEM_WARNINGS})
 
 # HDF5 for the particle snapshots (particle_snapshot.cc), used serially through its C API. It must

@@ -32,12 +32,12 @@ struct LoadingControl {
   double hold_after_break = 1.0;
   /// Wave transits over which the grip speeds up again after a hold (linearly, 0 to full speed);
   /// 0 (the default): at the start-up ramp's rate. A short restart saves steps but pulls on the
-  /// damage before it has settled (README, Quasi-static).
+  /// damage before it has settled (docs/validation/quasi_static.md).
   double restart_ramp = 0.0;
   /// The older control by kinetic energy, once bonds have started to break: the grip slows, to a
   /// stop if need be, while the kinetic energy exceeds this fraction of the work done on the
   /// plate. It counts the specimen's steady motion too, so at small ratios it acts as a speed limit
-  /// (README, Quasi-static). 0: off (the default).
+  /// (docs/validation/quasi_static.md). 0: off (the default).
   double equilibrium_ratio = 0.0;
   std::uint64_t check_every = 10; ///< steps between checks of the kinetic energy while damaged
 };
@@ -108,7 +108,7 @@ struct TensionTestResult {
   /// every free vibration mode: the mean of the two ends cancels the odd modes, whose end forces
   /// are opposite, and a window of one transit holds whole periods of the even ones. What is left
   /// is the load the specimen carries in equilibrium, the reading of a load cell slower than the
-  /// specimen (README, Quasi-static). 0 if the run ended within one window.
+  /// specimen (docs/validation/quasi_static.md). 0 if the run ended within one window.
   double equilibrium_peak_load = 0.0;
   double grip_displacement_at_equilibrium_peak = 0.0;
   double gauge_displacement_at_equilibrium_peak = 0.0;
@@ -155,9 +155,53 @@ public:
   double max_grip_displacement() const { return max_displacement_; }
 
 private:
+  /// What the loop carries from step to step (besides the result it fills).
+  struct LoopState {
+    double dt = 0.0, transit = 0.0, ramp = 0.0;
+    std::uint64_t record_every = 1; ///< steps between curve rows
+    std::size_t next_snapshot = 1;
+    double grip_u = 0.0;     ///< the moving grip's displacement
+    double work = 0.0;       ///< work done by the moving grip on the specimen
+    double v = 0.0;          ///< grip speed now
+    double v_target = 0.0;   ///< what the quasi-static control asks for
+    double dv_max = 0.0;     ///< the start-up ramp's change of speed per step
+    double dv_restart = 0.0; ///< the change of speed per step after a hold
+    bool restarting = false; ///< speeding up after a hold
+    double hold_steps = 0.0;
+    double last_break_step = -1e300; ///< the loop's step at which a bond last broke
+    bool was_holding = false;
+    /// The equilibrium reading: a ring of the last `window` steps' mean grip reaction and
+    /// displacements, and their running sum.
+    struct Reading {
+      double mean_load, grip_u, gauge;
+    };
+    std::size_t window = 1;
+    std::vector<Reading> ring;
+    double ring_sum = 0.0;
+  };
+
+  void begin(TensionTestResult& r);
+  /// The grip's speed for loop step s (the hold after a break, the ramps, the kinetic-energy
+  /// control).
+  void set_grip_speed(std::uint64_t s, TensionTestResult& r);
+  /// The equilibrium reading's window after loop step s.
+  void read_equilibrium(std::uint64_t s, double load, double load_fixed, TensionTestResult& r);
+  void track_peak(double load, double load_fixed, TensionTestResult& r);
+  /// The stop rules after a step; empty while the test goes on.
+  std::string stop_reason(double load, const TensionTestResult& r) const;
+  void record(
+      std::uint64_t s, double load, double load_fixed, bool last, bool broke, TensionTestResult& r);
+
   GrippedSpecimen& specimen_;
   LoadingControl control_;
   double max_displacement_ = 0.0;
+  LoopState st_;
 };
+
+/// Least-squares slope of load against gauge displacement between 10 and 40 % of the peak, before
+/// the peak (N/m); 0 with fewer than two such points.
+double initial_stiffness_of(const std::vector<CurvePoint>& curve,
+                            double peak_load,
+                            std::uint64_t peak_step);
 
 } // namespace fdem

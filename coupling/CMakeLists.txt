@@ -9,7 +9,8 @@ add_library(fdem_coupling
   lattice_continuum.cc
   multiplier_solver.cc
 )
-target_include_directories(fdem_coupling PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fdem_coupling PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:include/fdem>)
 target_link_libraries(fdem_coupling PUBLIC fdem_fem fdem_dem)
 target_compile_options(fdem_coupling PRIVATE ${FDEM_WARNINGS})
 fdem_use_deal_ii(fdem_coupling)

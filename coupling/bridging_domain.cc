@@ -8,22 +8,6 @@
 
 namespace fdem::coupling {
 
-RegionKind region_kind_from_string(const std::string& s) {
-  if (s == "band")
-    return RegionKind::band;
-  if (s == "around axis")
-    return RegionKind::around_axis;
-  throw InputError("Coupling/region = '" + s + "' is not known: use band or around axis");
-}
-
-WeightShape weight_shape_from_string(const std::string& s) {
-  if (s == "linear")
-    return WeightShape::linear;
-  if (s == "smooth")
-    return WeightShape::smooth;
-  throw InputError("Coupling/weight shape = '" + s + "' is not known: use linear or smooth");
-}
-
 const char* name(RegionKind k) {
   return k == RegionKind::band ? "band" : "around axis";
 }

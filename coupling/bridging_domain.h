@@ -1,26 +1,13 @@
 #pragma once
 
+#include "coupling/options.h"
+
 #include <algorithm>
 #include <array>
 #include <string>
 #include <vector>
 
 namespace fdem::coupling {
-
-/// Where the particles are: a band across the plate (x0 <= x <= x1, every y and z) or the
-/// neighbourhood of through-thickness axes (a hole's or each bolt's: distance in plan from
-/// (cx, cy) or from one of `more_axes` at most `radius`; a union of discs, its edge the nearest
-/// disc's).
-enum class RegionKind { band, around_axis };
-/// How the continuum's weight alpha rises across the overlap with t = distance into it / width:
-/// linear, alpha = t; smooth, alpha = t^2 (3 - 2 t) (C1 at both edges, so the weighted stiffness
-/// has no kink where the overlap starts and ends).
-enum class WeightShape { linear, smooth };
-
-RegionKind region_kind_from_string(const std::string& s);
-WeightShape weight_shape_from_string(const std::string& s);
-const char* name(RegionKind k);
-const char* name(WeightShape s);
 
 struct BridgingDomainSpec {
   RegionKind region = RegionKind::band;

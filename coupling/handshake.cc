@@ -18,22 +18,6 @@ namespace fdem::coupling {
 using dealii::Point;
 using dealii::types::global_dof_index;
 
-MultiplierKind multiplier_kind_from_string(const std::string& s) {
-  if (s == "full")
-    return MultiplierKind::full;
-  if (s == "lumped")
-    return MultiplierKind::lumped;
-  throw InputError("Coupling/multipliers = '" + s + "' is not known: use full or lumped");
-}
-
-OverlapRotations overlap_rotations_from_string(const std::string& s) {
-  if (s == "free")
-    return OverlapRotations::free;
-  if (s == "tied")
-    return OverlapRotations::tied;
-  throw InputError("Coupling/overlap rotations = '" + s + "' is not known: use free or tied");
-}
-
 const char* name(MultiplierKind k) {
   return k == MultiplierKind::full ? "full" : "lumped";
 }

@@ -5,6 +5,7 @@
 // loop applies each step (Xiao and Belytschko 2004).
 
 #include "coupling/multiplier_solver.h"
+#include "coupling/options.h"
 #include "dem/particles.h"
 #include "fem/elasticity_solver.h"
 
@@ -16,22 +17,6 @@
 #include <vector>
 
 namespace fdem::coupling {
-
-/// How the multipliers are found: `full`, A mu = g with the sparse Cholesky factor of A (the
-/// constraint then holds to round-off: the correction is the mass-orthogonal projection onto the
-/// constrained velocities, and the leapfrog's energy is conserved); `lumped`, A replaced by the
-/// diagonal of its absolute row sums (cheap; the constraint holds only approximately and the
-/// correction takes energy out: with A_lumped - A positive semi-definite, it never adds any).
-enum class MultiplierKind { full, lumped };
-/// What the overlap particles' rotations do: `free`, nothing ties them (common practice: the
-/// continuum has no rotations); `tied`, they follow half the curl of the continuum's velocity,
-/// omega_p = 1/2 curl v(x_p), as three more constraint rows per particle.
-enum class OverlapRotations { free, tied };
-
-MultiplierKind multiplier_kind_from_string(const std::string& s);
-OverlapRotations overlap_rotations_from_string(const std::string& s);
-const char* name(MultiplierKind k);
-const char* name(OverlapRotations r);
 
 /// Rows of the continuum's interpolation at points: for each point three rows (x, y, z), row
 /// 3 q + d holding N_J(x_q) at the dofs J of component d of the cell that contains x_q, so that

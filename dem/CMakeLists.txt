@@ -17,7 +17,8 @@ add_library(fdem_dem
   spring_bolt_estimate.cc
   bolt_failure.cc
 )
-target_include_directories(fdem_dem PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fdem_dem PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:include/fdem>)
 find_package(OpenMP REQUIRED)
 target_link_libraries(fdem_dem PUBLIC fdem_common Threads::Threads OpenMP::OpenMP_CXX)
 # The force loops never read errno: let sqrt compile to the instruction.

@@ -11,7 +11,9 @@ namespace fdem::dem {
 /// What happened to a bond.
 enum class BondState : std::uint8_t { intact = 0, broken_tension = 1, broken_shear = 2 };
 
-/// The parallel bonds as a structure of arrays, sorted by their first particle. Stiffness and
+/// The parallel bonds as a structure of arrays: built in the lattice's order (by their first
+/// particle), reordered by colour in the simulation (BondedParticleSimulation: the bonds of one
+/// colour share no particle, so a colour's bonds update in parallel). Stiffness and
 /// strength are per bond *type* (class x interlaminar, a small table), the evolving force and
 /// moment per bond. Forces are those acting on particle i; particle j gets the opposite.
 struct Bonds {

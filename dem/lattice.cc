@@ -1,7 +1,5 @@
 #include "dem/lattice.h"
 
-#include "common/errors.h"
-
 namespace fdem::dem {
 
 const char* name(BondClass c) {
@@ -24,16 +22,6 @@ const char* name(BondClass c) {
 
 const char* name(LatticeKind k) {
   return k == LatticeKind::paper ? "paper" : "full";
-}
-
-LatticeKind lattice_kind_from_string(const std::string& s) {
-  if (s == "paper")
-    return LatticeKind::paper;
-  if (s == "full")
-    return LatticeKind::full;
-  throw InputError("lattice kind '" + s +
-                   "' is not known: use 'paper' (the paper's Fig. 4, Eq. 8) "
-                   "or 'full' (all 18 neighbours, Eq. 6)");
 }
 
 bool lattice_has_class(LatticeKind k, BondClass c) {

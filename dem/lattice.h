@@ -27,8 +27,6 @@ inline bool is_face_bond(BondClass c) {
 enum class LatticeKind { paper, full };
 
 const char* name(LatticeKind k);
-/// Parses "paper" or "full"; throws InputError otherwise.
-LatticeKind lattice_kind_from_string(const std::string& s);
 
 bool lattice_has_class(LatticeKind k, BondClass c);
 

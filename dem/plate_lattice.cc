@@ -70,7 +70,8 @@ PlateLattice build_plate_lattice(const PlateGeometry& g,
   const auto flat = [&](int ix, int iy, int iz) {
     return (static_cast<std::size_t>(iz) * L.cells[1] + iy) * L.cells[0] + ix;
   };
-  // x fastest: bonds sorted by their first particle come out in memory order.
+  // x fastest: the balls in memory order, each ball's bonds listed with it (the simulation then
+  // groups them by colour).
   for (int iz = 0; iz < L.cells[2]; ++iz)
     for (int iy = 0; iy < L.cells[1]; ++iy)
       for (int ix = 0; ix < L.cells[0]; ++ix) {

@@ -35,12 +35,8 @@ double automatic_time_step(const StableTimeStep& s, double safety, bool* reduced
   return safety * (over ? s.damped_limit : s.critical);
 }
 
-StableStepMethod stable_step_method_from_string(const std::string& s) {
-  if (s == "gershgorin")
-    return StableStepMethod::gershgorin;
-  if (s == "lanczos")
-    return StableStepMethod::lanczos;
-  throw std::invalid_argument("unknown stable step method '" + s + "' (gershgorin, lanczos)");
+const char* name(StableStepMethod m) {
+  return m == StableStepMethod::gershgorin ? "gershgorin" : "lanczos";
 }
 
 StableTimeStep compute_stable_time_step(const Particles& p,

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "dem/bonds.h"
+#include "dem/options.h"
 #include "dem/parallel_bond.h"
 #include "dem/particles.h"
 
@@ -45,10 +46,6 @@ struct StableTimeStep {
 /// never in the EXTREN 500 lattices (1.3-1.8 x against 1.088 at alpha 0.7 and safety 0.8), at
 /// E1 / E2 = 50 (1.087 x). `reduced` (optional) says whether it did.
 double automatic_time_step(const StableTimeStep& s, double safety, bool* reduced = nullptr);
-
-/// How a run finds its stable step (Solver/time step bound).
-enum class StableStepMethod { gershgorin, lanczos };
-StableStepMethod stable_step_method_from_string(const std::string& s);
 
 StableTimeStep compute_stable_time_step(const Particles& p,
                                         const Bonds& b,

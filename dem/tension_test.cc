@@ -9,14 +9,6 @@
 
 namespace fdem::dem {
 
-GripMode grip_mode_from_string(const std::string& s) {
-  if (s == "clamped")
-    return GripMode::clamped;
-  if (s == "axial")
-    return GripMode::axial;
-  throw InputError("grip mode '" + s + "' is not known: use clamped or axial");
-}
-
 const char* name(GripMode m) {
   return m == GripMode::clamped ? "clamped" : "axial";
 }

@@ -2,6 +2,7 @@
 
 #include "common/tension_loading.h"
 #include "dem/bonded_particle_simulation.h"
+#include "dem/options.h"
 
 #include <array>
 #include <cstdint>
@@ -10,15 +11,6 @@
 #include <vector>
 
 namespace fdem::dem {
-
-/// How the grips hold the specimen.
-///  - clamped: every degree of freedom of the grip balls is prescribed (the moving grip translates
-///    along x, nothing rotates). Holds back the Poisson contraction under the grips.
-///  - axial: only the x velocity of the grip balls is prescribed; they slide freely across and
-///    rotate (a frictionless wedge grip). The plate contracts freely.
-enum class GripMode { clamped, axial };
-GripMode grip_mode_from_string(const std::string& s);
-const char* name(GripMode m);
 
 /// A tension test of the particle model: how the grips hold the specimen and where the gauge is,
 /// with the loading control (common/tension_loading.h).

@@ -5,7 +5,8 @@ add_library(fdem_fem
   plate_mesh.cc
   stress_concentration.cc
 )
-target_include_directories(fdem_fem PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(fdem_fem PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                $<INSTALL_INTERFACE:include/fdem>)
 find_package(OpenMP REQUIRED)
 target_link_libraries(fdem_fem PUBLIC fdem_common PRIVATE OpenMP::OpenMP_CXX)
 # make_lap_joint_plates_mesh runs gmsh on meshes/lap_joint_plates.geo (FDEM_MESHES_DIR overrides).

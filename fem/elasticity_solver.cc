@@ -310,9 +310,10 @@ ElasticitySolver::solve_static(const std::vector<BoundaryCondition>& displacemen
   amg_data.higher_order_elements = settings_.degree > 1;
   amg_data.smoother_sweeps = 2;
   amg_data.aggregation_threshold = 1e-4;
-  std::vector<std::vector<bool>> translations;
-  DoFTools::extract_constant_modes(dof_handler_, ComponentMask(3, true), translations);
-  amg_data.constant_modes = translations;
+  // deal.II's own set-up with its constant modes, overwritten below by the six rigid modes.
+  std::vector<std::vector<bool>> constant_modes;
+  DoFTools::extract_constant_modes(dof_handler_, ComponentMask(3, true), constant_modes);
+  amg_data.constant_modes = constant_modes;
   Teuchos::ParameterList ml;
   std::unique_ptr<Epetra_MultiVector> deal_modes;
   amg_data.set_parameters(ml, deal_modes, K);

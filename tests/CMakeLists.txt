@@ -110,8 +110,8 @@ set_tests_properties(Docs.ParametersAgreeWithTheTemplate PROPERTIES LABELS unit)
 # Engine dynamics: wave speed, energy conservation.
 include(engine_tests.cmake OPTIONAL)
 
-# Layering: no deal.II header anywhere in dem/ (DESIGN.md: dem uses Eigen and the standard
-# library only) and no include of fem/ from dem/ or of dem/ from fem/.
+# Layering: no deal.II header anywhere in dem/ (docs/developer_guide.md, Layering: dem uses Eigen
+# and the standard library only) and no include of fem/ from dem/ or of dem/ from fem/.
 add_test(NAME layering.dem_has_no_deal_ii_headers
          COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_layering.cmake)

@@ -208,7 +208,7 @@ int calibrate_command(const std::vector<std::string>& args) {
   if (is_scene) {
     const auto scene = input::SceneParameters::read(file, cl.overrides());
     material = scene.material;
-    ci.kind = dem::lattice_kind_from_string(scene.lattice.kind);
+    ci.kind = scene.lattice.kind;
     ci.radius = scene.ball_radius();
     ci.radius_multiplier = scene.lattice.radius_multiplier;
     std::ostringstream s;
@@ -216,7 +216,7 @@ int calibrate_command(const std::vector<std::string>& args) {
       << scene.lattice.layers << " layers)";
     radius_source = s.str();
     scene_json = {{"name", scene.scene.name},
-                  {"model", scene.scene.model},
+                  {"model", input::name(scene.scene.model)},
                   {"thickness_m", scene.geometry.thickness},
                   {"layers_through_thickness", scene.lattice.layers}};
   } else {
@@ -234,7 +234,7 @@ int calibrate_command(const std::vector<std::string>& args) {
     radius_source = "--radius";
   }
   if (const auto k = cl.value("--lattice"))
-    ci.kind = dem::lattice_kind_from_string(*k);
+    ci.kind = input::option_from<dem::LatticeKind>("--lattice", *k);
 
   const dem::ContactStiffness k = dem::calibrate_contact_stiffness(material.elastic, ci);
   std::optional<OrthotropicElasticConstants> measured;

@@ -36,22 +36,18 @@ plate_grid(const dem::LapJointGeometry& g, const dem::LatticeSpec& spec, double 
   return L;
 }
 
-} // namespace
-
-int run_hybrid_lap_joint(const input::SceneParameters& scene,
-                         const fs::path& out,
-                         bool quiet,
-                         std::chrono::steady_clock::time_point start) {
-  const auto& g = scene.geometry;
+/// The hybrid joint's layout from the scene (the options a joint refuses checked here; the region
+/// by coupling::build_hybrid_lap_joint).
+coupling::HybridLapJointSpec joint_spec(const input::SceneParameters& scene,
+                                        const ParticleSetup& setup,
+                                        const HybridSetup& hs,
+                                        const dem::LapJointGeometry& jg) {
   if (!scene.contact.enabled)
     throw InputError("Contact/enabled = false: a lap joint's plates and bolt meet through "
                      "contact, so a joint needs it");
   if (scene.solver.density_scaling)
     throw InputError("Solver/density scaling = true is not available in the hybrid model (the "
                      "coupled pair's step is found for the masses as weighted): use false");
-  ParticleSetup setup = particle_setup(scene);
-  HybridSetup hs = hybrid_setup(scene, setup);
-  const dem::LapJointGeometry jg = joint_geometry(scene);
   // The band's middle: Coupling/centre x, or the bolt's axis; a patch per bolt on its axis.
   const double bolt_x = jg.free_length + 0.5 * jg.lap_length;
   coupling::HybridLapJointSpec spec;
@@ -72,6 +68,132 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   spec.growth = hs.plate.growth;
   spec.grip_length = scene.loading.grip_length;
   spec.washer_diameter = scene.joint.washer_diameter;
+  return spec;
+}
+
+/// The joint's gauge where the particle model's joint puts it (its target balls, found on the
+/// whole joint's lattice near them and in its grips, which is all the pure joint's specimen reads;
+/// where the particle region does not reach them, the continuum there).
+std::array<coupling::GaugePoint, 2> joint_gauge(const coupling::HybridLapJointSpec& spec,
+                                                const dem::TensionTestSettings& loading,
+                                                const coupling::HybridLapJoint& joint,
+                                                const fem::ElasticitySolver& fe,
+                                                double radius) {
+  const dem::LapJointGeometry& jg = spec.geometry;
+  const double Lj = joint.joint_length;
+  const double near = 4.0 * radius, bolt_centre = jg.free_length + 0.5 * jg.lap_length;
+  const double gauge_lo = bolt_centre - 0.5 * loading.gauge_length,
+               gauge_hi = bolt_centre + 0.5 * loading.gauge_length;
+  const dem::LapJointLattice whole =
+      dem::build_lap_joint_lattice(jg, spec.lattice, spec.density, [&](double x, double, double) {
+        return std::abs(x - gauge_lo) < near || std::abs(x - gauge_hi) < near ||
+               x < loading.grip_length + near || x > Lj - loading.grip_length - near;
+      });
+  const dem::TensionSpecimen pure = dem::lap_joint_specimen(whole, jg, loading); // checks the gauge
+  std::array<coupling::GaugePoint, 2> gauge;
+  for (int side = 0; side < 2; ++side) {
+    const auto q = pure.gauge[side];
+    gauge[side] = gauge_point(joint.lattice.particles, fe,
+                              Point<3>(whole.particles.x0[3 * q], whole.particles.x0[3 * q + 1],
+                                       whole.particles.x0[3 * q + 2]));
+  }
+  return gauge;
+}
+
+std::uint64_t contact_updates_of(const dem::BondedParticleSimulation& sim,
+                                 const std::vector<std::unique_ptr<dem::BoltAssembly>>& bolts) {
+  std::uint64_t n = sim.contact_updates();
+  for (const auto& bolt : bolts)
+    n += bolt->contact_updates();
+  return n;
+}
+
+/// The hybrid joint's parts, for its results.
+struct JointParts {
+  const ParticleSetup& setup;
+  const HybridSetup& hs;
+  const coupling::HybridLapJoint& joint;
+  coupling::HybridModel& model;
+  const coupling::Handshake& handshake;
+  const coupling::HybridGrippedSpecimen& specimen;
+  const coupling::CoupledStepBound& bound;
+  const std::vector<std::unique_ptr<dem::BoltAssembly>>& bolts;
+  const BoltWatch& watch;
+};
+
+/// load_displacement.csv, broken_bonds.csv, the joint's files and summary.json; returns the
+/// summary.
+nlohmann::json write_joint_results(const input::SceneParameters& scene,
+                                   const JointParts& p,
+                                   const TensionRun& run,
+                                   double wall,
+                                   const fs::path& out) {
+  const auto& g = scene.geometry;
+  const auto& [setup, hs, joint, model, handshake, specimen, bound, bolts, watch] = p;
+  const auto& [result, status, error, loop_wall] = run;
+  const dem::BondedParticleSimulation& sim = model.particles();
+  const dem::LapJointLattice& lap = joint.lattice;
+  write_load_displacement(out, result, g.width * g.thickness);
+  const BrokenBondTally tally = write_broken_bonds(
+      out, result, sim.bonds(), [&](std::size_t k) { return int(lap.plate[sim.bonds().i[k]]); });
+  nlohmann::json geometry = {{"length_m", g.length},
+                             {"width_m", g.width},
+                             {"thickness_m", g.thickness},
+                             {"hole_diameter_m", g.hole_diameter}};
+  const nlohmann::json joint_json =
+      joint_results(scene, lap, watch, 1.0, sim, result, geometry, out);
+  nlohmann::json summary =
+      tension_summary(scene, "hybrid", status, error, result, tally,
+                      first_break_json(result, sim.bonds()), sim.softening_bond_count());
+  summary.update(hybrid_summary(scene, hs, joint.domain.spec(), joint.element_size, model,
+                                handshake, specimen, bound, result, joint.mesh->n_active_cells(),
+                                wall, loop_wall));
+  const std::uint64_t contact_updates = contact_updates_of(sim, bolts);
+  summary["performance"]["contact_updates"] = contact_updates;
+  summary["performance"]["contact_updates_per_s"] = contact_updates / std::max(loop_wall, 1e-9);
+  summary.update({
+      {"geometry", geometry},
+      {"lattice", {{"kind", dem::name(setup.kind)}, {"radius_m", setup.radius}}},
+      {"joint", joint_json},
+  });
+  write_json_atomically(out / "summary.json", summary);
+  return summary;
+}
+
+/// The plots and the console report.
+void print_joint_report(const input::SceneParameters& scene,
+                        const nlohmann::json& summary,
+                        const coupling::HybridModel& model,
+                        const coupling::HybridGrippedSpecimen& specimen,
+                        double loop_wall,
+                        const fs::path& out) {
+  const dem::BondedParticleSimulation& sim = model.particles();
+  const fem::ElasticitySolver& fe = model.continuum();
+  const bool plotted = scene.output.plots && write_plots(out);
+  std::vector<std::string> lines = {hybrid_report_line(model, specimen, loop_wall)};
+  for (const auto& l : joint_report_lines(summary))
+    lines.push_back(l);
+  print_tension_report(
+      scene, summary, lines,
+      std::to_string(sim.particles().size()) + " particles, " + std::to_string(sim.bonds().size()) +
+          " bonds, " + std::to_string(fe.n_dofs()) + " FE unknowns",
+      out,
+      plotted ? " (plots: load_displacement.png, damage_map.png, "
+                "damage_top.png, damage_side.png, damage_sections.png, bolt_loads.png)"
+              : "");
+}
+
+} // namespace
+
+int run_hybrid_lap_joint(const input::SceneParameters& scene,
+                         const fs::path& out,
+                         bool quiet,
+                         std::chrono::steady_clock::time_point start) {
+  const auto& g = scene.geometry;
+  ParticleSetup setup = particle_setup(scene);
+  HybridSetup hs = hybrid_setup(scene, setup);
+  const dem::LapJointGeometry jg = joint_geometry(scene);
+  const coupling::HybridLapJointSpec spec = joint_spec(scene, setup, hs, jg);
   coupling::HybridLapJoint joint = coupling::build_hybrid_lap_joint(spec); // checks the region
   choose_continuum_constants(hs, scene, setup);
   const coupling::BridgingDomain& domain = joint.domain;
@@ -114,27 +236,10 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   }
   coupling::HybridModel model(sim, fe, handshake, bound);
 
-  // The loading: the particle model's control with the continuum's grips, and the joint's gauge
-  // where the particle model's joint puts it (its target balls, found on the whole joint's
-  // lattice near them and in its grips, which is all the pure joint's specimen reads; where the
-  // particle region does not reach them, the continuum there).
+  // The loading: the particle model's control with the continuum's grips.
   const dem::TensionTestSettings loading = tension_settings(scene.loading);
-  const double near = 4.0 * setup.radius, bolt_centre = jg.free_length + 0.5 * jg.lap_length;
-  const double gauge_lo = bolt_centre - 0.5 * loading.gauge_length,
-               gauge_hi = bolt_centre + 0.5 * loading.gauge_length;
-  const dem::LapJointLattice whole =
-      dem::build_lap_joint_lattice(jg, setup.lattice, spec.density, [&](double x, double, double) {
-        return std::abs(x - gauge_lo) < near || std::abs(x - gauge_hi) < near ||
-               x < loading.grip_length + near || x > Lj - loading.grip_length - near;
-      });
-  const dem::TensionSpecimen pure = dem::lap_joint_specimen(whole, jg, loading); // checks the gauge
-  std::array<coupling::GaugePoint, 2> gauge;
-  for (int side = 0; side < 2; ++side) {
-    const auto q = pure.gauge[side];
-    gauge[side] = gauge_point(balls, fe,
-                              Point<3>(whole.particles.x0[3 * q], whole.particles.x0[3 * q + 1],
-                                       whole.particles.x0[3 * q + 2]));
-  }
+  const std::array<coupling::GaugePoint, 2> gauge =
+      joint_gauge(spec, loading, joint, fe, setup.radius);
   const double spacing = 2.0 * lap.radius;
   coupling::HybridGrippedSpecimen specimen(model, domain, grips.moving, grips.fixed, gauge,
                                            wave_transit(setup, Lj, spacing, joint.ball_mass),
@@ -151,49 +256,14 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
     print_hybrid_start(scene, model, joint.constrained.size(), joint.mesh->n_active_cells(), bound);
   std::unique_ptr<ParticleSnapshotSeries> series =
       wire_hybrid_test(test, specimen, scene, out, quiet, start);
-  const auto [result, status, error, loop_wall] = run_tension_test([&] { return test.run(); });
+  const TensionRun run = run_tension_test([&] { return test.run(); });
+  const auto& [result, status, error, loop_wall] = run;
   const double wall = seconds_since(start);
 
   // --- results ---------------------------------------------------------------------------------
-  write_load_displacement(out, result, g.width * g.thickness);
-  const BrokenBondTally tally = write_broken_bonds(
-      out, result, sim.bonds(), [&](std::size_t k) { return int(lap.plate[sim.bonds().i[k]]); });
-  nlohmann::json geometry = {{"length_m", g.length},
-                             {"width_m", g.width},
-                             {"thickness_m", g.thickness},
-                             {"hole_diameter_m", g.hole_diameter}};
-  const nlohmann::json joint_json =
-      joint_results(scene, lap, watch, 1.0, sim, result, geometry, out);
-  nlohmann::json summary =
-      tension_summary(scene, "hybrid", status, error, result, tally,
-                      first_break_json(result, sim.bonds()), sim.softening_bond_count());
-  summary.update(hybrid_summary(scene, hs, domain.spec(), joint.element_size, model, handshake,
-                                specimen, bound, result, joint.mesh->n_active_cells(), wall,
-                                loop_wall));
-  std::uint64_t contact_updates = sim.contact_updates();
-  for (const auto& bolt : bolts)
-    contact_updates += bolt->contact_updates();
-  summary["performance"]["contact_updates"] = contact_updates;
-  summary["performance"]["contact_updates_per_s"] = contact_updates / std::max(loop_wall, 1e-9);
-  summary.update({
-      {"geometry", geometry},
-      {"lattice", {{"kind", dem::name(setup.kind)}, {"radius_m", setup.radius}}},
-      {"joint", joint_json},
-  });
-  write_json_atomically(out / "summary.json", summary);
-
-  const bool plotted = scene.output.plots && write_plots(out);
-  std::vector<std::string> lines = {hybrid_report_line(model, specimen, loop_wall)};
-  for (const auto& l : joint_report_lines(summary))
-    lines.push_back(l);
-  print_tension_report(
-      scene, summary, lines,
-      std::to_string(sim.particles().size()) + " particles, " + std::to_string(sim.bonds().size()) +
-          " bonds, " + std::to_string(fe.n_dofs()) + " FE unknowns",
-      out,
-      plotted ? " (plots: load_displacement.png, damage_map.png, "
-                "damage_top.png, damage_side.png, damage_sections.png, bolt_loads.png)"
-              : "");
+  const nlohmann::json summary = write_joint_results(
+      scene, {setup, hs, joint, model, handshake, specimen, bound, bolts, watch}, run, wall, out);
+  print_joint_report(scene, summary, model, specimen, loop_wall, out);
   return status == "completed" ? 0 : 1;
 }
 

@@ -48,7 +48,7 @@ HybridSetup hybrid_setup(const input::SceneParameters& scene, const ParticleSetu
   const auto& c = scene.coupling;
   const double spacing = 2.0 * particles.radius;
   coupling::BridgingDomainSpec& d = h.plate.domain;
-  d.region = coupling::region_kind_from_string(c.region);
+  d.region = c.region;
   const auto& g = scene.geometry;
   const double cx = c.centre_x >= 0.0 ? c.centre_x : 0.5 * g.length;
   const double cy = c.centre_y >= 0.0 ? c.centre_y : 0.5 * g.width;
@@ -60,8 +60,9 @@ HybridSetup hybrid_setup(const input::SceneParameters& scene, const ParticleSetu
     d.cy = cy;
     d.radius = c.size;
   }
-  d.overlap_width = c.overlap_unit == "spacings" ? c.overlap_width * spacing : c.overlap_width;
-  d.shape = coupling::weight_shape_from_string(c.weight_shape);
+  d.overlap_width =
+      c.overlap_unit == input::OverlapUnit::spacings ? c.overlap_width * spacing : c.overlap_width;
+  d.shape = c.weight_shape;
   d.floor = c.weight_floor;
   h.plate.geometry = plate_geometry(scene);
   h.plate.lattice = particles.lattice;
@@ -69,7 +70,7 @@ HybridSetup hybrid_setup(const input::SceneParameters& scene, const ParticleSetu
   h.plate.element_size = c.element_size * spacing;
   h.plate.far_element_size = c.far_element_size;
   h.plate.growth = c.growth;
-  h.kind = coupling::multiplier_kind_from_string(c.multipliers);
+  h.kind = c.multipliers;
   if (h.kind == coupling::MultiplierKind::lumped && c.weight_floor < lumped_weight_floor) {
     std::ostringstream msg;
     msg << "Coupling/multipliers = lumped needs Coupling/weight floor >= " << lumped_weight_floor
@@ -78,7 +79,7 @@ HybridSetup hybrid_setup(const input::SceneParameters& scene, const ParticleSetu
            "(the coupled stability matrix); use multipliers = full";
     throw InputError(msg.str());
   }
-  h.rotations = coupling::overlap_rotations_from_string(c.overlap_rotations);
+  h.rotations = c.overlap_rotations;
   return h;
 }
 
@@ -89,12 +90,14 @@ void choose_continuum_constants(HybridSetup& h,
   // virtual material test measures, exactly and at once).
   h.lattice_constants = dem::delivered_elastic_constants(particles.stiffness);
   h.input_constants = particles.material;
-  const std::string& which = scene.coupling.continuum_constants;
-  h.continuum_constants = which == "lattice" ? h.lattice_constants : h.input_constants;
+  const input::ContinuumConstants which = scene.coupling.continuum_constants;
+  h.continuum_constants =
+      which == input::ContinuumConstants::lattice ? h.lattice_constants : h.input_constants;
   try {
     h.continuum_constants.check_admissible();
   } catch (const InputError& e) {
-    throw InputError("Coupling/continuum constants = " + which + ": " + e.what());
+    throw InputError("Coupling/continuum constants = " + std::string(input::name(which)) + ": " +
+                     e.what());
   }
 }
 
@@ -107,7 +110,7 @@ fem::ElasticitySettings continuum_settings(const HybridSetup& h,
   s.degree = scene.mesh.degree;
   const coupling::BridgingDomain* d = &domain;
   s.weight = [d](const Point<3>& p) { return d->continuum_weight(p[0], p[1]); };
-  if (scene.coupling.continuum_constants == "lattice") {
+  if (scene.coupling.continuum_constants == input::ContinuumConstants::lattice) {
     // Each plate's surface rows, the plate a point lies in told by its height.
     std::vector<std::pair<double, coupling::LatticeContinuum>> by_plate;
     for (const dem::PlateLattice* L : plates)
@@ -151,7 +154,7 @@ FeGripDofs set_fe_grips(fem::ElasticitySolver& fe,
                         FeGripHold hold) {
   // The grips: the end faces (and, with a grip length, the jaws' faces' nodes within it), along x
   // (axial) or in every direction (clamped); the moving one at 1 m/s times the grip speed.
-  const bool clamped = scene.loading.grip_mode == "clamped";
+  const bool clamped = scene.loading.grip_mode == dem::GripMode::clamped;
   const std::array<bool, 3> held{{true, clamped, clamped}};
   const double grip = scene.loading.grip_length, L = length;
   const auto unit_x = [](const Point<3>&) { return dealii::Tensor<1, 3>({1.0, 0.0, 0.0}); };
@@ -236,7 +239,7 @@ nlohmann::json coupling_json(const HybridSetup& hs,
       {"weight_floor", built.floor},
       {"multipliers", coupling::name(hs.kind)},
       {"overlap_rotations", coupling::name(hs.rotations)},
-      {"continuum_constants", scene.coupling.continuum_constants},
+      {"continuum_constants", input::name(scene.coupling.continuum_constants)},
       {"lattice_constants", constants_json(hs.lattice_constants)},
       {"input_constants", constants_json(hs.input_constants)},
       {"max_velocity_residual_m_per_s", model.max_velocity_residual()},
@@ -398,21 +401,82 @@ std::string hybrid_report_line(const coupling::HybridModel& model,
   return line.str();
 }
 
-int run_hybrid(const input::SceneParameters& scene,
-               const fs::path& out,
-               bool quiet,
-               std::chrono::steady_clock::time_point start) {
-  // Trilinos needs MPI (one process): initialised here, finalised when the run returns.
-  int argc = 1;
-  char name[] = "fdem";
-  char* argv_storage[] = {name, nullptr};
-  char** argv = argv_storage;
-  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  if (scene.scene.specimen == "wave")
-    return run_wave(scene, out, quiet, start);
-  if (scene.scene.specimen == "lap joint")
-    return run_hybrid_lap_joint(scene, out, quiet, start);
+namespace {
 
+/// The plate's gauge: the particle model's gauge balls (checked between the grips), or the
+/// continuum where they lie in elements.
+std::array<coupling::GaugePoint, 2> plate_gauge(const input::SceneParameters& scene,
+                                                const HybridSetup& hs,
+                                                const coupling::HybridPlate& plate,
+                                                const fem::ElasticitySolver& fe,
+                                                const dem::TensionTestSettings& loading) {
+  const double L = scene.geometry.length, grip = scene.loading.grip_length;
+  if (loading.gauge_length >= L - 2.0 * grip) {
+    std::ostringstream msg;
+    msg << "Loading/gauge length = " << loading.gauge_length
+        << " m does not fit between the grips (free length " << L - 2.0 * grip << " m)";
+    throw InputError(msg.str());
+  }
+  const auto& balls = plate.lattice.particles;
+  return {
+      gauge_point(balls, fe,
+                  gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L - loading.gauge_length))),
+      gauge_point(balls, fe,
+                  gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L + loading.gauge_length)))};
+}
+
+/// The plate's CSVs and summary.json, then the plots and the console report.
+void report_hybrid_plate(const input::SceneParameters& scene,
+                         const ParticleSetup& setup,
+                         const HybridSetup& hs,
+                         const coupling::HybridPlate& plate,
+                         coupling::HybridModel& model,
+                         const coupling::Handshake& handshake,
+                         const coupling::HybridGrippedSpecimen& specimen,
+                         const coupling::CoupledStepBound& bound,
+                         const TensionRun& run,
+                         double wall,
+                         const fs::path& out) {
+  const auto& g = scene.geometry;
+  const auto& [result, status, error, loop_wall] = run;
+  const dem::BondedParticleSimulation& sim = model.particles();
+  write_load_displacement(out, result, g.width * g.thickness);
+  const BrokenBondTally tally = write_broken_bonds(out, result, sim.bonds());
+  write_particles_final(out, sim.particles());
+  nlohmann::json summary =
+      tension_summary(scene, "hybrid", status, error, result, tally,
+                      first_break_json(result, sim.bonds()), sim.softening_bond_count());
+  summary.update(hybrid_summary(scene, hs, plate.domain.spec(), plate.element_size, model,
+                                handshake, specimen, bound, result, plate.mesh->n_active_cells(),
+                                wall, loop_wall));
+  summary.update({
+      {"geometry",
+       {{"length_m", g.length},
+        {"width_m", g.width},
+        {"thickness_m", g.thickness},
+        {"hole_diameter_m", g.hole_diameter}}},
+      {"lattice",
+       {{"kind", dem::name(setup.kind)},
+        {"radius_m", setup.radius},
+        {"balls",
+         nlohmann::json{plate.lattice.cells[0], plate.lattice.cells[1], plate.lattice.cells[2]}}}},
+      {"joint", nullptr},
+  });
+  write_json_atomically(out / "summary.json", summary);
+
+  const bool plotted = scene.output.plots && write_plots(out);
+  print_tension_report(
+      scene, summary, {hybrid_report_line(model, specimen, loop_wall)},
+      std::to_string(sim.particles().size()) + " particles, " + std::to_string(sim.bonds().size()) +
+          " bonds, " + std::to_string(model.continuum().n_dofs()) + " FE unknowns",
+      out, plotted ? " (plots: load_displacement.png, damage_map.png, layout.png)" : "");
+}
+
+/// Scene/specimen = plate in the hybrid model.
+int run_hybrid_plate(const input::SceneParameters& scene,
+                     const fs::path& out,
+                     bool quiet,
+                     std::chrono::steady_clock::time_point start) {
   const auto& g = scene.geometry;
   ParticleSetup setup = particle_setup(scene);
   if (scene.solver.density_scaling)
@@ -449,18 +513,7 @@ int run_hybrid(const input::SceneParameters& scene,
 
   // The loading: the particle model's control with the continuum's grips and the same gauge.
   const dem::TensionTestSettings loading = tension_settings(scene.loading);
-  if (loading.gauge_length >= L - 2.0 * grip) {
-    std::ostringstream msg;
-    msg << "Loading/gauge length = " << loading.gauge_length
-        << " m does not fit between the grips (free length " << L - 2.0 * grip << " m)";
-    throw InputError(msg.str());
-  }
-  const auto& balls = plate.lattice.particles;
-  const std::array<coupling::GaugePoint, 2> gauge = {
-      gauge_point(balls, fe,
-                  gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L - loading.gauge_length))),
-      gauge_point(balls, fe,
-                  gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L + loading.gauge_length)))};
+  const std::array<coupling::GaugePoint, 2> gauge = plate_gauge(scene, hs, plate, fe, loading);
   const double spacing = 2.0 * plate.lattice.radius;
   coupling::HybridGrippedSpecimen specimen(model, domain, grips.moving, grips.fixed, gauge,
                                            wave_transit(setup, L, spacing, plate.ball_mass),
@@ -474,42 +527,29 @@ int run_hybrid(const input::SceneParameters& scene,
     print_hybrid_start(scene, model, plate.constrained.size(), plate.mesh->n_active_cells(), bound);
   std::unique_ptr<ParticleSnapshotSeries> series =
       wire_hybrid_test(test, specimen, scene, out, quiet, start);
-  const auto [result, status, error, loop_wall] = run_tension_test([&] { return test.run(); });
+  const TensionRun run = run_tension_test([&] { return test.run(); });
   const double wall = seconds_since(start);
+  report_hybrid_plate(scene, setup, hs, plate, model, handshake, specimen, bound, run, wall, out);
+  return run.status == "completed" ? 0 : 1;
+}
 
-  // --- results ---------------------------------------------------------------------------------
-  const double area = g.width * g.thickness;
-  write_load_displacement(out, result, area);
-  const BrokenBondTally tally = write_broken_bonds(out, result, sim.bonds());
-  write_particles_final(out, sim.particles());
-  nlohmann::json summary =
-      tension_summary(scene, "hybrid", status, error, result, tally,
-                      first_break_json(result, sim.bonds()), sim.softening_bond_count());
-  summary.update(hybrid_summary(scene, hs, domain.spec(), plate.element_size, model, handshake,
-                                specimen, bound, result, plate.mesh->n_active_cells(), wall,
-                                loop_wall));
-  summary.update({
-      {"geometry",
-       {{"length_m", g.length},
-        {"width_m", g.width},
-        {"thickness_m", g.thickness},
-        {"hole_diameter_m", g.hole_diameter}}},
-      {"lattice",
-       {{"kind", dem::name(setup.kind)},
-        {"radius_m", setup.radius},
-        {"balls",
-         nlohmann::json{plate.lattice.cells[0], plate.lattice.cells[1], plate.lattice.cells[2]}}}},
-      {"joint", nullptr},
-  });
-  write_json_atomically(out / "summary.json", summary);
+} // namespace
 
-  const bool plotted = scene.output.plots && write_plots(out);
-  print_tension_report(
-      scene, summary, {hybrid_report_line(model, specimen, loop_wall)},
-      std::to_string(sim.particles().size()) + " particles, " + std::to_string(sim.bonds().size()) +
-          " bonds, " + std::to_string(fe.n_dofs()) + " FE unknowns",
-      out, plotted ? " (plots: load_displacement.png, damage_map.png, layout.png)" : "");
-  return status == "completed" ? 0 : 1;
+int run_hybrid(const input::SceneParameters& scene,
+               const fs::path& out,
+               bool quiet,
+               std::chrono::steady_clock::time_point start) {
+  // Trilinos needs MPI (one process): initialised here, finalised when the run returns.
+  int argc = 1;
+  char name[] = "fdem";
+  char* argv_storage[] = {name, nullptr};
+  char** argv = argv_storage;
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  if (scene.scene.specimen == input::Specimen::wave)
+    return run_wave(scene, out, quiet, start);
+  if (scene.scene.specimen == input::Specimen::lap_joint)
+    return run_hybrid_lap_joint(scene, out, quiet, start);
+  return run_hybrid_plate(scene, out, quiet, start);
 }
 
 } // namespace fdem::app

@@ -1,6 +1,7 @@
 #include "apps/commands/joint_report.h"
 
 #include "apps/commands/tension_report.h"
+#include "common/results_columns.h"
 #include "common/results_writer.h"
 #include "dem/bolt_failure.h"
 #include "dem/spring_bolt_estimate.h"
@@ -56,7 +57,7 @@ void BoltWatch::record(const CurvePoint& p) {
 
 void BoltWatch::write_csv(const fs::path& file) const {
   std::ostringstream csv;
-  csv << "step,grip_displacement_m,load_N";
+  csv << columns::bolt_loads_columns;
   for (std::size_t k = 0; k < bolts_.size(); ++k)
     csv << ",bolt_" << k << "_N";
   csv << "\n" << std::setprecision(10);
@@ -69,83 +70,135 @@ void BoltWatch::write_csv(const fs::path& file) const {
   write_file_atomically(file, csv.str());
 }
 
-nlohmann::json joint_results(const input::SceneParameters& scene,
-                             const dem::LapJointLattice& lap,
-                             const BoltWatch& bolts,
-                             double bolt_mass_scale,
-                             const dem::BondedParticleSimulation& sim,
-                             const TensionTestResult& result,
-                             nlohmann::json& geometry,
-                             const fs::path& out) {
+namespace {
+
+/// Broken bonds in the section cuts, all and interlaminar, as the paper's Fig. 22(e-f) shows them:
+/// bond midpoints in the slab [at - R, at + R) (half open, so that the diagonal bonds between two
+/// ball rows, whose midpoints lie half way, count in one slab only), and which they are (their
+/// rows in broken_bonds.csv, from 0: the plots draw these).
+nlohmann::json section_cuts(const input::SceneParameters& scene,
+                            const dem::LapJointLattice& lap,
+                            const dem::Bonds& bonds,
+                            const TensionTestResult& result) {
   const double R = scene.ball_radius();
-  const dem::BoltAssembly& bolt = bolts.bolt(0);
-  const dem::RigidBolt& b = bolt.bolt();
-  const dem::LapJointGeometry jg = joint_geometry(scene);
-  geometry["lap_length_m"] = jg.lap_length;
-  geometry["free_length_m"] = jg.free_length;
-  geometry["joint_length_m"] = lap.upper_shift + lap.plate_length;
-  geometry["lower_plate_x_m"] = {0.0, lap.plate_length};
-  geometry["upper_plate_x_m"] = {lap.upper_shift, lap.upper_shift + lap.plate_length};
-  geometry["hole_center_m"] = {lap.bolt_axis.x, lap.bolt_axis.y};
-  geometry["washer_diameter_m"] = scene.joint.washer_diameter;
-  // Broken bonds in the section cuts, all and interlaminar, as the paper's Fig. 22(e-f) shows
-  // them: bond midpoints in the slab [at - R, at + R) (half open, so that the diagonal bonds
-  // between two ball rows, whose midpoints lie half way, count in one slab only).
   const auto cut = [&](bool longitudinal, double at) {
-    std::size_t all = 0, inter = 0;
-    for (const auto& r : result.broken)
-      if (const double d = (longitudinal ? r.y : r.x) - at;
+    std::size_t inter = 0;
+    std::vector<std::size_t> rows;
+    for (std::size_t k = 0; k < result.broken.size(); ++k)
+      if (const double d =
+              (result.broken[k].*(longitudinal ? &BrokenBondRecord::y : &BrokenBondRecord::x)) - at;
           d >= -R * (1.0 + 1e-6) && d < R * (1.0 - 1e-6)) {
-        ++all;
-        inter += sim.bonds().interlaminar[r.bond] != 0;
+        rows.push_back(k);
+        inter += bonds.interlaminar[result.broken[k].bond] != 0;
       }
-    return nlohmann::json{
-        {longitudinal ? "y_m" : "x_m", at}, {"broken", all}, {"interlaminar", inter}};
+    return nlohmann::json{{longitudinal ? "y_m" : "x_m", at},
+                          {"broken", rows.size()},
+                          {"interlaminar", inter},
+                          {"rows", rows}};
   };
   nlohmann::json longitudinal = nlohmann::json::array(), transverse = nlohmann::json::array();
   for (double y : scene.output.longitudinal_sections)
     longitudinal.push_back(cut(true, y));
   for (double dx : scene.output.transverse_sections)
     transverse.push_back(cut(false, lap.bolt_axis.x + dx));
+  return {{"longitudinal", longitudinal}, {"transverse", transverse}};
+}
+
+/// Broken bonds by plate, all and interlaminar.
+nlohmann::json broken_by_plate(const dem::LapJointLattice& lap,
+                               const dem::Bonds& bonds,
+                               const TensionTestResult& result) {
   std::size_t upper = 0, upper_inter = 0, lower_inter = 0;
   for (const auto& r : result.broken) {
-    const bool up = lap.plate[sim.bonds().i[r.bond]] == 1;
-    const bool inter = sim.bonds().interlaminar[r.bond] != 0;
+    const bool up = lap.plate[bonds.i[r.bond]] == 1;
+    const bool inter = bonds.interlaminar[r.bond] != 0;
     upper += up;
     (up ? upper_inter : lower_inter) += inter;
   }
-  // The cleavage split of each plate (the 25 mm test's mode): from the hole's edge to the
-  // free end on the side the bolt bears on, across the yy bonds; per bolt with several.
-  const auto cleavage_at = [&](const dem::Vec3& axis) {
-    nlohmann::json c;
-    for (int side = 0; side < 2; ++side) {
-      const dem::CleavageSplit s = dem::cleavage_split(lap, scene.geometry.hole_diameter, side,
-                                                       sim.bonds(), result.broken, axis);
-      c[side == 0 ? "lower" : "upper"] = {{"columns", s.columns},
-                                          {"split_columns", s.split},
-                                          {"split_fraction", s.fraction()},
-                                          {"yy_broken", s.yy_broken}};
-    }
-    return c;
-  };
-  // Each bolt's failure mode in each plate, from the bonds broken by the end of the run
-  // (dem/bolt_failure.h: the part of each mode's crack path the broken bonds cross).
-  const auto failure_at = [&](std::size_t k) {
-    nlohmann::json f;
-    for (int side = 0; side < 2; ++side) {
-      const dem::BoltFailure m =
-          dem::bolt_failure(lap, scene.geometry.hole_diameter, side, k, sim.bonds(), result.broken);
-      f[side == 0 ? "lower" : "upper"] = {{"mode", dem::name(m.mode)},
-                                          {"cleavage", m.cleavage},
-                                          {"shear_out", m.shear_out},
-                                          {"net_tension", m.net_tension},
-                                          {"bearing_broken", m.bearing_broken}};
-    }
-    return f;
-  };
-  // Each bolt's load and share at the peak (the moving grip's), and over the run.
-  nlohmann::json per_bolt = nlohmann::json::array(), at_peak = nlohmann::json::array(),
-                 shares = nlohmann::json::array();
+  return {{"lower", {{"total", result.broken.size() - upper}, {"interlaminar", lower_inter}}},
+          {"upper", {{"total", upper}, {"interlaminar", upper_inter}}}};
+}
+
+/// The cleavage split of each plate (the 25 mm test's mode) at the bolt on `axis`: from the
+/// hole's edge to the free end on the side the bolt bears on, across the yy bonds.
+nlohmann::json cleavage_at(const input::SceneParameters& scene,
+                           const dem::LapJointLattice& lap,
+                           const dem::Bonds& bonds,
+                           const TensionTestResult& result,
+                           const dem::Vec3& axis) {
+  nlohmann::json c;
+  for (int side = 0; side < 2; ++side) {
+    const dem::CleavageSplit s =
+        dem::cleavage_split(lap, scene.geometry.hole_diameter, side, bonds, result.broken, axis);
+    c[side == 0 ? "lower" : "upper"] = {{"columns", s.columns},
+                                        {"split_columns", s.split},
+                                        {"split_fraction", s.fraction()},
+                                        {"yy_broken", s.yy_broken}};
+  }
+  return c;
+}
+
+/// Bolt k's failure mode in each plate, from the bonds broken by the end of the run
+/// (dem/bolt_failure.h: the part of each mode's crack path the broken bonds cross).
+nlohmann::json failure_at(const input::SceneParameters& scene,
+                          const dem::LapJointLattice& lap,
+                          const dem::Bonds& bonds,
+                          const TensionTestResult& result,
+                          std::size_t k) {
+  nlohmann::json f;
+  for (int side = 0; side < 2; ++side) {
+    const dem::BoltFailure m =
+        dem::bolt_failure(lap, scene.geometry.hole_diameter, side, k, bonds, result.broken);
+    f[side == 0 ? "lower" : "upper"] = {{"mode", dem::name(m.mode)},
+                                        {"cleavage", m.cleavage},
+                                        {"shear_out", m.shear_out},
+                                        {"net_tension", m.net_tension},
+                                        {"bearing_broken", m.bearing_broken}};
+  }
+  return f;
+}
+
+/// The classical estimate of the bolts' shares: plates as bars between the columns (E1 over the
+/// plates' section), Huth's fastener flexibility for the bolts (dem/spring_bolt_estimate.h); its
+/// shares per bolt and what it took.
+std::pair<nlohmann::json, nlohmann::json> spring_estimate(const input::SceneParameters& scene,
+                                                          const dem::LapJointGeometry& jg,
+                                                          std::size_t n_bolts) {
+  const double E1 = scene.geometry.roving_direction == input::RovingDirection::y
+                        ? scene.material.elastic.E2
+                        : scene.material.elastic.E1;
+  const double T = scene.geometry.thickness;
+  const dem::HuthFlexibility huth{T, T, scene.geometry.hole_diameter, E1, E1};
+  dem::SpringBoltJoint spring;
+  spring.columns = jg.bolt_columns;
+  spring.rows = jg.bolt_rows;
+  spring.pitch = jg.pitch;
+  spring.EA_upper = spring.EA_lower = E1 * jg.width * T;
+  spring.bolt_flexibility = huth.flexibility();
+  const std::vector<double> column_shares = dem::spring_bolt_shares(spring);
+  nlohmann::json estimate = nlohmann::json::array();
+  for (std::size_t k = 0; k < n_bolts; ++k)
+    estimate.push_back(column_shares[k % jg.bolt_columns] / jg.bolt_rows);
+  return {estimate,
+          {{"method", "plates as bars between the bolt columns, bolts as shear springs of Huth's "
+                      "(1986) fastener flexibility, single shear, a = 2/3, b = 4.2"},
+           {"plate_EA_N", spring.EA_upper},
+           {"E1_Pa", E1},
+           {"bolt_modulus_Pa", huth.Eb},
+           {"bolt_flexibility_m_per_N", spring.bolt_flexibility}}};
+}
+
+/// Each bolt's load and share at the peak (the moving grip's), beside the spring estimate, and
+/// its cleavage and failure mode.
+nlohmann::json bolt_loads(const input::SceneParameters& scene,
+                          const dem::LapJointLattice& lap,
+                          const BoltWatch& bolts,
+                          const dem::Bonds& bonds,
+                          const TensionTestResult& result,
+                          const dem::LapJointGeometry& jg,
+                          nlohmann::json& per_bolt) {
+  nlohmann::json at_peak = nlohmann::json::array(), shares = nlohmann::json::array();
+  per_bolt = nlohmann::json::array();
   double carried = 0.0;
   for (std::size_t k = 0; k < bolts.size(); ++k)
     carried += bolts.load_at_peak(k);
@@ -157,32 +210,46 @@ nlohmann::json joint_results(const input::SceneParameters& scene,
                         {"load_at_peak_N", bolts.load_at_peak(k)},
                         {"tilt_at_peak_deg", bolts.tilt_at_peak(k) * 180.0 / M_PI},
                         {"displacement_at_peak_m", {d.x, d.y, d.z}},
-                        {"cleavage", cleavage_at(lap.bolt_axes[k])},
-                        {"failure", failure_at(k)}});
+                        {"cleavage", cleavage_at(scene, lap, bonds, result, lap.bolt_axes[k])},
+                        {"failure", failure_at(scene, lap, bonds, result, k)}});
   }
+  const auto [estimate, method] = spring_estimate(scene, jg, bolts.size());
+  return {{"at_peak_N", at_peak},
+          {"shares_at_peak", shares},
+          {"spring_estimate_shares", estimate},
+          {"spring_estimate", method}};
+}
+
+} // namespace
+
+nlohmann::json joint_results(const input::SceneParameters& scene,
+                             const dem::LapJointLattice& lap,
+                             const BoltWatch& bolts,
+                             double bolt_mass_scale,
+                             const dem::BondedParticleSimulation& sim,
+                             const TensionTestResult& result,
+                             nlohmann::json& geometry,
+                             const fs::path& out) {
+  const dem::BoltAssembly& bolt = bolts.bolt(0);
+  const dem::RigidBolt& b = bolt.bolt();
+  const dem::LapJointGeometry jg = joint_geometry(scene);
+  geometry["lap_length_m"] = jg.lap_length;
+  geometry["free_length_m"] = jg.free_length;
+  geometry["joint_length_m"] = lap.upper_shift + lap.plate_length;
+  geometry["lower_plate_x_m"] = {0.0, lap.plate_length};
+  geometry["upper_plate_x_m"] = {lap.upper_shift, lap.upper_shift + lap.plate_length};
+  geometry["hole_center_m"] = {lap.bolt_axis.x, lap.bolt_axis.y};
+  geometry["washer_diameter_m"] = scene.joint.washer_diameter;
+  const dem::Bonds& bonds = sim.bonds();
+  nlohmann::json per_bolt;
+  const nlohmann::json loads = bolt_loads(scene, lap, bolts, bonds, result, jg, per_bolt);
   // Where the joint broke first: the first broken bond's bolt (the nearest) and plate.
   nlohmann::json first = nlohmann::json();
   if (!result.broken.empty()) {
     const auto& r = result.broken.front();
     first = {{"bolt", dem::nearest_bolt(lap, r.x, r.y)},
-             {"plate", lap.plate[sim.bonds().i[r.bond]] == 0 ? "lower" : "upper"}};
+             {"plate", lap.plate[bonds.i[r.bond]] == 0 ? "lower" : "upper"}};
   }
-  // The classical estimate beside them: plates as bars between the columns (E1 over the plates'
-  // section), Huth's fastener flexibility for the bolts (dem/spring_bolt_estimate.h).
-  const double E1 = scene.geometry.roving_direction == "y" ? scene.material.elastic.E2
-                                                           : scene.material.elastic.E1;
-  const double T = scene.geometry.thickness;
-  const dem::HuthFlexibility huth{T, T, scene.geometry.hole_diameter, E1, E1};
-  dem::SpringBoltJoint spring;
-  spring.columns = jg.bolt_columns;
-  spring.rows = jg.bolt_rows;
-  spring.pitch = jg.pitch;
-  spring.EA_upper = spring.EA_lower = E1 * jg.width * T;
-  spring.bolt_flexibility = huth.flexibility();
-  const std::vector<double> column_shares = dem::spring_bolt_shares(spring);
-  nlohmann::json estimate = nlohmann::json::array();
-  for (std::size_t k = 0; k < bolts.size(); ++k)
-    estimate.push_back(column_shares[k % jg.bolt_columns] / jg.bolt_rows);
   bolts.write_csv(out / "bolt_loads.csv");
   // The final state, for the side view and the section pictures.
   write_particles_final(out, sim.particles(), [&](std::size_t q) { return int(lap.plate[q]); });
@@ -200,23 +267,12 @@ nlohmann::json joint_results(const input::SceneParameters& scene,
         {"contacts_washers_final", bolt.touching_washers()}}},
       {"bolts", per_bolt},
       {"breaks_first", first},
-      {"bolt_loads",
-       {{"at_peak_N", at_peak},
-        {"shares_at_peak", shares},
-        {"spring_estimate_shares", estimate},
-        {"spring_estimate",
-         {{"method", "plates as bars between the bolt columns, bolts as shear springs of Huth's "
-                     "(1986) fastener flexibility, single shear, a = 2/3, b = 4.2"},
-          {"plate_EA_N", spring.EA_upper},
-          {"E1_Pa", E1},
-          {"bolt_modulus_Pa", huth.Eb},
-          {"bolt_flexibility_m_per_N", spring.bolt_flexibility}}}}},
-      {"broken_bonds_by_plate",
-       {{"lower", {{"total", result.broken.size() - upper}, {"interlaminar", lower_inter}}},
-        {"upper", {{"total", upper}, {"interlaminar", upper_inter}}}}},
-      {"sections", {{"longitudinal", longitudinal}, {"transverse", transverse}}},
+      {"bolt_loads", loads},
+      {"broken_bonds_by_plate", broken_by_plate(lap, bonds, result)},
+      {"sections", section_cuts(scene, lap, bonds, result)},
       // one bolt's (with several, each bolt's is in `bolts`)
-      {"cleavage", bolts.size() == 1 ? cleavage_at(lap.bolt_axis) : nlohmann::json()},
+      {"cleavage", bolts.size() == 1 ? cleavage_at(scene, lap, bonds, result, lap.bolt_axis)
+                                     : nlohmann::json()},
   };
 }
 

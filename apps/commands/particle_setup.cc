@@ -36,11 +36,11 @@ dem::PlateGeometry plate_geometry(const input::SceneParameters& scene) {
 
 ParticleSetup particle_setup(const input::SceneParameters& scene) {
   ParticleSetup s;
-  s.kind = dem::lattice_kind_from_string(scene.lattice.kind);
+  s.kind = scene.lattice.kind;
   s.lattice = {s.kind, scene.lattice.layers, scene.lattice.radius_multiplier,
                scene.geometry.laminae};
   s.radius = scene.ball_radius();
-  const bool turned = scene.geometry.roving_direction == "y";
+  const bool turned = scene.geometry.roving_direction == input::RovingDirection::y;
   s.material = turned ? scene.material.elastic.turned_about_z() : scene.material.elastic;
   s.stiffness = dem::calibrate_contact_stiffness(
       s.material, {s.kind, s.radius, scene.lattice.radius_multiplier});
@@ -62,7 +62,7 @@ ParticleSetup particle_setup(const input::SceneParameters& scene) {
         dem::LinearContactCoefficients{s.contact_kn, s.contact_ks, scene.contact.friction};
     s.settings.verlet_skin = 0.2 * s.radius;
   }
-  s.step_method = dem::stable_step_method_from_string(scene.solver.time_step_bound);
+  s.step_method = scene.solver.time_step_bound;
   return s;
 }
 
@@ -96,7 +96,7 @@ double choose_time_step(const input::SolverSection& solver,
 
 dem::TensionTestSettings tension_settings(const input::LoadingSection& l) {
   dem::TensionTestSettings t;
-  t.grip_mode = dem::grip_mode_from_string(l.grip_mode);
+  t.grip_mode = l.grip_mode;
   t.grip_length = l.grip_length;
   t.grip_velocity = l.grip_velocity;
   t.ramp_time = l.ramp_time;

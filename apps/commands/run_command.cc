@@ -89,6 +89,33 @@ that limit falls back to the safety times it (said on stderr). A non-finite valu
 naming the step and the particle (exit status 1, summary.json says "status": "aborted").
 )";
 
+namespace {
+
+/// The results directory is checked before any work: a path the file system cannot hold, or a
+/// file where the directory should be, is refused here rather than after the run.
+void check_output_directory(const std::filesystem::path& out, bool from_option) {
+  const std::string entry = from_option ? "--output" : "results/<Scene/name>";
+  const std::string shown =
+      out.string().size() > 80 ? out.string().substr(0, 80) + "..." : out.string();
+  constexpr std::size_t name_max = 255, path_max = 4000; // Linux: NAME_MAX, below PATH_MAX
+  if (out.empty())
+    throw InputError(entry + ": the results directory must not be empty");
+  if (out.string().size() > path_max)
+    throw InputError(entry + " = '" + shown + "': a path of " +
+                     std::to_string(out.string().size()) + " characters, more than " +
+                     std::to_string(path_max));
+  for (const auto& part : out)
+    if (part.string().size() > name_max)
+      throw InputError(entry + " = '" + shown + "': a name of " +
+                       std::to_string(part.string().size()) + " characters in it, more than " +
+                       std::to_string(name_max));
+  std::error_code ec;
+  if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec))
+    throw InputError(entry + " = '" + shown + "' exists and is not a directory");
+}
+
+} // namespace
+
 int run_command(const std::vector<std::string>& args) {
   const CommandLine cl(args, {"--output"}, {"--quiet"});
   if (cl.help()) {
@@ -106,9 +133,10 @@ int run_command(const std::vector<std::string>& args) {
   const std::filesystem::path out = cl.value("--output")
                                         ? std::filesystem::path(*cl.value("--output"))
                                         : std::filesystem::path("results") / scene.scene.name;
-  if (scene.scene.model == "fem")
+  check_output_directory(out, cl.value("--output").has_value());
+  if (scene.scene.model == input::Model::fem)
     return run_fem_plate(scene, scene_file, out, quiet);
-  if (scene.scene.model == "hybrid")
+  if (scene.scene.model == input::Model::hybrid)
     return run_hybrid(scene, out, quiet, start);
   return run_particle_test(scene, out, quiet, start);
 }

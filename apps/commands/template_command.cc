@@ -10,14 +10,19 @@
 namespace fdem::app {
 
 const char* const template_help =
-    R"(usage: fdem template scene|material
+    R"(usage: fdem template scene|material [--describe]
 
-Prints a documented parameter file: every entry with its default, its allowed values and its help
-text. Save it, edit it, and pass it to `fdem calibrate` (and, once the engine exists, `fdem run`).
+Prints a documented parameter file: every entry with its default and its help text, in the order
+they are declared. Save it, edit it, and pass it to `fdem run` (a scene) or `fdem calibrate`.
+
+options:
+  --describe   every entry with its help text and its allowed values (deal.II's Description
+               style: not a parameter file)
+  -h, --help   this text
 )";
 
 int template_command(const std::vector<std::string>& args) {
-  const CommandLine cl(args, {}, {});
+  const CommandLine cl(args, {}, {"--describe"});
   if (cl.help()) {
     std::cout << template_help;
     return 0;
@@ -32,7 +37,8 @@ int template_command(const std::vector<std::string>& args) {
     input::MaterialParameters::declare_parameters(prm);
   else
     throw InputError("template '" + what + "' is not known: use scene or material");
-  prm.print_parameters(std::cout, dealii::ParameterHandler::PRM |
+  prm.print_parameters(std::cout, (cl.flag("--describe") ? dealii::ParameterHandler::Description
+                                                         : dealii::ParameterHandler::PRM) |
                                       dealii::ParameterHandler::KeepDeclarationOrder);
   return 0;
 }

@@ -1,10 +1,9 @@
 #include "apps/commands/tension_report.h"
 
+#include "common/results_columns.h"
 #include "common/results_writer.h"
 #include "common/units.h"
 #include "dem/lattice.h"
-
-#include <sys/resource.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -12,6 +11,7 @@
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
+#include <sys/resource.h>
 
 namespace fdem::app {
 
@@ -96,8 +96,7 @@ progress_printer(std::chrono::steady_clock::time_point start) {
 
 void write_load_displacement(const fs::path& out, const TensionTestResult& result, double area) {
   std::ostringstream csv;
-  csv << "step,time_s,grip_displacement_m,gauge_displacement_m,load_N,stress_Pa,"
-         "load_fixed_grip_N,broken_bonds\n";
+  csv << columns::load_displacement_columns << '\n';
   csv << std::setprecision(10);
   for (const auto& c : result.curve)
     csv << c.step << ',' << c.time << ',' << c.grip_displacement << ',' << c.gauge_displacement
@@ -112,7 +111,7 @@ BrokenBondTally write_broken_bonds(const fs::path& out,
                                    const std::function<int(std::size_t)>& plate) {
   BrokenBondTally t;
   std::ostringstream csv;
-  csv << "step,x_m,y_m,z_m,class,mode,interlaminar,load_N,plate\n" << std::setprecision(10);
+  csv << columns::broken_bonds_columns << '\n' << std::setprecision(10);
   for (const auto& r : result.broken) {
     const auto cls = static_cast<dem::BondClass>(bonds.cls[r.bond]);
     const bool inter = bonds.interlaminar[r.bond] != 0;
@@ -131,7 +130,7 @@ void write_particles_final(const fs::path& out,
                            const dem::Particles& p,
                            const std::function<int(std::size_t)>& plate) {
   std::ostringstream csv;
-  csv << "x0_m,y0_m,z0_m,ux_m,uy_m,uz_m,plate\n" << std::setprecision(8);
+  csv << columns::particles_final_columns << '\n' << std::setprecision(8);
   for (std::size_t q = 0; q < p.size(); ++q)
     csv << p.x0[3 * q] << ',' << p.x0[3 * q + 1] << ',' << p.x0[3 * q + 2] << ','
         << p.x[3 * q] - p.x0[3 * q] << ',' << p.x[3 * q + 1] - p.x0[3 * q + 1] << ','
@@ -209,8 +208,8 @@ nlohmann::json tension_summary(const input::SceneParameters& scene,
         {"equilibrium_error_vs_paper_dem",
          if_read(error_vs(eq_peak, scene.reference.paper_dem_peak_load))},
         {"source", scene.reference.source}}},
-      {"grip_mode", scene.loading.grip_mode},
-      {"specimen", scene.scene.specimen},
+      {"grip_mode", dem::name(scene.loading.grip_mode)},
+      {"specimen", input::name(scene.scene.specimen)},
       {"parameters", nlohmann::json::parse(scene.parameters_json)},
   };
 }

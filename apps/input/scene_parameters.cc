@@ -1,11 +1,15 @@
 #include "apps/input/scene_parameters.h"
 
 #include "common/errors.h"
+#include "dem/tension_test.h"
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <iomanip>
 #include <limits>
 #include <sstream>
 
@@ -19,11 +23,11 @@ void SceneSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Scene");
   prm.declare_entry("name", "scene", dealii::Patterns::Anything(),
                     "Name of the scene; results go to results/<name>/ unless --output says else.");
-  prm.declare_entry("model", "dem", Selection("dem|fem|hybrid"),
+  prm.declare_entry("model", "dem", Selection(selection<Model>()),
                     "dem: particles everywhere; fem: continuum everywhere; hybrid: particles near "
                     "the damage, continuum in the far field, joined by a bridging domain.");
   prm.declare_entry(
-      "specimen", "plate", Selection("plate|lap joint|wave"),
+      "specimen", "plate", Selection(selection<Specimen>()),
       "plate: one plate (Geometry), pulled at its ends. lap joint: two such plates "
       "overlapping over Joint/lap length, joined by one bolt through Geometry/hole "
       "diameter at the middle of the lap (dem or hybrid). wave: a bar (Geometry) whose "
@@ -33,14 +37,48 @@ void SceneSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.leave_subsection();
 }
 
+namespace {
+constexpr std::size_t max_scene_name = 200;
+
+/// A default as the parameter file spells it (the shortest exact decimal form).
+std::string text(double v) {
+  std::ostringstream s;
+  s << std::setprecision(17) << v;
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::ostringstream t;
+    t << std::setprecision(digits) << v;
+    if (std::stod(t.str()) == v)
+      return t.str();
+  }
+  return s.str();
+}
+
+/// An option entry of the current subsection as its enum.
+template <typename E>
+E get_option(dealii::ParameterHandler& prm, const std::string& section, const std::string& entry) {
+  return option_from<E>(section + "/" + entry, prm.get(entry));
+}
+} // namespace
+
 void SceneSection::parse_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Scene");
   name = prm.get("name");
-  model = prm.get("model");
-  specimen = prm.get("specimen");
+  model = get_option<Model>(prm, "Scene", "model");
+  specimen = get_option<Specimen>(prm, "Scene", "specimen");
   prm.leave_subsection();
-  if (name.empty() || name.find('/') != std::string::npos)
-    throw InputError("Scene/name = '" + name + "' must be non-empty and contain no '/'");
+  // The results go to results/<name>/: one directory name, of printable characters.
+  const bool printable = std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isprint(static_cast<unsigned char>(c)) != 0;
+  });
+  if (name.empty() || name.size() > max_scene_name || name == "." || name == ".." ||
+      name.find('/') != std::string::npos || !printable)
+    throw InputError(
+        "Scene/name = '" +
+        (name.size() > 80
+             ? name.substr(0, 80) + "...' (" + std::to_string(name.size()) + " characters)"
+             : name + "'") +
+        ": the name of the results' directory must be 1 to " + std::to_string(max_scene_name) +
+        " printable characters, not '.' or '..', without '/'");
 }
 
 void GeometrySection::declare_parameters(dealii::ParameterHandler& prm) {
@@ -50,7 +88,7 @@ void GeometrySection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("thickness", "0.0064", Double(1e-5, 1.0), "Plate thickness along z (m).");
   prm.declare_entry("hole diameter", "0", Double(0.0, 10.0),
                     "Diameter of a central through-hole (m); 0 for none.");
-  prm.declare_entry("roving direction", "x", Selection("x|y"),
+  prm.declare_entry("roving direction", "x", Selection(selection<RovingDirection>()),
                     "Direction of the material's 1-axis (the rovings) in the plate: x along the "
                     "length (a longitudinal coupon), y across it (a transverse coupon). Material "
                     "constants and bond strengths are given in the material's axes (xx = along the "
@@ -69,7 +107,7 @@ void GeometrySection::parse_parameters(dealii::ParameterHandler& prm) {
   thickness = prm.get_double("thickness");
   hole_diameter = prm.get_double("hole diameter");
   laminae = static_cast<unsigned>(prm.get_integer("laminae"));
-  roving_direction = prm.get("roving direction");
+  roving_direction = get_option<RovingDirection>(prm, "Geometry", "roving direction");
   prm.leave_subsection();
   if (hole_diameter >= width) {
     std::ostringstream msg;
@@ -82,7 +120,7 @@ void GeometrySection::parse_parameters(dealii::ParameterHandler& prm) {
 void LatticeSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Lattice");
   prm.declare_entry(
-      "kind", "paper", Selection("paper|full"),
+      "kind", "paper", Selection(selection<dem::LatticeKind>()),
       "paper: the paper's Fig. 4 lattice (xx, yy, zz and xy bonds; stiffness from its "
       "Eq. 8). full: all 18 neighbours of the 19-ball unit (Eq. 6 with the extra "
       "assumptions in dem/contact_stiffness.h).");
@@ -97,7 +135,7 @@ void LatticeSection::declare_parameters(dealii::ParameterHandler& prm) {
 
 void LatticeSection::parse_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Lattice");
-  kind = prm.get("kind");
+  kind = get_option<dem::LatticeKind>(prm, "Lattice", "kind");
   layers = static_cast<unsigned int>(prm.get_integer("layers through thickness"));
   radius_multiplier = prm.get_double("radius multiplier");
   prm.leave_subsection();
@@ -204,62 +242,65 @@ void BondStrengthSection::parse_parameters(dealii::ParameterHandler& prm) {
 }
 
 void LoadingSection::declare_parameters(dealii::ParameterHandler& prm) {
+  // The defaults are the engine's (dem::TensionTestSettings and its LoadingControl).
+  const dem::TensionTestSettings engine;
   prm.enter_subsection("Loading");
   prm.declare_entry(
-      "grip mode", "axial", Selection("axial|clamped"),
+      "grip mode", name(engine.grip_mode), Selection(selection<dem::GripMode>()),
       "axial: the grip balls' x velocity is prescribed, they slide freely across and "
       "rotate (the plate contracts freely). clamped: every degree of freedom of the "
       "grip balls is prescribed (holds back the Poisson contraction under the grips).");
   prm.declare_entry(
-      "grip length", "0.05", Double(0.0, 10.0),
+      "grip length", text(engine.grip_length), Double(0.0, 10.0),
       "Length of each grip from the plate's end (m); 0: the end layer of balls only.");
-  prm.declare_entry("grip velocity", "0.5", Double(1e-6, 100.0),
+  prm.declare_entry("grip velocity", text(engine.grip_velocity), Double(1e-6, 100.0),
                     "Speed of the moving grip (m/s). The test's 1 mm/min is out of reach of an "
-                    "explicit model; quasi-static means halving it changes the peak by < 1 %.");
-  prm.declare_entry("ramp time", "0", Double(0.0, 1.0),
+                    "explicit model; quasi-static means halving it hardly changes the peak "
+                    "(docs/validation/quasi_static.md).");
+  prm.declare_entry("ramp time", text(engine.ramp_time), Double(0.0, 1.0),
                     "Time over which the grip speeds up smoothly (s); 0: five wave transits of the "
                     "plate's length.");
-  prm.declare_entry("gauge length", "0.05", Double(0.0, 10.0),
+  prm.declare_entry("gauge length", text(engine.gauge_length), Double(0.0, 10.0),
                     "Distance between the two target points on the top surface whose change is the "
                     "deformation (the paper's video gauge), centred on the plate (m).");
-  prm.declare_entry("stop load fraction", "0.5", Double(0.0, 1.0),
+  prm.declare_entry("stop load fraction", text(engine.stop_load_fraction), Double(0.0, 1.0),
                     "The run stops once bonds have broken and the load has fallen below this "
                     "fraction of its peak.");
-  prm.declare_entry("max grip displacement", "0", Double(0.0, 10.0),
+  prm.declare_entry("max grip displacement", text(engine.max_grip_displacement), Double(0.0, 10.0),
                     "Stop when the grip has moved this far (m); 0: 5 % of the free length.");
-  prm.declare_entry("stop travel after peak", "0", Double(0.0, 10.0),
+  prm.declare_entry("stop travel after peak", text(engine.stop_travel_after_peak),
+                    Double(0.0, 10.0),
                     "Stop once bonds have broken and the grip has moved this far past the peak "
                     "without a new one (m); 0: off. For a joint whose load levels off after its "
                     "peak instead of falling below the stop fraction.");
-  prm.declare_entry("max steps", "0", Integer(0), "Stop after this many steps; 0: no limit.");
+  prm.declare_entry("max steps", std::to_string(engine.max_steps), Integer(0),
+                    "Stop after this many steps; 0: no limit.");
   prm.declare_entry(
-      "hold after break", "1", Double(0.0, 1e4),
+      "hold after break", text(engine.hold_after_break), Double(0.0, 1e4),
       "Quasi-static control by damage events: once a bond breaks the grip stops at once and "
       "stays still until no bond has broken for this many wave transits of the specimen, then "
-      "speeds up again over the restart ramp. 0: no hold. With 1, halving the grip speed moves the "
-      "holed plate's peak by 0.09 % and the joints' equilibrium peaks by 0.4-0.6 % (README, "
-      "Quasi-static).");
+      "speeds up again over the restart ramp. 0: no hold. What halving the grip speed then "
+      "changes: docs/validation/quasi_static.md.");
   prm.declare_entry(
-      "restart ramp", "0", Double(0.0, 1e4),
+      "restart ramp", text(engine.restart_ramp), Double(0.0, 1e4),
       "Wave transits of the specimen over which the grip speeds up again (linearly, from rest to "
       "the grip velocity) after a hold; 0: at the start-up ramp's rate (five transits by "
-      "default). Shorter restarts save steps; they raise the moving grip's peak (at 1 the 25 mm "
-      "joint's by 5 %: the grips are out of balance), not the equilibrium peak, the mean of both "
-      "grips over a transit (within 0.3 % at 1, in 35-43 % fewer steps; README, Quasi-static). "
-      "The joint scenes use 1.");
+      "default). Shorter restarts save steps; they raise the moving grip's peak (the grips are "
+      "out of balance), hardly the equilibrium peak, the mean of both grips over a transit "
+      "(docs/validation/quasi_static.md). The joint scenes use 1.");
   prm.declare_entry(
-      "equilibrium ratio", "0", Double(0.0, 1.0),
+      "equilibrium ratio", text(engine.equilibrium_ratio), Double(0.0, 1.0),
       "The older quasi-static control, off by default (0): once bonds break, the grip slows, "
       "to a stop if need be, while the kinetic energy (all of it, the specimen's steady motion "
       "with the grip included) exceeds this fraction of the work done on the plate. At 1e-4 "
-      "it hardly acts (the holed plate's peak falls 5 % when the speed is halved); at 1e-6 it "
-      "acts as a speed limit, quasi-static at five to seven times the steps of the hold.");
+      "it hardly acts; at 1e-6 it acts as a speed limit, quasi-static at several times the "
+      "steps of the hold (CHANGELOG.md).");
   prm.leave_subsection();
 }
 
 void LoadingSection::parse_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Loading");
-  grip_mode = prm.get("grip mode");
+  grip_mode = get_option<dem::GripMode>(prm, "Loading", "grip mode");
   grip_length = prm.get_double("grip length");
   grip_velocity = prm.get_double("grip velocity");
   ramp_time = prm.get_double("ramp time");
@@ -284,16 +325,16 @@ void SolverSection::declare_parameters(dealii::ParameterHandler& prm) {
       "time step safety", "0.8", Double(0.01, 1.0),
       "Fraction of the stable step (see time step bound) used by the automatic step.");
   prm.declare_entry(
-      "time step bound", "gershgorin", dealii::Patterns::Selection("gershgorin|lanczos"),
+      "time step bound", "gershgorin", Selection(selection<dem::StableStepMethod>()),
       "How the stable step is found. gershgorin: a bound from the row sums of the "
       "mass-scaled stiffness (translation, rotation, bending, twist, and a joint's contacts), "
       "rigorous without damping; "
-      "cheap, and 1.7 x too high an eigenvalue in the 19-ball lattice, 3 x in a joint, whose "
-      "bolt contacts it counts conservatively. lanczos: the largest eigenvalue itself, by "
-      "Lanczos iteration on the same stiffness with every contact the bound counts (a second "
-      "at setup), and the step 2 / sqrt((1 + local damping) lambda_max) that central "
-      "differences with local damping need: 1.40 x the Gershgorin step in a joint, 0.99 x in a "
-      "plate. Either way that damped limit is found and never exceeded (README, Time step).");
+      "cheap, and too high an eigenvalue, more so in a joint, whose bolt contacts it counts "
+      "conservatively. lanczos: the largest eigenvalue itself, by Lanczos iteration on the same "
+      "stiffness with every contact the bound counts (a second at setup), and the step "
+      "2 / sqrt((1 + local damping) lambda_max) that central differences with local damping "
+      "need. Either way that damped limit is found and never exceeded (docs/theory.md, Time "
+      "integration and the stable step, with the measured ratios).");
   prm.declare_entry(
       "local damping", "0.7", Double(0.0, 0.99),
       "PFC's local damping alpha: F_d = -alpha |F| sign(v) per degree of freedom; 0.7 "
@@ -317,7 +358,7 @@ void SolverSection::parse_parameters(dealii::ParameterHandler& prm) {
   beta = prm.get_double("moment contribution factor");
   threads = static_cast<unsigned>(prm.get_integer("threads"));
   density_scaling = prm.get_bool("density scaling");
-  time_step_bound = prm.get("time step bound");
+  time_step_bound = get_option<dem::StableStepMethod>(prm, "Solver", "time step bound");
   prm.leave_subsection();
 }
 
@@ -388,7 +429,7 @@ void JointSection::declare_parameters(dealii::ParameterHandler& prm) {
                     "middle, on the centre line. Each plate is Geometry/length long, so the joint "
                     "is 2 length - overlap "
                     "long. The scenes read the paper's E as the end distance (bolt axis to plate "
-                    "end): overlap = 2E (apps/validation/joints/README.md).");
+                    "end): overlap = 2E (docs/validation/joints.md, What E is).");
   prm.declare_entry("washer diameter", "0.02", Double(0.0, 10.0),
                     "Outer diameter of the washers under the head and the nut (m): the balls of "
                     "the outer faces within it are held against opening by the bolt (no "
@@ -400,8 +441,8 @@ void JointSection::declare_parameters(dealii::ParameterHandler& prm) {
                     "Mass of the bolt with its nut and washers (kg). Under Solver/time step "
                     "bound = gershgorin it is raised automatically (and reported) when the "
                     "bolt's row would limit the stable step; under lanczos it stays as given. "
-                    "Not inert: the 40 mm joint carries 3.6 % less with 3.06 x the mass "
-                    "(apps/validation/joints/README.md).");
+                    "Not inert: a heavier bolt moves the 40 mm joint's capacity (measured with "
+                    "the joint-fitted strengths: CHANGELOG.md).");
   prm.declare_entry("bolt rows", "1", Integer(1, 100),
                     "Bolts across the load (along y), `gauge` apart; the pattern is centred "
                     "across the width. Each bolt is its own rigid body with its washers.");
@@ -443,7 +484,7 @@ void JointSection::parse_parameters(dealii::ParameterHandler& prm) {
 void CouplingSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Coupling");
   prm.declare_entry(
-      "region", "band", Selection("band|around axis"),
+      "region", "band", Selection(selection<coupling::RegionKind>()),
       "Where the particles are (Scene/model = hybrid). band: across the plate, "
       "centre x -+ size along x; around axis: within `size` (in plan) of the "
       "through-thickness axis at (centre x, centre y), a hole's or a bolt's. "
@@ -466,7 +507,7 @@ void CouplingSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("overlap width", "4", Double(0.0, 1e4),
                     "Width of the overlap beyond the particle-only region, in `overlap unit`; "
                     "for a band it is rounded to whole elements.");
-  prm.declare_entry("overlap unit", "spacings", Selection("spacings|m"),
+  prm.declare_entry("overlap unit", "spacings", Selection(selection<OverlapUnit>()),
                     "Unit of the overlap width: ball spacings (2R) or metres.");
   prm.declare_entry("element size", "2", Double(0.0, 1e4),
                     "Size of the elements in the overlap, in ball spacings (rounded to a whole "
@@ -479,13 +520,13 @@ void CouplingSection::declare_parameters(dealii::ParameterHandler& prm) {
                     "times the one before; 0: the overlap's size everywhere.");
   prm.declare_entry("growth", "1.3", Double(1.0, 3.0),
                     "Largest ratio of two neighbouring elements' lengths in the graded far field.");
-  prm.declare_entry("weight shape", "linear", Selection("linear|smooth"),
+  prm.declare_entry("weight shape", "linear", Selection(selection<coupling::WeightShape>()),
                     "How the continuum's weight alpha rises across the overlap: linear, or "
                     "smooth (t^2 (3 - 2 t), no kink at the overlap's edges).");
   prm.declare_entry("weight floor", "1e-3", Double(0.0, 0.5),
                     "The least weight either model keeps in the overlap, in (0, 0.5]: no mass or "
                     "stiffness vanishes.");
-  prm.declare_entry("multipliers", "full", Selection("full|lumped"),
+  prm.declare_entry("multipliers", "full", Selection(selection<coupling::MultiplierKind>()),
                     "How the handshake's Lagrange multipliers are found: full (A mu = g exactly, "
                     "A = N M_C^-1 N^T + M_D^-1, solved through the Woodbury identity with the "
                     "sparse Cholesky factor of S = M_C + N^T M_D N: the constraint holds to "
@@ -493,14 +534,15 @@ void CouplingSection::declare_parameters(dealii::ParameterHandler& prm) {
                     "lumped (A's absolute row sums: cheaper, the "
                     "constraint holds only approximately and energy is lost; it needs a weight "
                     "floor of 0.25 or more, below which it is unstable).");
-  prm.declare_entry("overlap rotations", "free", Selection("free|tied"),
+  prm.declare_entry("overlap rotations", "free", Selection(selection<coupling::OverlapRotations>()),
                     "What the overlap balls' rotations do: free (the continuum has none), or "
                     "tied to half the curl of the continuum's velocity. Free keeps a uniform shear "
-                    "through the overlap; tied bends it (README, The hybrid model).");
-  prm.declare_entry("continuum constants", "lattice", Selection("lattice|input"),
+                    "through the overlap; tied bends it (docs/theory.md, The hybrid handshake).");
+  prm.declare_entry("continuum constants", "lattice", Selection(selection<ContinuumConstants>()),
                     "The far field's elastic constants: lattice, those the lattice delivers (its "
-                    "virtual material test; the paper lattice's G13 and G23 are 35 % below the "
-                    "input's), and in the plate's outer rows of one ball spacing the c11 .. c33 "
+                    "virtual material test, `fdem calibrate --measure`; the paper lattice's "
+                    "out-of-plane shear moduli are well below the input's), and in the plate's "
+                    "outer rows of one ball spacing the c11 .. c33 "
                     "their balls lose with their missing outer bonds, so that both models are one "
                     "material up to the faces; input, the Material section's everywhere. "
                     "summary.json lists both sets.");
@@ -509,26 +551,26 @@ void CouplingSection::declare_parameters(dealii::ParameterHandler& prm) {
 
 void CouplingSection::parse_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Coupling");
-  region = prm.get("region");
+  region = get_option<coupling::RegionKind>(prm, "Coupling", "region");
   centre_x = prm.get_double("centre x");
   centre_y = prm.get_double("centre y");
   size = prm.get_double("size");
   overlap_width = prm.get_double("overlap width");
-  overlap_unit = prm.get("overlap unit");
+  overlap_unit = get_option<OverlapUnit>(prm, "Coupling", "overlap unit");
   element_size = prm.get_double("element size");
   far_element_size = prm.get_double("far element size");
   growth = prm.get_double("growth");
-  weight_shape = prm.get("weight shape");
+  weight_shape = get_option<coupling::WeightShape>(prm, "Coupling", "weight shape");
   weight_floor = prm.get_double("weight floor");
-  multipliers = prm.get("multipliers");
-  overlap_rotations = prm.get("overlap rotations");
-  continuum_constants = prm.get("continuum constants");
+  multipliers = get_option<coupling::MultiplierKind>(prm, "Coupling", "multipliers");
+  overlap_rotations = get_option<coupling::OverlapRotations>(prm, "Coupling", "overlap rotations");
+  continuum_constants = get_option<ContinuumConstants>(prm, "Coupling", "continuum constants");
   prm.leave_subsection();
 }
 
 void WaveSection::declare_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Wave");
-  prm.declare_entry("polarisation", "longitudinal", Selection("longitudinal|shear"),
+  prm.declare_entry("polarisation", "longitudinal", Selection(selection<Polarisation>()),
                     "longitudinal: the motion along x (the bar held across, so the pulse is a "
                     "plane wave at sqrt(c11 / rho)); shear: along y (held along x and z: a plane "
                     "shear wave at sqrt(c66 / rho)).");
@@ -541,7 +583,7 @@ void WaveSection::declare_parameters(dealii::ParameterHandler& prm) {
 
 void WaveSection::parse_parameters(dealii::ParameterHandler& prm) {
   prm.enter_subsection("Wave");
-  polarisation = prm.get("polarisation");
+  polarisation = get_option<Polarisation>(prm, "Wave", "polarisation");
   half_width = prm.get_double("half width");
   amplitude = prm.get_double("amplitude");
   prm.leave_subsection();
@@ -601,7 +643,7 @@ void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
   prm.print_parameters(json, dealii::ParameterHandler::JSON | dealii::ParameterHandler::Short);
   parameters_json = json.str();
   const double r_cal = strength.calibrated_ball_radius;
-  if (scene.model != "fem" && r_cal > 0.0 && std::abs(ball_radius() / r_cal - 1.0) > 1e-3) {
+  if (scene.model != Model::fem && r_cal > 0.0 && std::abs(ball_radius() / r_cal - 1.0) > 1e-3) {
     std::ostringstream msg;
     msg << "Bond strength/calibrated ball radius = " << r_cal
         << " m: the strengths belong to that lattice, but this scene's balls have R = "
@@ -615,9 +657,9 @@ void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
   }
   if (mesh.hole_refinements > 0) {
     const std::string n = std::to_string(mesh.hole_refinements);
-    if (scene.model != "fem")
+    if (scene.model != Model::fem)
       throw InputError("Mesh/hole refinements = " + n + " applies to Scene/model = fem only (got " +
-                       scene.model + ")");
+                       std::string(name(scene.model)) + ")");
     if (!(geometry.hole_diameter > 0.0))
       throw InputError("Mesh/hole refinements = " + n +
                        " needs a hole: Geometry/hole diameter = 0");
@@ -625,10 +667,10 @@ void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
       throw InputError("Mesh/hole refinements = " + n +
                        " refines a generated mesh, not Mesh/file = " + mesh.file);
   }
-  if (scene.specimen == "lap joint") {
-    if (scene.model == "fem")
+  if (scene.specimen == Specimen::lap_joint) {
+    if (scene.model == Model::fem)
       throw InputError("Scene/specimen = lap joint runs in Scene/model = dem or hybrid (got " +
-                       scene.model + ")");
+                       std::string(name(scene.model)) + ")");
     if (!(geometry.hole_diameter > 0.0))
       throw InputError("Scene/specimen = lap joint needs the bolt hole: Geometry/hole diameter "
                        "= 0");
@@ -672,9 +714,9 @@ void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
           << geometry.length - joint.lap_length << " m outside it";
       throw InputError(msg.str());
     }
-  } else if (scene.specimen == "wave" && scene.model != "hybrid") {
-    throw InputError("Scene/specimen = wave runs in Scene/model = hybrid only (got " + scene.model +
-                     ")");
+  } else if (scene.specimen == Specimen::wave && scene.model != Model::hybrid) {
+    throw InputError("Scene/specimen = wave runs in Scene/model = hybrid only (got " +
+                     std::string(name(scene.model)) + ")");
   } else if (2.0 * loading.grip_length >= geometry.length) {
     std::ostringstream msg;
     msg << "Loading/grip length = " << loading.grip_length << " m: two grips do not fit on "

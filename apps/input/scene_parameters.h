@@ -1,6 +1,7 @@
 #pragma once
 
 #include "apps/input/material_parameters.h"
+#include "apps/input/options.h"
 #include "apps/input/parameter_file.h"
 
 #include <array>
@@ -14,11 +15,15 @@ class ParameterHandler;
 
 namespace fdem::input {
 
+// One struct per subsection, each field one entry. Every field is set by parse_parameters(); an
+// entry's default is stated once, where declare_parameters() declares it (fdem template scene
+// prints them), so the fields here are only value-initialised.
+
 /// subsection Scene: what is run.
 struct SceneSection {
-  std::string name;     ///< results go to results/<name>/ by default
-  std::string model;    ///< dem | fem | hybrid
-  std::string specimen; ///< plate | lap joint | wave
+  std::string name; ///< results go to results/<name>/ by default
+  Model model{};
+  Specimen specimen{};
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -26,12 +31,12 @@ struct SceneSection {
 
 /// subsection Geometry: the plate (x along the length, y across, z through the thickness).
 struct GeometrySection {
-  double length = 0.0;          ///< m
-  double width = 0.0;           ///< m
-  double thickness = 0.0;       ///< m
-  double hole_diameter = 0.0;   ///< m, 0 = no hole
-  unsigned laminae = 5;         ///< laminae through the thickness
-  std::string roving_direction; ///< x: along the length; y: across (a transverse coupon)
+  double length{};        ///< m
+  double width{};         ///< m
+  double thickness{};     ///< m
+  double hole_diameter{}; ///< m, 0 = no hole
+  unsigned laminae{};     ///< laminae through the thickness
+  RovingDirection roving_direction{};
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -39,9 +44,9 @@ struct GeometrySection {
 
 /// subsection Lattice: the particle discretisation.
 struct LatticeSection {
-  std::string kind;               ///< paper | full
-  unsigned int layers = 0;        ///< ball layers through the thickness; R = thickness / (2 layers)
-  double radius_multiplier = 1.0; ///< lambda, bond radius Rb = lambda R
+  dem::LatticeKind kind{};
+  unsigned int layers{};      ///< ball layers through the thickness; R = thickness / (2 layers)
+  double radius_multiplier{}; ///< lambda, bond radius Rb = lambda R
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -49,11 +54,11 @@ struct LatticeSection {
 
 /// subsection Mesh: the continuum discretisation (Scene/model = fem).
 struct MeshSection {
-  double element_size = 0.002;    ///< m; at a hole, the size of the cells along its wall
-  unsigned degree = 1;            ///< FE_Q degree
-  std::string file;               ///< gmsh .msh (relative to the scene file); empty: generated
-  unsigned hole_refinements = 0;  ///< local refinement levels round the hole (fem, generated)
-  double refinement_radius = 0.0; ///< m from the hole's wall; 0: the hole's radius
+  double element_size{};       ///< m; at a hole, the size of the cells along its wall
+  unsigned degree{};           ///< FE_Q degree
+  std::string file;            ///< gmsh .msh (relative to the scene file); empty: generated
+  unsigned hole_refinements{}; ///< local refinement levels round the hole (fem, generated)
+  double refinement_radius{};  ///< m from the hole's wall; 0: the hole's radius
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -63,16 +68,16 @@ struct MeshSection {
 /// interlaminar bonds (those joining two laminae, whatever their class).
 struct BondStrengthSection {
   struct Strength {
-    double normal = 0.0;                ///< Pa
-    double cohesion = 0.0;              ///< Pa
-    double friction_angle = 0.0;        ///< degrees as read
-    double fracture_energy = 0.0;       ///< J/m^2 per unit bond section, 0 = brittle
-    double shear_fracture_energy = 0.0; ///< J/m^2, 0 = brittle
+    double normal{};                ///< Pa
+    double cohesion{};              ///< Pa
+    double friction_angle{};        ///< degrees as read
+    double fracture_energy{};       ///< J/m^2 per unit bond section, 0 = brittle
+    double shear_fracture_energy{}; ///< J/m^2, 0 = brittle
   };
   std::array<Strength, 6> by_class{}; ///< xx yy zz xy xz yz
   Strength interlaminar{};
   /// Ball radius of the lattice the strengths were calibrated on (m); 0: not tied to one.
-  double calibrated_ball_radius = 0.0;
+  double calibrated_ball_radius{};
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -80,18 +85,18 @@ struct BondStrengthSection {
 
 /// subsection Loading: grips, rate, gauge, when to stop.
 struct LoadingSection {
-  std::string grip_mode;
-  double grip_length = 0.0;
-  double grip_velocity = 0.0;
-  double ramp_time = 0.0;
-  double gauge_length = 0.0;
-  double stop_load_fraction = 0.0;
-  double max_grip_displacement = 0.0;
-  unsigned long max_steps = 0;
-  double equilibrium_ratio = 0.0;
-  double hold_after_break = 0.0;
-  double restart_ramp = 0.0;
-  double stop_travel_after_peak = 0.0;
+  dem::GripMode grip_mode{};
+  double grip_length{};
+  double grip_velocity{};
+  double ramp_time{};
+  double gauge_length{};
+  double stop_load_fraction{};
+  double max_grip_displacement{};
+  unsigned long max_steps{};
+  double equilibrium_ratio{};
+  double hold_after_break{};
+  double restart_ramp{};
+  double stop_travel_after_peak{};
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -99,13 +104,13 @@ struct LoadingSection {
 
 /// subsection Solver: time integration.
 struct SolverSection {
-  double time_step = 0.0; ///< 0: automatic
-  double safety = 0.8;
-  double local_damping = 0.7;
-  double beta = 1.0;
-  unsigned threads = 2;
-  bool density_scaling = false;
-  std::string time_step_bound = "gershgorin"; ///< gershgorin or lanczos
+  double time_step{}; ///< 0: automatic
+  double safety{};
+  double local_damping{};
+  double beta{};
+  unsigned threads{};
+  bool density_scaling{};
+  dem::StableStepMethod time_step_bound{};
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -113,10 +118,10 @@ struct SolverSection {
 
 /// subsection Contact: the linear frictional contact of touching unbonded balls.
 struct ContactSection {
-  bool enabled = true;
-  double normal_stiffness = 0.0; ///< N/m, 0: the xx bond's kn A
-  double stiffness_ratio = 0.5;  ///< ks / kn
-  double friction = 0.5;
+  bool enabled{};
+  double normal_stiffness{}; ///< N/m, 0: the xx bond's kn A
+  double stiffness_ratio{};  ///< ks / kn
+  double friction{};
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -124,13 +129,13 @@ struct ContactSection {
 
 /// subsection Joint: the single-bolt lap joint (Scene/specimen = lap joint).
 struct JointSection {
-  double lap_length = 0.0;      ///< m
-  double washer_diameter = 0.0; ///< m, 0: no washers
-  double bolt_friction = 0.5;
-  double bolt_mass = 0.0; ///< kg
-  unsigned bolt_rows = 1, bolt_columns = 1;
-  double pitch = 0.0, gauge = 0.0;                ///< m
-  double end_distance = 0.0, edge_distance = 0.0; ///< m, 0: as the pattern leaves them
+  double lap_length{};      ///< m
+  double washer_diameter{}; ///< m, 0: no washers
+  double bolt_friction{};
+  double bolt_mass{}; ///< kg
+  unsigned bolt_rows{}, bolt_columns{};
+  double pitch{}, gauge{};                ///< m
+  double end_distance{}, edge_distance{}; ///< m, 0: as the pattern leaves them
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -138,9 +143,9 @@ struct JointSection {
 
 /// subsection Output.
 struct OutputSection {
-  unsigned snapshots = 0;
-  unsigned long progress_interval = 0;
-  bool plots = true;
+  unsigned snapshots{};
+  unsigned long progress_interval{};
+  bool plots{};
   std::vector<double> longitudinal_sections; ///< m, y of the joint's x-z cuts
   std::vector<double> transverse_sections;   ///< m, x - bolt x of the joint's y-z cuts
 
@@ -151,20 +156,20 @@ struct OutputSection {
 /// subsection Coupling: the hybrid model's particle region, overlap and handshake
 /// (Scene/model = hybrid).
 struct CouplingSection {
-  std::string region;          ///< band | around axis
-  double centre_x = -1.0;      ///< m; negative: the plate's centre (the hole's)
-  double centre_y = -1.0;      ///< m; negative: the plate's centre (around axis)
-  double size = 0.0;           ///< m: the band's half length along x, or the disc's radius
-  double overlap_width = 0.0;  ///< in overlap_unit
-  std::string overlap_unit;    ///< spacings | m
-  double element_size = 0.0;   ///< ball spacings, of the overlap's cells
-  double far_element_size = 0; ///< m, of the far field's (0: the overlap's)
-  double growth = 1.3;         ///< of the cell lengths away from the overlap
-  std::string weight_shape;    ///< linear | smooth
-  double weight_floor = 0.0;
-  std::string multipliers;         ///< full | lumped
-  std::string overlap_rotations;   ///< free | tied
-  std::string continuum_constants; ///< lattice | input
+  coupling::RegionKind region{};
+  double centre_x{};      ///< m; negative: the plate's centre (the hole's)
+  double centre_y{};      ///< m; negative: the plate's centre (around axis)
+  double size{};          ///< m: the band's half length along x, or the disc's radius
+  double overlap_width{}; ///< in overlap_unit
+  OverlapUnit overlap_unit{};
+  double element_size{};     ///< ball spacings, of the overlap's cells
+  double far_element_size{}; ///< m, of the far field's (0: the overlap's)
+  double growth{};           ///< of the cell lengths away from the overlap
+  coupling::WeightShape weight_shape{};
+  double weight_floor{};
+  coupling::MultiplierKind multipliers{};
+  coupling::OverlapRotations overlap_rotations{};
+  ContinuumConstants continuum_constants{};
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -172,9 +177,9 @@ struct CouplingSection {
 
 /// subsection Wave: the pulse of Scene/specimen = wave.
 struct WaveSection {
-  std::string polarisation; ///< longitudinal | shear
-  double half_width = 0.0;  ///< in elements of the overlap's size
-  double amplitude = 0.0;   ///< m/s, peak particle velocity of the pulse
+  Polarisation polarisation{};
+  double half_width{}; ///< in elements of the overlap's size
+  double amplitude{};  ///< m/s, peak particle velocity of the pulse
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(dealii::ParameterHandler& prm);
@@ -182,8 +187,8 @@ struct WaveSection {
 
 /// subsection Reference: the numbers a run is compared with (0: none).
 struct ReferenceSection {
-  double test_peak_load = 0.0;      ///< N
-  double paper_dem_peak_load = 0.0; ///< N
+  double test_peak_load{};      ///< N
+  double paper_dem_peak_load{}; ///< N
   std::string source;
 
   static void declare_parameters(dealii::ParameterHandler& prm);

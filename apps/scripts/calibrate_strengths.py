@@ -562,7 +562,7 @@ def main():
     ap.add_argument("--output", default=os.path.join("results", "strength_calibration"))
     ap.add_argument("--keep", default=None, metavar="DIR",
                     help="also copy the tables and the predicted joints' pictures and summaries "
-                         "there (apps/validation/material for the README's)")
+                         "there (apps/validation/material, for the docs)")
     ap.add_argument("--reuse", nargs="+", default=[], metavar="SUMMARY",
                     help="summary.json files of runs already made: a run of the chain made from "
                          "the same scene with the same entries (every entry the scene file, its "

@@ -25,7 +25,7 @@ printed beside the knee.
 
 --load picks the capacity: `equilibrium` (the default) the equilibrium reading, the mean of both
 grips' reactions over one wave transit, which the joint scenes report as their capacity (the
-joints' grips differ 6-9 % at the moving grip's peak, apps/validation/joints/README.md); `moving`
+joints' grips differ at the moving grip's peak: docs/validation/quasi_static.md); `moving`
 the moving grip's own peak (peak_load_N), for sweeps made before fdem wrote the reading.
 
 Prints the two fitted strengths, the capacities there against the tests, and the --set arguments

@@ -43,9 +43,11 @@ apps/validation/hybrid/<study>.*. The per-run results stay under results/hybrid_
 
 Usage: apps/scripts/hybrid_studies.py [STUDY...] [--resume] [--fdem PATH]
 (default: all; plates takes about 10 minutes on two cores, error_runtime about 15, waves 10,
-fe_grips 4, coupling_cost 2). --resume
-reuses a case's summary.json when its inputs are those asked for, and copies the run of another
-study's case with the same inputs. Needs the build (./setup.sh)
+fe_grips 4, coupling_cost 2). Each finished case's inputs and summary are kept in
+apps/validation/hybrid/runs/<study>/<case>.json. --resume reuses a case's results/ directory when
+its inputs are those asked for, else the kept record of a run of those inputs (any study's), else
+copies the run of another study's case with the same inputs; after a change to the model, delete
+the records (and results/) of the cases it touches. Needs the build (./setup.sh)
 and matplotlib for the plot.
 """
 import argparse
@@ -210,11 +212,45 @@ def same_run(d, asked):
         return json.load(f) == asked
 
 
-def run_case(fdem, out, c, resume):
+# Each finished case's inputs and summary.json, kept in the tree (about 12 kB a case), so that a
+# study longer than a session can be finished in another, and a table regenerated without its
+# runs: --resume takes a case from here when results/ does not hold it.
+STORE = os.path.join(ROOT, "apps", "validation", "hybrid", "runs")
+
+
+def stored_summary(study, name, asked):
+    """The stored summary of a run of the inputs asked for (this study's case first, then any
+    study's), or None."""
+    own = os.path.join(STORE, study, name + ".json")
+    for path in [own] + sorted(glob.glob(os.path.join(STORE, "*", "*.json"))):
+        if os.path.exists(path):
+            with open(path) as f:
+                record = json.load(f)
+            if record["inputs"] == asked:
+                if path != own:
+                    print(f"hybrid_studies: {name}: reusing the stored {path}", flush=True)
+                return record["summary"]
+    return None
+
+
+def store_summary(study, name, asked, summary):
+    os.makedirs(os.path.join(STORE, study), exist_ok=True)
+    path = os.path.join(STORE, study, name + ".json")
+    with open(path + ".tmp", "w") as f:
+        json.dump({"inputs": asked, "summary": summary}, f, indent=1, sort_keys=True)
+        f.write("\n")
+    os.replace(path + ".tmp", path)
+
+
+def run_case(fdem, out, c, resume, study):
     d = os.path.join(out, c["name"])
     summary = os.path.join(d, "summary.json")
     stamp = os.path.join(d, "inputs.json")
     asked = {"scene": c["scene"], "sets": c["sets"]}
+    if resume and not same_run(d, asked):
+        kept = stored_summary(study, c["name"], asked)
+        if kept is not None:
+            return kept
     if resume:
         if not same_run(d, asked):
             # The same run made for another study (the joints' 5-layer runs serve three studies).
@@ -227,7 +263,9 @@ def run_case(fdem, out, c, resume):
                     break
         if same_run(d, asked):
             with open(summary) as g:
-                return json.load(g)
+                result = json.load(g)
+            store_summary(study, c["name"], asked, result)
+            return result
     cmd = [fdem, "run", os.path.join(ROOT, "apps", "scenes", c["scene"] + ".prm"), "--output", d,
            "--quiet"]
     for s in c["sets"]:
@@ -239,7 +277,9 @@ def run_case(fdem, out, c, resume):
     with open(stamp, "w") as f:
         json.dump(asked, f)
     with open(summary) as g:
-        return json.load(g)
+        result = json.load(g)
+    store_summary(study, c["name"], asked, result)
+    return result
 
 
 def row_of(name, s):
@@ -509,7 +549,13 @@ def main():
     os.makedirs(keep, exist_ok=True)
     for study in a.studies:
         out = os.path.join(ROOT, "results", "hybrid_studies", study)
-        summaries = {c["name"]: run_case(a.fdem, out, c, a.resume) for c in STUDIES[study]}
+        # The 7-layer twins last (the longest runs: a study cut short keeps the others'); the
+        # table in the study's order.
+        cases = STUDIES[study]
+        done = {c["name"]: run_case(a.fdem, out, c, a.resume, study)
+                for c in sorted(cases, key=lambda c: "Lattice/layers through thickness=7"
+                                in c["sets"])}
+        summaries = {c["name"]: done[c["name"]] for c in cases}
         rows = [ROW_OF.get(study, row_of)(n, s) for n, s in summaries.items()]
         if ROW_OF.get(study, row_of) in TENSION_ROWS:
             add_errors(study, rows, summaries)

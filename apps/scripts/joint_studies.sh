@@ -116,7 +116,7 @@ joints_fit=(--set "Bond strength/xx/normal strength=330e6"
 yy55=(--set "Bond strength/yy/normal strength=55e6")
 # The hold with the restart at the start-up ramp's rate (the scenes' control until 2026-12-16),
 # spelled out so that --resume never takes a run made under another; below it the control before
-# the hold (README, Quasi-static), and its kinetic-energy setting at 1e-6.
+# the hold (docs/validation/quasi_static.md), and its kinetic-energy setting at 1e-6.
 hold=("${joints_fit[@]}" --set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
       --set "Loading/restart ramp=0" "${yy55[@]}")
 # The scenes' control since 2026-12-16: the restart over one transit; and with the yy strength
@@ -126,7 +126,7 @@ hold_restart1=("${joints_fit[@]}" --set "Loading/hold after break=1"
 restart1_yy55=("${hold_restart1[@]}" "${yy55[@]}")
 # Every study but the scenes' own checks (capacity_*, restart_*, rate_e*_hold, bolt_mass_e40,
 # time_step_e40) was made with the Gershgorin step, the scenes' until they took the Lanczos one
-# (2026-12-16, README, Time step): they pin it.
+# (2026-12-16; docs/theory.md, Time integration and the stable step): they pin it.
 gershgorin=(--set "Solver/time step bound=gershgorin")
 hold_gershgorin=("${hold[@]}" "${gershgorin[@]}")
 # Those studies were made with the brittle bond, which the scenes had until 2026-12-16: they pin it.

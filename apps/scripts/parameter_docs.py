@@ -9,8 +9,8 @@ The reference is generated, never edited by hand, so that it cannot drift from t
 `fdem template scene` prints every entry of a scene file (deal.II's ParameterHandler in its PRM
 style: each subsection, each entry's help text as comment lines, then `set entry = default`), and
 this script turns that into markdown, one section per subsection (nested ones as "A/B"), each entry
-with its default and its help text. deal.II's PRM style prints no pattern (an entry's allowed
-values); where the template's comment lines state them, they come along with the help text.
+with its default, its allowed values (deal.II's pattern, from `fdem template scene --describe`)
+and its help text.
 
 Without --check it writes the file. With --check it writes nothing and compares what it would
 write with the file: exit status 0 when they agree, 1 with a message naming the first line that
@@ -35,8 +35,8 @@ changing a declaration, run `/usr/bin/python3 apps/scripts/parameter_docs.py`; t
 Docs.ParametersAgreeWithTheTemplate fails while this file and the template disagree. -->
 
 Every entry a scene file (`.prm`) can set, as `build/apps/fdem template scene` prints it: one
-section per `subsection` (a nested one as `Outer/Inner`), each entry with its default and its help
-text. SI units throughout (m, N, Pa, s, kg). An entry a scene leaves out takes its default; an
+section per `subsection` (a nested one as `Outer/Inner`), each entry with its default, its allowed
+values and its help text. SI units throughout (m, N, Pa, s, kg). An entry a scene leaves out takes its default; an
 unknown entry or a value outside the entry's allowed values stops `fdem` before any work, with
 exit status 2 and a message naming the entry. `fdem template scene > my_scene.prm` writes the same
 list as a file to edit; [the user guide](user_guide.md) says how scenes and material files fit
@@ -48,10 +48,10 @@ class TemplateError(Exception):
     pass
 
 
-def run_template(fdem):
-    """The text `fdem template scene` prints."""
+def run_template(fdem, *options):
+    """The text `fdem template scene [options]` prints."""
     try:
-        done = subprocess.run([fdem, "template", "scene"], stdout=subprocess.PIPE,
+        done = subprocess.run([fdem, "template", "scene", *options], stdout=subprocess.PIPE,
                               stderr=subprocess.PIPE, universal_newlines=True, timeout=60)
     except (OSError, subprocess.TimeoutExpired) as e:
         raise TemplateError("cannot run '%s template scene': %s" % (fdem, e))
@@ -116,6 +116,22 @@ def parse(text):
     return sections
 
 
+def parse_allowed(text):
+    """{"Section/entry": its allowed values} from `fdem template scene --describe` (deal.II's
+    Description style: `subsection` and `set name = pattern` lines indented two spaces a level,
+    each entry's help in parentheses on the lines after it)."""
+    allowed, stack = {}, []
+    for raw in text.splitlines():
+        line = raw.strip()
+        level = (len(raw) - len(raw.lstrip(" "))) // 2
+        if line.startswith("subsection "):
+            stack = stack[:level] + [line[len("subsection "):].strip()]
+        elif line.startswith("set ") and "=" in line:
+            name, _, pattern = line[len("set "):].partition("=")
+            allowed["/".join(stack[:level] + [name.strip()])] = " ".join(pattern.split())
+    return allowed
+
+
 MARKDOWN_SPECIALS = re.compile(r"([\\*_\[\]<>])")
 
 
@@ -137,7 +153,7 @@ def code(text):
     return "%s%s%s%s%s" % (fence, pad, text, pad, fence)
 
 
-def render(sections):
+def render(sections, allowed=None):
     out = [HEADER]
     out.append("Sections: " + ", ".join("[%s](#%s)" % (path or "(top level)", anchor(path))
                                          for path, _ in sections) + ".")
@@ -146,7 +162,11 @@ def render(sections):
         out.append("## %s" % (path or "(top level)"))
         out.append("")
         for e in entries:
-            text = "- **%s** (default %s)" % (e["name"], code(e["default"]))
+            text = "- **%s** (default %s" % (e["name"], code(e["default"]))
+            pattern = (allowed or {}).get("/".join(filter(None, [path, e["name"]])))
+            if pattern:
+                text += "; " + escape(pattern[0].lower() + pattern[1:])
+            text += ")"
             if e["help"]:
                 text += ": " + escape(e["help"])
             out.append(text)
@@ -179,7 +199,8 @@ def main(argv=None):
     ap.add_argument("--output", default=DEFAULT_OUTPUT, help="the markdown file (%(default)s)")
     args = ap.parse_args(argv)
     try:
-        text = render(parse(run_template(args.fdem)))
+        text = render(parse(run_template(args.fdem)),
+                      parse_allowed(run_template(args.fdem, "--describe")))
     except TemplateError as e:
         print("parameter_docs.py: %s" % e, file=sys.stderr)
         return 2

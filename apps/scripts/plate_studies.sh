@@ -60,7 +60,7 @@ sweep() { # study scene entry values [sweep.py options...]
 
 # The rate studies: no snapshots or plots (only the peaks matter), runs already there reused.
 # "hold" is the scenes' control, spelled out so that --resume never takes a run made under
-# another; "legacy" is the control before the hold (README, Quasi-static), "settled" the
+# another; "legacy" is the control before the hold (docs/validation/quasi_static.md), "settled" the
 # kinetic-energy control at 1e-6.
 quick=(--set Output/snapshots=0 --set Output/plots=false --resume)
 hold=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"

@@ -1,4 +1,4 @@
-# The arrows of DESIGN.md: apps -> coupling -> {fem, dem} -> common. dem/ and common/ include no
+# The arrows of docs/developer_guide.md (Layering): apps -> coupling -> {fem, dem} -> common. dem/ and common/ include no
 # deal.II header; fem/ and dem/ never include each other; nothing below apps/ includes apps/.
 function(forbid dir regex why)
   file(GLOB_RECURSE files "${ROOT}/${dir}/*.h" "${ROOT}/${dir}/*.cc")

@@ -44,7 +44,7 @@ fdem_cli_test(bad_set_unknown unit 2 "--set 'Material/E4=1e9'.*E4"
               calibrate ${MAT} --set Material/E4=1e9 --output out)
 fdem_cli_test(bad_radius unit 2 "--radius = '-x' is not a number"
               calibrate ${MAT} --radius -x --output out)
-fdem_cli_test(bad_lattice unit 2 "lattice kind 'hex' is not known"
+fdem_cli_test(bad_lattice unit 2 "--lattice = 'hex' is not known: use one of paper.full"
               calibrate ${MAT} --lattice hex --output out)
 
 # --- the paper's plates, coarse (3 layers through the thickness), in CI --------------------------
@@ -113,7 +113,7 @@ fdem_plate_test(plate_hole_material_coarse plate_hole
 # (95 % of the broken bonds between the lap's ends), with little interlaminar failure (at most
 # 15 % of the broken bonds: the paper's 25 mm joint shows "no visible delamination"). The
 # tests' clean cleavage split is not asserted: the material predicts shear-out bands with a
-# partial split (README, One material for the five specimens).
+# partial split (docs/validation/five_targets.md).
 fdem_plate_test(joint_e25_coarse joint_e25
   SETS ${AT_3_LAYERS} --set Output/snapshots=0 --set Output/plots=false
   CHECKS -DEQUILIBRIUM_PEAK_LOAD_MIN=12.6e3 -DEQUILIBRIUM_PEAK_LOAD_MAX=21.0e3
@@ -180,7 +180,7 @@ set_tests_properties(validation.hybrid_hole_against_dem PROPERTIES LABELS valida
 # two of the 9 ball columns the split is counted over, the round-off's choice of which
 # neighbouring bond breaks first once the split runs); the initial stiffness within 5 % (at
 # 3 layers two linear elements through the thickness carry the plates' bending outside the lap;
-# README, The hybrid lap joints, has the 5-layer numbers).
+# docs/validation/hybrid_joints.md has the 5-layer numbers).
 add_test(NAME validation.hybrid_joint_against_dem
          COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_hybrid_vs_dem.py
                  $<TARGET_FILE:fdem> ${PROJECT_SOURCE_DIR}/apps/scenes/joint_e25.prm
@@ -347,3 +347,23 @@ if(FDEM_GMSH)
                 run ${SCENES}/plate_longitudinal_fem.prm --set "Mesh/file=${CMAKE_CURRENT_BINARY_DIR}/cli_work/fem_mesh_without_boundary/mesh.msh" --output out)
   unset(FDEM_CLI_GEO)
 endif()
+
+# Input hardening: the holed plate's scene and material file mutated 76 ways
+# (truncated, duplicated subsections and entries, trailing characters, numbers beyond a double or
+# an int, NaN and infinities, empty values, binary bytes, very long lines and names, unbalanced
+# subsections, bad includes): each must end with exit status 2, an error message, and nothing
+# written; a crash, a hang or a run fails the case (tests/scripts/test_mutated_input.py).
+add_test(NAME cli.mutated_scenes_are_refused_cleanly
+         COMMAND ${FDEM_SCRIPT_PYTHON} ${PROJECT_SOURCE_DIR}/tests/scripts/test_mutated_input.py
+                 --fdem $<TARGET_FILE:fdem> --root ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.mutated_scenes_are_refused_cleanly PROPERTIES LABELS unit TIMEOUT 600)
+
+# The installable library and an out-of-tree extension of it (a new ExternalBody and its scene):
+# installed into a scratch prefix, the example built against the package and run
+# (cli/check_install.cmake).
+add_test(NAME cli.installed_package_builds_an_out_of_tree_example
+         COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DSOURCE=${PROJECT_SOURCE_DIR}
+                 -DWORK=${CMAKE_CURRENT_BINARY_DIR}/cli_work/install
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_install.cmake)
+set_tests_properties(cli.installed_package_builds_an_out_of_tree_example PROPERTIES
+                     LABELS unit TIMEOUT 600 RUN_SERIAL TRUE)
