@@ -43,8 +43,9 @@ struct StableTimeStep {
 /// The automatic step: `safety` times the stable step, or, where that would exceed the damped
 /// limit (known), `safety` times the limit. Under the Gershgorin bound with local damping alpha
 /// that happens where the bound overestimates lambda_max by less than (1 + alpha) safety^2:
-/// never in the EXTREN 500 lattices (1.3-1.8 x against 1.088 at alpha 0.7 and safety 0.8), at
-/// E1 / E2 = 50 (1.087 x). `reduced` (optional) says whether it did.
+/// in a lattice as strongly orthotropic as E1 / E2 = 50, not in the EXTREN 500 ones (the ratios
+/// measured: StabilityMatrix.* in tests/verification, docs/theory.md). `reduced` (optional) says
+/// whether it did.
 double automatic_time_step(const StableTimeStep& s, double safety, bool* reduced = nullptr);
 
 StableTimeStep compute_stable_time_step(const Particles& p,
