@@ -40,6 +40,16 @@ def depth_after(lines):
     return out
 
 
+def offsets_inside(lines):
+    """The byte offsets of the text `lines` that lie inside a subsection."""
+    offsets, pos = [], 0
+    for line, depth in zip(lines, depth_after(lines)):
+        if depth > 0:
+            offsets += list(range(pos, pos + len(line) + 1))
+        pos += len(line) + 1
+    return offsets
+
+
 def blocks(lines):
     """(first, last) line index of each top-level subsection."""
     found, start, depth = [], None, 0
@@ -66,21 +76,9 @@ def mutations(scene, material, rng):
 
     # Truncated: cut at a character inside a subsection (a cut between two subsections leaves a
     # shorter file that may be valid).
-    d = depth_after(s_lines)
-    offsets, pos = [], 0
-    for line, depth in zip(s_lines, d):
-        if depth > 0:
-            offsets += list(range(pos, pos + len(line) + 1))
-        pos += len(line) + 1
-    for cut in sorted(rng.sample(offsets, 10)):
+    for cut in sorted(rng.sample(offsets_inside(s_lines), 10)):
         add(f"truncated at byte {cut}", s=scene[:cut])
-    md = depth_after(m_lines)
-    m_offsets, pos = [], 0
-    for line, depth in zip(m_lines, md):
-        if depth > 0:
-            m_offsets += list(range(pos, pos + len(line) + 1))
-        pos += len(line) + 1
-    for cut in sorted(rng.sample(m_offsets, 4)):
+    for cut in sorted(rng.sample(offsets_inside(m_lines), 4)):
         add(f"material truncated at byte {cut}", m=material[:cut])
     # Duplicated: each top-level subsection that sets something, repeated after itself; one entry.
     for first, last in blocks(s_lines):

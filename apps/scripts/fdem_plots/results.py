@@ -112,19 +112,24 @@ def equilibrium_curve(curve, window_s):
     return u, load
 
 
+def check_bond_row(row, where):
+    """A broken_bonds.csv row's mode, class and interlaminar flag; InputError naming the column."""
+    if row["mode"] not in MODE_COLOURS:
+        raise InputError(f"{where}, column mode: '{row['mode']}', expected tension or shear")
+    if row["class"] not in BOND_CLASSES:
+        raise InputError(f"{where}, column class: '{row['class']}', expected one of "
+                         f"{'|'.join(BOND_CLASSES)}")
+    if row["interlaminar"] not in ("0", "1"):
+        raise InputError(f"{where}, column interlaminar: '{row['interlaminar']}', "
+                         "expected 0 or 1")
+
+
 def read_broken_bonds(path):
     bonds = []
     for line, row in read_csv(path, BROKEN_COLUMNS):
         where = f"{path}, line {line}"
         b = {c: parse_float(row[c], f"{where}, column {c}") for c in ("x_m", "y_m", "z_m")}
-        if row["mode"] not in MODE_COLOURS:
-            raise InputError(f"{where}, column mode: '{row['mode']}', expected tension or shear")
-        if row["class"] not in BOND_CLASSES:
-            raise InputError(f"{where}, column class: '{row['class']}', expected one of "
-                             f"{'|'.join(BOND_CLASSES)}")
-        if row["interlaminar"] not in ("0", "1"):
-            raise InputError(f"{where}, column interlaminar: '{row['interlaminar']}', "
-                             "expected 0 or 1")
+        check_bond_row(row, where)
         b["mode"] = row["mode"]
         b["class"] = row["class"]
         b["interlaminar"] = row["interlaminar"] == "1"
@@ -362,14 +367,7 @@ def read_joint_bonds(path):
     for line, row in read_csv(path, JOINT_BROKEN_COLUMNS):
         where = f"{path}, line {line}"
         xyz.append([parse_float(row[c], f"{where}, column {c}") for c in ("x_m", "y_m", "z_m")])
-        if row["mode"] not in MODE_COLOURS:
-            raise InputError(f"{where}, column mode: '{row['mode']}', expected tension or shear")
-        if row["class"] not in BOND_CLASSES:
-            raise InputError(f"{where}, column class: '{row['class']}', expected one of "
-                             f"{'|'.join(BOND_CLASSES)}")
-        if row["interlaminar"] not in ("0", "1"):
-            raise InputError(f"{where}, column interlaminar: '{row['interlaminar']}', "
-                             "expected 0 or 1")
+        check_bond_row(row, where)
         if row["plate"] not in ("0", "1"):
             raise InputError(f"{where}, column plate: '{row['plate']}', expected 0 or 1")
         mode.append(row["mode"])
