@@ -101,6 +101,9 @@ install(TARGETS fdem_common fdem_hdf5 fdem_dem fdem_fem fdem_coupling EXPORT fde
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/fdem)
 install(TARGETS fdem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The gmsh geometry the continuum meshes the joints' plates from (fem/plate_mesh.cc finds it
+# beside the installed library when the source tree is gone).
+install(FILES meshes/lap_joint_plates.geo DESTINATION ${CMAKE_INSTALL_DATADIR}/fdem/meshes)
 install(EXPORT fdemTargets NAMESPACE fdem:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fdem)
 configure_package_config_file(cmake/fdemConfig.cmake.in ${PROJECT_BINARY_DIR}/fdemConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/fdem)

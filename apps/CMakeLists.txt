@@ -5,6 +5,7 @@ add_library(fdem_input
   input/material_parameters.cc
   input/scene_parameters.cc
   input/options.cc
+  input/engine_names.cc
 )
 target_include_directories(fdem_input PUBLIC ${PROJECT_SOURCE_DIR})
 # The engine's enums and their names (the options' spellings, apps/input/options.h).
@@ -19,6 +20,7 @@ add_library(fdem_commands
   commands/run_command.cc
   commands/particle_setup.cc
   commands/tension_report.cc
+  commands/run_checkpoints.cc
   commands/joint_report.cc
   commands/particle_run.cc
   commands/hybrid_run.cc

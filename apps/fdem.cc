@@ -1,6 +1,7 @@
 // fdem: the command line of the hybrid FEM-DEM framework. A thin executable: it reads the input
 // and hands it to a command; every model lives in the libraries.
 #include "apps/commands/commands.h"
+#include "apps/input/engine_names.h"
 #include "common/errors.h"
 
 #include <cstring>
@@ -53,7 +54,8 @@ int main(int argc, char** argv) {
     std::cerr << "fdem: unknown command '" << command << "' (see fdem --help)\n";
     return 2;
   } catch (const fdem::InputError& e) {
-    std::cerr << "fdem " << command << ": error: " << e.what() << "\n";
+    std::cerr << "fdem " << command << ": error: " << e.named_as(fdem::input::entry_of_engine_key)
+              << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "fdem " << command << ": failed: " << e.what() << "\n";

@@ -3,6 +3,7 @@ add_library(fdem_common
   elastic_constants.cc
   results_writer.cc
   particle_snapshot.cc
+  checkpoint_file.cc
   lanczos.cc
   tension_loading.cc
 )

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "common/state_archive.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -112,6 +114,13 @@ public:
 
   /// Number of snapshots written so far.
   std::size_t size() const { return entries_.size(); }
+
+  /// The series so far, for a checkpoint (its files stay on disk), under `prefix`.
+  void save_state(StateArchive& a, const std::string& prefix) const;
+  /// A resumed run's series: the snapshots of the checkpoint's series, its index rewritten to
+  /// list just those (a snapshot the interrupted run wrote after its checkpoint is dropped and
+  /// written again). Throws StateMismatch if a listed file is missing.
+  void restore_state(const StateArchive& a, const std::string& prefix);
 
   /// DIR/<basename>.xdmf
   std::filesystem::path index_path() const;

@@ -136,11 +136,16 @@ void TensionLoading::record(
 
 TensionTestResult TensionLoading::run() {
   GrippedSpecimen& sp = specimen_;
-  TensionTestResult r;
-  begin(r);
-  if (on_snapshot && snapshot_count > 0)
-    on_snapshot();
-  for (std::uint64_t s = 0;; ++s) {
+  TensionTestResult& r = r_;
+  if (!restored_) {
+    r = TensionTestResult{};
+    begin(r);
+    next_s_ = 0;
+    if (on_snapshot && snapshot_count > 0)
+      on_snapshot();
+  }
+  restored_ = false;
+  for (std::uint64_t s = next_s_;; ++s) {
     set_grip_speed(s, r);
     sp.step(st_.v);
     st_.grip_u += st_.v * st_.dt;
@@ -162,12 +167,147 @@ TensionTestResult TensionLoading::run() {
       r.stop_reason = std::move(reason);
       break;
     }
+    // The state is whole here: the next step is s + 1.
+    next_s_ = s + 1;
+    if (interrupt_requested && interrupt_requested()) {
+      if (on_checkpoint)
+        on_checkpoint();
+      r.stop_reason = "interrupted";
+      r.interrupted = true;
+      break;
+    }
+    if (checkpoint_due && on_checkpoint && checkpoint_due())
+      on_checkpoint();
   }
-  if (on_snapshot && snapshot_count > 0)
+  if (on_snapshot && snapshot_count > 0 && !r.interrupted)
     on_snapshot();
   r.steps = sp.steps_done();
   r.initial_stiffness = initial_stiffness_of(r.curve, r.peak_load, r.peak_step);
-  return r;
+  return std::move(r);
+}
+
+namespace {
+
+/// The loading's arrays are named <prefix>.<name>.
+struct Named {
+  const std::string& prefix;
+  std::string operator()(const char* name) const { return prefix + "." + name; }
+};
+
+} // namespace
+
+void TensionLoading::save_state(StateArchive& a, const std::string& prefix) const {
+  const Named n{prefix};
+  const LoopState& st = st_;
+  a.put(n("loop"), std::vector<double>{st.dt, st.transit, st.ramp, st.grip_u, st.work, st.v,
+                                       st.v_target, st.dv_max, st.dv_restart, st.hold_steps,
+                                       st.last_break_step, st.ring_sum});
+  a.put(n("loop_counts"),
+        std::vector<std::uint64_t>{st.record_every, st.next_snapshot, st.restarting ? 1u : 0u,
+                                   st.was_holding ? 1u : 0u, st.window, next_s_});
+  std::vector<double> ring;
+  ring.reserve(3 * st.ring.size());
+  for (const auto& e : st.ring)
+    ring.insert(ring.end(), {e.mean_load, e.grip_u, e.gauge});
+  a.put(n("ring"), ring);
+
+  const TensionTestResult& r = r_;
+  std::vector<double> curve;
+  std::vector<std::uint64_t> curve_counts;
+  for (const CurvePoint& c : r.curve) {
+    curve.insert(curve.end(),
+                 {c.time, c.grip_displacement, c.gauge_displacement, c.load, c.load_fixed_grip});
+    curve_counts.insert(curve_counts.end(), {c.step, c.broken_bonds});
+  }
+  a.put(n("curve"), curve);
+  a.put(n("curve_counts"), curve_counts);
+  std::vector<double> broken;
+  std::vector<std::uint64_t> broken_counts;
+  for (const BrokenBondRecord& b : r.broken) {
+    broken.insert(broken.end(), {b.load, b.x, b.y, b.z});
+    broken_counts.insert(broken_counts.end(), {b.bond, b.step, b.mode});
+  }
+  a.put(n("broken"), broken);
+  a.put(n("broken_counts"), broken_counts);
+  a.put(n("result"),
+        std::vector<double>{r.peak_load, r.gauge_displacement_at_peak, r.grip_displacement_at_peak,
+                            r.equilibrium_peak_load, r.grip_displacement_at_equilibrium_peak,
+                            r.gauge_displacement_at_equilibrium_peak, r.grip_imbalance_at_peak});
+  a.put(n("result_counts"),
+        std::vector<std::uint64_t>{r.peak_step, r.equilibrium_window_steps, r.held_steps, r.holds});
+}
+
+void TensionLoading::restore_state(const StateArchive& a, const std::string& prefix) {
+  const Named n{prefix};
+  std::vector<double> loop;
+  std::vector<std::uint64_t> counts;
+  a.get(n("loop"), loop, 12);
+  a.get(n("loop_counts"), counts, 6);
+  LoopState& st = st_;
+  st = LoopState{};
+  st.dt = loop[0];
+  st.transit = loop[1];
+  if (st.dt != specimen_.time_step() || st.transit != specimen_.wave_transit_time())
+    throw StateMismatch("checkpoint: the loading's time step and wave transit (" +
+                        std::to_string(st.dt) + " s, " + std::to_string(st.transit) +
+                        " s) are not this run's (" + std::to_string(specimen_.time_step()) +
+                        " s, " + std::to_string(specimen_.wave_transit_time()) + " s)");
+  st.ramp = loop[2];
+  st.grip_u = loop[3];
+  st.work = loop[4];
+  st.v = loop[5];
+  st.v_target = loop[6];
+  st.dv_max = loop[7];
+  st.dv_restart = loop[8];
+  st.hold_steps = loop[9];
+  st.last_break_step = loop[10];
+  st.ring_sum = loop[11];
+  st.record_every = counts[0];
+  st.next_snapshot = counts[1];
+  st.restarting = counts[2] != 0;
+  st.was_holding = counts[3] != 0;
+  st.window = counts[4];
+  next_s_ = counts[5];
+  std::vector<double> ring;
+  a.get(n("ring"), ring, 3 * st.window);
+  st.ring.resize(st.window);
+  for (std::size_t k = 0; k < st.window; ++k)
+    st.ring[k] = {ring[3 * k], ring[3 * k + 1], ring[3 * k + 2]};
+
+  TensionTestResult r;
+  const auto& curve = a.get<double>(n("curve"));
+  const auto& curve_counts = a.get<std::uint64_t>(n("curve_counts"));
+  if (curve.size() % 5 != 0 || curve_counts.size() != 2 * (curve.size() / 5))
+    throw StateMismatch("checkpoint: the curve's arrays do not fit together");
+  for (std::size_t k = 0; k < curve.size() / 5; ++k)
+    r.curve.push_back({curve_counts[2 * k], curve[5 * k], curve[5 * k + 1], curve[5 * k + 2],
+                       curve[5 * k + 3], curve[5 * k + 4],
+                       static_cast<std::size_t>(curve_counts[2 * k + 1])});
+  const auto& broken = a.get<double>(n("broken"));
+  const auto& broken_counts = a.get<std::uint64_t>(n("broken_counts"));
+  if (broken.size() % 4 != 0 || broken_counts.size() != 3 * (broken.size() / 4))
+    throw StateMismatch("checkpoint: the broken bonds' arrays do not fit together");
+  for (std::size_t k = 0; k < broken.size() / 4; ++k)
+    r.broken.push_back({static_cast<std::size_t>(broken_counts[3 * k]), broken_counts[3 * k + 1],
+                        static_cast<std::uint8_t>(broken_counts[3 * k + 2]), broken[4 * k],
+                        broken[4 * k + 1], broken[4 * k + 2], broken[4 * k + 3]});
+  std::vector<double> res;
+  std::vector<std::uint64_t> res_counts;
+  a.get(n("result"), res, 7);
+  a.get(n("result_counts"), res_counts, 4);
+  r.peak_load = res[0];
+  r.gauge_displacement_at_peak = res[1];
+  r.grip_displacement_at_peak = res[2];
+  r.equilibrium_peak_load = res[3];
+  r.grip_displacement_at_equilibrium_peak = res[4];
+  r.gauge_displacement_at_equilibrium_peak = res[5];
+  r.grip_imbalance_at_peak = res[6];
+  r.peak_step = res_counts[0];
+  r.equilibrium_window_steps = res_counts[1];
+  r.held_steps = res_counts[2];
+  r.holds = res_counts[3];
+  r_ = std::move(r);
+  restored_ = true;
 }
 
 double initial_stiffness_of(const std::vector<CurvePoint>& curve,

@@ -5,6 +5,8 @@
 // the curve. A model takes part through GrippedSpecimen (the particle model's in dem/, the hybrid
 // model's in coupling/).
 
+#include "common/state_archive.h"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -119,6 +121,9 @@ struct TensionTestResult {
   std::uint64_t held_steps = 0; ///< steps the grip stood or ran below half speed for equilibrium
   std::uint64_t holds = 0;      ///< damage events the grip stopped for (hold_after_break)
   std::string stop_reason;
+  /// Stopped by TensionLoading::interrupt_requested (a signal) after a checkpoint, not by a stop
+  /// rule: the run can go on from that checkpoint.
+  bool interrupted = false;
 };
 
 /// Progress of a running test, for a progress line.
@@ -150,7 +155,22 @@ public:
   /// Called with each point as it is added to the curve (TensionTestResult::curve).
   std::function<void(const CurvePoint&)> on_record;
 
+  /// Checkpoints. After every step, at a point where the loop's state is whole, the loop asks
+  /// `interrupt_requested` (a signal came) and then `checkpoint_due`; either calls `on_checkpoint`,
+  /// which writes the run's state (the loading's part from save_state). An interrupt then ends the
+  /// test (TensionTestResult::interrupted, no stop rule met, no last snapshot).
+  std::function<bool()> checkpoint_due;
+  std::function<bool()> interrupt_requested;
+  std::function<void()> on_checkpoint;
+
+  /// Runs the test to its end, or from the state restore_state() read to the end.
   TensionTestResult run();
+
+  /// The loading's state between two steps (the loop's, the result so far), under `prefix`.
+  void save_state(StateArchive& a, const std::string& prefix) const;
+  /// Before run(): the state save_state() wrote, the specimen's own restored beside it. Throws
+  /// StateMismatch if it does not fit this test (another time step or wave transit).
+  void restore_state(const StateArchive& a, const std::string& prefix);
 
   double max_grip_displacement() const { return max_displacement_; }
 
@@ -196,6 +216,9 @@ private:
   LoadingControl control_;
   double max_displacement_ = 0.0;
   LoopState st_;
+  TensionTestResult r_;      ///< the result so far
+  std::uint64_t next_s_ = 0; ///< the loop step to do next
+  bool restored_ = false;    ///< restore_state() was called: run() goes on from there
 };
 
 /// Least-squares slope of load against gauge displacement between 10 and 40 % of the peak, before

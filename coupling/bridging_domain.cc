@@ -20,15 +20,15 @@ BridgingDomain::BridgingDomain(const BridgingDomainSpec& spec)
     : spec_(spec) {
   std::ostringstream msg;
   if (!(spec.overlap_width > 0.0))
-    msg << "Coupling/overlap width = " << spec.overlap_width
+    msg << "{domain.overlap_width} = " << spec.overlap_width
         << " m: the overlap must have a positive width";
   else if (!(spec.floor > 0.0 && spec.floor <= 0.5))
-    msg << "Coupling/weight floor = " << spec.floor << " must lie in (0, 0.5]";
+    msg << "{domain.floor} = " << spec.floor << " must lie in (0, 0.5]";
   else if (spec.region == RegionKind::band && !(spec.x1 >= spec.x0))
-    msg << "Coupling/band: the particle band [" << spec.x0 << ", " << spec.x1
+    msg << "{domain.band}: the particle band [" << spec.x0 << ", " << spec.x1
         << "] m has its end before its start";
   else if (spec.region == RegionKind::around_axis && !(spec.radius >= 0.0))
-    msg << "Coupling/particle radius = " << spec.radius << " m must not be negative";
+    msg << "{domain.radius} = " << spec.radius << " m must not be negative";
   if (!msg.str().empty())
     throw InputError(msg.str());
   tolerance_ = 1e-9 * spec.overlap_width;

@@ -28,18 +28,19 @@ void check_band(
   const double washer_r = 0.5 * s.washer_diameter + 0.5 * (g.bolt_columns - 1.0) * g.pitch;
   std::ostringstream msg;
   if (d.x0 > first_upper - h + 1e-9 * h || d.x1 < last_lower + h - 1e-9 * h)
-    msg << "Coupling/size: the particle-only band [" << d.x0 << ", " << d.x1 << "] m (on the "
+    msg << "{coupling.size}: the particle-only band [" << d.x0 << ", " << d.x1 << "] m (on the "
         << "lattice's planes) must hold the lap and both plates' ends in it, from x <= "
         << first_upper - h << " to x >= " << last_lower + h << " m (a half length of at least "
         << std::max(bolt_x - (first_upper - h), last_lower + h - bolt_x)
         << " m about the bolt's axis)";
   else if (washer_r > 0.0 && (bolt_x - washer_r < d.x0 || bolt_x + washer_r > d.x1))
-    msg << "Coupling/size: the particle-only band [" << d.x0 << ", " << d.x1 << "] m cuts a "
+    msg << "{coupling.size}: the particle-only band [" << d.x0 << ", " << d.x1 << "] m cuts a "
         << "washer (the bolts' washers reach x = " << bolt_x - washer_r << " to "
         << bolt_x + washer_r << " m)";
   else if (d.x0 - w < s.grip_length - 1e-12 || d.x1 + w > joint_length - s.grip_length + 1e-12)
-    msg << "Coupling: the particle band [" << d.x0 << ", " << d.x1 << "] m with its overlap of "
-        << w << " m on each side reaches a grip (Loading/grip length = " << s.grip_length
+    msg << "{coupling.region}: the particle band [" << d.x0 << ", " << d.x1
+        << "] m with its overlap of " << w
+        << " m on each side reaches a grip ({test.grip_length} = " << s.grip_length
         << " m at each end of the joint, x in [0, " << joint_length << "] m)";
   if (!msg.str().empty())
     throw InputError(msg.str());
@@ -63,19 +64,19 @@ void place_patches(HybridLapJointSpec& s, double h, double joint_length) {
   }
   std::ostringstream msg;
   if (d.radius < 0.5 * s.geometry.hole_diameter + h)
-    msg << "Coupling/size = " << d.radius << " m: each bolt's particle patch (the particle-only "
+    msg << "{coupling.size} = " << d.radius << " m: each bolt's particle patch (the particle-only "
         << "disc round its axis) must hold its hole and a ball spacing beyond it, radius >= "
         << 0.5 * s.geometry.hole_diameter + h << " m";
   else if (washer_r > 0.0 && d.radius < washer_r + h)
-    msg << "Coupling/size = " << d.radius << " m cuts a washer: each bolt's particle patch must "
+    msg << "{coupling.size} = " << d.radius << " m cuts a washer: each bolt's particle patch must "
         << "hold its washer (radius " << washer_r
         << " m) and a ball spacing beyond it, radius >= " << washer_r + h << " m";
   else if (first - d.radius - w < s.grip_length - 1e-12 ||
            last + d.radius + w > joint_length - s.grip_length + 1e-12)
-    msg << "Coupling: the bolts' particle patches (radius " << d.radius
+    msg << "{coupling.region}: the bolts' particle patches (radius " << d.radius
         << " m round the axes at x = " << first << " to " << last << " m) with their overlap of "
         << w << " m reach a grip "
-        << "(Loading/grip length = " << s.grip_length << " m at each end of the joint, x in [0, "
+        << "({test.grip_length} = " << s.grip_length << " m at each end of the joint, x in [0, "
         << joint_length << "] m)";
   // The elements between patches and beside a plate's edge: a ligament thinner than an element,
   // or a disc that grazes an edge, leaves slivers of cells whose stable step is a fraction of the
@@ -87,18 +88,20 @@ void place_patches(HybridLapJointSpec& s, double h, double joint_length) {
     for (std::size_t b = a + 1; b < axes.size() && msg.str().empty(); ++b) {
       const double gap = std::hypot(axes[a].x - axes[b].x, axes[a].y - axes[b].y) - 2.0 * d.radius;
       if (std::abs(gap) < e)
-        msg << "Coupling/size = " << d.radius << " m: the patches of bolts " << a << " and " << b
-            << " leave a ligament of " << gap << " m between them, within an element (Coupling/"
-            << "element size = " << e << " m) of touching; the elements there would be slivers. "
+        msg << "{coupling.size} = " << d.radius << " m: the patches of bolts " << a << " and " << b
+            << " leave a ligament of " << gap << " m between them, within an element "
+            << "({coupling.element_size} = " << e
+            << " m) of touching; the elements there would be slivers. "
             << "Use a smaller size (at least " << 0.5 * g.hole_diameter + h << " m) or region = "
             << "band";
     }
     for (const double edge :
          {axes[a].y, g.width - axes[a].y, axes[a].x - lap_begin, lap_end - axes[a].x})
       if (msg.str().empty() && std::abs(edge - d.radius) < e)
-        msg << "Coupling/size = " << d.radius << " m: the patch of bolt " << a << " grazes a "
-            << "plate's edge (" << edge << " m from its axis, within an element, Coupling/element "
-            << "size = " << e << " m, of its radius); the elements there would be slivers. Keep "
+        msg << "{coupling.size} = " << d.radius << " m: the patch of bolt " << a << " grazes a "
+            << "plate's edge (" << edge << " m from its axis, within an element, "
+            << "{coupling.element_size} = " << e
+            << " m, of its radius); the elements there would be slivers. Keep "
             << "each patch an element clear of the edges or across them";
   }
   if (!msg.str().empty())

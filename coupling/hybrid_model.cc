@@ -153,4 +153,20 @@ dem::Vec3 HybridModel::momentum() {
   return m + dem::Vec3{c[0], c[1], c[2]};
 }
 
+void HybridModel::save_state(StateArchive& a, const std::string& prefix) const {
+  particles_.save_state(a, prefix + ".particles");
+  continuum_.save_state(a, prefix + ".continuum");
+  a.put(prefix + ".sums", std::vector<double>{max_residual_, coupling_seconds_, continuum_seconds_});
+}
+
+void HybridModel::restore_state(const StateArchive& a, const std::string& prefix) {
+  particles_.restore_state(a, prefix + ".particles");
+  continuum_.restore_state(a, prefix + ".continuum");
+  std::vector<double> sums;
+  a.get(prefix + ".sums", sums, 3);
+  max_residual_ = sums[0];
+  coupling_seconds_ = sums[1];
+  continuum_seconds_ = sums[2];
+}
+
 } // namespace fdem::coupling

@@ -9,6 +9,7 @@
 #include "fem/elasticity_solver.h"
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace fdem::coupling {
@@ -76,6 +77,12 @@ public:
   /// `residual_every` steps.
   double max_velocity_residual() const { return max_residual_; }
   std::uint64_t residual_every = 100;
+
+  /// Both models' state between two steps, and the residual and the time so far, under `prefix`
+  /// (the handshake holds none: its operators are built from the reference state).
+  void save_state(StateArchive& a, const std::string& prefix) const;
+  /// Before the next step: the state save_state() wrote for this same model.
+  void restore_state(const StateArchive& a, const std::string& prefix);
 
   dem::BondedParticleSimulation& particles() { return particles_; }
   const dem::BondedParticleSimulation& particles() const { return particles_; }

@@ -12,13 +12,13 @@ namespace fdem::coupling {
 void check_element_size(double element_size, const BridgingDomainSpec& d) {
   if (!(element_size > 0.0)) {
     std::ostringstream msg;
-    msg << "Coupling/element size = " << element_size << " m must be positive";
+    msg << "{coupling.element_size} = " << element_size << " m must be positive";
     throw InputError(msg.str());
   }
   if (element_size > d.overlap_width * (1.0 + 1e-9)) {
     std::ostringstream msg;
-    msg << "Coupling/element size = " << element_size << " m is larger than the overlap is "
-        << "wide (Coupling/overlap width = " << d.overlap_width << " m): the overlap needs at "
+    msg << "{coupling.element_size} = " << element_size << " m is larger than the overlap is "
+        << "wide ({domain.overlap_width} = " << d.overlap_width << " m): the overlap needs at "
         << "least one element across";
     throw InputError(msg.str());
   }
@@ -79,23 +79,23 @@ HybridPlate build_hybrid_plate(const HybridPlateSpec& asked) {
   const double hole_r = 0.5 * g.hole_diameter;
   if (d.region == RegionKind::band) {
     if (d.x0 - w < -1e-12 || d.x1 + w > g.length + 1e-12)
-      msg << "Coupling/band: the particle band [" << d.x0 << ", " << d.x1 << "] m with its "
+      msg << "{domain.band}: the particle band [" << d.x0 << ", " << d.x1 << "] m with its "
           << "overlap of " << w << " m on each side leaves the plate [0, " << g.length << "] m";
     else if (hole_r > 0.0 && (hole_x - hole_r < d.x0 || hole_x + hole_r > d.x1))
-      msg << "Coupling/band: the hole (x = " << hole_x - hole_r << " to " << hole_x + hole_r
+      msg << "{domain.band}: the hole (x = " << hole_x - hole_r << " to " << hole_x + hole_r
           << " m) must lie inside the particle-only band [" << d.x0 << ", " << d.x1 << "] m";
   } else {
     const double reach = d.radius + w;
     if (d.cx - reach < 0.0 || d.cx + reach > g.length || d.cy - reach < 0.0 ||
         d.cy + reach > g.width)
-      msg << "Coupling/particle radius = " << d.radius << " m with the overlap of " << w
+      msg << "{domain.radius} = " << d.radius << " m with the overlap of " << w
           << " m reaches past the plate's edge (the region's centre is (" << d.cx << ", " << d.cy
           << ") m in a plate " << g.length << " x " << g.width << " m)";
     else if (hole_r > 0.0 && std::hypot(hole_x - d.cx, hole_y - d.cy) + hole_r > d.radius)
-      msg << "Coupling/particle radius = " << d.radius << " m: the hole must lie inside the "
+      msg << "{domain.radius} = " << d.radius << " m: the hole must lie inside the "
           << "particle-only disc";
     else if (std::abs(d.cx - 0.5 * g.length) > 1e-9 || std::abs(d.cy - 0.5 * g.width) > 1e-9)
-      msg << "Coupling/region = around axis: the far-field mesh is generated for a region "
+      msg << "{domain.region} = around axis: the far-field mesh is generated for a region "
           << "centred on the plate only (got (" << d.cx << ", " << d.cy << ") m)";
   }
   if (!msg.str().empty())

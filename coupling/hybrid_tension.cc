@@ -76,4 +76,17 @@ double HybridGrippedSpecimen::kinetic_energy() const {
   return model_.particles().kinetic_energy() + model_.continuum().kinetic_energy();
 }
 
+void HybridGrippedSpecimen::save_state(StateArchive& a, const std::string& prefix) const {
+  model_.save_state(a, prefix + ".model");
+  a.put(prefix + ".overlap_breaks", static_cast<std::uint64_t>(overlap_breaks_));
+  a.put(prefix + ".work", work_);
+}
+
+void HybridGrippedSpecimen::restore_state(const StateArchive& a, const std::string& prefix) {
+  model_.restore_state(a, prefix + ".model");
+  overlap_breaks_ = static_cast<std::size_t>(a.get_uint64(prefix + ".overlap_breaks"));
+  work_ = a.get_double(prefix + ".work");
+  damage_.clear();
+}
+
 } // namespace fdem::coupling

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace fdem::coupling {
@@ -57,6 +58,11 @@ public:
   HybridModel& model() { return model_; }
   /// Work done by the moving grip so far (J).
   double external_work() const { return work_; }
+
+  /// The model's state and the specimen's own (the breaks in the overlap, the work), under
+  /// `prefix`; restore_state() reads it back before the next step.
+  void save_state(StateArchive& a, const std::string& prefix) const;
+  void restore_state(const StateArchive& a, const std::string& prefix);
 
 private:
   double sum_of(const std::vector<dealii::types::global_dof_index>& dofs) const;

@@ -134,6 +134,43 @@ double BoltAssembly::kinetic_energy() const {
          0.5 * (inertia_.axial * wa * wa + inertia_.transverse * (w.norm2() - wa * wa));
 }
 
+void BoltAssembly::save_state(StateArchive& a, const std::string& prefix) const {
+  const RigidBolt& b = bolt_;
+  std::vector<double> motion;
+  for (const Vec3* v : {&b.centre, &b.velocity, &b.angular_velocity, &b.axis, &force_, &torque_,
+                        &force_by_plate_[0], &force_by_plate_[1]})
+    motion.insert(motion.end(), {v->x, v->y, v->z});
+  a.put(prefix + ".motion", motion);
+  a.put(prefix + ".counts",
+        std::vector<std::uint64_t>{n_shank_, n_washer_, since_rebuild_, updates_});
+  a.put(prefix + ".candidates", balls_);
+  a.put(prefix + ".shear_forces", fs_);
+}
+
+void BoltAssembly::restore_state(const StateArchive& a, const std::string& prefix) {
+  std::vector<double> motion;
+  std::vector<std::uint64_t> counts;
+  a.get(prefix + ".motion", motion, 24);
+  a.get(prefix + ".counts", counts, 4);
+  std::vector<std::uint32_t> balls;
+  a.get(prefix + ".candidates", balls);
+  for (std::uint32_t q : balls)
+    if (q >= reach_.size())
+      throw StateMismatch("checkpoint: " + prefix + " names ball " + std::to_string(q) + " of " +
+                          std::to_string(reach_.size()));
+  a.get(prefix + ".shear_forces", fs_, 9 * balls.size());
+  balls_ = std::move(balls);
+  RigidBolt& b = bolt_;
+  Vec3* targets[] = {&b.centre, &b.velocity, &b.angular_velocity, &b.axis,
+                     &force_,   &torque_,    &force_by_plate_[0], &force_by_plate_[1]};
+  for (std::size_t k = 0; k < 8; ++k)
+    *targets[k] = Vec3::load(&motion[3 * k]);
+  n_shank_ = counts[0];
+  n_washer_ = counts[1];
+  since_rebuild_ = static_cast<unsigned>(counts[2]);
+  updates_ = counts[3];
+}
+
 void BoltAssembly::scale_inertia(double factor) {
   inertia_.mass *= factor;
   inertia_.axial *= factor;

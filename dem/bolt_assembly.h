@@ -39,6 +39,8 @@ public:
   void add_contact_forces(Particles& p, double dt) override;
   void advance(double dt, double local_damping) override;
   double kinetic_energy() const override;
+  void save_state(StateArchive& a, const std::string& prefix) const override;
+  void restore_state(const StateArchive& a, const std::string& prefix) override;
 
   const RigidBolt& bolt() const { return bolt_; }
   RigidBolt& bolt() { return bolt_; }

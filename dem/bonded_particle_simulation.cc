@@ -124,6 +124,110 @@ std::size_t BondedParticleSimulation::add_boundary_group(BoundaryGroup g) {
   return k;
 }
 
+void BondedParticleSimulation::save_state(StateArchive& a, const std::string& prefix) const {
+  const auto n = [&](const char* name) { return prefix + "." + name; };
+  a.put(n("x"), p_.x);
+  a.put(n("v"), p_.v);
+  a.put(n("w"), p_.w);
+  a.put(n("f"), p_.f);
+  a.put(n("t"), p_.t);
+  a.put(n("bond_i"), b_.i);
+  a.put(n("bond_j"), b_.j);
+  std::vector<std::uint8_t> state(b_.size());
+  for (std::size_t k = 0; k < b_.size(); ++k)
+    state[k] = static_cast<std::uint8_t>(b_.state[k]);
+  a.put(n("bond_state"), state);
+  a.put(n("bond_fs"), b_.fs);
+  a.put(n("bond_mt"), b_.mt);
+  a.put(n("bond_mb"), b_.mb);
+  a.put(n("bond_break_step"), b_.break_step);
+  a.put(n("bond_damage"), b_.damage);
+  a.put(n("contacts_i"), contacts_i_);
+  a.put(n("contacts_j"), contacts_j_);
+  a.put(n("contacts_fs"), contacts_fs_);
+  a.put(n("contacts_kn"), contacts_kn_);
+  a.put(n("contacts_ks"), contacts_ks_);
+  a.put(n("x_at_rebuild"), x_at_rebuild_);
+  a.put(n("v_prev"), v_prev_);
+  a.put(n("w_prev"), w_prev_);
+  a.put(n("block_energy"), block_energy_);
+  std::vector<double> groups;
+  for (const BoundaryGroup& g : groups_)
+    groups.insert(groups.end(), {g.velocity.x, g.velocity.y, g.velocity.z, g.angular_velocity.x,
+                                 g.angular_velocity.y, g.angular_velocity.z});
+  a.put(n("group_velocities"), groups);
+  a.put(n("counts"), std::vector<std::uint64_t>{step_, n_broken_, n_touching_, bond_updates_,
+                                                contact_updates_, bodies_.size()});
+  a.put(n("strain_energy"), strain_energy_);
+  for (std::size_t k = 0; k < bodies_.size(); ++k)
+    bodies_[k]->save_state(a, prefix + ".body" + std::to_string(k));
+}
+
+void BondedParticleSimulation::restore_state(const StateArchive& a, const std::string& prefix) {
+  const auto n = [&](const char* name) { return prefix + "." + name; };
+  const std::size_t N = p_.size(), M = b_.size();
+  if (a.get<std::uint32_t>(n("bond_i")) != b_.i || a.get<std::uint32_t>(n("bond_j")) != b_.j)
+    throw StateMismatch(
+        "checkpoint: its bonds (" + std::to_string(a.get<std::uint32_t>(n("bond_i")).size()) +
+        ") are not this model's (" + std::to_string(M) + "): another scene or another lattice");
+  std::vector<std::uint64_t> counts;
+  a.get(n("counts"), counts, 6);
+  if (counts[5] != bodies_.size())
+    throw StateMismatch("checkpoint: " + std::to_string(counts[5]) + " bodies, this model has " +
+                        std::to_string(bodies_.size()));
+  a.get(n("x"), p_.x, 3 * N);
+  a.get(n("v"), p_.v, 3 * N);
+  a.get(n("w"), p_.w, 3 * N);
+  a.get(n("f"), p_.f, 3 * N);
+  a.get(n("t"), p_.t, 3 * N);
+  const auto& state = a.get<std::uint8_t>(n("bond_state"));
+  if (state.size() != M)
+    throw StateMismatch("checkpoint: bond_state has " + std::to_string(state.size()) +
+                        " entries, this model " + std::to_string(M));
+  for (std::size_t k = 0; k < M; ++k) {
+    if (state[k] > 2)
+      throw StateMismatch("checkpoint: bond_state[" + std::to_string(k) +
+                          "] = " + std::to_string(state[k]) + ", expected 0..2");
+    b_.state[k] = static_cast<BondState>(state[k]);
+  }
+  a.get(n("bond_fs"), b_.fs, 3 * M);
+  a.get(n("bond_mt"), b_.mt, M);
+  a.get(n("bond_mb"), b_.mb, 3 * M);
+  a.get(n("bond_break_step"), b_.break_step, M);
+  a.get(n("bond_damage"), b_.damage, M);
+  a.get(n("contacts_i"), contacts_i_);
+  const std::size_t C = contacts_i_.size();
+  a.get(n("contacts_j"), contacts_j_, C);
+  for (std::size_t c = 0; c < C; ++c)
+    if (contacts_i_[c] >= N || contacts_j_[c] >= N)
+      throw StateMismatch("checkpoint: contact " + std::to_string(c) + " names a ball past " +
+                          std::to_string(N));
+  a.get(n("contacts_fs"), contacts_fs_, 3 * C);
+  a.get(n("contacts_kn"), contacts_kn_, C);
+  a.get(n("contacts_ks"), contacts_ks_, C);
+  a.get(n("x_at_rebuild"), x_at_rebuild_, contact_model_ ? 3 * N : 0);
+  a.get(n("v_prev"), v_prev_);
+  a.get(n("w_prev"), w_prev_, v_prev_.size());
+  if (!v_prev_.empty() && v_prev_.size() != 3 * N)
+    throw StateMismatch("checkpoint: v_prev does not fit the balls");
+  a.get(n("block_energy"), block_energy_, block_energy_.size());
+  std::vector<double> groups;
+  a.get(n("group_velocities"), groups, 6 * groups_.size());
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    groups_[g].velocity = Vec3::load(&groups[6 * g]);
+    groups_[g].angular_velocity = Vec3::load(&groups[6 * g + 3]);
+  }
+  step_ = counts[0];
+  n_broken_ = counts[1];
+  n_touching_ = counts[2];
+  bond_updates_ = counts[3];
+  contact_updates_ = counts[4];
+  strain_energy_ = a.get_double(n("strain_energy"));
+  new_breaks_.clear();
+  for (std::size_t k = 0; k < bodies_.size(); ++k)
+    bodies_[k]->restore_state(a, prefix + ".body" + std::to_string(k));
+}
+
 void BondedParticleSimulation::step() {
   compute_forces();
   update_velocities();
@@ -171,7 +275,7 @@ void BondedParticleSimulation::update_positions() {
   ++step_;
 }
 
-template <bool energy, bool weighted>
+template <bool energy, bool weighted, bool plugged>
 FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
                                                                std::size_t k1,
                                                                std::vector<BondBreak>& broken) {
@@ -183,6 +287,7 @@ FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
   double* f = p_.f.data();
   double* torque = p_.t.data();
   double e = 0.0;
+  const BondLaw* law = plugged ? settings_.bond_law.get() : nullptr;
   for (std::size_t k = k0; k < k1; ++k) {
     if (b_.state[k] != BondState::intact)
       continue;
@@ -201,7 +306,9 @@ FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
     const BondType& t = types_[b_.type[k]];
     // the damage is written only where it changes (a softening or breaking bond)
     double& damage = b_.damage[k];
-    const BondUpdate u = bond_model_.update(t, b_.length0[k], pair, dt, fs, mt, mb, damage);
+    const BondUpdate u = plugged
+                             ? law->update(t, b_.length0[k], pair, dt, fs, mt, mb, damage)
+                             : bond_model_.update(t, b_.length0[k], pair, dt, fs, mt, mb, damage);
     fs.store(&b_.fs[3 * k]);
     mb.store(&b_.mb[3 * k]);
     b_.mt[k] = mt;
@@ -234,8 +341,11 @@ template <bool energy>
 FDEM_INLINE double BondedParticleSimulation::update_bonds_dispatch(std::size_t k0,
                                                                    std::size_t k1,
                                                                    std::vector<BondBreak>& broken) {
-  return b_.weight.empty() ? update_bonds_impl<energy, false>(k0, k1, broken)
-                           : update_bonds_impl<energy, true>(k0, k1, broken);
+  if (settings_.bond_law)
+    return b_.weight.empty() ? update_bonds_impl<energy, false, true>(k0, k1, broken)
+                             : update_bonds_impl<energy, true, true>(k0, k1, broken);
+  return b_.weight.empty() ? update_bonds_impl<energy, false, false>(k0, k1, broken)
+                           : update_bonds_impl<energy, true, false>(k0, k1, broken);
 }
 
 #if defined(__GNUC__) && defined(__x86_64__)

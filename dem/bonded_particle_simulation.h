@@ -1,5 +1,7 @@
 #pragma once
 
+#include "common/state_archive.h"
+#include "dem/bond_law.h"
 #include "dem/bonds.h"
 #include "dem/external_body.h"
 #include "dem/linear_contact.h"
@@ -8,7 +10,9 @@
 #include "dem/vec3.h"
 
 #include <cstdint>
+#include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace fdem::dem {
@@ -40,6 +44,9 @@ struct SimulationSettings {
   std::optional<LinearContactCoefficients> contact; ///< no contact law if empty
   double verlet_skin = 0.0; ///< m; contact candidates within 2R + skin, rebuilt after skin/2 motion
   bool track_energy = false; ///< keep the previous velocities so kinetic_energy() is centred
+  /// The bonds' law; empty: PFC's linear parallel bond with `beta` (ParallelBondModel, inlined
+  /// into the bond loop). A plugged-in law (dem/bond_law.h) is called per bond instead.
+  std::shared_ptr<const BondLaw> bond_law;
 };
 
 /// A bond that broke, and where.
@@ -92,6 +99,14 @@ public:
   void compute_forces();
   void update_velocities();
   void update_positions();
+
+  /// The state between two steps, for a checkpoint, under `prefix`: the balls' motion and forces,
+  /// the bonds' state, forces and moments, the contact candidates with their shear forces, the
+  /// boundary groups' velocities, the counters, and each body's own (ExternalBody::save_state).
+  void save_state(StateArchive& a, const std::string& prefix) const;
+  /// Before the next step: the state save_state() wrote for this same model (the same scene: the
+  /// bonds are compared). Throws StateMismatch naming the array that does not fit.
+  void restore_state(const StateArchive& a, const std::string& prefix);
 
   /// Sum over a group's particles of the internal (bond + contact) force at the last step. The
   /// reaction the boundary applies is its negative.
@@ -150,8 +165,9 @@ private:
   double update_bonds(std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken);
   double
   update_bonds_fma(std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken);
-  /// `weighted`: the bonds carry bridging-domain weights (Bonds::weight).
-  template <bool energy, bool weighted>
+  /// `weighted`: the bonds carry bridging-domain weights (Bonds::weight); `plugged`: the bonds
+  /// follow SimulationSettings::bond_law, not the inlined parallel bond.
+  template <bool energy, bool weighted, bool plugged>
   double update_bonds_impl(std::size_t k0, std::size_t k1, std::vector<BondBreak>& broken);
   template <bool energy>
   double update_bonds_dispatch(std::size_t k0, std::size_t k1, std::vector<BondBreak>& broken);

@@ -22,28 +22,28 @@ std::vector<Vec3> bolt_axes(const LapJointGeometry& g) {
   std::ostringstream msg;
   const double D = g.hole_diameter;
   if (g.bolt_rows == 0 || g.bolt_columns == 0)
-    msg << "Joint/bolt rows = " << g.bolt_rows << ", bolt columns = " << g.bolt_columns
+    msg << "{joint.bolt_rows} = " << g.bolt_rows << ", {joint.bolt_columns} = " << g.bolt_columns
         << ": a joint needs at least one bolt";
   else if (g.bolt_columns > 1 && !(g.pitch > D))
-    msg << "Joint/pitch = " << g.pitch << " m: the holes of neighbouring columns meet (the pitch "
-        << "must exceed Geometry/hole diameter = " << D << " m)";
+    msg << "{joint.pitch} = " << g.pitch << " m: the holes of neighbouring columns meet (the pitch "
+        << "must exceed {joint.hole_diameter} = " << D << " m)";
   else if (g.bolt_rows > 1 && !(g.gauge > D))
-    msg << "Joint/gauge = " << g.gauge << " m: the holes of neighbouring rows meet (the gauge "
-        << "must exceed Geometry/hole diameter = " << D << " m)";
+    msg << "{joint.gauge} = " << g.gauge << " m: the holes of neighbouring rows meet (the gauge "
+        << "must exceed {joint.hole_diameter} = " << D << " m)";
   else if (g.bolt_columns > 1 && g.washer_diameter > 0.0 && !(g.pitch > g.washer_diameter))
-    msg << "Joint/pitch = " << g.pitch << " m: neighbouring bolts' washers meet (Joint/washer "
-        << "diameter = " << g.washer_diameter << " m)";
+    msg << "{joint.pitch} = " << g.pitch << " m: neighbouring bolts' washers meet "
+        << "({joint.washer_diameter} = " << g.washer_diameter << " m)";
   else if (g.bolt_rows > 1 && g.washer_diameter > 0.0 && !(g.gauge > g.washer_diameter))
-    msg << "Joint/gauge = " << g.gauge << " m: neighbouring bolts' washers meet (Joint/washer "
-        << "diameter = " << g.washer_diameter << " m)";
+    msg << "{joint.gauge} = " << g.gauge << " m: neighbouring bolts' washers meet "
+        << "({joint.washer_diameter} = " << g.washer_diameter << " m)";
   else if (!(g.end_distance() > 0.5 * D))
-    msg << "Joint/lap length = " << g.lap_length << " m with " << g.bolt_columns
-        << " bolt columns at Joint/pitch = " << g.pitch << " m: the end distance, "
+    msg << "{joint.lap_length} = " << g.lap_length << " m with " << g.bolt_columns
+        << " bolt columns at {joint.pitch} = " << g.pitch << " m: the end distance, "
         << g.end_distance() << " m, leaves the end holes outside the lap (it must exceed the "
         << "hole's radius, " << 0.5 * D << " m)";
   else if (!(g.edge_distance() > 0.5 * D))
-    msg << "Geometry/width = " << g.width << " m with " << g.bolt_rows
-        << " bolt rows at Joint/gauge = " << g.gauge << " m: the edge distance, "
+    msg << "{joint.width} = " << g.width << " m with " << g.bolt_rows
+        << " bolt rows at {joint.gauge} = " << g.gauge << " m: the edge distance, "
         << g.edge_distance() << " m, puts the outer holes across the plate's edge (it must "
         << "exceed the hole's radius, " << 0.5 * D << " m)";
   if (!msg.str().empty())
@@ -206,7 +206,7 @@ TensionSpecimen lap_joint_specimen(const LapJointLattice& j,
   const double lo = j.bolt_axis.x - 0.5 * gauge, hi = j.bolt_axis.x + 0.5 * gauge;
   if (!(gauge > g.lap_length) || lo < settings.grip_length || hi > x_end - settings.grip_length) {
     std::ostringstream msg;
-    msg << "Loading/gauge length = " << gauge << " m: the joint's gauge spans the lap ("
+    msg << "{test.gauge_length} = " << gauge << " m: the joint's gauge spans the lap ("
         << g.lap_length << " m) and ends on both plates outside the grips, so it must lie in ("
         << g.lap_length << ", "
         << 2.0 * std::min(j.bolt_axis.x - settings.grip_length,

@@ -31,7 +31,7 @@ TensionSpecimen plate_specimen(const PlateLattice& lattice,
   s.spacing = 2.0 * lattice.radius;
   if (settings.gauge_length >= s.free_length) {
     std::ostringstream msg;
-    msg << "Loading/gauge length = " << settings.gauge_length
+    msg << "{test.gauge_length} = " << settings.gauge_length
         << " m does not fit between the grips (free length " << s.free_length << " m)";
     throw InputError(msg.str());
   }

@@ -47,7 +47,7 @@ end_grips(const Particles& p, double lo, double hi, double grip_length) {
   }
   if (g[0].empty() || g[1].empty()) {
     std::ostringstream msg;
-    msg << "Loading/grip length = " << grip_length << " m leaves a grip without balls";
+    msg << "{test.grip_length} = " << grip_length << " m leaves a grip without balls";
     throw InputError(msg.str());
   }
   return g;
@@ -96,6 +96,10 @@ TensionTest::TensionTest(BondedParticleSimulation& sim,
     , loading_(model_, settings) {}
 
 TensionTestResult TensionTest::run() {
+  return loading().run();
+}
+
+TensionLoading& TensionTest::loading() {
   loading_.on_progress = on_progress;
   loading_.progress_every = progress_every;
   loading_.snapshot_count = snapshot_count;
@@ -103,7 +107,7 @@ TensionTestResult TensionTest::run() {
     loading_.on_snapshot = [this] { on_snapshot(sim_); };
   loading_.on_new_peak = on_new_peak;
   loading_.on_record = on_record;
-  return loading_.run();
+  return loading_;
 }
 
 } // namespace fdem::dem

@@ -102,6 +102,10 @@ public:
 
   double max_grip_displacement() const { return loading_.max_grip_displacement(); }
   double wave_transit_time() const { return model_.wave_transit_time(); }
+  /// The loading control with the callbacks above attached (set them first), for a caller that
+  /// drives it itself: a checkpointed run (its hooks, TensionLoading::save_state). run() is
+  /// loading().run().
+  TensionLoading& loading();
 
 private:
   BondedParticleSimulation& sim_;

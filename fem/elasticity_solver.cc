@@ -749,4 +749,37 @@ void ElasticitySolver::write_output(const std::string& directory, const std::str
   out.write_xdmf_file(entries, (dir / (name + ".xdmf")).string(), MPI_COMM_SELF);
 }
 
+void ElasticitySolver::save_state(StateArchive& a, const std::string& prefix) const {
+  const auto put = [&](const char* name, const dealii::Vector<double>& v) {
+    a.put(prefix + "." + name, std::vector<double>(v.begin(), v.end()));
+  };
+  put("u", u_);
+  put("v", v_);
+  put("v_prev", v_prev_);
+  put("f", f_);
+  a.put(prefix + ".scalars", std::vector<double>{last_dt_, strain_energy_at_step_});
+}
+
+void ElasticitySolver::restore_state(const StateArchive& a, const std::string& prefix) {
+  const std::size_t n = dof_handler_.n_dofs();
+  // u and v have this mesh's size; the last step's vectors that too, or none before a step.
+  const auto get = [&](const char* name, dealii::Vector<double>& v, bool may_be_empty) {
+    const std::string key = prefix + "." + name;
+    const std::vector<double>& s = a.get<double>(key);
+    if (s.size() != n && !(may_be_empty && s.empty()))
+      throw StateMismatch("checkpoint: array '" + key + "' has " + std::to_string(s.size()) +
+                          " entries, this run's continuum has " + std::to_string(n) + " dofs");
+    v.reinit(s.size(), /*omit_zeroing_entries=*/true);
+    std::copy(s.begin(), s.end(), v.begin());
+  };
+  get("u", u_, false);
+  get("v", v_, false);
+  get("v_prev", v_prev_, true);
+  get("f", f_, true);
+  std::vector<double> scalars;
+  a.get(prefix + ".scalars", scalars, 2);
+  last_dt_ = scalars[0];
+  strain_energy_at_step_ = scalars[1];
+}
+
 } // namespace fdem::fem

@@ -6,6 +6,7 @@
 
 #include "common/elastic_constants.h"
 #include "common/particle_snapshot.h"
+#include "common/state_archive.h"
 
 #include <deal.II/base/function.h>
 #include <deal.II/base/point.h>
@@ -178,6 +179,14 @@ public:
   /// (after a step): constant to round-off while the step is stable, growing geometrically when
   /// it is not, whatever modes the initial state excites.
   double leapfrog_energy();
+
+  // --- checkpoints ---
+  /// The explicit path's state between two steps (u, the half-step velocities before and after
+  /// the last step, the last force, the energy at it), under `prefix`.
+  void save_state(StateArchive& a, const std::string& prefix) const;
+  /// The state save_state() wrote for this same mesh and degree (before the next step). Throws
+  /// StateMismatch naming the array whose size is not this solver's.
+  void restore_state(const StateArchive& a, const std::string& prefix);
 
   // --- results ---
   /// Internal force K u summed over the dofs of a boundary, by component (N): the reaction the

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <dlfcn.h>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -320,9 +321,25 @@ void read_gmsh_mesh(const std::string& path,
 namespace fdem::fem {
 
 std::string lap_joint_plates_geometry_file() {
+  const std::string name = "lap_joint_plates.geo";
   const char* dir = std::getenv("FDEM_MESHES_DIR");
-  return std::string(dir != nullptr && *dir != '\0' ? dir : FDEM_MESHES_DIR) +
-         "/lap_joint_plates.geo";
+  if (dir != nullptr && *dir != '\0')
+    return std::string(dir) + "/" + name;
+  // The source tree it was built from, else an installed copy: <prefix>/share/fdem/meshes beside
+  // the <prefix>/lib or <prefix>/bin this code was loaded from.
+  const std::filesystem::path source = std::filesystem::path(FDEM_MESHES_DIR) / name;
+  if (std::filesystem::exists(source))
+    return source.string();
+  static const char anchor = 0; // an address inside the loaded library or executable
+  Dl_info info;
+  if (dladdr(&anchor, &info) != 0 && info.dli_fname != nullptr) {
+    std::error_code ec;
+    const auto loaded = std::filesystem::canonical(info.dli_fname, ec);
+    const auto installed = loaded.parent_path().parent_path() / "share/fdem/meshes" / name;
+    if (!ec && std::filesystem::exists(installed))
+      return installed.string();
+  }
+  return source.string();
 }
 
 void make_lap_joint_plates_mesh(const LapJointPlatesMeshSpec& s, Triangulation<3>& tria) {

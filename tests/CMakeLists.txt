@@ -40,6 +40,8 @@ fdem_test_executable(fdem_verification_tests verification
   verification/test_stability_matrix.cc
   verification/test_spectral_time_step.cc
   verification/test_quasi_static_loading.cc
+  verification/test_checkpoint.cc
+  verification/test_bond_law.cc
 )
 target_link_libraries(fdem_verification_tests PRIVATE fdem_dem)
 

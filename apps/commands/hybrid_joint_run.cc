@@ -126,6 +126,7 @@ struct JointParts {
 nlohmann::json write_joint_results(const input::SceneParameters& scene,
                                    const JointParts& p,
                                    const TensionRun& run,
+                                   const RunCheckpoints& checkpoints,
                                    double wall,
                                    const fs::path& out) {
   const auto& g = scene.geometry;
@@ -147,7 +148,7 @@ nlohmann::json write_joint_results(const input::SceneParameters& scene,
                       first_break_json(result, sim.bonds()), sim.softening_bond_count());
   summary.update(hybrid_summary(scene, hs, joint.domain.spec(), joint.element_size, model,
                                 handshake, specimen, bound, result, joint.mesh->n_active_cells(),
-                                wall, loop_wall));
+                                wall, loop_wall, checkpoints));
   const std::uint64_t contact_updates = contact_updates_of(sim, bolts);
   summary["performance"]["contact_updates"] = contact_updates;
   summary["performance"]["contact_updates_per_s"] = contact_updates / std::max(loop_wall, 1e-9);
@@ -169,7 +170,8 @@ void print_joint_report(const input::SceneParameters& scene,
                         const fs::path& out) {
   const dem::BondedParticleSimulation& sim = model.particles();
   const fem::ElasticitySolver& fe = model.continuum();
-  const bool plotted = scene.output.plots && write_plots(out);
+  const bool plotted = scene.output.plots && summary.value("status", "") != "interrupted" &&
+                       write_plots(out);
   std::vector<std::string> lines = {hybrid_report_line(model, specimen, loop_wall)};
   for (const auto& l : joint_report_lines(summary))
     lines.push_back(l);
@@ -188,7 +190,8 @@ void print_joint_report(const input::SceneParameters& scene,
 int run_hybrid_lap_joint(const input::SceneParameters& scene,
                          const fs::path& out,
                          bool quiet,
-                         std::chrono::steady_clock::time_point start) {
+                         std::chrono::steady_clock::time_point start,
+                         bool resume) {
   const auto& g = scene.geometry;
   ParticleSetup setup = particle_setup(scene);
   HybridSetup hs = hybrid_setup(scene, setup);
@@ -250,21 +253,20 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   test.on_record = [&](const CurvePoint& p) { watch.record(p); };
 
   // --- work ------------------------------------------------------------------------------------
-  fs::create_directories(out);
-  fs::remove_all(out / "snapshots");
+  const std::unique_ptr<RunCheckpoints> checkpoints = RunCheckpoints::open(scene, out, resume);
   if (!quiet)
     print_hybrid_start(scene, model, joint.constrained.size(), joint.mesh->n_active_cells(), bound);
   std::unique_ptr<ParticleSnapshotSeries> series =
       wire_hybrid_test(test, specimen, scene, out, quiet, start);
-  const TensionRun run = run_tension_test([&] { return test.run(); });
-  const auto& [result, status, error, loop_wall] = run;
-  const double wall = seconds_since(start);
+  const TensionRun run =
+      run_hybrid_test(*checkpoints, test, specimen, &watch, series.get(), quiet, start);
 
   // --- results ---------------------------------------------------------------------------------
-  const nlohmann::json summary = write_joint_results(
-      scene, {setup, hs, joint, model, handshake, specimen, bound, bolts, watch}, run, wall, out);
-  print_joint_report(scene, summary, model, specimen, loop_wall, out);
-  return status == "completed" ? 0 : 1;
+  const nlohmann::json summary =
+      write_joint_results(scene, {setup, hs, joint, model, handshake, specimen, bound, bolts, watch},
+                          run, *checkpoints, checkpoints->wall(start), out);
+  print_joint_report(scene, summary, model, specimen, run.loop_s, out);
+  return exit_status(run);
 }
 
 } // namespace fdem::app

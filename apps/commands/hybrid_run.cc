@@ -2,6 +2,7 @@
 // elements elsewhere, and the bridging-domain handshake between them; or the wave test.
 #include "apps/commands/hybrid_run.h"
 
+#include "apps/commands/joint_report.h"
 #include "apps/commands/particle_setup.h"
 #include "apps/commands/tension_report.h"
 #include "apps/commands/wave_run.h"
@@ -97,7 +98,7 @@ void choose_continuum_constants(HybridSetup& h,
     h.continuum_constants.check_admissible();
   } catch (const InputError& e) {
     throw InputError("Coupling/continuum constants = " + std::string(input::name(which)) + ": " +
-                     e.what());
+                     e.raw());
   }
 }
 
@@ -334,6 +335,33 @@ wire_hybrid_test(TensionLoading& test,
   return series;
 }
 
+TensionRun run_hybrid_test(RunCheckpoints& checkpoints,
+                           TensionLoading& test,
+                           coupling::HybridGrippedSpecimen& specimen,
+                           BoltWatch* watch,
+                           ParticleSnapshotSeries* series,
+                           bool quiet,
+                           std::chrono::steady_clock::time_point start) {
+  const auto save = [&, watch, series](StateArchive& a) {
+    specimen.save_state(a, "hybrid");
+    test.save_state(a, "loading");
+    if (watch)
+      watch->save_state(a, "bolts");
+    if (series)
+      series->save_state(a, "snapshots");
+  };
+  const auto restore = [&, watch, series](const StateArchive& a) {
+    specimen.restore_state(a, "hybrid");
+    test.restore_state(a, "loading");
+    if (watch)
+      watch->restore_state(a, "bolts");
+    if (series)
+      series->restore_state(a, "snapshots");
+  };
+  return checkpoints.run(test, {save, restore, [&] { return specimen.steps_done(); }}, quiet,
+                         start);
+}
+
 nlohmann::json hybrid_summary(const input::SceneParameters& scene,
                               const HybridSetup& hs,
                               const coupling::BridgingDomainSpec& built,
@@ -345,7 +373,8 @@ nlohmann::json hybrid_summary(const input::SceneParameters& scene,
                               const TensionTestResult& result,
                               std::size_t n_cells,
                               double wall,
-                              double loop_wall) {
+                              double loop_wall,
+                              const RunCheckpoints& checkpoints) {
   auto& sim = model.particles();
   auto& fe = model.continuum();
   const double alpha = scene.solver.local_damping;
@@ -382,6 +411,7 @@ nlohmann::json hybrid_summary(const input::SceneParameters& scene,
         {"coupling_time_per_step_s", model.coupling_seconds() / steps},
         {"time_per_step_s", loop_wall / steps}}},
       {"coupling", coupling_json(hs, scene, built, spacing, element_size, model, handshake)},
+      {"checkpoints", checkpoints.summary()},
       {"energy",
        {{"external_work_J", specimen.external_work()},
         {"kinetic_J", kinetic},
@@ -435,6 +465,7 @@ void report_hybrid_plate(const input::SceneParameters& scene,
                          const coupling::HybridGrippedSpecimen& specimen,
                          const coupling::CoupledStepBound& bound,
                          const TensionRun& run,
+                         const RunCheckpoints& checkpoints,
                          double wall,
                          const fs::path& out) {
   const auto& g = scene.geometry;
@@ -448,7 +479,7 @@ void report_hybrid_plate(const input::SceneParameters& scene,
                       first_break_json(result, sim.bonds()), sim.softening_bond_count());
   summary.update(hybrid_summary(scene, hs, plate.domain.spec(), plate.element_size, model,
                                 handshake, specimen, bound, result, plate.mesh->n_active_cells(),
-                                wall, loop_wall));
+                                wall, loop_wall, checkpoints));
   summary.update({
       {"geometry",
        {{"length_m", g.length},
@@ -464,7 +495,7 @@ void report_hybrid_plate(const input::SceneParameters& scene,
   });
   write_json_atomically(out / "summary.json", summary);
 
-  const bool plotted = scene.output.plots && write_plots(out);
+  const bool plotted = scene.output.plots && status != "interrupted" && write_plots(out);
   print_tension_report(
       scene, summary, {hybrid_report_line(model, specimen, loop_wall)},
       std::to_string(sim.particles().size()) + " particles, " + std::to_string(sim.bonds().size()) +
@@ -476,7 +507,8 @@ void report_hybrid_plate(const input::SceneParameters& scene,
 int run_hybrid_plate(const input::SceneParameters& scene,
                      const fs::path& out,
                      bool quiet,
-                     std::chrono::steady_clock::time_point start) {
+                     std::chrono::steady_clock::time_point start,
+                     bool resume) {
   const auto& g = scene.geometry;
   ParticleSetup setup = particle_setup(scene);
   if (scene.solver.density_scaling)
@@ -521,16 +553,16 @@ int run_hybrid_plate(const input::SceneParameters& scene,
   TensionLoading test(specimen, loading);
 
   // --- work ------------------------------------------------------------------------------------
-  fs::create_directories(out);
-  fs::remove_all(out / "snapshots");
+  const std::unique_ptr<RunCheckpoints> checkpoints = RunCheckpoints::open(scene, out, resume);
   if (!quiet)
     print_hybrid_start(scene, model, plate.constrained.size(), plate.mesh->n_active_cells(), bound);
   std::unique_ptr<ParticleSnapshotSeries> series =
       wire_hybrid_test(test, specimen, scene, out, quiet, start);
-  const TensionRun run = run_tension_test([&] { return test.run(); });
-  const double wall = seconds_since(start);
-  report_hybrid_plate(scene, setup, hs, plate, model, handshake, specimen, bound, run, wall, out);
-  return run.status == "completed" ? 0 : 1;
+  const TensionRun run =
+      run_hybrid_test(*checkpoints, test, specimen, nullptr, series.get(), quiet, start);
+  report_hybrid_plate(scene, setup, hs, plate, model, handshake, specimen, bound, run,
+                      *checkpoints, checkpoints->wall(start), out);
+  return exit_status(run);
 }
 
 } // namespace
@@ -538,18 +570,22 @@ int run_hybrid_plate(const input::SceneParameters& scene,
 int run_hybrid(const input::SceneParameters& scene,
                const fs::path& out,
                bool quiet,
-               std::chrono::steady_clock::time_point start) {
+               std::chrono::steady_clock::time_point start,
+               bool resume) {
   // Trilinos needs MPI (one process): initialised here, finalised when the run returns.
   int argc = 1;
   char name[] = "fdem";
   char* argv_storage[] = {name, nullptr};
   char** argv = argv_storage;
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-  if (scene.scene.specimen == input::Specimen::wave)
+  if (scene.scene.specimen == input::Specimen::wave) {
+    if (resume)
+      throw std::logic_error("run_hybrid: the wave test does not checkpoint");
     return run_wave(scene, out, quiet, start);
+  }
   if (scene.scene.specimen == input::Specimen::lap_joint)
-    return run_hybrid_lap_joint(scene, out, quiet, start);
-  return run_hybrid_plate(scene, out, quiet, start);
+    return run_hybrid_lap_joint(scene, out, quiet, start, resume);
+  return run_hybrid_plate(scene, out, quiet, start, resume);
 }
 
 } // namespace fdem::app

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "apps/commands/particle_setup.h"
+#include "apps/commands/run_checkpoints.h"
 #include "apps/input/scene_parameters.h"
 #include "common/particle_snapshot.h"
 #include "common/tension_loading.h"
@@ -96,6 +97,19 @@ wire_hybrid_test(TensionLoading& test,
                  bool quiet,
                  std::chrono::steady_clock::time_point start);
 
+class BoltWatch;
+
+/// The hybrid test's run with its checkpoints (RunCheckpoints::run): the specimen (both models
+/// and its own sums), the loading, the bolt watch (a joint's; else null) and the snapshot series
+/// (null without snapshots) are its state.
+TensionRun run_hybrid_test(RunCheckpoints& checkpoints,
+                           TensionLoading& test,
+                           coupling::HybridGrippedSpecimen& specimen,
+                           BoltWatch* watch,
+                           ParticleSnapshotSeries* series,
+                           bool quiet,
+                           std::chrono::steady_clock::time_point start);
+
 /// The hybrid model's part of summary.json: sizes, overlap breaks, the time step and its bound,
 /// performance, the Coupling section as built with the handshake's residuals, the energy balance.
 nlohmann::json hybrid_summary(const input::SceneParameters& scene,
@@ -109,7 +123,8 @@ nlohmann::json hybrid_summary(const input::SceneParameters& scene,
                               const TensionTestResult& result,
                               std::size_t n_cells,
                               double wall,
-                              double loop_wall);
+                              double loop_wall,
+                              const RunCheckpoints& checkpoints);
 
 /// The console report's hybrid line.
 std::string hybrid_report_line(const coupling::HybridModel& model,
@@ -120,14 +135,17 @@ std::string hybrid_report_line(const coupling::HybridModel& model,
 int run_hybrid_lap_joint(const input::SceneParameters& scene,
                          const std::filesystem::path& out,
                          bool quiet,
-                         std::chrono::steady_clock::time_point start);
+                         std::chrono::steady_clock::time_point start,
+                         bool resume);
 
 /// Scene/model = hybrid: a plate's tension test (Scene/specimen = plate), a lap joint's or the wave
 /// test (Scene/specimen = wave) with particles in the Coupling region and elements elsewhere.
-/// Writes the results to `out`; returns the exit code (0, or 1 if the run was aborted).
+/// Writes the results to `out`; returns the exit status (exit_status()). `resume`: a tension test
+/// goes on from out/checkpoint/.
 int run_hybrid(const input::SceneParameters& scene,
                const std::filesystem::path& out,
                bool quiet,
-               std::chrono::steady_clock::time_point start);
+               std::chrono::steady_clock::time_point start,
+               bool resume = false);
 
 } // namespace fdem::app

@@ -55,6 +55,45 @@ void BoltWatch::record(const CurvePoint& p) {
   history_.emplace_back(p, std::move(loads));
 }
 
+void BoltWatch::save_state(StateArchive& a, const std::string& prefix) const {
+  std::vector<double> peak;
+  for (std::size_t k = 0; k < bolts_.size(); ++k)
+    peak.insert(peak.end(), {tilt_[k], load_[k], shift_[k].x, shift_[k].y, shift_[k].z});
+  a.put(prefix + ".at_peak", peak);
+  std::vector<std::uint64_t> steps;
+  std::vector<double> rows;
+  for (const auto& [p, loads] : history_) {
+    steps.push_back(p.step);
+    rows.insert(rows.end(), {p.grip_displacement, p.load});
+    rows.insert(rows.end(), loads.begin(), loads.end());
+  }
+  a.put(prefix + ".history_steps", steps);
+  a.put(prefix + ".history", rows);
+}
+
+void BoltWatch::restore_state(const StateArchive& a, const std::string& prefix) {
+  const std::size_t B = bolts_.size();
+  std::vector<double> peak;
+  a.get(prefix + ".at_peak", peak, 5 * B);
+  for (std::size_t k = 0; k < B; ++k) {
+    tilt_[k] = peak[5 * k];
+    load_[k] = peak[5 * k + 1];
+    shift_[k] = dem::Vec3::load(&peak[5 * k + 2]);
+  }
+  const auto& steps = a.get<std::uint64_t>(prefix + ".history_steps");
+  std::vector<double> rows;
+  a.get(prefix + ".history", rows, (2 + B) * steps.size());
+  history_.clear();
+  for (std::size_t r = 0; r < steps.size(); ++r) {
+    CurvePoint p;
+    p.step = steps[r];
+    p.grip_displacement = rows[(2 + B) * r];
+    p.load = rows[(2 + B) * r + 1];
+    history_.emplace_back(
+        p, std::vector<double>(rows.begin() + (2 + B) * r + 2, rows.begin() + (2 + B) * (r + 1)));
+  }
+}
+
 void BoltWatch::write_csv(const fs::path& file) const {
   std::ostringstream csv;
   csv << columns::bolt_loads_columns;

@@ -38,6 +38,9 @@ public:
   double load_at_peak(std::size_t k) const { return load_[k]; }
   /// bolt_loads.csv: step, grip_displacement_m, load_N, then bolt_<k>_N per bolt.
   void write_csv(const std::filesystem::path& file) const;
+  /// What it has watched so far, for a checkpoint, under `prefix`; and its restoration.
+  void save_state(StateArchive& a, const std::string& prefix) const;
+  void restore_state(const StateArchive& a, const std::string& prefix);
 
 private:
   std::vector<const dem::BoltAssembly*> bolts_;

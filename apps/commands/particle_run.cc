@@ -4,6 +4,7 @@
 
 #include "apps/commands/joint_report.h"
 #include "apps/commands/particle_setup.h"
+#include "apps/commands/run_checkpoints.h"
 #include "apps/commands/tension_report.h"
 #include "common/errors.h"
 #include "common/particle_snapshot.h"
@@ -169,12 +170,91 @@ nlohmann::json particle_fields(const ParticleSetup& setup,
   };
 }
 
+/// The state of every part of a particle run that changes from step to step (the checkpoint).
+struct ParticleRunState {
+  dem::BondedParticleSimulation& sim;
+  dem::TensionTest& test;
+  std::optional<BoltWatch>& watch;
+  std::unique_ptr<ParticleSnapshotSeries>& series;
+
+  void save(StateArchive& a) const {
+    sim.save_state(a, "sim");
+    test.loading().save_state(a, "loading");
+    if (watch)
+      watch->save_state(a, "bolts");
+    if (series)
+      series->save_state(a, "snapshots");
+  }
+  void restore(const StateArchive& a) const {
+    sim.restore_state(a, "sim");
+    test.loading().restore_state(a, "loading");
+    if (watch)
+      watch->restore_state(a, "bolts");
+    if (series)
+      series->restore_state(a, "snapshots");
+  }
+};
+
+/// The results of a particle run: the CSV files, the joint's part, summary.json, the plots and
+/// the console report.
+struct ParticleRunReport {
+  const input::SceneParameters& scene;
+  const ParticleSetup& setup;
+  const ParticleModel& m;
+  const dem::BondedParticleSimulation& sim;
+  const fs::path& out;
+  bool step_reduced;
+
+  void write(const TensionRun& run,
+             const std::optional<BoltWatch>& watch,
+             double wall,
+             const RunCheckpoints& checkpoints) const {
+    const TensionTestResult& result = run.result;
+    const dem::LapJointLattice* lap = m.lap();
+    write_load_displacement(out, result, scene.geometry.width * scene.geometry.thickness);
+    const BrokenBondTally tally = write_broken_bonds(out, result, sim.bonds(), [&](std::size_t k) {
+      return lap ? int(lap->plate[sim.bonds().i[k]]) : 0;
+    });
+    const dem::PlateGeometry geometry = plate_geometry(scene);
+    nlohmann::json geometry_json = {{"length_m", geometry.length},
+                                    {"width_m", geometry.width},
+                                    {"thickness_m", geometry.thickness},
+                                    {"hole_diameter_m", geometry.hole_diameter}};
+    nlohmann::json joint_json = nullptr;
+    if (lap)
+      joint_json =
+          joint_results(scene, *lap, *watch, m.bolt_mass_scale, sim, result, geometry_json, out);
+    const std::size_t n_softening = sim.softening_bond_count(); // past their strength, unbroken
+    nlohmann::json summary = tension_summary(scene, "dem", run.status, run.error, result, tally,
+                                             first_break_json(result, sim.bonds()), n_softening);
+    summary.update(particle_fields(setup, m, sim, step_reduced, wall, run.loop_s));
+    summary["geometry"] = geometry_json;
+    summary["joint"] = joint_json;
+    summary["checkpoints"] = checkpoints.summary();
+    write_json_atomically(out / "summary.json", summary);
+
+    const bool plotted = scene.output.plots && run.status != "interrupted" && write_plots(out);
+    const std::vector<std::string> extra =
+        lap ? joint_report_lines(summary) : std::vector<std::string>{};
+    print_tension_report(
+        scene, summary, extra,
+        std::to_string(sim.particles().size()) + " particles, " + std::to_string(m.bonds().size()) +
+            " bonds",
+        out,
+        plotted ? lap ? " (plots: load_displacement.png, damage_map.png, "
+                        "damage_top.png, damage_side.png, damage_sections.png, bolt_loads.png)"
+                      : " (plots: load_displacement.png, damage_map.png)"
+                : "");
+  }
+};
+
 } // namespace
 
 int run_particle_test(const input::SceneParameters& scene,
                       const fs::path& out,
                       bool quiet,
-                      std::chrono::steady_clock::time_point start) {
+                      std::chrono::steady_clock::time_point start,
+                      bool resume) {
   ParticleSetup setup = particle_setup(scene);
   ParticleModel m = build_particle_model(scene, setup);
   bool step_reduced = false;
@@ -202,8 +282,7 @@ int run_particle_test(const input::SceneParameters& scene,
   }
 
   // --- work ------------------------------------------------------------------------------------
-  fs::create_directories(out);
-  fs::remove_all(out / "snapshots");
+  const std::unique_ptr<RunCheckpoints> checkpoints = RunCheckpoints::open(scene, out, resume);
   if (!quiet)
     print_header(scene, setup, m, step_reduced);
   std::unique_ptr<ParticleSnapshotSeries> series;
@@ -217,45 +296,15 @@ int run_particle_test(const input::SceneParameters& scene,
   test.progress_every = scene.output.progress_interval;
   if (!quiet)
     test.on_progress = progress_printer(start);
-
-  const auto [result, status, error, loop_wall] = run_tension_test([&] { return test.run(); });
-  const double wall = seconds_since(start);
-
-  // --- results ---------------------------------------------------------------------------------
-  write_load_displacement(out, result, scene.geometry.width * scene.geometry.thickness);
-  const BrokenBondTally tally = write_broken_bonds(out, result, sim.bonds(), [&](std::size_t k) {
-    return lap ? int(lap->plate[sim.bonds().i[k]]) : 0;
-  });
-  const dem::PlateGeometry geometry = plate_geometry(scene);
-  nlohmann::json geometry_json = {{"length_m", geometry.length},
-                                  {"width_m", geometry.width},
-                                  {"thickness_m", geometry.thickness},
-                                  {"hole_diameter_m", geometry.hole_diameter}};
-  nlohmann::json joint_json = nullptr;
-  if (lap)
-    joint_json =
-        joint_results(scene, *lap, *watch, m.bolt_mass_scale, sim, result, geometry_json, out);
-  const std::size_t n_softening = sim.softening_bond_count(); // past their strength, unbroken
-  nlohmann::json summary = tension_summary(scene, "dem", status, error, result, tally,
-                                           first_break_json(result, sim.bonds()), n_softening);
-  summary.update(particle_fields(setup, m, sim, step_reduced, wall, loop_wall));
-  summary["geometry"] = geometry_json;
-  summary["joint"] = joint_json;
-  write_json_atomically(out / "summary.json", summary);
-
-  const bool plotted = scene.output.plots && write_plots(out);
-  const std::vector<std::string> extra =
-      lap ? joint_report_lines(summary) : std::vector<std::string>{};
-  print_tension_report(
-      scene, summary, extra,
-      std::to_string(sim.particles().size()) + " particles, " + std::to_string(m.bonds().size()) +
-          " bonds",
-      out,
-      plotted ? lap ? " (plots: load_displacement.png, damage_map.png, "
-                      "damage_top.png, damage_side.png, damage_sections.png, bolt_loads.png)"
-                    : " (plots: load_displacement.png, damage_map.png)"
-              : "");
-  return status == "completed" ? 0 : 1;
+  const ParticleRunState state{sim, test, watch, series};
+  const TensionRun run = checkpoints->run(
+      test.loading(),
+      {[&](StateArchive& a) { state.save(a); }, [&](const StateArchive& a) { state.restore(a); },
+       [&] { return sim.steps_done(); }},
+      quiet, start);
+  const ParticleRunReport report{scene, setup, m, sim, out, step_reduced};
+  report.write(run, watch, checkpoints->wall(start), *checkpoints);
+  return exit_status(run);
 }
 
 } // namespace fdem::app

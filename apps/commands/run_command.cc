@@ -5,17 +5,21 @@
 #include "apps/commands/fem_plate_run.h"
 #include "apps/commands/hybrid_run.h"
 #include "apps/commands/particle_run.h"
+#include "apps/commands/run_checkpoints.h"
 #include "apps/input/scene_parameters.h"
 #include "common/errors.h"
+#include "common/results_columns.h"
 
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 namespace fdem::app {
 
 const char* const run_help =
     R"(usage: fdem run SCENE.prm [--output DIR] [--set "Section/entry=value"]... [--quiet]
+       fdem run --resume DIR [--set "Solver/threads=N"] [--quiet]
 
 Runs a scene: a tension test of a plate or of a lap joint (Scene/specimen) in the
 bonded-particle model (Scene/model = dem), a static elastic test of a plate in the continuum
@@ -49,13 +53,12 @@ Writes to DIR (default results/<Scene/name>/):
                           beside the spring estimate, broken bonds by plate and by section,
                           cleavage split, each bolt's failure mode in each plate, the bolt
                           nearest the first break)
-  load_displacement.csv   step,time_s,grip_displacement_m,gauge_displacement_m,load_N,stress_Pa,
-                          load_fixed_grip_N,broken_bonds
+  load_displacement.csv   the load-displacement curve (its columns: the end of this text)
   broken_bonds.csv        every broken bond: step, midpoint, class, mode, interlaminar, load, plate
                           (0 lower, 1 upper; plates: 0)
   particles_final.csv     lap joints and hybrid plates: every ball's reference position, final
                           displacement, plate
-  bolt_loads.csv          lap joints: step,grip_displacement_m,load_N, then each bolt's load
+  bolt_loads.csv          lap joints: each bolt's load over the run
   particles.xdmf          HDF5 snapshots (snapshots/*.h5) for ParaView: positions, displacements,
                           bond state (hybrid: and the mesh, with displacement, stress, alpha);
                           open particles.xdmf with the "XDMF Reader"
@@ -76,9 +79,20 @@ fem writes summary.json (stiffness, gauge modulus, the stress concentration fact
 Lekhnitskii's value and that with Tan's finite-width factor, unknowns, CG iterations, wall time) and fem.xdmf / fem.h5 (displacement_m,
 stress_*_Pa) for ParaView.
 
+Checkpoints (tension tests, Scene/model = dem or hybrid): with Output/checkpoint interval > 0 the run writes its whole
+state to DIR/checkpoint/ (scene.prm: every entry as read; state.h5) every that many wall
+seconds or steps (Output/checkpoint unit). SIGINT or SIGTERM (Ctrl-C, a batch system's
+time limit) writes a checkpoint whatever the interval, then summary.json with
+"status": "interrupted" and the results so far, and exits with 128 + the signal; a second
+signal ends the run at once. fdem run --resume DIR goes on from the last checkpoint and ends
+with the results an uninterrupted run gives, bit for bit (at any thread count: neither model's
+sums depend on it). A completed run removes its checkpoint.
+
 options:
   --output DIR   results directory
-  --set S/E=V    override an entry (repeatable)
+  --set S/E=V    override an entry (repeatable; with --resume only Solver/threads and
+                 Output/progress interval, checkpoint interval, checkpoint unit, plots)
+  --resume DIR   go on from DIR/checkpoint/ (the scene is read from there)
   --quiet        no progress lines on stderr
   -h, --help     this text
 
@@ -116,24 +130,80 @@ void check_output_directory(const std::filesystem::path& out, bool from_option) 
 
 } // namespace
 
+namespace {
+
+/// fdem run --resume DIR: the scene from DIR/checkpoint/scene.prm, with the few overrides that
+/// leave the run's arithmetic as it was.
+int resume_command(const CommandLine& cl, bool quiet, std::chrono::steady_clock::time_point start) {
+  if (!cl.positional().empty())
+    throw InputError("run --resume DIR takes no SCENE.prm (got '" + cl.positional().front() +
+                     "'): the scene is the checkpoint's");
+  if (cl.value("--output"))
+    throw InputError("run --resume DIR takes no --output: the results go on in DIR");
+  for (const auto& o : cl.overrides()) {
+    const std::string path = (o.subsections.empty() ? "" : o.subsections.front() + "/") + o.entry;
+    const bool allowed = path == "Solver/threads" || path == "Output/progress interval" ||
+                         path == "Output/checkpoint interval" || path == "Output/checkpoint unit" ||
+                         path == "Output/plots";
+    if (!allowed || o.subsections.size() != 1)
+      throw InputError("--set " + o.text +
+                       ": a resumed run keeps its scene; only Solver/threads "
+                       "and Output/progress interval, checkpoint interval, checkpoint unit and "
+                       "plots may change");
+  }
+  const std::filesystem::path out = *cl.value("--resume");
+  const std::filesystem::path scene_file = checkpoint_directory(out) / "scene.prm";
+  if (!std::filesystem::is_regular_file(scene_file))
+    throw InputError("--resume " + out.string() + ": no checkpoint there (" + scene_file.string() +
+                     " is missing; a completed run removes its checkpoint)");
+  const auto scene = input::SceneParameters::read(scene_file, cl.overrides());
+  if (scene.scene.model == input::Model::fem || scene.scene.specimen == input::Specimen::wave)
+    throw InputError("--resume: the checkpoint's scene is not a tension test (Scene/model = " +
+                     std::string(name(scene.scene.model)) + ", Scene/specimen = " +
+                     std::string(name(scene.scene.specimen)) + "); only tension tests checkpoint");
+  if (scene.scene.model == input::Model::hybrid)
+    return run_hybrid(scene, out, quiet, start, true);
+  return run_particle_test(scene, out, quiet, start, true);
+}
+
+} // namespace
+
 int run_command(const std::vector<std::string>& args) {
-  const CommandLine cl(args, {"--output"}, {"--quiet"});
+  const CommandLine cl(args, {"--output", "--resume"}, {"--quiet"});
   if (cl.help()) {
-    std::cout << run_help;
+    std::cout << run_help << "\nThe CSV files' columns:\n"
+              << "  load_displacement.csv   " << columns::load_displacement_columns << "\n"
+              << "  broken_bonds.csv        " << columns::broken_bonds_columns << "\n"
+              << "  particles_final.csv     " << columns::particles_final_columns << "\n"
+              << "  bolt_loads.csv          " << columns::bolt_loads_columns
+              << ",bolt_0_N,... (one column per bolt)\n";
     return 0;
   }
+  const bool quiet = cl.flag("--quiet");
+  const auto start = std::chrono::steady_clock::now();
+  if (cl.value("--resume"))
+    return resume_command(cl, quiet, start);
   if (cl.positional().size() != 1)
     throw InputError("run needs exactly one SCENE.prm (got " +
                      std::to_string(cl.positional().size()) + "); see fdem run --help");
   const std::filesystem::path scene_file = cl.positional().front();
-  const bool quiet = cl.flag("--quiet");
-  const auto start = std::chrono::steady_clock::now();
   // Everything the user gave is read and checked before any work.
   const auto scene = input::SceneParameters::read(scene_file, cl.overrides());
   const std::filesystem::path out = cl.value("--output")
                                         ? std::filesystem::path(*cl.value("--output"))
                                         : std::filesystem::path("results") / scene.scene.name;
   check_output_directory(out, cl.value("--output").has_value());
+  const bool tension_test =
+      scene.scene.model != input::Model::fem && scene.scene.specimen != input::Specimen::wave;
+  if (!tension_test && scene.output.checkpoint_interval > 0.0) {
+    std::ostringstream msg;
+    msg << "Output/checkpoint interval = " << scene.output.checkpoint_interval
+        << ": checkpoints are written by tension tests only (Scene/model = dem or hybrid, not "
+           "the wave test; got Scene/model = "
+        << name(scene.scene.model) << ", Scene/specimen = " << name(scene.scene.specimen)
+        << "); use 0";
+    throw InputError(msg.str());
+  }
   if (scene.scene.model == input::Model::fem)
     return run_fem_plate(scene, scene_file, out, quiet);
   if (scene.scene.model == input::Model::hybrid)

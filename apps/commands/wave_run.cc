@@ -233,6 +233,35 @@ nlohmann::json wave_summary(const input::SceneParameters& scene,
   };
 }
 
+/// The wave test's step: the requested one, refused above the coupled pair's stable step, or the
+/// safety times that step.
+double wave_time_step(const input::SceneParameters& scene,
+                      const coupling::CoupledStepBound& bound) {
+  if (scene.solver.time_step > bound.undamped) {
+    std::ostringstream msg;
+    msg << "Solver/time step = " << scene.solver.time_step << " s is above " << bound.undamped
+        << " s, the stable step of the coupled pair: refused";
+    throw InputError(msg.str());
+  }
+  return scene.solver.time_step > 0.0 ? scene.solver.time_step
+                                      : scene.solver.safety * bound.undamped;
+}
+
+/// The console report: the reflections, the energy drift, the steps, where the results are.
+void print_wave_report(const std::string& name,
+                       const WaveMeasurement& m,
+                       double dt,
+                       double wall,
+                       const fs::path& out) {
+  std::cout << name << ": " << m.status << "\n  reflected at the first overlap "
+            << std::setprecision(3) << 100.0 * m.R1()
+            << " % of the pulse's energy, left behind at the second " << 100.0 * m.R2()
+            << " %; energy drift " << 100.0 * m.drift() << " %\n  " << m.n2 << " steps of " << dt
+            << " s, wall time " << format_duration(wall)
+            << "\n  results: " << (out / "summary.json").string() << ", "
+            << (out / "energy.csv").string() << "\n";
+}
+
 } // namespace
 
 int run_wave(const input::SceneParameters& scene,
@@ -273,17 +302,10 @@ int run_wave(const input::SceneParameters& scene,
   A.add_bonds(plate.lattice.particles, plate.lattice.bonds, setup.types, 0.0, 0.0);
   const coupling::CoupledStepBound bound =
       coupling::coupled_stable_step(A, masks, fe, handshake, 0.0);
-  if (scene.solver.time_step > bound.undamped) {
-    std::ostringstream msg;
-    msg << "Solver/time step = " << scene.solver.time_step << " s is above " << bound.undamped
-        << " s, the stable step of the coupled pair: refused";
-    throw InputError(msg.str());
-  }
   dem::SimulationSettings settings = setup.settings;
   settings.local_damping = 0.0;
   settings.contact.reset(); // nothing breaks, nothing touches
-  settings.time_step =
-      scene.solver.time_step > 0.0 ? scene.solver.time_step : scene.solver.safety * bound.undamped;
+  settings.time_step = wave_time_step(scene, bound);
   dem::BondedParticleSimulation sim(plate.lattice.particles, plate.lattice.bonds, setup.types,
                                     settings);
   sim.add_boundary_group({all, held_dofs, {}, {}});
@@ -321,13 +343,7 @@ int run_wave(const input::SceneParameters& scene,
   const nlohmann::json summary = wave_summary(scene, {setup, hs, bar, plate, sim, fe, model, bound},
                                               m, dt, seconds_since(start));
   write_json_atomically(out / "summary.json", summary);
-  std::cout << scene.scene.name << ": " << m.status << "\n  reflected at the first overlap "
-            << std::setprecision(3) << 100.0 * m.R1()
-            << " % of the pulse's energy, left behind at the second " << 100.0 * m.R2()
-            << " %; energy drift " << 100.0 * m.drift() << " %\n  " << m.n2 << " steps of " << dt
-            << " s, wall time " << format_duration(seconds_since(start))
-            << "\n  results: " << (out / "summary.json").string() << ", "
-            << (out / "energy.csv").string() << "\n";
+  print_wave_report(scene.scene.name, m, dt, seconds_since(start), out);
   return m.status == "completed" ? 0 : 1;
 }
 

@@ -44,6 +44,10 @@ const char* name(Polarisation p) {
   return p == Polarisation::longitudinal ? "longitudinal" : "shear";
 }
 
+const char* name(CheckpointUnit u) {
+  return u == CheckpointUnit::seconds ? "seconds" : "steps";
+}
+
 void throw_unknown_option(const std::string& what,
                           const std::string& text,
                           const std::string& spellings) {

@@ -25,6 +25,8 @@ enum class OverlapUnit { spacings, metres };
 enum class ContinuumConstants { lattice, input };
 /// Wave/polarisation.
 enum class Polarisation { longitudinal, shear };
+/// Output/checkpoint unit: the checkpoint interval in wall-clock seconds or in time steps.
+enum class CheckpointUnit { seconds, steps };
 
 const char* name(Model m);
 const char* name(Specimen s);
@@ -32,6 +34,7 @@ const char* name(RovingDirection d);
 const char* name(OverlapUnit u);
 const char* name(ContinuumConstants c);
 const char* name(Polarisation p);
+const char* name(CheckpointUnit u);
 
 /// Throws the InputError of option_from.
 [[noreturn]] void throw_unknown_option(const std::string& what,
@@ -66,6 +69,11 @@ struct Values<ContinuumConstants> {
 template <>
 struct Values<Polarisation> {
   static constexpr std::array<Polarisation, 2> all{Polarisation::longitudinal, Polarisation::shear};
+};
+template <>
+struct Values<CheckpointUnit> {
+  static constexpr std::array<CheckpointUnit, 2> all{CheckpointUnit::seconds,
+                                                     CheckpointUnit::steps};
 };
 template <>
 struct Values<dem::LatticeKind> {

@@ -403,6 +403,13 @@ void OutputSection::declare_parameters(dealii::ParameterHandler& prm) {
                     "axis; the paper's Fig. 22(f) cuts at x = 100, 106, 112 mm.");
   prm.declare_entry("plots", "true", dealii::Patterns::Bool(),
                     "Write the PNG plots (load-displacement curve, damage map).");
+  prm.declare_entry("checkpoint interval", "0", Double(0.0, 1e9),
+                    "Tension tests (Scene/model = dem or hybrid): write the whole state of the run to "
+                    "DIR/checkpoint/ (atomically, HDF5) every this many `checkpoint unit`s; "
+                    "fdem run --resume DIR goes on from the last one, with the same results bit "
+                    "for bit. SIGINT and SIGTERM write one whatever this is. 0: none.");
+  prm.declare_entry("checkpoint unit", "seconds", Selection(selection<CheckpointUnit>()),
+                    "Unit of `checkpoint interval`: wall-clock seconds or time steps.");
   prm.leave_subsection();
 }
 
@@ -411,6 +418,8 @@ void OutputSection::parse_parameters(dealii::ParameterHandler& prm) {
   snapshots = static_cast<unsigned>(prm.get_integer("snapshots"));
   progress_interval = static_cast<unsigned long>(prm.get_integer("progress interval"));
   plots = prm.get_bool("plots");
+  checkpoint_interval = prm.get_double("checkpoint interval");
+  checkpoint_unit = get_option<CheckpointUnit>(prm, "Output", "checkpoint unit");
   const auto doubles = [&](const char* entry) {
     std::vector<double> v;
     for (const auto& item : dealii::Utilities::split_string_list(prm.get(entry)))
@@ -624,6 +633,64 @@ void SceneParameters::declare_parameters(dealii::ParameterHandler& prm) {
   ReferenceSection::declare_parameters(prm);
 }
 
+namespace {
+
+/// The joint's entries against each other and the plate (Scene/specimen = lap joint).
+void check_lap_joint(const SceneParameters& p) {
+  const SceneSection& scene = p.scene;
+  const GeometrySection& geometry = p.geometry;
+  const JointSection& joint = p.joint;
+  const LoadingSection& loading = p.loading;
+  if (scene.model == Model::fem)
+    throw InputError("Scene/specimen = lap joint runs in Scene/model = dem or hybrid (got " +
+                     std::string(name(scene.model)) + ")");
+  if (!(geometry.hole_diameter > 0.0))
+    throw InputError("Scene/specimen = lap joint needs the bolt hole: Geometry/hole diameter "
+                     "= 0");
+  if (joint.lap_length >= geometry.length || geometry.hole_diameter >= joint.lap_length) {
+    std::ostringstream msg;
+    msg << "Joint/lap length = " << joint.lap_length
+        << " m must exceed Geometry/hole diameter = " << geometry.hole_diameter
+        << " m and be shorter than Geometry/length = " << geometry.length << " m";
+    throw InputError(msg.str());
+  }
+  if (joint.washer_diameter > 0.0 && joint.washer_diameter <= geometry.hole_diameter) {
+    std::ostringstream msg;
+    msg << "Joint/washer diameter = " << joint.washer_diameter
+        << " m must exceed Geometry/hole diameter = " << geometry.hole_diameter
+        << " m (or be 0: no washers)";
+    throw InputError(msg.str());
+  }
+  const double end = 0.5 * (joint.lap_length - (joint.bolt_columns - 1.0) * joint.pitch);
+  const double edge = 0.5 * (geometry.width - (joint.bolt_rows - 1.0) * joint.gauge);
+  const double tol = 1e-6 * geometry.length;
+  if (joint.end_distance > 0.0 && std::abs(joint.end_distance - end) > tol) {
+    std::ostringstream msg;
+    msg << "Joint/end distance = " << joint.end_distance
+        << " m does not fit the plate: " << joint.bolt_columns
+        << " columns at Joint/pitch = " << joint.pitch
+        << " m in Joint/lap length = " << joint.lap_length << " m leave " << end << " m";
+    throw InputError(msg.str());
+  }
+  if (joint.edge_distance > 0.0 && std::abs(joint.edge_distance - edge) > tol) {
+    std::ostringstream msg;
+    msg << "Joint/edge distance = " << joint.edge_distance
+        << " m does not fit the plate: " << joint.bolt_rows
+        << " rows at Joint/gauge = " << joint.gauge
+        << " m across Geometry/width = " << geometry.width << " m leave " << edge << " m";
+    throw InputError(msg.str());
+  }
+  if (loading.grip_length >= geometry.length - joint.lap_length) {
+    std::ostringstream msg;
+    msg << "Loading/grip length = " << loading.grip_length
+        << " m reaches into the lap: each plate has Geometry/length - Joint/lap length = "
+        << geometry.length - joint.lap_length << " m outside it";
+    throw InputError(msg.str());
+  }
+}
+
+} // namespace
+
 void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
   scene.parse_parameters(prm);
   geometry.parse_parameters(prm);
@@ -642,6 +709,9 @@ void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
   std::ostringstream json;
   prm.print_parameters(json, dealii::ParameterHandler::JSON | dealii::ParameterHandler::Short);
   parameters_json = json.str();
+  std::ostringstream text;
+  prm.print_parameters(text, dealii::ParameterHandler::PRM | dealii::ParameterHandler::Short);
+  parameters_prm = text.str();
   const double r_cal = strength.calibrated_ball_radius;
   if (scene.model != Model::fem && r_cal > 0.0 && std::abs(ball_radius() / r_cal - 1.0) > 1e-3) {
     std::ostringstream msg;
@@ -668,52 +738,7 @@ void SceneParameters::parse_parameters(dealii::ParameterHandler& prm) {
                        " refines a generated mesh, not Mesh/file = " + mesh.file);
   }
   if (scene.specimen == Specimen::lap_joint) {
-    if (scene.model == Model::fem)
-      throw InputError("Scene/specimen = lap joint runs in Scene/model = dem or hybrid (got " +
-                       std::string(name(scene.model)) + ")");
-    if (!(geometry.hole_diameter > 0.0))
-      throw InputError("Scene/specimen = lap joint needs the bolt hole: Geometry/hole diameter "
-                       "= 0");
-    if (joint.lap_length >= geometry.length || geometry.hole_diameter >= joint.lap_length) {
-      std::ostringstream msg;
-      msg << "Joint/lap length = " << joint.lap_length
-          << " m must exceed Geometry/hole diameter = " << geometry.hole_diameter
-          << " m and be shorter than Geometry/length = " << geometry.length << " m";
-      throw InputError(msg.str());
-    }
-    if (joint.washer_diameter > 0.0 && joint.washer_diameter <= geometry.hole_diameter) {
-      std::ostringstream msg;
-      msg << "Joint/washer diameter = " << joint.washer_diameter
-          << " m must exceed Geometry/hole diameter = " << geometry.hole_diameter
-          << " m (or be 0: no washers)";
-      throw InputError(msg.str());
-    }
-    const double end = 0.5 * (joint.lap_length - (joint.bolt_columns - 1.0) * joint.pitch);
-    const double edge = 0.5 * (geometry.width - (joint.bolt_rows - 1.0) * joint.gauge);
-    const double tol = 1e-6 * geometry.length;
-    if (joint.end_distance > 0.0 && std::abs(joint.end_distance - end) > tol) {
-      std::ostringstream msg;
-      msg << "Joint/end distance = " << joint.end_distance
-          << " m does not fit the plate: " << joint.bolt_columns
-          << " columns at Joint/pitch = " << joint.pitch
-          << " m in Joint/lap length = " << joint.lap_length << " m leave " << end << " m";
-      throw InputError(msg.str());
-    }
-    if (joint.edge_distance > 0.0 && std::abs(joint.edge_distance - edge) > tol) {
-      std::ostringstream msg;
-      msg << "Joint/edge distance = " << joint.edge_distance
-          << " m does not fit the plate: " << joint.bolt_rows
-          << " rows at Joint/gauge = " << joint.gauge
-          << " m across Geometry/width = " << geometry.width << " m leave " << edge << " m";
-      throw InputError(msg.str());
-    }
-    if (loading.grip_length >= geometry.length - joint.lap_length) {
-      std::ostringstream msg;
-      msg << "Loading/grip length = " << loading.grip_length
-          << " m reaches into the lap: each plate has Geometry/length - Joint/lap length = "
-          << geometry.length - joint.lap_length << " m outside it";
-      throw InputError(msg.str());
-    }
+    check_lap_joint(*this);
   } else if (scene.specimen == Specimen::wave && scene.model != Model::hybrid) {
     throw InputError("Scene/specimen = wave runs in Scene/model = hybrid only (got " +
                      std::string(name(scene.model)) + ")");

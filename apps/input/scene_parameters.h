@@ -146,6 +146,8 @@ struct OutputSection {
   unsigned snapshots{};
   unsigned long progress_interval{};
   bool plots{};
+  double checkpoint_interval{}; ///< in checkpoint_unit; 0: no checkpoints
+  CheckpointUnit checkpoint_unit{};
   std::vector<double> longitudinal_sections; ///< m, y of the joint's x-z cuts
   std::vector<double> transverse_sections;   ///< m, x - bolt x of the joint's y-z cuts
 
@@ -214,6 +216,9 @@ struct SceneParameters {
   ReferenceSection reference;
   /// Every entry as read (after overrides), for summary.json.
   std::string parameters_json;
+  /// The same as a parameter file (every entry set), for a checkpoint: `fdem run --resume` reads
+  /// the scene from it.
+  std::string parameters_prm;
 
   /// Ball radius R = thickness / (2 layers), m.
   double ball_radius() const { return geometry.thickness / (2.0 * lattice.layers); }

@@ -249,10 +249,10 @@ fdem_cli_test(run_hybrid_zero_overlap unit 2
               "Coupling/overlap width = 0 m: the overlap must have a positive width"
               run ${HOLE_HYBRID} --set "Coupling/overlap width=0" --output out)
 fdem_cli_test(run_hybrid_region_outside_the_plate unit 2
-              "Coupling/band: the particle band \\[[0-9.e-]+, [0-9.e-]+\\] m with its overlap of [0-9.e-]+ m on each side leaves the plate"
+              "Coupling/size \\(the band's half length\\): the particle band \\[[0-9.e-]+, [0-9.e-]+\\] m with its overlap of [0-9.e-]+ m on each side leaves the plate"
               run ${HOLE_HYBRID} --set "Coupling/size=0.095" --output out)
 fdem_cli_test(run_hybrid_disc_outside_the_plate unit 2
-              "Coupling/particle radius = 0.01 m with the overlap of [0-9.e-]+ m reaches past the plate's edge"
+              "Coupling/size = 0.01 m with the overlap of [0-9.e-]+ m reaches past the plate's edge"
               run ${HOLE_HYBRID} --set "Coupling/region=around axis" --set "Coupling/size=0.01" --output out)
 fdem_cli_test(run_hybrid_region_without_particles unit 2
               "Coupling: the particle region holds no ball of the lattice"
@@ -367,3 +367,32 @@ add_test(NAME cli.installed_package_builds_an_out_of_tree_example
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_install.cmake)
 set_tests_properties(cli.installed_package_builds_an_out_of_tree_example PROPERTIES
                      LABELS unit TIMEOUT 600 RUN_SERIAL TRUE)
+
+# Checkpoint and restart: the 25 mm joint at 2 layers (bonds breaking, the bolt tilting, the
+# plates in contact: every kind of state) killed with SIGKILL after a checkpoint and resumed, and
+# stopped by SIGTERM and resumed, ends with the uninterrupted run's curve, broken bonds, bolt
+# loads, final state, snapshot index and summary, bit for bit (the SIGTERM case resumed on one
+# thread of the scene's two; tests/scripts/test_checkpoint_resume.py; about half a minute).
+add_test(NAME cli.killed_run_resumes_bit_for_bit
+         COMMAND ${FDEM_SCRIPT_PYTHON} ${PROJECT_SOURCE_DIR}/tests/scripts/test_checkpoint_resume.py
+                 --fdem $<TARGET_FILE:fdem> --scene ${PROJECT_SOURCE_DIR}/apps/scenes/joint_e25.prm
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/cli_work/checkpoint_resume
+                 --set "Lattice/layers through thickness=2"
+                 --set "Bond strength/calibrated ball radius=0"
+                 --set Output/snapshots=3 --set Output/plots=false)
+set_tests_properties(cli.killed_run_resumes_bit_for_bit PROPERTIES LABELS unit TIMEOUT 600
+                     PROCESSORS 2 RUN_SERIAL TRUE)
+
+# The same for the hybrid 25 mm joint at 2 layers: the continuum's vectors (displacement,
+# velocities, forces) saved beside the particles' and the handshake's sums, the resumed run the
+# uninterrupted one bit for bit (about a minute).
+add_test(NAME cli.killed_hybrid_run_resumes_bit_for_bit
+         COMMAND ${FDEM_SCRIPT_PYTHON} ${PROJECT_SOURCE_DIR}/tests/scripts/test_checkpoint_resume.py
+                 --fdem $<TARGET_FILE:fdem>
+                 --scene ${PROJECT_SOURCE_DIR}/apps/scenes/joint_e25_hybrid.prm
+                 --work ${CMAKE_CURRENT_BINARY_DIR}/cli_work/checkpoint_resume_hybrid
+                 --set "Lattice/layers through thickness=2"
+                 --set "Bond strength/calibrated ball radius=0"
+                 --set Output/snapshots=3 --set Output/plots=false)
+set_tests_properties(cli.killed_hybrid_run_resumes_bit_for_bit PROPERTIES LABELS unit TIMEOUT 600
+                     PROCESSORS 2 RUN_SERIAL TRUE)

@@ -29,7 +29,7 @@ std::string refusal(const LapJointGeometry& g) {
   try {
     bolt_axes(g);
   } catch (const InputError& e) {
-    return e.what();
+    return e.raw();
   }
   return "";
 }
@@ -66,7 +66,7 @@ TEST(BoltPattern, AxesAreCentredInTheLapAndEveryHoleIsCutInBothPlates) {
 TEST(BoltPattern, RefusesHolesThatMeetOrLeaveThePlate) {
   LapJointGeometry g = three_in_a_row();
   g.pitch = 0.009;
-  EXPECT_NE(refusal(g).find("Joint/pitch = 0.009 m: the holes of neighbouring columns meet"),
+  EXPECT_NE(refusal(g).find("{joint.pitch} = 0.009 m: the holes of neighbouring columns meet"),
             std::string::npos)
       << refusal(g);
   g = three_in_a_row();

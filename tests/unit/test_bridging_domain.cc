@@ -127,6 +127,7 @@ TEST(BridgingDomain, RefusesZeroWidthBadFloorAndBackwardBand) {
     BridgingDomain{s};
     FAIL() << "a backward band was accepted";
   } catch (const fdem::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("Coupling/band"), std::string::npos) << e.what();
+    EXPECT_NE(e.raw().find("{domain.band}"), std::string::npos) << e.raw();
+    EXPECT_EQ(std::string(e.what()).find('{'), std::string::npos) << e.what();
   }
 }

@@ -1,3 +1,4 @@
+#include "apps/input/engine_names.h"
 #include "apps/input/parameter_file.h"
 #include "apps/input/scene_parameters.h"
 #include "common/errors.h"
@@ -180,4 +181,15 @@ TEST(ParameterFiles, TransverselyIsotropicShorthandDerivesTheRest) {
   EXPECT_DOUBLE_EQ(m.G13, m.G12);
   EXPECT_DOUBLE_EQ(m.nu13, m.nu12);
   EXPECT_DOUBLE_EQ(m.G23, 5.52e9 / 2.8);
+}
+
+// The engine names quantities by key; the input layer spells them as the scene's entries.
+TEST(EngineNames, EngineKeysReadAsTheScenesEntries) {
+  const fdem::InputError e("{joint.pitch} = 0.009 m: the holes meet (the pitch must exceed "
+                           "{joint.hole_diameter} = 0.01 m); {test.unknown_key}, {Not a key}");
+  EXPECT_EQ(std::string(e.what()), "pitch = 0.009 m: the holes meet (the pitch must exceed "
+                                   "hole diameter = 0.01 m); unknown key, {Not a key}");
+  EXPECT_EQ(e.named_as(fdem::input::entry_of_engine_key),
+            "Joint/pitch = 0.009 m: the holes meet (the pitch must exceed Geometry/hole "
+            "diameter = 0.01 m); unknown key, {Not a key}");
 }
