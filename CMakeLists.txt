@@ -63,7 +63,9 @@ function(fdem_use_deal_ii target)
 endfunction()
 
 # Warnings for our own code only.
-set(FDEM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+# -Wno-psabi: the bond loop's four-lane vectors (dem/simd.h) warn that their calling convention
+# differs without AVX; every function that takes or returns one is inlined, so none crosses a call.
+set(FDEM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter -Wno-psabi)
 
 # AddressSanitizer + UndefinedBehaviorSanitizer for our own code (deal.II, Trilinos and OpenMPI
 # stay as Debian built them): `./setup.sh test` builds the unit and verification tests so in

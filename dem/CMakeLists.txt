@@ -23,3 +23,10 @@ find_package(OpenMP REQUIRED)
 target_link_libraries(fdem_dem PUBLIC fdem_common Threads::Threads OpenMP::OpenMP_CXX)
 # The force loops never read errno: let sqrt compile to the instruction.
 target_compile_options(fdem_dem PRIVATE ${FDEM_WARNINGS} -fno-math-errno)
+# The bond loop without contractions into fused multiply-adds: the compiler contracts the
+# vector path's lanes (dem/parallel_bond_block.h) and the scalar bond update differently, and
+# local damping, which switches with a velocity's sign, turns their last-bit differences into
+# different runs. Without, the two paths give the same results to the last bit, and so do
+# machines with and without FMA.
+set_source_files_properties(bonded_particle_simulation.cc PROPERTIES COMPILE_OPTIONS
+                            -ffp-contract=off)

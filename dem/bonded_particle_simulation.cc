@@ -1,9 +1,12 @@
 #include "dem/bonded_particle_simulation.h"
 
 #include "dem/local_damping.h"
+#include "dem/parallel_bond_block.h"
+#include "dem/simd.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <omp.h>
 #include <sstream>
@@ -53,27 +56,39 @@ BondedParticleSimulation::BondedParticleSimulation(Particles particles,
                                     " has weight " + std::to_string(b_.weight[k]) +
                                     ", not in (0, 1]");
   }
+  // Only bonds that can soften keep a damage (a brittle bond is intact or broken: its state).
+  const bool softening =
+      settings_.bond_law ||
+      std::any_of(types_.begin(), types_.end(), [](const BondType& t) { return t.softens; });
+  if (!b_.damage.empty() && b_.damage.size() != M)
+    throw std::invalid_argument("BondedParticleSimulation: " + std::to_string(b_.damage.size()) +
+                                " bond damages for " + std::to_string(M) + " bonds");
+  if (softening)
+    b_.damage.resize(M, 0.0);
+  else
+    std::vector<double>().swap(b_.damage);
   colour_bonds();
 
-  // CSR of bonds per particle (which bonds a ball has: the contact search asks).
-  bond_offsets_.assign(N + 1, 0);
-  for (std::size_t k = 0; k < M; ++k) {
-    ++bond_offsets_[b_.i[k] + 1];
-    ++bond_offsets_[b_.j[k] + 1];
-  }
-  for (std::size_t q = 0; q < N; ++q)
-    bond_offsets_[q + 1] += bond_offsets_[q];
-  bond_entries_.assign(bond_offsets_[N], 0);
-  std::vector<std::uint32_t> fill(bond_offsets_.begin(), bond_offsets_.end() - 1);
-  for (std::size_t k = 0; k < M; ++k) {
-    bond_entries_[fill[b_.i[k]]++] = static_cast<std::uint32_t>(2 * k);
-    bond_entries_[fill[b_.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
-  }
   for (std::size_t k = 0; k < M; ++k)
     if (b_.state[k] != BondState::intact)
       ++n_broken_;
-  if (contact_model_)
+  if (contact_model_) {
+    // CSR of bonds per particle (which bonds a ball has: the contact search asks).
+    bond_offsets_.assign(N + 1, 0);
+    for (std::size_t k = 0; k < M; ++k) {
+      ++bond_offsets_[b_.i[k] + 1];
+      ++bond_offsets_[b_.j[k] + 1];
+    }
+    for (std::size_t q = 0; q < N; ++q)
+      bond_offsets_[q + 1] += bond_offsets_[q];
+    bond_entries_.assign(bond_offsets_[N], 0);
+    std::vector<std::uint32_t> fill(bond_offsets_.begin(), bond_offsets_.end() - 1);
+    for (std::size_t k = 0; k < M; ++k) {
+      bond_entries_[fill[b_.i[k]]++] = static_cast<std::uint32_t>(2 * k);
+      bond_entries_[fill[b_.j[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
+    }
     rebuild_contact_candidates();
+  }
 }
 
 void BondedParticleSimulation::colour_bonds() {
@@ -140,7 +155,6 @@ void BondedParticleSimulation::save_state(StateArchive& a, const std::string& pr
   a.put(n("bond_fs"), b_.fs);
   a.put(n("bond_mt"), b_.mt);
   a.put(n("bond_mb"), b_.mb);
-  a.put(n("bond_break_step"), b_.break_step);
   a.put(n("bond_damage"), b_.damage);
   a.put(n("contacts_i"), contacts_i_);
   a.put(n("contacts_j"), contacts_j_);
@@ -193,8 +207,7 @@ void BondedParticleSimulation::restore_state(const StateArchive& a, const std::s
   a.get(n("bond_fs"), b_.fs, 3 * M);
   a.get(n("bond_mt"), b_.mt, M);
   a.get(n("bond_mb"), b_.mb, 3 * M);
-  a.get(n("bond_break_step"), b_.break_step, M);
-  a.get(n("bond_damage"), b_.damage, M);
+  a.get(n("bond_damage"), b_.damage, b_.damage.size());
   a.get(n("contacts_i"), contacts_i_);
   const std::size_t C = contacts_i_.size();
   a.get(n("contacts_j"), contacts_j_, C);
@@ -276,9 +289,8 @@ void BondedParticleSimulation::update_positions() {
 }
 
 template <bool energy, bool weighted, bool plugged>
-FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
-                                                               std::size_t k1,
-                                                               std::vector<BondBreak>& broken) {
+FDEM_INLINE double BondedParticleSimulation::update_bond(std::size_t k,
+                                                         std::vector<BondBreak>& broken) {
   const double dt = settings_.time_step;
   const double* x = p_.x.data();
   const double* v = p_.v.data();
@@ -286,57 +298,131 @@ FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
   const double* R = p_.radius.data();
   double* f = p_.f.data();
   double* torque = p_.t.data();
+  const std::uint32_t i = b_.i[k], j = b_.j[k];
+  Vec3 fs = Vec3::load(&b_.fs[3 * k]);
+  Vec3 mb = Vec3::load(&b_.mb[3 * k]);
+  double mt = b_.mt[k];
+  const PairState pair{Vec3::load(x + 3 * i),
+                       Vec3::load(x + 3 * j),
+                       R[i],
+                       R[j],
+                       Vec3::load(v + 3 * i),
+                       Vec3::load(v + 3 * j),
+                       Vec3::load(w + 3 * i),
+                       Vec3::load(w + 3 * j)};
+  const BondType& t = types_[b_.type[k]];
+  // the damage is written only where it changes (a softening or breaking bond); brittle bonds
+  // keep none (their state says all)
+  double no_damage = 0.0;
+  double& damage = b_.damage.empty() ? no_damage : b_.damage[k];
+  const BondUpdate u =
+      plugged ? settings_.bond_law->update(t, b_.length0[k], pair, dt, fs, mt, mb, damage)
+              : bond_model_.update(t, b_.length0[k], pair, dt, fs, mt, mb, damage);
+  fs.store(&b_.fs[3 * k]);
+  mb.store(&b_.mb[3 * k]);
+  b_.mt[k] = mt;
+  // A weighted bond (the bridging domain's overlap) passes on its weight's share of what its
+  // springs carry; its state above, and so its breakage, is the unweighted springs'.
+  const double wk = weighted ? b_.weight[k] : 1.0;
+  const Vec3 force_i = weighted ? u.force_i * wk : u.force_i;
+  // No other bond of this colour touches i or j: no race, and each ball sums its bonds in
+  // colour order whatever the thread count.
+  force_i.add_to(f + 3 * i);
+  (-force_i).add_to(f + 3 * j);
+  (weighted ? u.torque_i * wk : u.torque_i).add_to(torque + 3 * i);
+  (weighted ? u.torque_j * wk : u.torque_j).add_to(torque + 3 * j);
+  if (u.state != BondState::intact) {
+    b_.state[k] = u.state;
+    broken.push_back({k, step_ + 1, u.state});
+    return 0.0;
+  }
+  return energy ? wk * bond_energy(t, u.spring_normal_force, fs, mt, mb, damage) : 0.0;
+}
+
+template <bool weighted>
+FDEM_INLINE bool BondedParticleSimulation::update_bond_block(std::size_t k) {
+  using simd::Double4;
+  using simd::Vec3x4;
+  constexpr int L = simd::lanes;
+  const std::uint32_t* i = &b_.i[k];
+  const std::uint32_t* j = &b_.j[k];
+  const double* R = p_.radius.data();
+  const ParallelBondBlock::Pairs pair{Vec3x4::gather(p_.x.data(), i),
+                                      Vec3x4::gather(p_.x.data(), j),
+                                      Vec3x4::gather(p_.v.data(), i),
+                                      Vec3x4::gather(p_.v.data(), j),
+                                      Vec3x4::gather(p_.w.data(), i),
+                                      Vec3x4::gather(p_.w.data(), j),
+                                      Double4{R[i[0]], R[i[1]], R[i[2]], R[i[3]]},
+                                      Double4{R[j[0]], R[j[1]], R[j[2]], R[j[3]]}};
+  const BondType* const t[L] = {&types_[b_.type[k]], &types_[b_.type[k + 1]],
+                                &types_[b_.type[k + 2]], &types_[b_.type[k + 3]]};
+  Vec3x4 fs = Vec3x4::load(&b_.fs[3 * k]);
+  Vec3x4 mb = Vec3x4::load(&b_.mb[3 * k]);
+  const double* mt_k = &b_.mt[k];
+  Double4 mt{mt_k[0], mt_k[1], mt_k[2], mt_k[3]};
+  const double* L0 = &b_.length0[k];
+  double* dk = b_.damage.empty() ? nullptr : &b_.damage[k];
+  Double4 damage = dk ? Double4{dk[0], dk[1], dk[2], dk[3]} : simd::broadcast(0.0);
+  ParallelBondBlock::Result u;
+  const ParallelBondBlock block(settings_.beta);
+  if (!block.update(ParallelBondBlock::Types::gather(t), Double4{L0[0], L0[1], L0[2], L0[3]}, pair,
+                    settings_.time_step, fs, mt, mb, damage, u))
+    return false;
+  fs.store(&b_.fs[3 * k]);
+  mb.store(&b_.mb[3 * k]);
+  for (int l = 0; l < L; ++l)
+    b_.mt[k + l] = mt[l];
+  if (dk)
+    for (int l = 0; l < L; ++l)
+      dk[l] = damage[l];
+  double* f = p_.f.data();
+  double* torque = p_.t.data();
+  for (int l = 0; l < L; ++l) {
+    // as update_bond(): no other bond of this colour touches i or j
+    const double wk = weighted ? b_.weight[k + l] : 1.0;
+    const Vec3 force_i = weighted ? u.force_i.lane(l) * wk : u.force_i.lane(l);
+    force_i.add_to(f + 3 * i[l]);
+    (-force_i).add_to(f + 3 * j[l]);
+    (weighted ? u.torque_i.lane(l) * wk : u.torque_i.lane(l)).add_to(torque + 3 * i[l]);
+    (weighted ? u.torque_j.lane(l) * wk : u.torque_j.lane(l)).add_to(torque + 3 * j[l]);
+  }
+  return true;
+}
+
+template <bool energy, bool weighted, bool plugged>
+FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
+                                                               std::size_t k1,
+                                                               std::vector<BondBreak>& broken) {
   double e = 0.0;
-  const BondLaw* law = plugged ? settings_.bond_law.get() : nullptr;
-  for (std::size_t k = k0; k < k1; ++k) {
-    if (b_.state[k] != BondState::intact)
-      continue;
-    const std::uint32_t i = b_.i[k], j = b_.j[k];
-    Vec3 fs = Vec3::load(&b_.fs[3 * k]);
-    Vec3 mb = Vec3::load(&b_.mb[3 * k]);
-    double mt = b_.mt[k];
-    const PairState pair{Vec3::load(x + 3 * i),
-                         Vec3::load(x + 3 * j),
-                         R[i],
-                         R[j],
-                         Vec3::load(v + 3 * i),
-                         Vec3::load(v + 3 * j),
-                         Vec3::load(w + 3 * i),
-                         Vec3::load(w + 3 * j)};
-    const BondType& t = types_[b_.type[k]];
-    // the damage is written only where it changes (a softening or breaking bond)
-    double& damage = b_.damage[k];
-    const BondUpdate u = plugged
-                             ? law->update(t, b_.length0[k], pair, dt, fs, mt, mb, damage)
-                             : bond_model_.update(t, b_.length0[k], pair, dt, fs, mt, mb, damage);
-    fs.store(&b_.fs[3 * k]);
-    mb.store(&b_.mb[3 * k]);
-    b_.mt[k] = mt;
-    // A weighted bond (the bridging domain's overlap) passes on its weight's share of what its
-    // springs carry; its state above, and so its breakage, is the unweighted springs'.
-    const double wk = weighted ? b_.weight[k] : 1.0;
-    const Vec3 force_i = weighted ? u.force_i * wk : u.force_i;
-    // No other bond of this colour touches i or j: no race, and each ball sums its bonds in
-    // colour order whatever the thread count.
-    force_i.add_to(f + 3 * i);
-    (-force_i).add_to(f + 3 * j);
-    (weighted ? u.torque_i * wk : u.torque_i).add_to(torque + 3 * i);
-    (weighted ? u.torque_j * wk : u.torque_j).add_to(torque + 3 * j);
-    if (u.state != BondState::intact) {
-      b_.state[k] = u.state;
-      b_.break_step[k] = step_ + 1;
-      broken.push_back({k, step_ + 1, u.state});
-    } else if (energy) {
-      e += wk * bond_energy(t, u.spring_normal_force, fs, mt, mb, damage);
+  std::size_t k = k0;
+  // Blocks of four intact bonds in vector registers (ParallelBondBlock); a block with a broken
+  // bond, or one in which a bond breaks, bond by bond. Without energy only: the vector path does
+  // not sum the strain energy.
+  if (!energy && !plugged && settings_.vector_bonds) {
+    constexpr std::size_t L = simd::lanes;
+    for (; k + L <= k1; k += L) {
+      std::uint32_t states;
+      static_assert(sizeof(BondState) == 1 && L == 4);
+      std::memcpy(&states, &b_.state[k], sizeof states);
+      if (states == 0 && update_bond_block<weighted>(k))
+        continue;
+      for (std::size_t q = k; q < k + L; ++q)
+        if (b_.state[q] == BondState::intact)
+          update_bond<energy, weighted, plugged>(q, broken);
     }
   }
+  for (; k < k1; ++k)
+    if (b_.state[k] == BondState::intact)
+      e += update_bond<energy, weighted, plugged>(k, broken);
   return e;
 }
 
-// The bond loop is compiled twice: for x86-64 with AVX2 and FMA (fused multiply-adds, VEX
-// encoding) and for the baseline; the first call picks one for the machine, so every thread runs
-// the same code and 1 and 2 threads stay bit-identical. Machines with and without FMA differ in
-// rounding only.
+// The bond loop is compiled twice: for x86-64 with AVX2 (the vector path's four lanes in one
+// ymm register, VEX encoding) and for the baseline (two xmm registers); the first call picks one
+// for the machine, so every thread runs the same code and 1 and 2 threads stay bit-identical.
+// This file is compiled without contractions into fused multiply-adds (dem/CMakeLists.txt), so
+// both give the same results to the last bit.
 template <bool energy>
 FDEM_INLINE double BondedParticleSimulation::update_bonds_dispatch(std::size_t k0,
                                                                    std::size_t k1,
@@ -349,8 +435,8 @@ FDEM_INLINE double BondedParticleSimulation::update_bonds_dispatch(std::size_t k
 }
 
 #if defined(__GNUC__) && defined(__x86_64__)
-#define FDEM_HAVE_FMA_CLONE 1
-__attribute__((target("avx2,fma"))) double BondedParticleSimulation::update_bonds_fma(
+#define FDEM_HAVE_AVX2_CLONE 1
+__attribute__((target("avx2"))) double BondedParticleSimulation::update_bonds_avx2(
     std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken) {
   return energy ? update_bonds_dispatch<true>(k0, k1, broken)
                 : update_bonds_dispatch<false>(k0, k1, broken);
@@ -361,10 +447,10 @@ double BondedParticleSimulation::update_bonds(std::size_t k0,
                                               std::size_t k1,
                                               bool energy,
                                               std::vector<BondBreak>& broken) {
-#ifdef FDEM_HAVE_FMA_CLONE
-  static const bool fma = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  if (fma)
-    return update_bonds_fma(k0, k1, energy, broken);
+#ifdef FDEM_HAVE_AVX2_CLONE
+  static const bool avx2 = __builtin_cpu_supports("avx2");
+  if (avx2)
+    return update_bonds_avx2(k0, k1, energy, broken);
 #endif
   return energy ? update_bonds_dispatch<true>(k0, k1, broken)
                 : update_bonds_dispatch<false>(k0, k1, broken);
@@ -699,10 +785,34 @@ Vec3 BondedParticleSimulation::momentum() const {
   return m;
 }
 
+namespace {
+template <class T>
+std::size_t bytes_of(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+} // namespace
+
+std::size_t BondedParticleSimulation::memory_bytes() const {
+  std::size_t n = 0;
+  for (const auto* v :
+       {&p_.x,          &p_.x0,     &p_.v,       &p_.w,         &p_.f,         &p_.t,
+        &p_.radius,     &p_.mass,   &p_.inertia, &b_.length0,   &b_.fs,        &b_.mt,
+        &b_.mb,         &b_.damage, &b_.weight,  &contacts_fs_, &contacts_kn_, &contacts_ks_,
+        &x_at_rebuild_, &v_prev_,   &w_prev_,    &block_energy_})
+    n += bytes_of(*v);
+  for (const auto* v : {&b_.i, &b_.j, &bond_offsets_, &bond_entries_, &contacts_i_, &contacts_j_})
+    n += bytes_of(*v);
+  for (const auto* v : {&p_.lamina, &b_.type, &b_.cls, &b_.interlaminar, &prescribed_})
+    n += bytes_of(*v);
+  n += bytes_of(b_.state) + bytes_of(group_of_) + bytes_of(undamped_) + bytes_of(colour_offsets_) +
+       bytes_of(colour_first_block_);
+  return n;
+}
+
 std::size_t BondedParticleSimulation::softening_bond_count() const {
   std::size_t n = 0;
-  for (std::size_t k = 0; k < b_.size(); ++k)
-    n += b_.damage[k] > 0.0 && b_.damage[k] < 1.0;
+  for (double d : b_.damage)
+    n += d > 0.0 && d < 1.0;
   return n;
 }
 
@@ -718,7 +828,7 @@ double BondedParticleSimulation::bond_strain_energy() const {
     const double L = (Vec3::load(&p_.x[3 * j]) - Vec3::load(&p_.x[3 * i])).norm();
     e += (b_.weight.empty() ? 1.0 : b_.weight[k]) *
          bond_energy(t, t.kn_area * (L - b_.length0[k]), Vec3::load(&b_.fs[3 * k]), b_.mt[k],
-                     Vec3::load(&b_.mb[3 * k]), b_.damage[k]);
+                     Vec3::load(&b_.mb[3 * k]), b_.damage.empty() ? 0.0 : b_.damage[k]);
   }
   return e;
 }

@@ -47,6 +47,10 @@ struct SimulationSettings {
   /// The bonds' law; empty: PFC's linear parallel bond with `beta` (ParallelBondModel, inlined
   /// into the bond loop). A plugged-in law (dem/bond_law.h) is called per bond instead.
   std::shared_ptr<const BondLaw> bond_law;
+  /// The inlined parallel bond's blocks of four sound bonds in vector registers
+  /// (ParallelBondBlock); false: bond by bond (ParallelBondModel::update), the reference the
+  /// vector path is tested against. The same forces either way but for round-off.
+  bool vector_bonds = true;
 };
 
 /// A bond that broke, and where.
@@ -123,6 +127,10 @@ public:
   /// Force of bond k on its particle i (zero once broken): the normal force at the current
   /// positions plus the shear force of the last update.
   Vec3 bond_force_on_i(std::size_t k) const;
+  /// Bytes the model's arrays hold (allocated): the balls', the bonds', the contact candidates'
+  /// and the engine's own bookkeeping (bond colours, boundary masks, the bond CSR of a model with
+  /// contact); not the bodies'.
+  std::size_t memory_bytes() const;
   /// Number of bond colours (parallel sweeps per step).
   std::size_t bond_colour_count() const { return colour_offsets_.size() - 1; }
 
@@ -164,11 +172,19 @@ private:
   /// when `energy`.
   double update_bonds(std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken);
   double
-  update_bonds_fma(std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken);
+  update_bonds_avx2(std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken);
   /// `weighted`: the bonds carry bridging-domain weights (Bonds::weight); `plugged`: the bonds
   /// follow SimulationSettings::bond_law, not the inlined parallel bond.
   template <bool energy, bool weighted, bool plugged>
   double update_bonds_impl(std::size_t k0, std::size_t k1, std::vector<BondBreak>& broken);
+  /// One intact bond k: its update, its forces added to its balls, its break recorded; returns
+  /// its strain energy when `energy`.
+  template <bool energy, bool weighted, bool plugged>
+  double update_bond(std::size_t k, std::vector<BondBreak>& broken);
+  /// The four intact bonds k..k+3 in vector lanes; false (nothing changed) when one of them
+  /// breaks.
+  template <bool weighted>
+  bool update_bond_block(std::size_t k);
   template <bool energy>
   double update_bonds_dispatch(std::size_t k0, std::size_t k1, std::vector<BondBreak>& broken);
   void colour_bonds();

@@ -22,12 +22,13 @@ struct Bonds {
   std::vector<std::uint8_t> cls;  ///< BondClass
   std::vector<std::uint8_t> interlaminar;
   std::vector<BondState> state;
-  std::vector<double> length0;           ///< reference centre distance (m)
-  std::vector<double> fs;                ///< shear force on i (3M), in the contact plane
-  std::vector<double> mt;                ///< twisting moment on i about n (M)
-  std::vector<double> mb;                ///< bending moment on i (3M), normal to n
-  std::vector<std::uint64_t> break_step; ///< step at which it broke (0 while intact)
-  std::vector<double> damage;            ///< 0 sound, (0, 1) softening, 1 broken
+  std::vector<double> length0; ///< reference centre distance (m)
+  std::vector<double> fs;      ///< shear force on i (3M), in the contact plane
+  std::vector<double> mt;      ///< twisting moment on i about n (M)
+  std::vector<double> mb;      ///< bending moment on i (3M), normal to n
+  /// 0 sound, (0, 1) softening, 1 broken; empty in a simulation whose bonds cannot soften
+  /// (BondedParticleSimulation drops it: every bond type brittle, no plugged-in law).
+  std::vector<double> damage;
   /// The bridging-domain weight of each bond's stiffness, 1 - alpha at its midpoint (floored):
   /// the bond transmits this fraction of its springs' forces and moments, while its state and
   /// its breakage stay those of the unweighted springs. Empty (every bond whole): no coupling.
@@ -48,7 +49,6 @@ struct Bonds {
     permute(fs, order, 3);
     permute(mt, order, 1);
     permute(mb, order, 3);
-    permute(break_step, order, 1);
     permute(damage, order, 1);
     permute(weight, order, 1);
   }
@@ -66,7 +66,6 @@ struct Bonds {
       mb.push_back(0.0);
     }
     mt.push_back(0.0);
-    break_step.push_back(0);
     damage.push_back(0.0);
   }
 

@@ -42,6 +42,7 @@ fdem_test_executable(fdem_verification_tests verification
   verification/test_quasi_static_loading.cc
   verification/test_checkpoint.cc
   verification/test_bond_law.cc
+  verification/test_bond_block.cc
 )
 target_link_libraries(fdem_verification_tests PRIVATE fdem_dem)
 

@@ -5,6 +5,17 @@
 //
 //   plate_step/T        one BondedParticleSimulation::step() per iteration on T threads;
 //                       counters: bond_updates_per_second, particles, bonds, bytes_per_particle
+//   plate_step_scalar/T the same bond by bond (SimulationSettings::vector_bonds = false: the
+//                       scalar parallel bond, the reference of the vector path), the vector
+//                       path's gain
+//   plate_step_plugged_law/T   the same with the parallel bond plugged in as a BondLaw
+//                       (SimulationSettings::bond_law: a virtual call per bond update), the cost
+//                       of a research bond law against the inlined one
+//   reference_bond_kernel   the same step written the plain way
+//   (apps/bench/reference_bond_kernel.h:
+//                       an array of bond structs in the lattice's order, one serial loop, the
+//                       textbook square roots), the baseline of plate_step/1; before timing it
+//                       checks that it moves the balls as the engine does
 //   stable_time_step    one compute_stable_time_step() per iteration (the Gershgorin bound)
 //   lanczos_time_step   one Lanczos estimate of lambda_max per iteration (the operator built
 //                       once); counter: iterations
@@ -13,6 +24,8 @@
 //   dem_bench --benchmark_filter=plate_step --benchmark_repetitions=5
 //             --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
 // and read the "max" rows (the least disturbed run of each thread count).
+#include "apps/bench/reference_bond_kernel.h"
+#include "dem/bond_law.h"
 #include "dem/bonded_particle_simulation.h"
 #include "dem/contact_stiffness.h"
 #include "dem/plate_lattice.h"
@@ -23,15 +36,17 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <type_traits>
+#include <memory>
 #include <vector>
 
 namespace {
 
 using namespace fdem;
 using namespace fdem::dem;
+using fdem::bench::ReferenceBondKernel;
 
 constexpr double density = 1800.0; // kg/m^3
 
@@ -70,48 +85,53 @@ const Plate& plate() {
   return p;
 }
 
-// Memory per particle from the engine's arrays: every vector of Particles and Bonds (the bond
-// arrays spread over the particles), the engine's bond CSR (2 entries per bond plus N + 1
-// offsets) and its per-particle boundary arrays.
+// Memory per particle: every array the engine holds (BondedParticleSimulation::memory_bytes(),
+// allocated), the bonds' spread over the balls.
 double bytes_per_particle(const BondedParticleSimulation& sim) {
-  const Particles& p = sim.particles();
-  const Bonds& b = sim.bonds();
-  const auto bytes = [](const auto& v) {
-    return static_cast<double>(v.size() * sizeof(typename std::decay_t<decltype(v)>::value_type));
-  };
-  const double particles = bytes(p.x) + bytes(p.x0) + bytes(p.v) + bytes(p.w) + bytes(p.f) +
-                           bytes(p.t) + bytes(p.radius) + bytes(p.mass) + bytes(p.inertia) +
-                           bytes(p.lamina);
-  const double bonds = bytes(b.i) + bytes(b.j) + bytes(b.type) + bytes(b.cls) +
-                       bytes(b.interlaminar) + bytes(b.state) + bytes(b.length0) + bytes(b.fs) +
-                       bytes(b.mt) + bytes(b.mb) + bytes(b.break_step);
-  const double N = static_cast<double>(p.size()), M = static_cast<double>(b.size());
-  const double csr = 2.0 * sizeof(std::uint32_t) * M + sizeof(std::uint32_t) * (N + 1.0);
-  const double boundary = (sizeof(std::uint8_t) + sizeof(std::int32_t)) * N; // mask, group
-  const double energy = sim.settings().track_energy ? bytes(p.v) + bytes(p.w) : 0.0;
-  return (particles + bonds + csr + boundary + energy) / N;
+  return static_cast<double>(sim.memory_bytes()) / static_cast<double>(sim.particles().size());
 }
 
-void plate_step(benchmark::State& state) {
-  const Plate& pl = plate();
+double plate_time_step(const Plate& pl) {
+  return 0.8 *
+         compute_stable_time_step(pl.lattice.particles, pl.lattice.bonds, pl.types, 0, 0).critical;
+}
+
+// The grips: balls within 50 mm of an end, one end held, the other pulled at 0.5 m/s along x.
+constexpr double grip_length = 0.050, pulled_from = 0.150, pull_speed = 0.5;
+
+constexpr double local_damping = 0.7;
+
+BondedParticleSimulation make_plate_simulation(const Plate& pl,
+                                               int threads,
+                                               bool plugged,
+                                               double damping = local_damping,
+                                               bool vector_bonds = true) {
   SimulationSettings settings;
-  settings.time_step =
-      0.8 *
-      compute_stable_time_step(pl.lattice.particles, pl.lattice.bonds, pl.types, 0, 0).critical;
-  settings.local_damping = 0.7;
-  settings.threads = static_cast<int>(state.range(0));
+  if (plugged)
+    settings.bond_law = std::make_shared<PluggedParallelBond>(settings.beta);
+  settings.vector_bonds = vector_bonds;
+  settings.time_step = plate_time_step(pl);
+  settings.local_damping = damping;
+  settings.threads = threads;
   BondedParticleSimulation sim(pl.lattice.particles, pl.lattice.bonds, pl.types, settings);
   BoundaryGroup held{{}, prescribe_all, {}, {}};
-  BoundaryGroup pulled{{}, prescribe_all, {0.5, 0.0, 0.0}, {}};
+  BoundaryGroup pulled{{}, prescribe_all, {pull_speed, 0.0, 0.0}, {}};
   const auto& x = pl.lattice.particles.x;
   for (std::size_t q = 0; q < pl.lattice.particles.size(); ++q) {
-    if (x[3 * q] < 0.050)
+    if (x[3 * q] < grip_length)
       held.particles.push_back(static_cast<std::uint32_t>(q));
-    else if (x[3 * q] > 0.150)
+    else if (x[3 * q] > pulled_from)
       pulled.particles.push_back(static_cast<std::uint32_t>(q));
   }
   sim.add_boundary_group(held);
   sim.add_boundary_group(pulled);
+  return sim;
+}
+
+void run_plate_steps(benchmark::State& state, bool plugged, bool vector_bonds = true) {
+  const Plate& pl = plate();
+  BondedParticleSimulation sim = make_plate_simulation(pl, static_cast<int>(state.range(0)),
+                                                       plugged, local_damping, vector_bonds);
 
   for (auto _ : state)
     sim.step();
@@ -125,6 +145,16 @@ void plate_step(benchmark::State& state) {
   state.counters["broken_bonds"] = static_cast<double>(sim.broken_bond_count());
   state.counters["bond_colours"] = static_cast<double>(sim.bond_colour_count());
 }
+
+void plate_step(benchmark::State& state) {
+  run_plate_steps(state, false);
+}
+void plate_step_scalar(benchmark::State& state) {
+  run_plate_steps(state, false, false);
+}
+void plate_step_plugged_law(benchmark::State& state) {
+  run_plate_steps(state, true);
+}
 // With --benchmark_repetitions=N the runs also report "min" and "max" over the repetitions: on a
 // shared machine the best run (min time, max bond_updates_per_second) is the one least disturbed.
 double min_of(const std::vector<double>& v) {
@@ -136,6 +166,79 @@ double max_of(const std::vector<double>& v) {
 BENCHMARK(plate_step)
     ->Arg(1)
     ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->ComputeStatistics("min", min_of)
+    ->ComputeStatistics("max", max_of);
+BENCHMARK(plate_step_scalar)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->ComputeStatistics("min", min_of)
+    ->ComputeStatistics("max", max_of);
+BENCHMARK(plate_step_plugged_law)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->ComputeStatistics("min", min_of)
+    ->ComputeStatistics("max", max_of);
+
+ReferenceBondKernel make_reference_kernel(const Plate& pl, double damping = local_damping) {
+  const auto& x = pl.lattice.particles.x;
+  const std::size_t N = pl.lattice.particles.size();
+  std::vector<bool> prescribed(N, false);
+  std::vector<double> velocity(3 * N, 0.0);
+  for (std::size_t q = 0; q < N; ++q) {
+    prescribed[q] = x[3 * q] < grip_length || x[3 * q] > pulled_from;
+    if (x[3 * q] > pulled_from)
+      velocity[3 * q] = pull_speed;
+  }
+  return ReferenceBondKernel(pl.lattice.particles, pl.lattice.bonds, pl.types, plate_time_step(pl),
+                             damping, 1.0, std::move(prescribed), std::move(velocity));
+}
+
+// The largest difference between the engine's and the reference kernel's ball positions after
+// `steps` steps, over the largest displacement: round-off (the engine has FMA and a series for
+// the rotation into the contact plane), so a kernel that computed another law would show.
+// Undamped: local damping switches with the sign of a velocity, and a velocity that is zero in
+// one kernel and 1e-24 in the other (the sums' round-off) is then damped by 1 -/+ alpha.
+double reference_mismatch(const Plate& pl, int steps) {
+  BondedParticleSimulation sim = make_plate_simulation(pl, 1, false, 0.0);
+  ReferenceBondKernel ref = make_reference_kernel(pl, 0.0);
+  for (int s = 0; s < steps; ++s) {
+    sim.step();
+    ref.step();
+  }
+  const auto& a = sim.particles().x;
+  const auto& b = ref.particles().x;
+  const auto& x0 = pl.lattice.particles.x;
+  double diff = 0.0, moved = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    diff = std::max(diff, std::abs(a[k] - b[k]));
+    moved = std::max(moved, std::abs(a[k] - x0[k]));
+  }
+  return diff / moved;
+}
+
+void reference_bond_kernel(benchmark::State& state) {
+  const Plate& pl = plate();
+  const double mismatch = reference_mismatch(pl, 400);
+  if (!(mismatch < 1e-6)) {
+    state.SkipWithError("the reference kernel does not move the balls as the engine does");
+    return;
+  }
+  ReferenceBondKernel ref = make_reference_kernel(pl);
+  for (auto _ : state)
+    ref.step();
+  const double M = static_cast<double>(ref.bond_count());
+  state.counters["bond_updates_per_second"] =
+      benchmark::Counter(M * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["bonds"] = M;
+  state.counters["mismatch_against_engine"] = mismatch;
+}
+BENCHMARK(reference_bond_kernel)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond)
     ->ComputeStatistics("min", min_of)
