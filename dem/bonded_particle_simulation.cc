@@ -242,9 +242,26 @@ void BondedParticleSimulation::restore_state(const StateArchive& a, const std::s
 }
 
 void BondedParticleSimulation::step() {
+  // update_velocities() and update_positions() in one pass over the balls: a ball's drift needs
+  // only its own kick, so the arithmetic is theirs, with one parallel sweep fewer.
   compute_forces();
-  update_velocities();
-  update_positions();
+  if (settings_.track_energy) {
+    v_prev_ = p_.v;
+    w_prev_ = p_.w;
+  }
+  const std::size_t N = p_.size();
+  const int T = std::max(1, settings_.threads);
+  bool finite = true;
+  double max_move2 = 0.0;
+#pragma omp parallel for schedule(static) num_threads(T) reduction(&& : finite) \
+    reduction(max : max_move2)
+  for (std::size_t q = 0; q < N; ++q) {
+    const bool kicked = kick(q, q + 1);
+    finite = drift(q, q + 1, max_move2) && kicked && finite;
+  }
+  if (!finite)
+    report_non_finite();
+  finish_step(max_move2);
 }
 
 void BondedParticleSimulation::compute_forces() {
@@ -282,6 +299,10 @@ void BondedParticleSimulation::update_positions() {
     finite = drift(q, q + 1, max_move2) && finite;
   if (!finite)
     report_non_finite();
+  finish_step(max_move2);
+}
+
+void BondedParticleSimulation::finish_step(double max_move2) {
   rebuild_if_moved(max_move2);
   for (auto* body : bodies_)
     body->advance(settings_.time_step, settings_.local_damping);
@@ -341,41 +362,34 @@ FDEM_INLINE double BondedParticleSimulation::update_bond(std::size_t k,
 
 template <bool weighted>
 FDEM_INLINE bool BondedParticleSimulation::update_bond_block(std::size_t k) {
-  using simd::Double4;
-  using simd::Vec3x4;
+  using simd::DoubleN;
+  using simd::Vec3xN;
   constexpr int L = simd::lanes;
   const std::uint32_t* i = &b_.i[k];
   const std::uint32_t* j = &b_.j[k];
-  const double* R = p_.radius.data();
-  const ParallelBondBlock::Pairs pair{Vec3x4::gather(p_.x.data(), i),
-                                      Vec3x4::gather(p_.x.data(), j),
-                                      Vec3x4::gather(p_.v.data(), i),
-                                      Vec3x4::gather(p_.v.data(), j),
-                                      Vec3x4::gather(p_.w.data(), i),
-                                      Vec3x4::gather(p_.w.data(), j),
-                                      Double4{R[i[0]], R[i[1]], R[i[2]], R[i[3]]},
-                                      Double4{R[j[0]], R[j[1]], R[j[2]], R[j[3]]}};
-  const BondType* const t[L] = {&types_[b_.type[k]], &types_[b_.type[k + 1]],
-                                &types_[b_.type[k + 2]], &types_[b_.type[k + 3]]};
-  Vec3x4 fs = Vec3x4::load(&b_.fs[3 * k]);
-  Vec3x4 mb = Vec3x4::load(&b_.mb[3 * k]);
-  const double* mt_k = &b_.mt[k];
-  Double4 mt{mt_k[0], mt_k[1], mt_k[2], mt_k[3]};
-  const double* L0 = &b_.length0[k];
+  const ParallelBondBlock::Pairs pair{
+      Vec3xN::gather(p_.x.data(), i),    Vec3xN::gather(p_.x.data(), j),
+      Vec3xN::gather(p_.v.data(), i),    Vec3xN::gather(p_.v.data(), j),
+      Vec3xN::gather(p_.w.data(), i),    Vec3xN::gather(p_.w.data(), j),
+      simd::gather(p_.radius.data(), i), simd::gather(p_.radius.data(), j)};
+  const BondType* t[L];
+  for (int l = 0; l < L; ++l)
+    t[l] = &types_[b_.type[k + l]];
+  Vec3xN fs = Vec3xN::load(&b_.fs[3 * k]);
+  Vec3xN mb = Vec3xN::load(&b_.mb[3 * k]);
+  DoubleN mt = simd::load(&b_.mt[k]);
   double* dk = b_.damage.empty() ? nullptr : &b_.damage[k];
-  Double4 damage = dk ? Double4{dk[0], dk[1], dk[2], dk[3]} : simd::broadcast(0.0);
+  DoubleN damage = dk ? simd::load(dk) : simd::broadcast(0.0);
   ParallelBondBlock::Result u;
   const ParallelBondBlock block(settings_.beta);
-  if (!block.update(ParallelBondBlock::Types::gather(t), Double4{L0[0], L0[1], L0[2], L0[3]}, pair,
+  if (!block.update(ParallelBondBlock::Types::gather(t), simd::load(&b_.length0[k]), pair,
                     settings_.time_step, fs, mt, mb, damage, u))
     return false;
   fs.store(&b_.fs[3 * k]);
   mb.store(&b_.mb[3 * k]);
-  for (int l = 0; l < L; ++l)
-    b_.mt[k + l] = mt[l];
+  simd::store(mt, &b_.mt[k]);
   if (dk)
-    for (int l = 0; l < L; ++l)
-      dk[l] = damage[l];
+    simd::store(damage, dk);
   double* f = p_.f.data();
   double* torque = p_.t.data();
   for (int l = 0; l < L; ++l) {
@@ -396,14 +410,14 @@ FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
                                                                std::vector<BondBreak>& broken) {
   double e = 0.0;
   std::size_t k = k0;
-  // Blocks of four intact bonds in vector registers (ParallelBondBlock); a block with a broken
-  // bond, or one in which a bond breaks, bond by bond. Without energy only: the vector path does
-  // not sum the strain energy.
+  // Blocks of simd::lanes intact bonds in vector registers (ParallelBondBlock); a block with a
+  // broken bond, or one in which a bond breaks, bond by bond. Without energy only: the vector path
+  // does not sum the strain energy.
   if (!energy && !plugged && settings_.vector_bonds) {
     constexpr std::size_t L = simd::lanes;
+    static_assert(sizeof(BondState) == 1 && L == 4, "the intact test reads the states as one word");
     for (; k + L <= k1; k += L) {
       std::uint32_t states;
-      static_assert(sizeof(BondState) == 1 && L == 4);
       std::memcpy(&states, &b_.state[k], sizeof states);
       if (states == 0 && update_bond_block<weighted>(k))
         continue;
@@ -418,11 +432,11 @@ FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
   return e;
 }
 
-// The bond loop is compiled twice: for x86-64 with AVX2 (the vector path's four lanes in one
-// ymm register, VEX encoding) and for the baseline (two xmm registers); the first call picks one
-// for the machine, so every thread runs the same code and 1 and 2 threads stay bit-identical.
-// This file is compiled without contractions into fused multiply-adds (dem/CMakeLists.txt), so
-// both give the same results to the last bit.
+// The bond loop is compiled three times: for x86-64 with AVX-512 (the vector path's four lanes in
+// one ymm register, of 32: fewer spills), with AVX2 (one ymm register, of 16) and for the
+// baseline (two xmm); the first call picks one for the machine, so every thread runs the same code
+// and 1 and 2 threads stay bit-identical. This file is compiled without contractions into fused
+// multiply-adds (dem/CMakeLists.txt), so all three give the same results to the last bit.
 template <bool energy>
 FDEM_INLINE double BondedParticleSimulation::update_bonds_dispatch(std::size_t k0,
                                                                    std::size_t k1,
@@ -435,9 +449,17 @@ FDEM_INLINE double BondedParticleSimulation::update_bonds_dispatch(std::size_t k
 }
 
 #if defined(__GNUC__) && defined(__x86_64__)
-#define FDEM_HAVE_AVX2_CLONE 1
+#define FDEM_HAVE_X86_CLONES 1
 __attribute__((target("avx2"))) double BondedParticleSimulation::update_bonds_avx2(
     std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken) {
+  return energy ? update_bonds_dispatch<true>(k0, k1, broken)
+                : update_bonds_dispatch<false>(k0, k1, broken);
+}
+__attribute__((target("avx512f,avx512dq,avx512vl"))) double
+BondedParticleSimulation::update_bonds_avx512(std::size_t k0,
+                                              std::size_t k1,
+                                              bool energy,
+                                              std::vector<BondBreak>& broken) {
   return energy ? update_bonds_dispatch<true>(k0, k1, broken)
                 : update_bonds_dispatch<false>(k0, k1, broken);
 }
@@ -447,7 +469,12 @@ double BondedParticleSimulation::update_bonds(std::size_t k0,
                                               std::size_t k1,
                                               bool energy,
                                               std::vector<BondBreak>& broken) {
-#ifdef FDEM_HAVE_AVX2_CLONE
+#ifdef FDEM_HAVE_X86_CLONES
+  static const bool avx512 = __builtin_cpu_supports("avx512f") &&
+                             __builtin_cpu_supports("avx512dq") &&
+                             __builtin_cpu_supports("avx512vl");
+  if (avx512)
+    return update_bonds_avx512(k0, k1, energy, broken);
   static const bool avx2 = __builtin_cpu_supports("avx2");
   if (avx2)
     return update_bonds_avx2(k0, k1, energy, broken);
@@ -477,7 +504,9 @@ void BondedParticleSimulation::compute_bond_forces() {
     for (std::size_t c = 0; c + 1 < colour_offsets_.size(); ++c) {
       const std::size_t k0 = colour_offsets_[c], k1 = colour_offsets_[c + 1];
       const std::size_t n_blocks = first_block[c + 1] - first_block[c];
-#pragma omp for schedule(static)
+      // dynamic: a thread that finishes its blocks early takes the next instead of waiting at
+      // the colour's barrier (the sums are per fixed block either way)
+#pragma omp for schedule(dynamic, 2)
       for (std::size_t kb = 0; kb < n_blocks; ++kb)
         block_energy_[first_block[c] + kb] =
             update_bonds(k0 + kb * block, std::min(k1, k0 + (kb + 1) * block), energy, mine);

@@ -47,7 +47,7 @@ struct SimulationSettings {
   /// The bonds' law; empty: PFC's linear parallel bond with `beta` (ParallelBondModel, inlined
   /// into the bond loop). A plugged-in law (dem/bond_law.h) is called per bond instead.
   std::shared_ptr<const BondLaw> bond_law;
-  /// The inlined parallel bond's blocks of four sound bonds in vector registers
+  /// The inlined parallel bond's blocks of intact bonds in vector registers
   /// (ParallelBondBlock); false: bond by bond (ParallelBondModel::update), the reference the
   /// vector path is tested against. The same forces either way but for round-off.
   bool vector_bonds = true;
@@ -173,6 +173,8 @@ private:
   double update_bonds(std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken);
   double
   update_bonds_avx2(std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken);
+  double
+  update_bonds_avx512(std::size_t k0, std::size_t k1, bool energy, std::vector<BondBreak>& broken);
   /// `weighted`: the bonds carry bridging-domain weights (Bonds::weight); `plugged`: the bonds
   /// follow SimulationSettings::bond_law, not the inlined parallel bond.
   template <bool energy, bool weighted, bool plugged>
@@ -181,8 +183,8 @@ private:
   /// its strain energy when `energy`.
   template <bool energy, bool weighted, bool plugged>
   double update_bond(std::size_t k, std::vector<BondBreak>& broken);
-  /// The four intact bonds k..k+3 in vector lanes; false (nothing changed) when one of them
-  /// breaks.
+  /// The simd::lanes intact bonds from k on in vector lanes; false (nothing changed) when one
+  /// of them breaks.
   template <bool weighted>
   bool update_bond_block(std::size_t k);
   template <bool energy>
@@ -197,6 +199,9 @@ private:
   /// Throws the non-finite error, naming the first bad particle.
   [[noreturn]] void report_non_finite() const;
   void rebuild_if_moved(double max_move2);
+  /// The end of a step after the drift: the contact rebuild if the balls moved far enough, the
+  /// bodies' motion, the step count.
+  void finish_step(double max_move2);
   void rebuild_contact_candidates();
   bool bonded_intact(std::uint32_t a, std::uint32_t b) const;
   /// The type of the broken bond between a and b, or nullptr if they have none (or it is intact);

@@ -12,7 +12,7 @@ bytes per particle. With --scenes it also runs `fdem run` on the two scenes (two
 shipped, plots off) and reports their wall time, steps and capacity.
 
 Usage: engine_speed.py --bench build/apps/bench/dem_bench [--fdem build/apps/fdem --scenes]
-                       [--repetitions 5] [--output docs/validation/engine_speed.md]
+                       [--repetitions 5] [--output apps/validation/engine_speed.md]
 """
 import argparse
 import json
@@ -66,7 +66,7 @@ def main():
     ap.add_argument("--fdem")
     ap.add_argument("--scenes", action="store_true")
     ap.add_argument("--repetitions", type=int, default=5)
-    ap.add_argument("--output", default=os.path.join(ROOT, "docs", "validation",
+    ap.add_argument("--output", default=os.path.join(ROOT, "apps", "validation",
                                                      "engine_speed.md"))
     args = ap.parse_args()
     if args.scenes and not args.fdem:

@@ -7,6 +7,8 @@
 #                    over one transit):
 #                    capacity against the tests and the paper's DEM, the failure mode; the run's
 #                    pictures are copied as <scene>_*.png
+#   fast_e25         fewer steps: the 25 mm joint as shipped at 0.5, 1 and 2 m/s (the capacity's
+#                    error and the run time of a faster grip)
 #   restart_e25, restart_e40  the scenes' quasi-static check: the grip holds after each break
 #                    (Loading/hold after break = 1) and restarts over one wave transit
 #                    (Loading/restart ramp = 1); 5 layers, 0.5 and 0.25 m/s
@@ -124,6 +126,9 @@ hold=("${joints_fit[@]}" --set "Loading/hold after break=1" --set "Loading/equil
 hold_restart1=("${joints_fit[@]}" --set "Loading/hold after break=1"
                --set "Loading/equilibrium ratio=0" --set "Loading/restart ramp=1")
 restart1_yy55=("${hold_restart1[@]}" "${yy55[@]}")
+# The scenes as shipped (the one material), their control spelled out for --resume.
+shipped=(--set "Loading/hold after break=1" --set "Loading/equilibrium ratio=0"
+         --set "Loading/restart ramp=1")
 # Every study but the scenes' own checks (capacity_*, restart_*, rate_e*_hold, bolt_mass_e40,
 # time_step_e40) was made with the Gershgorin step, the scenes' until they took the Lanczos one
 # (2026-12-16; docs/theory.md, Time integration and the stable step): they pin it.
@@ -176,6 +181,9 @@ run_study() {
     rate_e40_hold)
       sweep rate_e40_hold joint_e40 "Loading/grip velocity" 0.5,0.25 "${hold[@]}" \
         --x-label "grip velocity (m/s), hold after break 1" ;;
+    fast_e25)
+      sweep fast_e25 joint_e25 "Loading/grip velocity" 0.5,1,2 "${shipped[@]}" \
+        --set "Output/plots=false" --x-label "grip velocity (m/s), the scene's control" ;;
     restart_e25 | restart_e40)
       sweep "$1" "joint_${1#restart_}" "Loading/grip velocity" 0.5,0.25 "${hold_restart1[@]}" \
         --x-label "grip velocity (m/s), hold after break 1, restart ramp 1" ;;
@@ -277,7 +285,7 @@ run_study() {
         "capacity_e25_settled, rate_e25_hold, rate_e25, rate_e25_settled, layers_e25, fig19_e25," \
         "fig20_e40, fracture_e25, fracture_e40, fracture_rate_e25, fig19_e25_fracture," \
         "plates_fit_e25, plates_fit_e40, fig20_e40_fracture, fracture_energy_e25," \
-        "fracture_energy_e40, rate_e40_hold, restart_e25, restart_e40, bolt_mass_e40," \
+        "fracture_energy_e40, rate_e40_hold, fast_e25, restart_e25, restart_e40, bolt_mass_e40," \
         "time_step_e40, fig19_e25_shipped, fig20_e40_shipped, fit_interlaminar," \
         "layers_e25_shipped, fracture_energy_e25_shipped, fracture_energy_e40_shipped," \
         "yy_strength_e25, yy_strength_e40, fig19_e25_cleavage, layers_e25_cleavage," \
@@ -292,7 +300,7 @@ studies=("$@")
            fig20_e40 rate_e25 rate_e25_settled literal_e25 fracture_e25 fracture_e40
            fracture_rate_e25 fig19_e25_fracture plates_fit_e25 plates_fit_e40
            fig20_e40_fracture fracture_energy_e25 fracture_energy_e40 rate_e40_hold
-           restart_e25 restart_e40 bolt_mass_e40 time_step_e40 fit_interlaminar
+           fast_e25 restart_e25 restart_e40 bolt_mass_e40 time_step_e40 fit_interlaminar
            layers_e25_shipped fracture_energy_e25_shipped fracture_energy_e40_shipped
            yy_strength_e25 yy_strength_e40 fig19_e25_cleavage layers_e25_cleavage
            fig20_e40_yy50)

@@ -4,6 +4,8 @@
 #
 #   rate_hole_material  quasi-static check of the holed plate with the one material
 #                    (materials/extren500.prm): 0.5 and 0.25 m/s
+#   fast_longitudinal, fast_transverse, fast_hole  fewer steps: each plate as shipped at 0.5, 1
+#                    and 2 m/s (the capacity's error and the run time of a faster grip)
 #   fig13_xx         longitudinal strength against the xx normal strength (the paper's Fig. 13),
 #                    the rest of the material as shipped
 #   fig13_yy         transverse strength against the yy normal strength (Fig. 13)
@@ -82,6 +84,9 @@ run_study() {
     rate_hole_material)
       sweep rate_hole_material plate_hole "Loading/grip velocity" 0.5,0.25 "${hold[@]}" \
         "${quick[@]}" --x-label "grip velocity (m/s), hold after break 1, the one material" ;;
+    fast_longitudinal | fast_transverse | fast_hole)
+      sweep "$1" "plate_${1#fast_}" "Loading/grip velocity" 0.5,1,2 "${hold[@]}" "${quick[@]}" \
+        --x-label "grip velocity (m/s), hold after break 1" ;;
     fig13_xx)
       sweep fig13_xx plate_longitudinal "Bond strength/xx/normal strength" \
         290e6,315.509e6,340e6 "${hold[@]}" --resume --y stress --x-scale 1e-6 \
@@ -152,6 +157,7 @@ run_study() {
         --x-label "fracture energy of the xx bonds (kJ/m^2 of bond section)" ;;
     *)
       echo "plate_studies.sh: unknown study '$1' (rate_hole_material," \
+        "fast_longitudinal, fast_transverse, fast_hole," \
         "fig13_xx, fig13_yy, fig14_xy, fem_scf_p1, fem_scf_p2, fem_scf_coupon, fem_scf_orthotropic," \
         "fem_scf_orthotropic_global," \
         "rate_hole_hold, hold_hole, rate_hole, rate_hole_settled, fig14_xy_settled," \
@@ -163,7 +169,7 @@ run_study() {
 
 studies=("$@")
 [[ ${#studies[@]} -gt 0 ]] ||
-  studies=(rate_hole_material fig13_xx fig13_yy fig14_xy
+  studies=(rate_hole_material fast_longitudinal fast_transverse fast_hole fig13_xx fig13_yy fig14_xy
            fem_scf_p1 fem_scf_p2 fem_scf_coupon fem_scf_orthotropic
            fem_scf_orthotropic_global rate_hole_hold hold_hole rate_hole
            rate_hole_settled fig14_xy_settled fracture_hole fracture_hole_layers fracture_hole_rate

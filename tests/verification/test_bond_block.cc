@@ -1,5 +1,5 @@
-// The bond loop's vector path (ParallelBondBlock: four bonds in vector lanes) against the scalar
-// parallel bond it is written from, which stays the reference: lane by lane the same update,
+// The bond loop's vector path (ParallelBondBlock: a block of bonds in vector lanes) against the
+// scalar parallel bond it is written from, which stays the reference: lane by lane the same update,
 // and in the engine the same breaks and the same motion (SimulationSettings::vector_bonds).
 #include "dem/bonded_particle_simulation.h"
 #include "dem/contact_stiffness.h"
@@ -19,27 +19,29 @@
 
 using namespace fdem;
 using namespace fdem::dem;
-using simd::Double4;
-using simd::Vec3x4;
+using simd::DoubleN;
+using simd::Vec3xN;
 
 namespace {
 
-// Four bonds whose pairs move and turn at random: ball centres about 2 R apart with a random
+constexpr int L = simd::lanes;
+
+// A block of bonds whose pairs move and turn at random: ball centres about 2 R apart with a random
 // stretch, random velocities and spins, random shear springs and bending moments (some zero,
 // some nearly along the new normal: the rotation into the contact plane's series, its square
 // root and its degenerate branch all occur).
 struct RandomBlock {
-  PairState pair[4];
-  double length0[4];
-  Vec3 fs[4], mb[4];
-  double mt[4];
+  PairState pair[L];
+  double length0[L];
+  Vec3 fs[L], mb[L];
+  double mt[L];
 };
 
 RandomBlock random_block(std::mt19937_64& rng, int case_index) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   const double R = 0.5e-3;
   RandomBlock b;
-  for (int l = 0; l < 4; ++l) {
+  for (int l = 0; l < L; ++l) {
     PairState& p = b.pair[l];
     p.xi = {u(rng) * 1e-3, u(rng) * 1e-3, u(rng) * 1e-3};
     const Vec3 dir{u(rng), u(rng), u(rng)};
@@ -104,14 +106,14 @@ TEST(BondBlock, EachLaneGivesTheScalarUpdate) {
     const RandomBlock b = random_block(rng, c);
     // strong, sound bonds in lanes 0 and 1 of even cases; softening ones, some already damaged,
     // elsewhere
-    const BondType* types[4];
-    double damage0[4];
-    for (int l = 0; l < 4; ++l) {
+    const BondType* types[L];
+    double damage0[L];
+    for (int l = 0; l < L; ++l) {
       types[l] = (c % 2 == 0 && l < 2) ? &strong : &soft;
       damage0[l] = (types[l] == &soft && (c + l) % 3 == 0) ? 0.3 * u01(rng) : 0.0;
     }
-    ParallelBondBlock::Pairs pairs;
-    for (int l = 0; l < 4; ++l) {
+    ParallelBondBlock::Pairs pairs{};
+    for (int l = 0; l < L; ++l) {
       const PairState& p = b.pair[l];
       pairs.xi.x[l] = p.xi.x, pairs.xi.y[l] = p.xi.y, pairs.xi.z[l] = p.xi.z;
       pairs.xj.x[l] = p.xj.x, pairs.xj.y[l] = p.xj.y, pairs.xj.z[l] = p.xj.z;
@@ -121,9 +123,9 @@ TEST(BondBlock, EachLaneGivesTheScalarUpdate) {
       pairs.wj.x[l] = p.wj.x, pairs.wj.y[l] = p.wj.y, pairs.wj.z[l] = p.wj.z;
       pairs.Ri[l] = p.Ri, pairs.Rj[l] = p.Rj;
     }
-    Vec3x4 fs, mb;
-    Double4 mt, length0, damage;
-    for (int l = 0; l < 4; ++l) {
+    Vec3xN fs, mb;
+    DoubleN mt, length0, damage;
+    for (int l = 0; l < L; ++l) {
       damage[l] = damage0[l];
       fs.x[l] = b.fs[l].x, fs.y[l] = b.fs[l].y, fs.z[l] = b.fs[l].z;
       mb.x[l] = b.mb[l].x, mb.y[l] = b.mb[l].y, mb.z[l] = b.mb[l].z;
@@ -133,7 +135,7 @@ TEST(BondBlock, EachLaneGivesTheScalarUpdate) {
     ParallelBondBlock::Result r;
     ASSERT_TRUE(block.update(ParallelBondBlock::Types::gather(types), length0, pairs, dt, fs, mt,
                              mb, damage, r));
-    for (int l = 0; l < 4; ++l) {
+    for (int l = 0; l < L; ++l) {
       Vec3 fs1 = b.fs[l], mb1 = b.mb[l];
       double mt1 = b.mt[l], damage1 = damage0[l];
       const BondUpdate u =
@@ -141,7 +143,7 @@ TEST(BondBlock, EachLaneGivesTheScalarUpdate) {
       ASSERT_EQ(u.state, BondState::intact);
       EXPECT_EQ(damage1, damage[l]) << "damage, case " << c << " lane " << l;
       softened += damage1 > damage0[l];
-      const auto same = [&](const Vec3& a, const Vec3x4& v, const char* what) {
+      const auto same = [&](const Vec3& a, const Vec3xN& v, const char* what) {
         EXPECT_EQ(a.x, v.x[l]) << what << ", case " << c << " lane " << l;
         EXPECT_EQ(a.y, v.y[l]) << what << ", case " << c << " lane " << l;
         EXPECT_EQ(a.z, v.z[l]) << what << ", case " << c << " lane " << l;
@@ -155,7 +157,7 @@ TEST(BondBlock, EachLaneGivesTheScalarUpdate) {
       ++compared;
     }
   }
-  EXPECT_EQ(compared, 800u);
+  EXPECT_EQ(compared, 200u * L);
   EXPECT_GT(softened, 100u) << "too few lanes softened for the test to cover soften()";
 }
 
@@ -172,11 +174,13 @@ TEST(BondBlock, ABondAtItsStrengthHandsTheBlockBack) {
   weak.tensile_strength = 0.99 * weak.kn_area * (L2 - b.length0[2]) * weak.inv_area;
   ASSERT_GT(weak.tensile_strength, 0.0) << "lane 2 must be stretched";
   const BondType strong = strong_type();
-  const BondType* types[4] = {&strong, &strong, &weak, &strong};
-  ParallelBondBlock::Pairs pairs;
-  Vec3x4 fs{}, mb{};
-  Double4 mt{}, length0, damage{};
-  for (int l = 0; l < 4; ++l) {
+  const BondType* types[L];
+  for (int l = 0; l < L; ++l)
+    types[l] = l == 2 ? &weak : &strong;
+  ParallelBondBlock::Pairs pairs{};
+  Vec3xN fs{}, mb{};
+  DoubleN mt{}, length0, damage{};
+  for (int l = 0; l < L; ++l) {
     const PairState& p = b.pair[l];
     pairs.xi.x[l] = p.xi.x, pairs.xi.y[l] = p.xi.y, pairs.xi.z[l] = p.xi.z;
     pairs.xj.x[l] = p.xj.x, pairs.xj.y[l] = p.xj.y, pairs.xj.z[l] = p.xj.z;
@@ -187,12 +191,12 @@ TEST(BondBlock, ABondAtItsStrengthHandsTheBlockBack) {
     pairs.Ri[l] = p.Ri, pairs.Rj[l] = p.Rj;
     length0[l] = b.length0[l];
   }
-  const Double4 mt_before = mt;
+  const DoubleN mt_before = mt;
   ParallelBondBlock::Result r;
   const ParallelBondBlock block(1.0);
   EXPECT_FALSE(block.update(ParallelBondBlock::Types::gather(types), length0, pairs, 1e-7, fs, mt,
                             mb, damage, r));
-  for (int l = 0; l < 4; ++l)
+  for (int l = 0; l < L; ++l)
     EXPECT_EQ(mt[l], mt_before[l]) << "the block changed a spring although it handed back";
 }
 
