@@ -245,10 +245,7 @@ void BondedParticleSimulation::step() {
   // update_velocities() and update_positions() in one pass over the balls: a ball's drift needs
   // only its own kick, so the arithmetic is theirs, with one parallel sweep fewer.
   compute_forces();
-  if (settings_.track_energy) {
-    v_prev_ = p_.v;
-    w_prev_ = p_.w;
-  }
+  keep_previous_velocities();
   const std::size_t N = p_.size();
   const int T = std::max(1, settings_.threads);
   bool finite = true;
@@ -264,6 +261,13 @@ void BondedParticleSimulation::step() {
   finish_step(max_move2);
 }
 
+void BondedParticleSimulation::keep_previous_velocities() {
+  if (settings_.track_energy) {
+    v_prev_ = p_.v;
+    w_prev_ = p_.w;
+  }
+}
+
 void BondedParticleSimulation::compute_forces() {
   bond_updates_ += b_.size() - n_broken_;
   compute_bond_forces();
@@ -274,10 +278,7 @@ void BondedParticleSimulation::compute_forces() {
 }
 
 void BondedParticleSimulation::update_velocities() {
-  if (settings_.track_energy) {
-    v_prev_ = p_.v;
-    w_prev_ = p_.w;
-  }
+  keep_previous_velocities();
   const std::size_t N = p_.size();
   const int T = std::max(1, settings_.threads);
   bool finite = true;

@@ -199,6 +199,8 @@ private:
   /// Throws the non-finite error, naming the first bad particle.
   [[noreturn]] void report_non_finite() const;
   void rebuild_if_moved(double max_move2);
+  /// With track_energy, the velocities before this step's kick (for leapfrog_kinetic_energy()).
+  void keep_previous_velocities();
   /// The end of a step after the drift: the contact rebuild if the balls moved far enough, the
   /// bodies' motion, the step count.
   void finish_step(double max_move2);
