@@ -30,6 +30,7 @@ jobs="${JOBS:-$(nproc)}"
 packages=(
   build-essential cmake ninja-build ccache pkg-config
   libdeal.ii-dev          # deal.II 9.4 with Trilinos, MPI (OpenMPI), HDF5 (OpenMPI), gmsh, p4est
+  openmpi-bin             # mpirun: the distributed runs and their tests
   libeigen3-dev
   nlohmann-json3-dev
   libgtest-dev libgmock-dev

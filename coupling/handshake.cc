@@ -124,7 +124,7 @@ Handshake::Handshake(fem::ElasticitySolver& continuum,
   const Eigen::SparseMatrix<double, Eigen::RowMajor> N_all =
       interpolation_rows(continuum, points, tied ? &curl : nullptr);
 
-  const dealii::Vector<double>& M = continuum.lumped_mass();
+  const fem::DofVector& M = continuum.lumped_mass();
   inv_mass_C_.resize(static_cast<Eigen::Index>(M.size()));
   for (global_dof_index i = 0; i < M.size(); ++i)
     inv_mass_C_[static_cast<Eigen::Index>(i)] = 1.0 / M[i];
@@ -224,7 +224,7 @@ double Handshake::row_velocity(const dem::Particles& p, std::size_t r) const {
   return d < 3 ? p.v[3 * q + d] : p.w[3 * q + d - 3];
 }
 
-void Handshake::correct(dem::Particles& p, dealii::Vector<double>& vC) {
+void Handshake::correct(dem::Particles& p, fem::DofVector& vC) {
   if (kind_ == MultiplierKind::full) {
     correct_by_woodbury(p, vC);
     return;
@@ -252,7 +252,7 @@ void Handshake::correct(dem::Particles& p, dealii::Vector<double>& vC) {
 //  2. mu = t - M_D N' z, so v_D - M_D^-1 mu = N v_C + N' z, and v_C += M_C^-1 N^T mu.
 // Where a heavy ball meets light, floor-weighted nodes, t and M_D N' z nearly cancel: the
 // constraint then holds to round-off times the weights' ratio (1e3 at a floor of 1e-3).
-void Handshake::correct_by_woodbury(dem::Particles& p, dealii::Vector<double>& vC) {
+void Handshake::correct_by_woodbury(dem::Particles& p, fem::DofVector& vC) {
   const auto rows = static_cast<std::size_t>(N_.rows());
   const int* start = N_.outerIndexPtr();
   const int* col = N_.innerIndexPtr();
@@ -289,7 +289,7 @@ void Handshake::correct_by_woodbury(dem::Particles& p, dealii::Vector<double>& v
   }
 }
 
-void Handshake::transmit(const dem::Particles& p, dealii::Vector<double>& f) const {
+void Handshake::transmit(const dem::Particles& p, fem::DofVector& f) const {
   for (Eigen::Index r = 0; r < N_.rows(); ++r) {
     const std::uint8_t d = row_dof_[static_cast<std::size_t>(r)];
     const std::uint32_t q = row_particle_[static_cast<std::size_t>(r)];
@@ -308,7 +308,7 @@ std::vector<std::uint8_t> Handshake::constrained_masks(std::size_t n_particles) 
 }
 
 double Handshake::velocity_residual(const dem::Particles& p,
-                                    const dealii::Vector<double>& vC) const {
+                                    const fem::DofVector& vC) const {
   double worst = 0.0;
   for (Eigen::Index r = 0; r < N_.rows(); ++r) {
     if (row_dof_[static_cast<std::size_t>(r)] >= 3)
@@ -322,7 +322,7 @@ double Handshake::velocity_residual(const dem::Particles& p,
 }
 
 double Handshake::displacement_residual(const dem::Particles& p,
-                                        const dealii::Vector<double>& uC) const {
+                                        const fem::DofVector& uC) const {
   double worst = 0.0;
   for (Eigen::Index r = 0; r < N_.rows(); ++r) {
     const std::uint8_t d = row_dof_[static_cast<std::size_t>(r)];

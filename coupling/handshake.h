@@ -51,21 +51,21 @@ public:
 
   /// The multiplier step on the velocities the integrator has just formed (after each model's
   /// own kick, before the positions move).
-  void correct(dem::Particles& particles, dealii::Vector<double>& continuum_velocity);
+  void correct(dem::Particles& particles, fem::DofVector& continuum_velocity);
 
   /// f += N^T F_D: the constrained particles' own forces (and, tied, moments) on the continuum's
   /// dofs, as the constraint passes them on.
-  void transmit(const dem::Particles& particles, dealii::Vector<double>& f) const;
+  void transmit(const dem::Particles& particles, fem::DofVector& f) const;
   /// Per particle, the PrescribedDof bits of what the handshake constrains (translation; and
   /// rotation when tied).
   std::vector<std::uint8_t> constrained_masks(std::size_t n_particles) const;
 
   /// max over the constrained particles and components of |v_D - N v_C| (m/s), translations.
   double velocity_residual(const dem::Particles& particles,
-                           const dealii::Vector<double>& continuum_velocity) const;
+                           const fem::DofVector& continuum_velocity) const;
   /// The same for the displacements, max |u_D - N u_C| (m): the drift of the constraint.
   double displacement_residual(const dem::Particles& particles,
-                               const dealii::Vector<double>& continuum_displacement) const;
+                               const fem::DofVector& continuum_displacement) const;
 
   /// The mass-scaled projection onto the constrained velocities, y -= G_s^T A^-1 G_s y with
   /// G_s = [E M_D^-1/2, -N M_C^-1/2] (E picks a particle's row), on y_D with 6 entries per
@@ -96,7 +96,7 @@ public:
   }
 
 private:
-  void correct_by_woodbury(dem::Particles& particles, dealii::Vector<double>& continuum_velocity);
+  void correct_by_woodbury(dem::Particles& particles, fem::DofVector& continuum_velocity);
   double row_velocity(const dem::Particles& p, std::size_t r) const;
 
   std::vector<std::uint32_t> constrained_;

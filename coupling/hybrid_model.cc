@@ -17,7 +17,7 @@ CoupledStepBound coupled_stable_step(const dem::MassScaledStiffness& particles,
                                      double local_damping) {
   const std::size_t nD = particles.size(); // 6 per node
   const std::size_t n_balls = prescribed.size();
-  const dealii::Vector<double>& M = continuum.lumped_mass();
+  const fem::DofVector& M = continuum.lumped_mass();
   const std::size_t nC = M.size();
   std::vector<double> inv_sqrt_M(nC);
   for (std::size_t i = 0; i < nC; ++i)
@@ -45,7 +45,7 @@ CoupledStepBound coupled_stable_step(const dem::MassScaledStiffness& particles,
     std::copy(yD.begin(), yD.end(), y.begin());
     std::copy(yC.begin(), yC.end(), y.begin() + static_cast<std::ptrdiff_t>(nD));
   };
-  dealii::Vector<double> u(nC), f(nC);
+  fem::DofVector u(nC), f(nC);
   std::vector<double> xD(nD), yD(nD);
   const LinearOperator S = [&](const std::vector<double>& x, std::vector<double>& y) {
     std::vector<double> z(x);
@@ -135,8 +135,8 @@ double HybridModel::leapfrog_energy() {
 
 dem::Vec3 HybridModel::momentum() {
   dem::Vec3 m = particles_.momentum();
-  const dealii::Vector<double>& M = continuum_.lumped_mass();
-  const dealii::Vector<double>& v = continuum_.velocity();
+  const fem::DofVector& M = continuum_.lumped_mass();
+  const fem::DofVector& v = continuum_.velocity();
   const auto& dh = continuum_.dof_handler();
   const auto& fe = dh.get_fe();
   std::vector<dealii::types::global_dof_index> indices(fe.n_dofs_per_cell());

@@ -98,7 +98,7 @@ private:
   double coupling_seconds_ = 0.0, continuum_seconds_ = 0.0;
   double max_residual_ = 0.0;
   bool damped_ = false;
-  dealii::Vector<double> unbalanced_; ///< the nodes' unbalanced forces, for their damping
+  fem::DofVector unbalanced_; ///< the nodes' unbalanced forces, for their damping
 };
 
 } // namespace fdem::coupling

@@ -2,7 +2,7 @@
 
 namespace fdem::coupling {
 
-double GaugePoint::displacement_x(const dem::Particles& p, const dealii::Vector<double>& u) const {
+double GaugePoint::displacement_x(const dem::Particles& p, const fem::DofVector& u) const {
   if (particle >= 0)
     return p.x[3 * particle] - p.x0[3 * particle];
   double s = 0.0;
@@ -49,7 +49,7 @@ void HybridGrippedSpecimen::step(double v) {
 
 double
 HybridGrippedSpecimen::sum_of(const std::vector<dealii::types::global_dof_index>& dofs) const {
-  const dealii::Vector<double>& f = model_.continuum().internal_force();
+  const fem::DofVector& f = model_.continuum().internal_force();
   double s = 0.0;
   for (const auto i : dofs)
     s += f[i];

@@ -23,7 +23,7 @@ struct GaugePoint {
   std::int64_t particle = -1; ///< -1: the continuum
   Eigen::SparseVector<double> continuum_row;
 
-  double displacement_x(const dem::Particles& p, const dealii::Vector<double>& u) const;
+  double displacement_x(const dem::Particles& p, const fem::DofVector& u) const;
 };
 
 /// `moving_dofs`, `fixed_dofs`: the continuum's x dofs of the two grips (whose velocity the

@@ -2,6 +2,7 @@
 add_library(fdem_fem
   orthotropic_elasticity.cc
   elasticity_solver.cc
+  distributed_mesh.cc
   plate_mesh.cc
   stress_concentration.cc
 )

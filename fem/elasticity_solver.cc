@@ -4,15 +4,21 @@
 
 #include <Eigen/Eigenvalues>
 #include <deal.II/base/index_set.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/multithread_info.h>
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/distributed/tria_base.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q_cache.h>
 #include <deal.II/grid/grid_tools.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/numerics/data_out.h>
@@ -21,10 +27,13 @@
 
 #include <Epetra_MultiVector.h>
 #include <Teuchos_ParameterList.hpp>
+#include <boost/serialization/utility.hpp>
+#include <boost/serialization/vector.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -94,6 +103,15 @@ private:
 } // namespace
 
 namespace {
+// A mapping's support points on a cell (MappingQ keeps them to itself).
+class SupportPointsOf : public MappingQ<3> {
+public:
+  using MappingQ<3>::MappingQ;
+  std::vector<Point<3>> of(const Triangulation<3>::cell_iterator& cell) const {
+    return compute_mapping_support_points(cell);
+  }
+};
+
 // The element stiffness K_e = sum_q eps(phi_i) : alpha C : eps(phi_j) JxW, with the weight taken
 // at every quadrature point.
 void cell_stiffness(const FEValues<3>& fv,
@@ -122,13 +140,16 @@ void cell_stiffness(const FEValues<3>& fv,
 
 ElasticitySolver::ElasticitySolver(const Triangulation<3>& triangulation,
                                    const ElasticSolid& solid,
-                                   const ElasticitySettings& settings)
+                                   const ElasticitySettings& settings,
+                                   const Triangulation<3>* serial)
     : triangulation_(triangulation)
+    , communicator_(triangulation.get_communicator())
+    , n_processes_(Utilities::MPI::n_mpi_processes(communicator_))
+    , rank_(Utilities::MPI::this_mpi_process(communicator_))
     , solid_(solid)
     , settings_(settings)
     , C_(elasticity_tensor(solid.stiffness))
     , fe_(FE_Q<3>(settings.degree), 3)
-    , mapping_(std::make_unique<MappingQ<3>>(settings.degree))
     , dof_handler_(triangulation) {
   if (settings.degree < 1 || settings.degree > 2)
     throw std::invalid_argument("ElasticitySolver: degree must be 1 or 2, got " +
@@ -136,7 +157,29 @@ ElasticitySolver::ElasticitySolver(const Triangulation<3>& triangulation,
   if (!(solid.density > 0.0))
     throw std::invalid_argument("ElasticitySolver: density must be positive, got " +
                                 std::to_string(solid.density));
-  setup_system();
+  const bool distributed =
+      dynamic_cast<const parallel::TriangulationBase<3>*>(&triangulation) != nullptr;
+  if (distributed && serial == nullptr)
+    throw std::invalid_argument("ElasticitySolver: a distributed mesh needs the serial mesh it "
+                                "was made from (fem::distribute_mesh)");
+  // Every cell evaluated on its own: with deal.II's thread limit at one, FEValues takes a cell
+  // that is a translation of the one before it as the same and reuses its Jacobians, so that a
+  // cell's K_e and M_e depend in their last bits on which cell came before, and so on the
+  // partition. deal.II turns that off above one thread (a process-wide setting).
+  if (MultithreadInfo::n_threads() < 2)
+    MultithreadInfo::set_thread_limit(2);
+  // The mapping's support points, once per cell: on a distributed mesh its serial twin's (a
+  // transfinite interpolation refers to coarse cells a process may not hold).
+  auto cache = std::make_unique<MappingQCache<3>>(settings.degree);
+  if (distributed) {
+    const SupportPointsOf points(settings.degree);
+    cache->initialize(triangulation, [&](const Triangulation<3>::cell_iterator& cell) {
+      return points.of(serial->create_cell_iterator(cell->id()));
+    });
+  } else
+    cache->initialize(MappingQ<3>(settings.degree), triangulation);
+  mapping_ = std::move(cache);
+  setup_system(distributed ? serial : nullptr);
 }
 
 ElasticitySolver::~ElasticitySolver() = default;
@@ -190,23 +233,91 @@ void ElasticitySolver::element_stiffness(const DoFHandler<3>::active_cell_iterat
   cell_stiffness(*fv, [this](const Point<3>& p) { return stiffness_at(p); }, Ke);
 }
 
-void ElasticitySolver::setup_system() {
-  dof_handler_.distribute_dofs(fe_);
-  has_hanging_nodes_ = dof_handler_.get_triangulation().has_hanging_nodes();
-  component_of_dof_.assign(dof_handler_.n_dofs(), 0);
-  for (unsigned d = 0; d < 3; ++d) {
-    std::vector<bool> m(3, false);
-    m[d] = true;
-    for (const auto i : DoFTools::extract_dofs(dof_handler_, ComponentMask(m)))
-      component_of_dof_[i] = d;
-  }
-  u_.reinit(dof_handler_.n_dofs());
-  v_.reinit(dof_handler_.n_dofs());
+void ElasticitySolver::reinit_vector(DofVector& v) const {
+  v.reinit(u_.get_partitioner());
 }
 
+void ElasticitySolver::setup_system(const Triangulation<3>* serial) {
+  dof_handler_.distribute_dofs(fe_);
+  has_hanging_nodes_ = dof_handler_.get_triangulation().has_hanging_nodes();
+  DoFTools::extract_locally_relevant_dofs(dof_handler_, relevant_dofs_);
+  u_.reinit(dof_handler_.locally_owned_dofs(), relevant_dofs_, communicator_);
+  reinit_vector(v_);
+  const Utilities::MPI::Partitioner& part = *u_.get_partitioner();
+  const std::size_t n_local = part.locally_owned_size() + part.n_ghost_indices();
+  component_of_local_.assign(n_local, 0);
+  // On several processes each dof's index in the serial mesh's numbering (the same FE on the
+  // same cells), and the cells in the serial mesh's order: what the explicit path sums in.
+  std::unique_ptr<DoFHandler<3>> serial_dofs;
+  if (serial != nullptr) {
+    serial_dofs = std::make_unique<DoFHandler<3>>(*serial);
+    serial_dofs->distribute_dofs(fe_);
+    serial_of_local_.assign(n_local, numbers::invalid_dof_index);
+    serial_cell_of_active_.assign(triangulation_.n_active_cells(), 0);
+  }
+  const unsigned dpc = fe_.n_dofs_per_cell();
+  std::vector<types::global_dof_index> indices(dpc), serial_indices(dpc);
+  std::vector<std::pair<unsigned, DoFHandler<3>::active_cell_iterator>> order;
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned() && !cell->is_ghost())
+      continue;
+    cell->get_dof_indices(indices);
+    for (unsigned i = 0; i < dpc; ++i)
+      component_of_local_[part.global_to_local(indices[i])] =
+          static_cast<unsigned char>(fe_.system_to_component_index(i).first);
+    unsigned position = cell->active_cell_index();
+    if (serial != nullptr) {
+      const auto tc = serial->create_cell_iterator(cell->id());
+      const DoFHandler<3>::active_cell_iterator sc(serial, tc->level(), tc->index(),
+                                                   serial_dofs.get());
+      sc->get_dof_indices(serial_indices);
+      for (unsigned i = 0; i < dpc; ++i)
+        serial_of_local_[part.global_to_local(indices[i])] = serial_indices[i];
+      position = sc->active_cell_index();
+    }
+    order.emplace_back(position, cell);
+    if (serial != nullptr)
+      serial_cell_of_active_[cell->active_cell_index()] = position;
+  }
+  std::sort(order.begin(), order.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  cells_in_serial_order_.clear();
+  for (const auto& [position, cell] : order)
+    cells_in_serial_order_.push_back(cell);
+}
+
+types::global_dof_index ElasticitySolver::serial_index(types::global_dof_index dof) const {
+  if (serial_of_local_.empty())
+    return dof;
+  return serial_of_local_[u_.get_partitioner()->global_to_local(dof)];
+}
+
+double ElasticitySolver::sum_in_serial_order(const std::vector<types::global_dof_index>& dofs,
+                                             const DofVector& v) const {
+  std::vector<std::pair<types::global_dof_index, double>> terms;
+  terms.reserve(dofs.size());
+  for (const auto g : dofs)
+    terms.emplace_back(serial_index(g), v[g]);
+  if (n_processes_ > 1) {
+    const auto all = Utilities::MPI::all_gather(communicator_, terms);
+    terms.clear();
+    for (const auto& part : all)
+      terms.insert(terms.end(), part.begin(), part.end());
+  }
+  std::sort(terms.begin(), terms.end());
+  double sum = 0.0;
+  for (const auto& t : terms)
+    sum += t.second;
+  return sum;
+}
 
 std::vector<std::pair<types::global_dof_index, double>>
 ElasticitySolver::prescribed_values(const std::vector<BoundaryCondition>& conditions) const {
+  // The values at the dofs of this process's cells; a condition that finds no node on any
+  // process is an error on all of them.
+  const auto none_anywhere = [this](std::size_t n) {
+    return Utilities::MPI::sum(n, communicator_) == 0;
+  };
   std::map<types::global_dof_index, double> values;
   std::map<types::global_dof_index, Point<3>> support;
   for (const auto& bc : conditions) {
@@ -216,12 +327,13 @@ ElasticitySolver::prescribed_values(const std::vector<BoundaryCondition>& condit
       // Every node where `where` holds: the value at its support point, per component.
       if (support.empty())
         DoFTools::map_dofs_to_support_points(*mapping_, dof_handler_, support);
+      const Utilities::MPI::Partitioner& part = *u_.get_partitioner();
       for (const auto& [dof, p] : support) {
-        const unsigned c = component_of_dof_[dof];
+        const unsigned c = component_of_local_[part.global_to_local(dof)];
         if (bc.components[c] && (!bc.where || bc.where(p)))
           these[dof] = bc.value ? bc.value(p)[c] : 0.0;
       }
-      if (these.empty())
+      if (none_anywhere(these.size()))
         throw std::invalid_argument("no node of the mesh lies where a condition on every node "
                                     "asks");
       values.insert(these.begin(), these.end());
@@ -229,19 +341,20 @@ ElasticitySolver::prescribed_values(const std::vector<BoundaryCondition>& condit
     }
     VectorTools::interpolate_boundary_values(*mapping_, dof_handler_, bc.boundary, f, these,
                                              mask_of(bc.components));
-    if (bc.where && !these.empty()) {
+    const bool on_boundary = !none_anywhere(these.size());
+    if (bc.where && on_boundary) {
       if (support.empty())
         DoFTools::map_dofs_to_support_points(*mapping_, dof_handler_, support);
       for (auto it = these.begin(); it != these.end();)
         it = bc.where(support.at(it->first)) ? std::next(it) : these.erase(it);
-      if (these.empty()) {
+      if (none_anywhere(these.size())) {
         std::ostringstream msg;
         msg << "no node of boundary " << static_cast<unsigned>(bc.boundary)
             << " lies where a support condition asks";
         throw std::invalid_argument(msg.str());
       }
     }
-    if (these.empty()) {
+    if (!on_boundary) {
       std::ostringstream msg;
       msg << "the mesh has no boundary with id " << static_cast<unsigned>(bc.boundary)
           << " (a boundary condition names it)";
@@ -256,10 +369,10 @@ StaticSolveReport
 ElasticitySolver::solve_static(const std::vector<BoundaryCondition>& displacements,
                                const std::function<Tensor<1, 3>(const Point<3>&)>& body_force) {
   const auto t0 = std::chrono::steady_clock::now();
-  const types::global_dof_index n = dof_handler_.n_dofs();
+  const IndexSet& owned = dof_handler_.locally_owned_dofs();
   // Hanging nodes (a locally refined mesh) follow their parents' face; a prescribed value on a
   // hanging node is implied by its parents' (which are on the same boundary).
-  AffineConstraints<double> constraints;
+  AffineConstraints<double> constraints(relevant_dofs_);
   DoFTools::make_hanging_node_constraints(dof_handler_, constraints);
   for (const auto& [dof, value] : prescribed_values(displacements)) {
     if (constraints.is_constrained(dof))
@@ -269,12 +382,12 @@ ElasticitySolver::solve_static(const std::vector<BoundaryCondition>& displacemen
   }
   constraints.close();
 
-  DynamicSparsityPattern dsp(n);
+  DynamicSparsityPattern dsp(relevant_dofs_);
   DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints, false);
-  const IndexSet all = complete_index_set(n);
+  SparsityTools::distribute_sparsity_pattern(dsp, owned, communicator_, relevant_dofs_);
   TrilinosWrappers::SparseMatrix K;
-  K.reinit(all, dsp, MPI_COMM_SELF);
-  Vector<double> rhs(n);
+  K.reinit(owned, owned, dsp, communicator_);
+  TrilinosWrappers::MPI::Vector rhs(owned, communicator_);
 
   const QGauss<3> quadrature(settings_.degree + 1);
   // The body force's load vector (element_stiffness has its own quadrature).
@@ -285,6 +398,8 @@ ElasticitySolver::solve_static(const std::vector<BoundaryCondition>& displacemen
   Vector<double> fe_rhs(dpc);
   std::vector<types::global_dof_index> indices(dpc);
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned())
+      continue;
     element_stiffness(cell, Ke);
     fe_rhs = 0.0;
     if (body_force) {
@@ -301,6 +416,7 @@ ElasticitySolver::solve_static(const std::vector<BoundaryCondition>& displacemen
     constraints.distribute_local_to_global(Ke, fe_rhs, indices, K, rhs);
   }
   K.compress(VectorOperation::add);
+  rhs.compress(VectorOperation::add);
 
   // ML's near null space: the six rigid-body modes (three translations, three rotations e_k x x),
   // which deal.II 9.4's AdditionalData cannot pass (it takes 0/1 modes only).
@@ -317,18 +433,23 @@ ElasticitySolver::solve_static(const std::vector<BoundaryCondition>& displacemen
   Teuchos::ParameterList ml;
   std::unique_ptr<Epetra_MultiVector> deal_modes;
   amg_data.set_parameters(ml, deal_modes, K);
+  // Rows of the owned dofs, in the order of the owned index set (the matrix's domain map).
   Epetra_MultiVector rigid(K.trilinos_matrix().DomainMap(), 6);
   {
     std::map<types::global_dof_index, Point<3>> x;
     DoFTools::map_dofs_to_support_points(*mapping_, dof_handler_, x);
+    const Utilities::MPI::Partitioner& part = *u_.get_partitioner();
     for (const auto& [i, p] : x) {
-      const unsigned c = component_of_dof_[i];
-      rigid[c][i] = 1.0;
+      if (!owned.is_element(i))
+        continue;
+      const auto row = static_cast<int>(owned.index_within_set(i));
+      const unsigned c = component_of_local_[part.global_to_local(i)];
+      rigid[c][row] = 1.0;
       // rotation about axis k: (e_k x p)_c
       for (unsigned k = 0; k < 3; ++k) {
         Tensor<1, 3> e;
         e[k] = 1.0;
-        rigid[3 + k][i] = cross_product_3d(e, Tensor<1, 3>(p))[c];
+        rigid[3 + k][row] = cross_product_3d(e, Tensor<1, 3>(p))[c];
       }
     }
   }
@@ -337,28 +458,27 @@ ElasticitySolver::solve_static(const std::vector<BoundaryCondition>& displacemen
   ml.set("null space: vectors", rigid.Values());
   amg.initialize(K, ml);
 
-  TrilinosWrappers::MPI::Vector x(all, MPI_COMM_SELF), b(all, MPI_COMM_SELF);
-  for (types::global_dof_index i = 0; i < n; ++i) {
-    b[i] = rhs[i];
+  TrilinosWrappers::MPI::Vector x(owned, communicator_);
+  for (const auto i : owned)
     x[i] = constraints.is_constrained(i) ? constraints.get_inhomogeneity(i) : 0.0;
-  }
-  b.compress(VectorOperation::insert);
   x.compress(VectorOperation::insert);
-  const double b_norm = b.l2_norm();
+  const double b_norm = rhs.l2_norm();
   SolverControl control(settings_.max_iterations,
                         std::max(settings_.static_tolerance * b_norm, 1e-300));
   SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
   try {
-    cg.solve(K, x, b, amg);
+    cg.solve(K, x, rhs, amg);
   } catch (const SolverControl::NoConvergence& e) {
     std::ostringstream msg;
     msg << "static solve: CG did not converge in " << e.last_step << " iterations (residual "
         << e.last_residual << ", target " << control.tolerance() << ")";
     throw std::runtime_error(msg.str());
   }
-  for (types::global_dof_index i = 0; i < n; ++i)
+  constraints.distribute(x);
+  for (const auto i : owned)
     u_[i] = x[i];
-  constraints.distribute(u_);
+  u_.update_ghost_values();
+  u_ghosts_current_ = true;
 
   StaticSolveReport report;
   report.iterations = control.last_step();
@@ -370,24 +490,61 @@ ElasticitySolver::solve_static(const std::vector<BoundaryCondition>& displacemen
 void ElasticitySolver::assemble_explicit_operators() {
   if (explicit_ready_)
     return;
-  const types::global_dof_index n = dof_handler_.n_dofs();
-  DynamicSparsityPattern dsp(n);
-  DoFTools::make_sparsity_pattern(dof_handler_, dsp);
-  stiffness_.reinit(complete_index_set(n), dsp, MPI_COMM_SELF);
-  lumped_mass_.reinit(n);
+  const Utilities::MPI::Partitioner& part = *u_.get_partitioner();
+  const unsigned n_owned = part.locally_owned_size();
+  const unsigned n_local = n_owned + part.n_ghost_indices();
+  const auto serial_key = [&](unsigned l) {
+    return serial_of_local_.empty() ? part.local_to_global(l) : serial_of_local_[l];
+  };
+  const unsigned dpc = fe_.n_dofs_per_cell();
+  std::vector<types::global_dof_index> indices(dpc);
+  std::vector<unsigned> local(dpc);
+  const auto local_indices = [&](const DoFHandler<3>::active_cell_iterator& cell) {
+    cell->get_dof_indices(indices);
+    for (unsigned i = 0; i < dpc; ++i)
+      local[i] = part.global_to_local(indices[i]);
+  };
+
+  // The owned rows' columns (local indices) from every cell that touches them, each row in the
+  // serial dof order.
+  {
+    DynamicSparsityPattern pattern(n_owned, n_local);
+    std::vector<types::global_dof_index> columns(dpc);
+    for (const auto& cell : cells_in_serial_order_) {
+      local_indices(cell);
+      for (unsigned j = 0; j < dpc; ++j)
+        columns[j] = local[j];
+      std::sort(columns.begin(), columns.end());
+      for (unsigned i = 0; i < dpc; ++i)
+        if (local[i] < n_owned)
+          pattern.add_entries(local[i], columns.begin(), columns.end(), true);
+    }
+    K_start_.assign(n_owned + 1, 0);
+    K_column_.clear();
+    std::vector<unsigned> row;
+    for (unsigned r = 0; r < n_owned; ++r) {
+      row.clear();
+      for (auto e = pattern.begin(r); e != pattern.end(r); ++e)
+        row.push_back(static_cast<unsigned>(e->column()));
+      std::sort(row.begin(), row.end(),
+                [&](unsigned a, unsigned b) { return serial_key(a) < serial_key(b); });
+      K_column_.insert(K_column_.end(), row.begin(), row.end());
+      K_start_[r + 1] = K_column_.size();
+    }
+    K_value_.assign(K_column_.size(), 0.0);
+  }
+  reinit_vector(lumped_mass_);
 
   // Gauss-Lobatto points are FE_Q's nodes: the mass at this rule is diagonal, with positive
   // entries for p = 1 and 2 (no row-sum needed).
   const QGaussLobatto<3> nodal(settings_.degree + 1);
   FEValues<3> fm(*mapping_, fe_, nodal,
                  update_values | update_quadrature_points | update_JxW_values);
-  const unsigned dpc = fe_.n_dofs_per_cell();
   FullMatrix<double> Ke(dpc, dpc);
   std::vector<double> Me(dpc);
-  std::vector<types::global_dof_index> indices(dpc);
   double lambda_bound = 0.0;
   Eigen::MatrixXd A(dpc, dpc);
-  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+  for (const auto& cell : cells_in_serial_order_) {
     fm.reinit(cell);
     element_stiffness(cell, Ke);
     for (unsigned i = 0; i < dpc; ++i) {
@@ -398,10 +555,24 @@ void ElasticitySolver::assemble_explicit_operators() {
       }
       Me[i] = m;
     }
-    cell->get_dof_indices(indices);
-    stiffness_.add(indices, Ke);
-    for (unsigned i = 0; i < dpc; ++i)
-      lumped_mass_[indices[i]] += Me[i];
+    local_indices(cell);
+    // Each cell's share added to the owned rows in the serial mesh's cell order.
+    for (unsigned i = 0; i < dpc; ++i) {
+      const unsigned r = local[i];
+      if (r >= n_owned)
+        continue;
+      const unsigned* first = K_column_.data() + K_start_[r];
+      const unsigned* last = K_column_.data() + K_start_[r + 1];
+      for (unsigned j = 0; j < dpc; ++j) {
+        const unsigned* at = std::lower_bound(first, last, local[j], [&](unsigned a, unsigned b) {
+          return serial_key(a) < serial_key(b);
+        });
+        K_value_[static_cast<std::size_t>(at - K_column_.data())] += Ke(i, j);
+      }
+      lumped_mass_.local_element(r) += Me[i];
+    }
+    if (!cell->is_locally_owned())
+      continue;
     // lambda_max(K_e, M_e) of the scaled matrix M^-1/2 K M^-1/2; its Gershgorin bound first, and
     // the eigenvalue only where that bound could raise the maximum.
     double gershgorin = 0.0;
@@ -418,23 +589,36 @@ void ElasticitySolver::assemble_explicit_operators() {
       lambda_bound = std::max(lambda_bound, eig.eigenvalues().maxCoeff());
     }
   }
-  stiffness_.compress(VectorOperation::add);
-  for (types::global_dof_index i = 0; i < n; ++i)
-    if (!(lumped_mass_[i] > 0.0))
-      throw std::logic_error("lumped mass not positive at dof " + std::to_string(i));
-  K_start_.assign(n + 1, 0);
-  K_column_.clear();
-  K_value_.clear();
-  for (types::global_dof_index i = 0; i < n; ++i) {
-    for (auto e = stiffness_.begin(i); e != stiffness_.end(i); ++e) {
-      K_column_.push_back(static_cast<unsigned>(e->column()));
-      K_value_.push_back(e->value());
+  lambda_bound = Utilities::MPI::max(lambda_bound, communicator_);
+  std::size_t bad = numbers::invalid_dof_index;
+  for (unsigned r = 0; r < n_owned; ++r)
+    if (!(lumped_mass_.local_element(r) > 0.0)) {
+      bad = part.local_to_global(r);
+      break;
     }
-    K_start_[i + 1] = K_column_.size();
-  }
+  bad = Utilities::MPI::min(bad, communicator_);
+  if (bad != numbers::invalid_dof_index)
+    throw std::logic_error("lumped mass not positive at dof " + std::to_string(bad));
+  lumped_mass_.update_ghost_values();
 
   step_bound_.rigorous = 2.0 / std::sqrt(lambda_bound);
   explicit_ready_ = true;
+}
+
+void ElasticitySolver::apply_rows(const DofVector& u, DofVector& f) const {
+  const auto n = static_cast<std::ptrdiff_t>(K_start_.size() - 1);
+  const std::size_t* start = K_start_.data();
+  const unsigned* column = K_column_.data();
+  const double* value = K_value_.data();
+  const double* x = u.begin(); // owned entries, then the ghosts
+  double* y = f.begin();
+#pragma omp parallel for schedule(static) num_threads(threads_)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    double sum = 0.0;
+    for (std::size_t k = start[i]; k < start[i + 1]; ++k)
+      sum += value[k] * x[column[k]];
+    y[i] = sum;
+  }
 }
 
 ExplicitStepBound ElasticitySolver::stable_time_step() {
@@ -442,23 +626,29 @@ ExplicitStepBound ElasticitySolver::stable_time_step() {
   if (step_bound_.power_iterations > 0)
     return step_bound_;
   // Power iteration on M^-1 K: the Rayleigh quotient approaches lambda_max from below.
-  const types::global_dof_index n = dof_handler_.n_dofs();
-  Vector<double> x(n), y(n);
-  for (types::global_dof_index i = 0; i < n; ++i)
-    x[i] =
-        1.0 + 0.5 * std::sin(1.0 + 7.3 * static_cast<double>(i)); // not orthogonal to the top mode
+  DofVector x, y;
+  reinit_vector(x);
+  reinit_vector(y);
+  const unsigned n_owned = u_.get_partitioner()->locally_owned_size();
+  for (unsigned l = 0; l < n_owned; ++l) // not orthogonal to the top mode
+    x.local_element(l) = 1.0 + 0.5 * std::sin(1.0 + 7.3 * static_cast<double>(serial_index(
+                                                           u_.get_partitioner()->local_to_global(l))));
   double lambda = 0.0;
   unsigned it = 0;
   for (; it < 200; ++it) {
-    stiffness_.vmult(y, x);
+    x.update_ghost_values();
+    apply_rows(x, y);
     double xKx = 0.0, xMx = 0.0;
-    for (types::global_dof_index i = 0; i < n; ++i) {
-      xKx += x[i] * y[i];
-      xMx += x[i] * lumped_mass_[i] * x[i];
+    for (unsigned l = 0; l < n_owned; ++l) {
+      xKx += x.local_element(l) * y.local_element(l);
+      xMx += x.local_element(l) * lumped_mass_.local_element(l) * x.local_element(l);
     }
+    xKx = Utilities::MPI::sum(xKx, communicator_);
+    xMx = Utilities::MPI::sum(xMx, communicator_);
     const double next = xKx / xMx;
-    for (types::global_dof_index i = 0; i < n; ++i)
-      y[i] /= lumped_mass_[i];
+    for (unsigned l = 0; l < n_owned; ++l)
+      y.local_element(l) /= lumped_mass_.local_element(l);
+    x.zero_out_ghost_values();
     x.equ(1.0 / y.linfty_norm(), y);
     const bool converged = std::abs(next - lambda) <= 1e-4 * next;
     lambda = next;
@@ -485,12 +675,14 @@ void ElasticitySolver::set_explicit_conditions(const std::vector<BoundaryConditi
     throw std::invalid_argument("mass-proportional damping must be >= 0, got " +
                                 std::to_string(damping));
   assemble_explicit_operators();
-  std::map<types::global_dof_index, double> all;
+  const Utilities::MPI::Partitioner& part = *u_.get_partitioner();
+  std::map<unsigned, double> all;
   for (const auto& [dof, value] : prescribed_values(velocities))
-    all[dof] = value;
-  for (types::global_dof_index i = 0; i < dof_handler_.n_dofs(); ++i)
-    if (held[component_of_dof_[i]])
-      all[i] = 0.0;
+    if (part.in_local_range(dof))
+      all[part.global_to_local(dof)] = value;
+  for (unsigned l = 0; l < part.locally_owned_size(); ++l)
+    if (held[component_of_local_[l]])
+      all[l] = 0.0;
   prescribed_velocity_.assign(all.begin(), all.end());
   damping_ = damping;
 }
@@ -509,20 +701,13 @@ void ElasticitySolver::explicit_step(double dt, double velocity_scale) {
 
 void ElasticitySolver::compute_internal_forces() {
   assemble_explicit_operators();
-  const auto n = static_cast<std::ptrdiff_t>(dof_handler_.n_dofs());
-  f_.reinit(dof_handler_.n_dofs(), /*omit_zeroing_entries=*/true);
-  const std::size_t* start = K_start_.data();
-  const unsigned* column = K_column_.data();
-  const double* value = K_value_.data();
-  const double* u = u_.begin();
-  double* f = f_.begin();
-#pragma omp parallel for schedule(static) num_threads(threads_)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    double sum = 0.0;
-    for (std::size_t k = start[i]; k < start[i + 1]; ++k)
-      sum += value[k] * u[column[k]];
-    f[i] = sum;
+  if (!u_ghosts_current_) {
+    u_.update_ghost_values();
+    u_ghosts_current_ = true;
   }
+  if (f_.get_partitioner() != u_.get_partitioner())
+    reinit_vector(f_);
+  apply_rows(u_, f_);
   strain_energy_at_step_ = 0.5 * (u_ * f_); // at the level the centred kinetic energy refers to
 }
 
@@ -534,7 +719,7 @@ void ElasticitySolver::set_step_limit(double dt_max) {
 
 void ElasticitySolver::update_velocities(double dt,
                                          double velocity_scale,
-                                         const Vector<double>* damped_by) {
+                                         const DofVector* damped_by) {
   require_conforming_mesh("explicit step");
   const double limit = step_limit_ > 0.0 ? step_limit_ : step_bound_.rigorous;
   if (!(dt > 0.0) || dt > limit) {
@@ -546,48 +731,65 @@ void ElasticitySolver::update_velocities(double dt,
   }
   if (f_.size() != v_.size())
     throw std::logic_error("ElasticitySolver::update_velocities before compute_internal_forces");
-  const types::global_dof_index n = dof_handler_.n_dofs();
+  const unsigned n_owned = u_.get_partitioner()->locally_owned_size();
   v_prev_ = v_;
   const double c = damping_ * dt / 2.0;
   const double alpha = local_damping_;
-  for (types::global_dof_index i = 0; i < n; ++i) {
+  for (unsigned i = 0; i < n_owned; ++i) {
     // PFC's local damping on this dof's unbalanced force (as dem/local_damping.h)
-    const double F = -f_[i];
-    const double v = v_[i];
-    const double U = damped_by ? (*damped_by)[i] : F;
+    const double F = -f_.local_element(i);
+    const double v = v_.local_element(i);
+    const double U = damped_by ? damped_by->local_element(i) : F;
     const double damped = alpha > 0.0 ? F - alpha * std::abs(U) * ((v > 0.0) - (v < 0.0)) : F;
-    v_[i] = ((1.0 - c) * v + dt * damped / lumped_mass_[i]) / (1.0 + c);
+    v_.local_element(i) = ((1.0 - c) * v + dt * damped / lumped_mass_.local_element(i)) / (1.0 + c);
   }
-  for (const auto& [dof, value] : prescribed_velocity_)
-    v_[dof] = velocity_scale * value;
+  for (const auto& [local, value] : prescribed_velocity_)
+    v_.local_element(local) = velocity_scale * value;
 }
 
 void ElasticitySolver::update_positions(double dt) {
+  u_.zero_out_ghost_values(); // the sum below, then one exchange
   u_.add(dt, v_);
   last_dt_ = dt;
-  for (types::global_dof_index i = 0; i < u_.size(); ++i)
-    if (!std::isfinite(u_[i])) {
-      std::ostringstream msg;
-      msg << "explicit step: non-finite displacement at dof " << i << " (time step " << dt << " s)";
-      throw std::runtime_error(msg.str());
+  const Utilities::MPI::Partitioner& part = *u_.get_partitioner();
+  std::size_t bad = numbers::invalid_dof_index;
+  for (unsigned i = 0; i < part.locally_owned_size(); ++i)
+    if (!std::isfinite(u_.local_element(i))) {
+      bad = part.local_to_global(i);
+      break;
     }
+  if (n_processes_ > 1)
+    bad = Utilities::MPI::min(bad, communicator_);
+  if (bad != numbers::invalid_dof_index) {
+    std::ostringstream msg;
+    msg << "explicit step: non-finite displacement at dof " << bad << " (time step " << dt
+        << " s)";
+    throw std::runtime_error(msg.str());
+  }
+  u_.update_ghost_values();
+  u_ghosts_current_ = true;
 }
 
-void ElasticitySolver::apply_stiffness(const Vector<double>& u, Vector<double>& f) {
+void ElasticitySolver::apply_stiffness(const DofVector& u, DofVector& f) {
   assemble_explicit_operators();
-  f.reinit(u.size(), true);
-  stiffness_.vmult(f, u);
+  DofVector x;
+  reinit_vector(x);
+  x.copy_locally_owned_data_from(u);
+  x.update_ghost_values();
+  if (f.get_partitioner() != u_.get_partitioner())
+    reinit_vector(f);
+  apply_rows(x, f);
 }
 
-const Vector<double>& ElasticitySolver::lumped_mass() {
+const DofVector& ElasticitySolver::lumped_mass() {
   assemble_explicit_operators();
   return lumped_mass_;
 }
 
 std::vector<types::global_dof_index> ElasticitySolver::prescribed_dofs() const {
   std::vector<types::global_dof_index> d;
-  for (const auto& [dof, value] : prescribed_velocity_)
-    d.push_back(dof);
+  for (const auto& [local, value] : prescribed_velocity_)
+    d.push_back(u_.get_partitioner()->local_to_global(local));
   std::sort(d.begin(), d.end());
   return d;
 }
@@ -596,9 +798,11 @@ std::vector<types::global_dof_index> ElasticitySolver::boundary_dofs(types::boun
                                                                      unsigned component) const {
   std::vector<bool> m(3, false);
   m.at(component) = true;
+  const IndexSet& owned = dof_handler_.locally_owned_dofs();
   std::vector<types::global_dof_index> d;
   for (const auto i : DoFTools::extract_boundary_dofs(dof_handler_, ComponentMask(m), {boundary}))
-    d.push_back(i);
+    if (owned.is_element(i))
+      d.push_back(i);
   return d;
 }
 
@@ -609,48 +813,61 @@ double ElasticitySolver::energy_in(const std::function<bool(const Point<3>&)>& w
   FullMatrix<double> Ke(dpc, dpc);
   std::vector<types::global_dof_index> indices(dpc);
   Vector<double> ue(dpc), Ku(dpc);
-  std::vector<bool> counted(dof_handler_.n_dofs(), false);
+  const Utilities::MPI::Partitioner& part = *u_.get_partitioner();
+  std::vector<bool> counted(part.locally_owned_size(), false);
   const bool centred = v_prev_.size() == v_.size();
+  DofVector v(v_), v_prev;
+  v.update_ghost_values();
+  if (centred)
+    v_prev = v_prev_;
   double e = 0.0;
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
-    if (where && !where(cell->center()))
+    if (!cell->is_locally_owned() || (where && !where(cell->center())))
       continue;
     element_stiffness(cell, Ke);
     cell->get_dof_indices(indices);
     // u_n = u_{n+1} - dt v_{n+1/2}: the level the centred velocity refers to
     for (unsigned i = 0; i < dpc; ++i)
-      ue[i] = u_[indices[i]] - (centred ? last_dt_ * v_[indices[i]] : 0.0);
+      ue[i] = u_[indices[i]] - (centred ? last_dt_ * v[indices[i]] : 0.0);
     Ke.vmult(Ku, ue);
     e += 0.5 * (ue * Ku);
     for (unsigned i = 0; i < dpc; ++i) {
       const auto g = indices[i];
-      if (counted[g])
+      if (!part.in_local_range(g))
+        continue; // its owner counts it
+      const unsigned l = part.global_to_local(g);
+      if (counted[l])
         continue;
-      counted[g] = true;
-      const double v = centred ? 0.5 * (v_[g] + v_prev_[g]) : v_[g];
-      e += 0.5 * lumped_mass_[g] * v * v;
+      counted[l] = true;
+      const double vg = centred ? 0.5 * (v[g] + v_prev[g]) : v[g];
+      e += 0.5 * lumped_mass_[g] * vg * vg;
     }
   }
-  return e;
+  return n_processes_ > 1 ? Utilities::MPI::sum(e, communicator_) : e;
 }
 
 double ElasticitySolver::kinetic_energy() const {
   // v at the integer step: the mean of the half-step velocities on either side of it.
   double e = 0.0;
   const bool centred = v_prev_.size() == v_.size();
-  for (types::global_dof_index i = 0; i < v_.size(); ++i) {
-    const double v = centred ? 0.5 * (v_[i] + v_prev_[i]) : v_[i];
-    e += 0.5 * lumped_mass_[i] * v * v;
+  const unsigned n_owned = u_.get_partitioner()->locally_owned_size();
+  for (unsigned i = 0; i < n_owned; ++i) {
+    const double v = centred ? 0.5 * (v_.local_element(i) + v_prev_.local_element(i))
+                             : v_.local_element(i);
+    e += 0.5 * lumped_mass_.local_element(i) * v * v;
   }
-  return e;
+  return n_processes_ > 1 ? Utilities::MPI::sum(e, communicator_) : e;
 }
 
 double ElasticitySolver::leapfrog_energy() {
   if (v_prev_.size() != v_.size())
     return kinetic_energy() + strain_energy();
   double e = 0.0;
-  for (types::global_dof_index i = 0; i < v_.size(); ++i)
-    e += 0.5 * lumped_mass_[i] * v_prev_[i] * v_[i];
+  const unsigned n_owned = u_.get_partitioner()->locally_owned_size();
+  for (unsigned i = 0; i < n_owned; ++i)
+    e += 0.5 * lumped_mass_.local_element(i) * v_prev_.local_element(i) * v_.local_element(i);
+  if (n_processes_ > 1)
+    e = Utilities::MPI::sum(e, communicator_);
   return e + strain_energy_at_step_;
 }
 
@@ -658,46 +875,115 @@ double ElasticitySolver::strain_energy() {
   if (v_prev_.size() == u_.size())
     return strain_energy_at_step_;
   assemble_explicit_operators();
-  Vector<double> f(u_.size());
-  stiffness_.vmult(f, u_);
+  if (!u_ghosts_current_) {
+    u_.update_ghost_values();
+    u_ghosts_current_ = true;
+  }
+  DofVector f;
+  reinit_vector(f);
+  apply_rows(u_, f);
   return 0.5 * (u_ * f);
 }
 
 Tensor<1, 3> ElasticitySolver::internal_force_on(types::boundary_id boundary) {
   assemble_explicit_operators();
-  Vector<double> f(u_.size());
-  stiffness_.vmult(f, u_);
-  Tensor<1, 3> sum;
-  for (unsigned d = 0; d < 3; ++d) {
-    std::vector<bool> m(3, false);
-    m[d] = true;
-    const IndexSet dofs =
-        DoFTools::extract_boundary_dofs(dof_handler_, ComponentMask(m), {boundary});
-    for (const auto i : dofs)
-      sum[d] += f[i];
+  if (!u_ghosts_current_) {
+    u_.update_ghost_values();
+    u_ghosts_current_ = true;
   }
+  DofVector f;
+  reinit_vector(f);
+  apply_rows(u_, f);
+  Tensor<1, 3> sum;
+  for (unsigned d = 0; d < 3; ++d)
+    sum[d] = sum_in_serial_order(boundary_dofs(boundary, d), f);
   return sum;
 }
 
-SymmetricTensor<2, 3> ElasticitySolver::stress_at(const Point<3>& p) const {
-  const auto found = GridTools::find_active_cell_around_point(*mapping_, dof_handler_, p);
-  if (found.first.state() != IteratorState::valid) {
+std::vector<double> ElasticitySolver::evaluate_at(
+    const Point<3>& p,
+    const char* what,
+    const std::function<std::vector<double>(const FEValues<3>&)>& evaluate,
+    UpdateFlags flags) const {
+  // Of the cells that hold p (several where it lies on a face, where the stress jumps), the one
+  // first in the serial mesh's order: the same cell on any partition.
+  constexpr unsigned none = std::numeric_limits<unsigned>::max();
+  unsigned best = none;
+  DoFHandler<3>::active_cell_iterator cell;
+  Point<3> reference;
+  try {
+    for (const auto& [c, x] :
+         GridTools::find_all_active_cells_around_point(*mapping_, dof_handler_, p, 1e-10)) {
+      if (!c->is_locally_owned())
+        continue;
+      const unsigned position = serial_cell_of_active_.empty()
+                                    ? c->active_cell_index()
+                                    : serial_cell_of_active_[c->active_cell_index()];
+      if (position < best) {
+        best = position;
+        cell = c;
+        reference = x;
+      }
+    }
+  } catch (const std::exception&) {
+    // not in a cell of this process
+  }
+  const unsigned first = n_processes_ > 1 ? Utilities::MPI::min(best, communicator_) : best;
+  if (first == none) {
     std::ostringstream msg;
-    msg << "stress_at: the point (" << p << ") lies outside the mesh";
+    msg << what << ": the point (" << p << ") lies outside the mesh";
     throw std::invalid_argument(msg.str());
   }
-  const Quadrature<3> q(GeometryInfo<3>::project_to_unit_cell(found.second));
-  FEValues<3> fv(*mapping_, fe_, q, update_gradients | update_quadrature_points);
-  fv.reinit(found.first);
-  std::vector<Tensor<2, 3>> grad(1);
-  fv[FEValuesExtractors::Vector(0)].get_function_gradients(u_, grad);
-  return stiffness_at(fv.quadrature_point(0)) * symmetrize(grad[0]);
+  std::vector<double> values;
+  if (best == first) {
+    const Quadrature<3> q(GeometryInfo<3>::project_to_unit_cell(reference));
+    FEValues<3> fv(*mapping_, fe_, q, flags);
+    fv.reinit(cell);
+    values = evaluate(fv);
+  }
+  if (n_processes_ == 1)
+    return values;
+  const unsigned owner = Utilities::MPI::min(best == first ? rank_ : n_processes_, communicator_);
+  return Utilities::MPI::broadcast(communicator_, values, owner);
+}
+
+SymmetricTensor<2, 3> ElasticitySolver::stress_at(const Point<3>& p) const {
+  const std::vector<double> s = evaluate_at(
+      p, "stress_at",
+      [this](const FEValues<3>& fv) {
+        std::vector<Tensor<2, 3>> grad(1);
+        fv[FEValuesExtractors::Vector(0)].get_function_gradients(u_, grad);
+        const SymmetricTensor<2, 3> sigma =
+            stiffness_at(fv.quadrature_point(0)) * symmetrize(grad[0]);
+        return std::vector<double>{sigma[0][0], sigma[1][1], sigma[2][2],
+                                   sigma[1][2], sigma[0][2], sigma[0][1]};
+      },
+      update_gradients | update_quadrature_points);
+  SymmetricTensor<2, 3> sigma;
+  sigma[0][0] = s[0];
+  sigma[1][1] = s[1];
+  sigma[2][2] = s[2];
+  sigma[1][2] = s[3];
+  sigma[0][2] = s[4];
+  sigma[0][1] = s[5];
+  return sigma;
+}
+
+Tensor<1, 3> ElasticitySolver::displacement_at(const Point<3>& p) const {
+  const std::vector<double> d = evaluate_at(
+      p, "displacement_at",
+      [this](const FEValues<3>& fv) {
+        std::vector<Tensor<1, 3>> u(1);
+        fv[FEValuesExtractors::Vector(0)].get_function_values(u_, u);
+        return std::vector<double>{u[0][0], u[0][1], u[0][2]};
+      },
+      update_values);
+  return Tensor<1, 3>({d[0], d[1], d[2]});
 }
 
 MeshSnapshot ElasticitySolver::mesh_snapshot() const {
   MeshSnapshot m;
-  const auto& vertices = triangulation_.get_vertices();
-  std::vector<std::int64_t> index(vertices.size(), -1);
+  std::vector<std::int64_t> index(triangulation_.n_vertices(), -1);
   // deal.II numbers a hexahedron's vertices lexicographically; XDMF (as VTK) goes round the bottom
   // face, then the top.
   static constexpr unsigned xdmf_order[8] = {0, 1, 3, 2, 4, 5, 7, 6};
@@ -705,12 +991,14 @@ MeshSnapshot ElasticitySolver::mesh_snapshot() const {
   FEValues<3> fv(*mapping_, fe_, centre, update_gradients | update_quadrature_points);
   std::vector<Tensor<2, 3>> grad(1);
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    if (!cell->is_locally_owned())
+      continue;
     for (unsigned k = 0; k < 8; ++k) {
       const unsigned v = xdmf_order[k];
       const unsigned vi = cell->vertex_index(v);
       if (index[vi] < 0) {
         index[vi] = static_cast<std::int64_t>(m.weight.size());
-        const Point<3>& x = vertices[vi];
+        const Point<3>& x = cell->vertex(v);
         for (unsigned c = 0; c < 3; ++c) {
           const double u = u_[cell->vertex_dof_index(v, c)];
           m.positions.push_back(x[c] + u);
@@ -731,26 +1019,30 @@ MeshSnapshot ElasticitySolver::mesh_snapshot() const {
 }
 
 void ElasticitySolver::write_output(const std::string& directory, const std::string& name) const {
+  DofVector u(u_);
+  u.update_ghost_values();
   DataOut<3> out;
   out.attach_dof_handler(dof_handler_);
   const std::vector<DataComponentInterpretation::DataComponentInterpretation> vec(
       3, DataComponentInterpretation::component_is_part_of_vector);
-  out.add_data_vector(u_, std::vector<std::string>(3, "displacement_m"), DataOut<3>::type_dof_data,
+  out.add_data_vector(u, std::vector<std::string>(3, "displacement_m"), DataOut<3>::type_dof_data,
                       vec);
   const StressPostprocessor stress(*this);
-  out.add_data_vector(u_, stress);
+  out.add_data_vector(u, stress);
   out.build_patches(*mapping_, settings_.degree);
   DataOutBase::DataOutFilter filter(DataOutBase::DataOutFilterFlags(true, true));
   out.write_filtered_data(filter);
   const std::string h5 = name + ".h5";
   const std::filesystem::path dir(directory);
-  out.write_hdf5_parallel(filter, (dir / h5).string(), MPI_COMM_SELF);
-  std::vector<XDMFEntry> entries{out.create_xdmf_entry(filter, h5, 0.0, MPI_COMM_SELF)};
-  out.write_xdmf_file(entries, (dir / (name + ".xdmf")).string(), MPI_COMM_SELF);
+  out.write_hdf5_parallel(filter, (dir / h5).string(), communicator_);
+  std::vector<XDMFEntry> entries{out.create_xdmf_entry(filter, h5, 0.0, communicator_)};
+  out.write_xdmf_file(entries, (dir / (name + ".xdmf")).string(), communicator_);
 }
 
 void ElasticitySolver::save_state(StateArchive& a, const std::string& prefix) const {
-  const auto put = [&](const char* name, const dealii::Vector<double>& v) {
+  if (n_processes_ > 1)
+    throw std::logic_error("checkpoints of a continuum on several processes are not written yet");
+  const auto put = [&](const char* name, const DofVector& v) {
     a.put(prefix + "." + name, std::vector<double>(v.begin(), v.end()));
   };
   put("u", u_);
@@ -761,21 +1053,29 @@ void ElasticitySolver::save_state(StateArchive& a, const std::string& prefix) co
 }
 
 void ElasticitySolver::restore_state(const StateArchive& a, const std::string& prefix) {
+  if (n_processes_ > 1)
+    throw std::logic_error("checkpoints of a continuum on several processes are not read yet");
   const std::size_t n = dof_handler_.n_dofs();
   // u and v have this mesh's size; the last step's vectors that too, or none before a step.
-  const auto get = [&](const char* name, dealii::Vector<double>& v, bool may_be_empty) {
+  const auto get = [&](const char* name, DofVector& v, bool may_be_empty) {
     const std::string key = prefix + "." + name;
     const std::vector<double>& s = a.get<double>(key);
     if (s.size() != n && !(may_be_empty && s.empty()))
       throw StateMismatch("checkpoint: array '" + key + "' has " + std::to_string(s.size()) +
                           " entries, this run's continuum has " + std::to_string(n) + " dofs");
-    v.reinit(s.size(), /*omit_zeroing_entries=*/true);
+    if (s.empty()) {
+      v.reinit(0);
+      return;
+    }
+    reinit_vector(v);
     std::copy(s.begin(), s.end(), v.begin());
   };
   get("u", u_, false);
   get("v", v_, false);
   get("v_prev", v_prev_, true);
   get("f", f_, true);
+  u_.update_ghost_values();
+  u_ghosts_current_ = true;
   std::vector<double> scalars;
   a.get(prefix + ".scalars", scalars, 2);
   last_dt_ = scalars[0];

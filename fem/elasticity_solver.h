@@ -1,14 +1,17 @@
 #pragma once
 
 // The continuum far field: linear elasticity of an orthotropic solid on deal.II, static (CG with
-// Trilinos' algebraic multigrid) and explicit (central differences with a lumped mass). Included by
-// the fem tests and the fem run command only: it pulls in deal.II's headers.
+// Trilinos' algebraic multigrid) and explicit (central differences with a lumped mass), on one
+// process or on a mesh distributed over several (fem/distributed_mesh.h). Included by the fem tests
+// and the fem and hybrid commands only: it pulls in deal.II's headers.
 
 #include "common/elastic_constants.h"
 #include "common/particle_snapshot.h"
 #include "common/state_archive.h"
 
 #include <deal.II/base/function.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/point.h>
 #include <deal.II/base/symmetric_tensor.h>
 #include <deal.II/base/tensor.h>
@@ -19,8 +22,7 @@
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/full_matrix.h>
-#include <deal.II/lac/trilinos_sparse_matrix.h>
-#include <deal.II/lac/vector.h>
+#include <deal.II/lac/la_parallel_vector.h>
 
 #include <array>
 #include <functional>
@@ -30,6 +32,11 @@
 #include <vector>
 
 namespace fdem::fem {
+
+/// The continuum's vectors (displacement, velocity, force, mass): per dof, the dofs this process
+/// owns and, as ghosts, those of the cells round them (on one process: every dof, no ghosts).
+/// Indexed by the global dof index (operator[]), owned or ghost.
+using DofVector = dealii::LinearAlgebra::distributed::Vector<double>;
 
 /// The solid: its Voigt stiffness in the global axes (turn the lamina constants first, see
 /// OrthotropicElasticConstants::turned_about_z) and its density.
@@ -93,19 +100,56 @@ struct ExplicitStepBound {
 /// Explicit: M v' = -K u - c M v, leapfrog (v at half steps), prescribed velocities on boundary
 /// components, optional mass-proportional damping c or PFC's local damping; conforming meshes
 /// only (a locally refined one is refused with std::invalid_argument).
+///
+/// On several processes the mesh is a parallel::fullydistributed::Triangulation made from a
+/// serial mesh that every process holds (fem::distribute_mesh); the solver takes both. Vectors
+/// hold the owned dofs and the ghosts round them (DofVector). Each process assembles the rows of
+/// the dofs it owns from every cell that touches them (owned and ghost), adding the cells in the
+/// serial mesh's order, and sums each row of f = K u in the serial mesh's dof order: the
+/// explicit path's arithmetic (forces, masses, velocities, displacements, the rigorous step
+/// bound) is the one-process run's to the last bit, whatever the partition. The sums over
+/// boundaries (internal_force_on, sum_in_serial_order) are summed in the serial dof order on
+/// every process and agree too; the energies and the power-iteration estimate are MPI sums and
+/// differ from the one-process run's in round-off. The static path is distributed as Trilinos
+/// distributes it (its CG iterations and round-off depend on the partition). Collective: every
+/// member function that is not an accessor must be called on every process.
 class ElasticitySolver {
 public:
+  /// `serial`: on a distributed `triangulation`, the serial mesh it was made from (the same
+  /// cells, ids and order: fem::distribute_mesh); nullptr for a serial one. Throws
+  /// std::invalid_argument if a distributed mesh comes without its serial one. Raises deal.II's
+  /// thread limit (process-wide) to two where it is one: at one, FEValues reuses a translated
+  /// neighbour's Jacobians, and a cell's values would depend on the cell evaluated before it.
   ElasticitySolver(const dealii::Triangulation<3>& triangulation,
                    const ElasticSolid& solid,
-                   const ElasticitySettings& settings);
+                   const ElasticitySettings& settings,
+                   const dealii::Triangulation<3>* serial = nullptr);
   ~ElasticitySolver();
 
   unsigned n_dofs() const { return dof_handler_.n_dofs(); }
+  /// The dofs this process owns (every dof on one process).
+  const dealii::IndexSet& locally_owned_dofs() const { return dof_handler_.locally_owned_dofs(); }
+  MPI_Comm communicator() const { return communicator_; }
+  unsigned n_processes() const { return n_processes_; }
   const dealii::DoFHandler<3>& dof_handler() const { return dof_handler_; }
-  const dealii::Vector<double>& displacement() const { return u_; }
-  dealii::Vector<double>& displacement() { return u_; }
-  const dealii::Vector<double>& velocity() const { return v_; }
+  /// u, with its ghost entries current (after a static solve, a step, a restore).
+  const DofVector& displacement() const { return u_; }
+  /// For writing an initial state into the owned entries: the ghosts are brought up to date by
+  /// the next force evaluation.
+  DofVector& displacement() {
+    u_ghosts_current_ = false;
+    return u_;
+  }
+  const DofVector& velocity() const { return v_; }
   const dealii::Mapping<3>& mapping() const { return *mapping_; }
+  /// The serial mesh's index of a dof (global index; owned or ghost): the order the rows and the
+  /// boundary sums are summed in. The dof itself on one process.
+  dealii::types::global_dof_index serial_index(dealii::types::global_dof_index dof) const;
+  /// The sum of v over `dofs` (global indices, each listed once, on one process only: each
+  /// process lists some of those it owns), added in the serial dof order: the same on every
+  /// process and for every partition.
+  double sum_in_serial_order(const std::vector<dealii::types::global_dof_index>& dofs,
+                             const DofVector& v) const;
 
   // --- static ---
   /// Solves K u = f for the given prescribed displacements and body force (N/m^3; empty: none).
@@ -149,20 +193,22 @@ public:
   ///    -f otherwise;
   ///  - update_positions(dt): u_{n+1} = u_n + dt v_{n+1/2}, the finite check.
   void compute_internal_forces();
-  void update_velocities(double dt,
-                         double velocity_scale = 1.0,
-                         const dealii::Vector<double>* damped_by = nullptr);
+  void
+  update_velocities(double dt, double velocity_scale = 1.0, const DofVector* damped_by = nullptr);
   void update_positions(double dt);
-  /// f = K u with the (weighted) stiffness of the explicit path, no constraints.
-  void apply_stiffness(const dealii::Vector<double>& u, dealii::Vector<double>& f);
-  /// K u at the last compute_internal_forces() (N, per dof).
-  const dealii::Vector<double>& internal_force() const { return f_; }
-  /// The lumped (weighted) mass per dof (kg); assembles the explicit operators on first use.
-  const dealii::Vector<double>& lumped_mass();
-  dealii::Vector<double>& velocity() { return v_; }
-  /// The dofs whose velocity the explicit conditions prescribe (sorted).
+  /// f = K u with the (weighted) stiffness of the explicit path, no constraints (u's owned
+  /// entries are read; f gets this solver's layout, its owned entries written).
+  void apply_stiffness(const DofVector& u, DofVector& f);
+  /// K u at the last compute_internal_forces() (N, per owned dof).
+  const DofVector& internal_force() const { return f_; }
+  /// The lumped (weighted) mass per dof (kg; owned and ghosts); assembles the explicit operators
+  /// on first use.
+  const DofVector& lumped_mass();
+  DofVector& velocity() { return v_; }
+  /// The dofs whose velocity the explicit conditions prescribe (sorted; those this process owns).
   std::vector<dealii::types::global_dof_index> prescribed_dofs() const;
-  /// The dofs of a boundary's component `component` (0, 1, 2), sorted; empty if none.
+  /// The dofs of a boundary's component `component` (0, 1, 2) that this process owns, sorted;
+  /// empty if none.
   std::vector<dealii::types::global_dof_index> boundary_dofs(dealii::types::boundary_id boundary,
                                                              unsigned component) const;
   /// Kinetic and strain energy (J) of the cells whose centre satisfies `where`: 1/2 u_e.K_e u_e
@@ -182,23 +228,29 @@ public:
 
   // --- checkpoints ---
   /// The explicit path's state between two steps (u, the half-step velocities before and after
-  /// the last step, the last force, the energy at it), under `prefix`.
+  /// the last step, the last force, the energy at it), under `prefix`. One process only (throws
+  /// std::logic_error on several: distributed checkpoints are not written yet).
   void save_state(StateArchive& a, const std::string& prefix) const;
   /// The state save_state() wrote for this same mesh and degree (before the next step). Throws
   /// StateMismatch naming the array whose size is not this solver's.
   void restore_state(const StateArchive& a, const std::string& prefix);
 
   // --- results ---
-  /// Internal force K u summed over the dofs of a boundary, by component (N): the reaction the
-  /// supports apply is its negative.
-  /// (Assembles the stiffness on first use.)
+  /// Internal force K u summed over the dofs of a boundary, by component (N), in the serial dof
+  /// order: the reaction the supports apply is its negative. (Assembles the stiffness on first
+  /// use.)
   dealii::Tensor<1, 3> internal_force_on(dealii::types::boundary_id boundary);
-  /// Stress at a point inside the solid (Pa), from the cell that holds it.
+  /// Stress at a point inside the solid (Pa), from the cell that holds it: of several (a point on
+  /// a face), the first in the serial mesh's order, whatever the partition (its owner's value,
+  /// sent to all). Throws std::invalid_argument if the point lies outside the mesh.
   dealii::SymmetricTensor<2, 3> stress_at(const dealii::Point<3>& p) const;
+  /// Displacement at a point inside the solid (m), as stress_at() finds it.
+  dealii::Tensor<1, 3> displacement_at(const dealii::Point<3>& p) const;
   /// The mesh in its current shape with the displacement and the weight at its vertices and the
-  /// stress at its cells' centres, for a hybrid run's snapshot series.
+  /// stress at its cells' centres, for a hybrid run's snapshot series (this process's cells).
   MeshSnapshot mesh_snapshot() const;
-  /// Displacement and stress (six components) as HDF5 with an XDMF index: DIR/NAME.h5, NAME.xdmf.
+  /// Displacement and stress (six components) as HDF5 with an XDMF index: DIR/NAME.h5, NAME.xdmf
+  /// (parallel HDF5: one file for all processes).
   void write_output(const std::string& directory, const std::string& name) const;
 
   /// The stiffness at a point: alpha(x) C.
@@ -208,13 +260,26 @@ private:
   /// K_e of a cell, with the cell's quadrature (ElasticitySettings::subdivisions).
   void element_stiffness(const dealii::DoFHandler<3>::active_cell_iterator& cell,
                          dealii::FullMatrix<double>& Ke) const;
-  void setup_system();
+  /// `evaluate` on FEValues (with `flags`) at p in the cell that holds it (the first in the serial
+  /// mesh's order), on the process that owns that cell; the result sent to every process.
+  std::vector<double>
+  evaluate_at(const dealii::Point<3>& p,
+              const char* what,
+              const std::function<std::vector<double>(const dealii::FEValues<3>&)>& evaluate,
+              dealii::UpdateFlags flags) const;
+  void setup_system(const dealii::Triangulation<3>* serial);
   void assemble_explicit_operators();
+  /// f (owned rows) = K u, u's owned and ghost entries read (local indices).
+  void apply_rows(const DofVector& u, DofVector& f) const;
+  /// The ghosted layout of every DofVector of this solver.
+  void reinit_vector(DofVector& v) const;
   double weight_at(const dealii::Point<3>& p) const;
   std::vector<std::pair<dealii::types::global_dof_index, double>>
   prescribed_values(const std::vector<BoundaryCondition>& conditions) const;
 
   const dealii::Triangulation<3>& triangulation_;
+  MPI_Comm communicator_;
+  unsigned n_processes_ = 1, rank_ = 0;
   ElasticSolid solid_;
   ElasticitySettings settings_;
   dealii::SymmetricTensor<4, 3> C_;
@@ -222,31 +287,41 @@ private:
   std::unique_ptr<dealii::MappingQ<3>> mapping_;
   dealii::DoFHandler<3> dof_handler_;
 
-  std::vector<unsigned char> component_of_dof_; ///< 0, 1, 2: x, y, z
-  dealii::Vector<double> u_, v_;
-  dealii::Vector<double> v_prev_; ///< velocities before the last explicit step (centred energy)
+  dealii::IndexSet relevant_dofs_; ///< owned and ghosts
+  /// Per local index (owned, then ghosts): the component (0, 1, 2: x, y, z), and on several
+  /// processes the serial mesh's dof index (empty on one: the global index).
+  std::vector<unsigned char> component_of_local_;
+  std::vector<dealii::types::global_dof_index> serial_of_local_;
+  /// Per active cell this process holds (active_cell_index), its serial mesh's active index
+  /// (empty on one process: the same).
+  std::vector<unsigned> serial_cell_of_active_;
+  /// The active cells this process holds (owned and ghost) in the serial mesh's order.
+  std::vector<dealii::DoFHandler<3>::active_cell_iterator> cells_in_serial_order_;
+  DofVector u_, v_;
+  DofVector v_prev_; ///< velocities before the last explicit step (centred energy)
+  bool u_ghosts_current_ = true;
 
   // explicit path
   bool explicit_ready_ = false;
   bool has_hanging_nodes_ = false; ///< locally refined: the static path constrains them
   /// Throws std::invalid_argument (naming `what`) on a locally refined mesh.
   void require_conforming_mesh(const char* what) const;
-  dealii::TrilinosWrappers::SparseMatrix stiffness_; ///< K without constraints
-  /// K's rows (compressed sparse rows, copied from stiffness_ once) for the explicit step's
-  /// f = K u on threads_ threads.
+  /// K without constraints, the rows this process owns (compressed sparse rows: columns as local
+  /// indices, each row in the serial dof order), for f = K u on threads_ threads.
   std::vector<std::size_t> K_start_;
   std::vector<unsigned> K_column_;
   std::vector<double> K_value_;
   int threads_ = 1;
-  dealii::Vector<double> lumped_mass_;
+  DofVector lumped_mass_;
   ExplicitStepBound step_bound_;
-  std::vector<std::pair<dealii::types::global_dof_index, double>> prescribed_velocity_;
+  /// (local index, value) of the owned dofs the explicit conditions prescribe.
+  std::vector<std::pair<unsigned, double>> prescribed_velocity_;
   double damping_ = 0.0;
   double local_damping_ = 0.0;
   double step_limit_ = 0.0; ///< set_step_limit(); 0: the rigorous bound
   double last_dt_ = 0.0;    ///< of the last update_positions()
   double strain_energy_at_step_ = 0.0;
-  dealii::Vector<double> f_; ///< K u at the last force evaluation
+  DofVector f_; ///< K u at the last force evaluation
   /// The stiffness's FEValues by sub-intervals (x, y, z) of the Gauss rule.
   mutable std::map<std::array<unsigned, 3>, std::unique_ptr<dealii::FEValues<3>>> stiffness_values_;
 };

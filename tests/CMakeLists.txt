@@ -64,6 +64,22 @@ target_compile_definitions(fdem_coupling_tests PRIVATE FDEM_SOURCE_DIR="${PROJEC
 fdem_use_deal_ii(fdem_coupling_tests)
 gtest_discover_tests(fdem_coupling_tests PROPERTIES LABELS verification DISCOVERY_TIMEOUT 60)
 
+# The continuum on a mesh distributed over processes, against the one-process solver: run under
+# mpirun on 2 processes (and on 1; --oversubscribe: on a machine with fewer cores too). OpenMPI
+# refuses root without its two variables.
+add_executable(fdem_mpi_tests fem_test_main.cc mpi/test_distributed_continuum.cc)
+target_link_libraries(fdem_mpi_tests PRIVATE fdem_fem GTest::gtest)
+target_compile_options(fdem_mpi_tests PRIVATE ${FDEM_WARNINGS})
+fdem_use_deal_ii(fdem_mpi_tests)
+find_program(FDEM_MPIEXEC NAMES mpiexec mpirun REQUIRED)
+foreach(np 1 2)
+  add_test(NAME mpi.distributed_continuum_np${np}
+           COMMAND ${FDEM_MPIEXEC} --oversubscribe -np ${np} $<TARGET_FILE:fdem_mpi_tests>)
+  set_tests_properties(mpi.distributed_continuum_np${np} PROPERTIES LABELS verification
+                       PROCESSORS ${np}
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMP_NUM_THREADS=1")
+endforeach()
+
 fdem_test_executable(fdem_validation_tests validation
   validation/test_table2.cc
 )

@@ -4,10 +4,18 @@
 //   static_solve/H      mesh, assembly, ML setup and CG solve of the static problem with element
 //                       size H micrometres (H = 550: about 10^6 unknowns); counters: unknowns,
 //                       cg_iterations, peak_rss_MiB (the process's high-water mark so far)
-//   explicit_step/H     one central-difference step (K u, lumped-mass update) on that mesh;
-//                       counter unknown_steps_per_second = unknowns x steps per second
+//   explicit_step/H/T   one central-difference step (K u, lumped-mass update) on that mesh on T
+//                       threads; counter unknown_steps_per_second = unknowns x steps per second
+//
+// Under mpirun -np N each benchmark runs on the mesh distributed over the N processes in slabs
+// along x (fem::distribute_mesh; the explicit step a fixed number of times, the same on every
+// process, which exchange ghosts each step); process 0 reports. So the two cores of this machine
+// compare as 1 process x 2 threads against 2 processes x 1 thread:
+//   build/apps/bench/fem_bench --benchmark_filter=explicit_step/1000/2
+//   mpirun -np 2 build/apps/bench/fem_bench --benchmark_filter=explicit_step/1000/1
 //
 // Run: build/apps/bench/fem_bench --benchmark_filter=static_solve/550 (about a minute).
+#include "fem/distributed_mesh.h"
 #include "fem/elasticity_solver.h"
 #include "fem/plate_mesh.h"
 #include "tests/test_materials.h"
@@ -17,6 +25,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <memory>
 #include <string>
 
 namespace {
@@ -41,19 +50,38 @@ const PlateMeshSpec plate(double h) {
   return {0.200, 0.040, 0.0064, 0.0, h};
 }
 
+const MPI_Comm world = MPI_COMM_WORLD;
+
+/// The plate's mesh, and its distribution over the world's processes when there are several.
+struct BenchMesh {
+  dealii::Triangulation<3> serial;
+  std::unique_ptr<dealii::Triangulation<3>> distributed;
+
+  explicit BenchMesh(double h) {
+    make_plate_mesh(plate(h), serial);
+    const unsigned n = dealii::Utilities::MPI::n_mpi_processes(world);
+    if (n > 1)
+      distributed = distribute_mesh(serial, partition_along_x(serial, n), world);
+  }
+  std::unique_ptr<ElasticitySolver> solver() const {
+    return std::make_unique<ElasticitySolver>(distributed ? *distributed : serial, solid,
+                                              ElasticitySettings{},
+                                              distributed ? &serial : nullptr);
+  }
+};
+
 void static_solve(benchmark::State& state) {
   const double h = state.range(0) * 1e-6;
   StaticSolveReport report;
   unsigned n = 0;
   for (auto _ : state) {
-    dealii::Triangulation<3> tria;
-    make_plate_mesh(plate(h), tria);
-    ElasticitySolver solver(tria, solid, {});
-    report =
-        solver.solve_static(axial_plate_supports(tria, 0.040, 0.0064, [](const dealii::Point<3>&) {
+    const BenchMesh mesh(h);
+    const auto solver = mesh.solver();
+    report = solver->solve_static(
+        axial_plate_supports(mesh.serial, 0.040, 0.0064, [](const dealii::Point<3>&) {
           return dealii::Tensor<1, 3>({2e-4, 0.0, 0.0});
         }));
-    n = solver.n_dofs();
+    n = solver->n_dofs();
   }
   state.counters["unknowns"] = n;
   state.counters["cg_iterations"] = report.iterations;
@@ -63,31 +91,47 @@ BENCHMARK(static_solve)->Arg(2000)->Arg(1000)->Arg(550)->Iterations(1)->Unit(ben
 
 void explicit_step(benchmark::State& state) {
   const double h = state.range(0) * 1e-6;
-  dealii::Triangulation<3> tria;
-  make_plate_mesh(plate(h), tria);
-  ElasticitySolver solver(tria, solid, {});
-  solver.set_explicit_conditions(
-      axial_plate_supports(tria, 0.040, 0.0064,
+  const BenchMesh mesh(h);
+  const auto solver = mesh.solver();
+  solver->set_threads(static_cast<int>(state.range(1)));
+  solver->set_explicit_conditions(
+      axial_plate_supports(mesh.serial, 0.040, 0.0064,
                            [](const dealii::Point<3>&) {
                              return dealii::Tensor<1, 3>({0.5, 0.0, 0.0});
                            }),
       0.0);
-  const double dt = 0.9 * solver.stable_time_step().rigorous;
+  const double dt = 0.9 * solver->stable_time_step().rigorous;
   for (auto _ : state)
-    solver.explicit_step(dt);
-  state.counters["unknowns"] = solver.n_dofs();
+    solver->explicit_step(dt);
+  state.counters["unknowns"] = solver->n_dofs();
+  state.counters["processes"] = solver->n_processes();
   state.counters["unknown_steps_per_second"] = benchmark::Counter(
-      static_cast<double>(solver.n_dofs()) * state.iterations(), benchmark::Counter::kIsRate);
+      static_cast<double>(solver->n_dofs()) * state.iterations(), benchmark::Counter::kIsRate);
   state.counters["peak_rss_MiB"] = peak_rss_mib();
 }
-BENCHMARK(explicit_step)->Arg(2000)->Arg(1000)->UseRealTime()->Unit(benchmark::kMillisecond);
+// A fixed count: every process must step as often as the others (they exchange each step).
+BENCHMARK(explicit_step)
+    ->ArgsProduct({{2000, 1000}, {1, 2}})
+    ->Iterations(400)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
 
 } // namespace
 
 int main(int argc, char** argv) {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
+  if (dealii::Utilities::MPI::this_mpi_process(world) == 0) {
+    benchmark::RunSpecifiedBenchmarks();
+  } else {
+    // the same work, unreported
+    class Silent : public benchmark::BenchmarkReporter {
+    public:
+      bool ReportContext(const Context&) override { return true; }
+      void ReportRuns(const std::vector<Run>&) override {}
+    } silent;
+    benchmark::RunSpecifiedBenchmarks(&silent);
+  }
   benchmark::Shutdown();
   return 0;
 }

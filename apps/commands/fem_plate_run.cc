@@ -1,16 +1,17 @@
-// fdem run for Scene/model = fem: a static elastic tension test of a plate in the continuum model.
+// fdem run for Scene/model = fem: a static elastic tension test of a plate in the continuum model,
+// on one process or (under mpirun) on the mesh distributed in slabs along the plate.
 #include "apps/commands/fem_plate_run.h"
 
 #include "apps/commands/tension_report.h"
 #include "common/errors.h"
 #include "common/results_writer.h"
 #include "common/units.h"
+#include "fem/distributed_mesh.h"
 #include "fem/elasticity_solver.h"
 #include "fem/plate_mesh.h"
 #include "fem/stress_concentration.h"
 
 #include <deal.II/base/mpi.h>
-#include <deal.II/numerics/vector_tools.h>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -94,10 +95,7 @@ PlateReading read_plate(fem::ElasticitySolver& solver,
   PlateReading r;
   r.F = solver.internal_force_on(fem::plate_loaded_end)[0];
   const auto ux_at = [&](double x, double y, double z) {
-    dealii::Vector<double> v(3);
-    dealii::VectorTools::point_value(solver.mapping(), solver.dof_handler(), solver.displacement(),
-                                     Point<3>(x, y, z), v);
-    return v[0];
+    return solver.displacement_at(Point<3>(x, y, z))[0];
   };
   const double xg0 = 0.5 * (g.length - scene.loading.gauge_length),
                xg1 = 0.5 * (g.length + scene.loading.gauge_length);
@@ -151,6 +149,7 @@ nlohmann::json fem_plate_summary(const input::SceneParameters& scene,
       {"lekhnitskii_infinite_plate", r.lekhnitskii},
       {"lekhnitskii_tan_finite_width", r.finite_width},
       {"n_fe_dofs", solver.n_dofs()},
+      {"n_processes", solver.n_processes()},
       {"n_cells", solver.dof_handler().get_triangulation().n_active_cells()},
       {"degree", solver.dof_handler().get_fe().degree},
       {"element_size_m", scene.mesh.element_size},
@@ -189,9 +188,12 @@ void print_report(const input::SceneParameters& scene,
   const double area = g.width * g.thickness;
   std::cout << scene.scene.name << ": " << status << ", "
             << (status == "completed" ? "static solution" : error) << "\n  " << solver.n_dofs()
-            << " unknowns (" << n_cells << " hexahedra, FE_Q(" << degree << ")), CG "
-            << report.iterations << " iterations\n  stiffness " << std::setprecision(5)
-            << r.F / delta / 1e6 << " N/mm, gauge modulus "
+            << " unknowns (" << n_cells << " hexahedra, FE_Q(" << degree << ")"
+            << (solver.n_processes() > 1
+                    ? ", on " + std::to_string(solver.n_processes()) + " processes"
+                    : std::string())
+            << "), CG " << report.iterations << " iterations\n  stiffness " << std::setprecision(5)
+            << r.F / delta / 1e6 << " kN/mm, gauge modulus "
             << (r.gauge != 0.0 ? r.F / area * scene.loading.gauge_length / r.gauge / units::GPa
                                : 0.0)
             << " GPa";
@@ -211,8 +213,9 @@ int run_fem_plate(const input::SceneParameters& scene,
                   const fs::path& out,
                   bool quiet) {
   const auto start = std::chrono::steady_clock::now();
-  // Trilinos needs MPI (one process). A local, so that MPI is finalised when the run returns,
-  // after every solver object and before deal.II's static memory pools go (once per process).
+  // Trilinos needs MPI (one process, or those mpirun starts). A local, so that MPI is finalised
+  // when the run returns, after every solver object and before deal.II's static memory pools go
+  // (once per process).
   int argc = 1;
   char name[] = "fdem";
   char* argv_storage[] = {name, nullptr};
@@ -233,13 +236,24 @@ int run_fem_plate(const input::SceneParameters& scene,
   const std::string mesh_source = make_mesh(scene, scene_file, spec, tria);
   const double mesh_time = seconds_since(t_mesh);
 
+  // On several processes: slabs along x of equal cell counts (fem/distributed_mesh.h).
+  const MPI_Comm world = MPI_COMM_WORLD;
+  const unsigned n_processes = dealii::Utilities::MPI::n_mpi_processes(world);
+  const bool root = dealii::Utilities::MPI::this_mpi_process(world) == 0;
+  std::unique_ptr<dealii::Triangulation<3>> distributed;
+  if (n_processes > 1)
+    distributed = fem::distribute_mesh(tria, fem::partition_along_x(tria, n_processes), world);
+
   fem::ElasticitySettings settings;
   settings.degree = scene.mesh.degree;
-  fem::ElasticitySolver solver(tria, solid, settings);
-  if (!quiet)
+  fem::ElasticitySolver solver(distributed ? *distributed : tria, solid, settings,
+                               distributed ? &tria : nullptr);
+  if (!quiet && root)
     std::cerr << "fdem run " << scene.scene.name << ": " << tria.n_active_cells()
-              << " hexahedra, FE_Q(" << settings.degree << "), " << solver.n_dofs()
-              << " unknowns\n";
+              << " hexahedra, FE_Q(" << settings.degree << "), " << solver.n_dofs() << " unknowns"
+              << (n_processes > 1 ? ", " + std::to_string(n_processes) + " processes"
+                                  : std::string())
+              << "\n";
 
   const double delta = scene.loading.max_grip_displacement > 0.0
                            ? scene.loading.max_grip_displacement
@@ -265,9 +279,11 @@ int run_fem_plate(const input::SceneParameters& scene,
   const nlohmann::json summary =
       fem_plate_summary(scene, spec, solver, {status, error, mesh_source, delta, r, report},
                         {wall, mesh_time, output_time});
-  write_json_atomically(out / "summary.json", summary);
-  print_report(scene, status, error, solver, tria.n_active_cells(), settings.degree, report, r,
-               delta, wall, out);
+  if (root) {
+    write_json_atomically(out / "summary.json", summary);
+    print_report(scene, status, error, solver, tria.n_active_cells(), settings.degree, report, r,
+                 delta, wall, out);
+  }
   return status == "completed" ? 0 : 1;
 }
 

@@ -10,7 +10,9 @@
 #include "common/errors.h"
 #include "common/results_columns.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -78,6 +80,12 @@ right elements, per step).
 fem writes summary.json (stiffness, gauge modulus, the stress concentration factor at a hole,
 Lekhnitskii's value and that with Tan's finite-width factor, unknowns, CG iterations, wall time) and fem.xdmf / fem.h5 (displacement_m,
 stress_*_Pa) for ParaView.
+
+Several processes: under mpirun -np N (Debian's OpenMPI, the one deal.II links), Scene/model = fem
+runs on the mesh distributed over the N processes in slabs along x (deal.II's fully distributed
+triangulation, Trilinos' distributed matrix, CG and algebraic multigrid; one summary.json, one
+parallel HDF5 file): its results those of one process to the solver's tolerance. The particle and
+hybrid models run on one process only: under mpirun with N > 1 they are refused.
 
 Checkpoints (tension tests, Scene/model = dem or hybrid): with Output/checkpoint interval > 0 the run writes its whole
 state to DIR/checkpoint/ (scene.prm: every entry as read; state.h5) every that many wall
@@ -168,6 +176,28 @@ int resume_command(const CommandLine& cl, bool quiet, std::chrono::steady_clock:
 
 } // namespace
 
+namespace {
+/// The processes mpirun started this run in (OpenMPI's or a PMI launcher's count; 1 without
+/// one), read before MPI is initialised (a particle run never initialises it).
+unsigned launched_processes() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* n = std::getenv(v))
+      return static_cast<unsigned>(std::max(1L, std::strtol(n, nullptr, 10)));
+  return 1;
+}
+
+/// Only the continuum scenes are distributed so far: any other run under mpirun -np N > 1 would
+/// run N times over, each process writing the same results.
+void require_one_process(const std::string& what) {
+  const unsigned n = launched_processes();
+  if (n > 1)
+    throw InputError(what +
+                     " runs on one process; under mpirun only Scene/model = fem is "
+                     "distributed so far (" +
+                     std::to_string(n) + " processes started): run it without mpirun");
+}
+} // namespace
+
 int run_command(const std::vector<std::string>& args) {
   const CommandLine cl(args, {"--output", "--resume"}, {"--quiet"});
   if (cl.help()) {
@@ -181,14 +211,19 @@ int run_command(const std::vector<std::string>& args) {
   }
   const bool quiet = cl.flag("--quiet");
   const auto start = std::chrono::steady_clock::now();
-  if (cl.value("--resume"))
+  if (cl.value("--resume")) {
+    require_one_process("run --resume");
     return resume_command(cl, quiet, start);
+  }
   if (cl.positional().size() != 1)
     throw InputError("run needs exactly one SCENE.prm (got " +
                      std::to_string(cl.positional().size()) + "); see fdem run --help");
   const std::filesystem::path scene_file = cl.positional().front();
   // Everything the user gave is read and checked before any work.
   const auto scene = input::SceneParameters::read(scene_file, cl.overrides());
+  if (scene.scene.model != input::Model::fem)
+    require_one_process("Scene/model = " + std::string(name(scene.scene.model)) +
+                        (scene.scene.specimen == input::Specimen::wave ? " (the wave test)" : ""));
   const std::filesystem::path out = cl.value("--output")
                                         ? std::filesystem::path(*cl.value("--output"))
                                         : std::filesystem::path("results") / scene.scene.name;

@@ -163,6 +163,17 @@ set_tests_properties(verification.wave_hybrid PROPERTIES LABELS verification TIM
 # the issue's bounds (initial stiffness within 1 %, peak within 2 %, the first break the DEM's xy
 # bond within a ball spacing). The 5-layer comparison of all three plates is a study
 # (apps/scripts/hybrid_studies.py plates).
+# The continuum scene on two processes (mpirun) against one: the same readings to the static
+# solve's tolerance, one summary, one HDF5 file; a particle scene under mpirun refused.
+add_test(NAME cli.fem_on_two_processes_agrees_with_one
+         COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_mpi_fem.py
+                 $<TARGET_FILE:fdem> ${FDEM_MPIEXEC}
+                 ${PROJECT_SOURCE_DIR}/apps/scenes/plate_longitudinal_fem.prm
+                 ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole.prm
+                 ${CMAKE_CURRENT_BINARY_DIR}/cli_work/fem_on_two_processes)
+set_tests_properties(cli.fem_on_two_processes_agrees_with_one PROPERTIES LABELS verification
+                     PROCESSORS 2 TIMEOUT 300)
+
 add_test(NAME validation.hybrid_hole_against_dem
          COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_hybrid_vs_dem.py
                  $<TARGET_FILE:fdem> ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole.prm

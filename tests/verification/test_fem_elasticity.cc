@@ -269,23 +269,52 @@ TEST(ExplicitElasticity, UndampedEnergyDriftsLessThanOneTenthPercentOver10000Ste
 }
 
 TEST(ExplicitElasticity, InternalForceIsTheStiffnessTimesDisplacementOnOneOrTwoThreads) {
-  // The explicit step's f = K u runs over a copy of K's rows on the solver's threads; it must be
-  // Trilinos' own product to the last digit (the same sum order), on any thread count.
-  auto bar = make_bar(1, 40);
-  ElasticitySolver& s = *bar->solver;
-  const double dt = 0.9 * s.stable_time_step().rigorous;
-  for (unsigned n = 0; n < 50; ++n)
-    s.explicit_step(dt);
-  Vector<double> reference(s.displacement().size());
-  s.apply_stiffness(s.displacement(), reference);
-  for (const int threads : {1, 2}) {
-    s.set_threads(threads);
-    s.compute_internal_forces();
-    const Vector<double>& f = s.internal_force();
-    ASSERT_EQ(f.size(), reference.size());
-    ASSERT_GT(reference.linfty_norm(), 0.0);
-    for (unsigned i = 0; i < f.size(); ++i)
-      ASSERT_EQ(f[i], reference[i]) << "dof " << i << " on " << threads << " thread(s)";
+  // The explicit step's f = K u runs over the solver's own rows of K on its threads: against the
+  // element-by-element product sum_e K_e u_e (K_e by Gauss quadrature of eps : C : eps with the
+  // solver's stiffness), to round-off, and the same to the last bit on one and two threads.
+  for (const unsigned p : {1u, 2u}) {
+    auto bar = make_bar(p, 12);
+    ElasticitySolver& s = *bar->solver;
+    const double dt = 0.9 * s.stable_time_step().rigorous;
+    for (unsigned n = 0; n < 50; ++n)
+      s.explicit_step(dt);
+    const auto& dh = s.dof_handler();
+    const auto& fe = dh.get_fe();
+    FEValues<3> fv(s.mapping(), fe, QGauss<3>(p + 1),
+                   update_gradients | update_quadrature_points | update_JxW_values);
+    const FEValuesExtractors::Vector disp(0);
+    std::vector<types::global_dof_index> idx(fe.n_dofs_per_cell());
+    std::vector<double> reference(s.n_dofs(), 0.0);
+    for (const auto& cell : dh.active_cell_iterators()) {
+      fv.reinit(cell);
+      cell->get_dof_indices(idx);
+      for (unsigned q = 0; q < fv.n_quadrature_points; ++q) {
+        SymmetricTensor<2, 3> eps;
+        for (unsigned j = 0; j < idx.size(); ++j)
+          eps += fv[disp].symmetric_gradient(j, q) * s.displacement()[idx[j]];
+        const SymmetricTensor<2, 3> sigma = s.stiffness_at(fv.quadrature_point(q)) * eps;
+        for (unsigned i = 0; i < idx.size(); ++i)
+          reference[idx[i]] += (fv[disp].symmetric_gradient(i, q) * sigma) * fv.JxW(q);
+      }
+    }
+    double scale = 0.0;
+    for (const double r : reference)
+      scale = std::max(scale, std::abs(r));
+    ASSERT_GT(scale, 0.0);
+    std::vector<double> one_thread;
+    for (const int threads : {1, 2}) {
+      s.set_threads(threads);
+      s.compute_internal_forces();
+      const fem::DofVector& f = s.internal_force();
+      ASSERT_EQ(f.size(), reference.size());
+      for (unsigned i = 0; i < f.size(); ++i) {
+        ASSERT_NEAR(f[i], reference[i], 1e-12 * scale) << "p = " << p << ", dof " << i;
+        if (threads == 1)
+          one_thread.push_back(f[i]);
+        else
+          ASSERT_EQ(f[i], one_thread[i]) << "p = " << p << ", dof " << i << " on 2 threads";
+      }
+    }
   }
 }
 

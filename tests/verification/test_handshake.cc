@@ -96,7 +96,7 @@ TEST(Handshake, InterpolationReproducesLinearFieldsAndHalfTheCurl) {
     s.overlap = 2 * spacing;
     s.lattice_constants = false;
     Bar bar(s);
-    dealii::Vector<double> u(bar.continuum->n_dofs());
+    fem::DofVector u(bar.continuum->n_dofs());
     dealii::VectorTools::interpolate(bar.continuum->mapping(), bar.continuum->dof_handler(),
                                      LinearField(), u);
     std::mt19937 gen(7);

@@ -228,7 +228,7 @@ GhostResidual ghost_residual(const BarSpec& s,
     for (unsigned i = 0; i < idx.size(); ++i)
       component[idx[i]] = fe.system_to_component_index(i).first;
   }
-  dealii::Vector<double> u(bar.continuum->n_dofs()), fC;
+  fem::DofVector u(bar.continuum->n_dofs()), fC;
   for (const auto& [i, x] : support)
     u[i] = affine(x[0], x[1], x[2], component[i]);
   bar.continuum->apply_stiffness(u, fC);
