@@ -23,7 +23,7 @@ apps/validation/hybrid/<study>.*. The per-run results stay under results/hybrid_
                 layers; hybrid at 5 layers with three particle bands (JOINT_BANDS) and overlap
                 elements of 2 and 4 ball spacings; the capacity's error against the 5-layer DEM
                 run (the material's resolution) and the test, against wall time (e25 about 75
-                minutes on two cores, e40 about 2 hours 45)
+                minutes on two cores, e40 about 3 hours)
   three_bolts   three bolts in a row at 5 layers: pure DEM and hybrid with a band over the lap:
                 capacity, the bolts' shares at the peak beside the spring estimate, each bolt's
                 failure mode per plate, the first break's bolt, wall time, memory, the hybrid's
@@ -142,7 +142,7 @@ STUDIES = {
         for j in ("e25", "e40")
         for model in ("dem", "hybrid")
     ],
-    # One study per joint (the 40 mm one's 7-layer twin alone takes about 80 minutes).
+    # One study per joint (the 40 mm one's 7-layer twin alone takes about 85 minutes).
     **{f"joint_error_runtime_{j}": [
         joint_case(f"{j}_dem_{n}", f"joint_{j}",
                    [f"Lattice/layers through thickness={n}", ANY_LATTICE] if n != 5 else [])
