@@ -621,6 +621,22 @@ void ElasticitySolver::apply_rows(const DofVector& u, DofVector& f) const {
   }
 }
 
+void ElasticitySolver::update_displacement_ghosts() {
+  if (!u_ghosts_current_) {
+    u_.update_ghost_values();
+    u_ghosts_current_ = true;
+  }
+}
+
+DofVector ElasticitySolver::stiffness_times_displacement() {
+  assemble_explicit_operators();
+  update_displacement_ghosts();
+  DofVector f;
+  reinit_vector(f);
+  apply_rows(u_, f);
+  return f;
+}
+
 ExplicitStepBound ElasticitySolver::stable_time_step() {
   assemble_explicit_operators();
   if (step_bound_.power_iterations > 0)
@@ -701,10 +717,7 @@ void ElasticitySolver::explicit_step(double dt, double velocity_scale) {
 
 void ElasticitySolver::compute_internal_forces() {
   assemble_explicit_operators();
-  if (!u_ghosts_current_) {
-    u_.update_ghost_values();
-    u_ghosts_current_ = true;
-  }
+  update_displacement_ghosts();
   if (f_.get_partitioner() != u_.get_partitioner())
     reinit_vector(f_);
   apply_rows(u_, f_);
@@ -816,10 +829,13 @@ double ElasticitySolver::energy_in(const std::function<bool(const Point<3>&)>& w
   const Utilities::MPI::Partitioner& part = *u_.get_partitioner();
   std::vector<bool> counted(part.locally_owned_size(), false);
   const bool centred = v_prev_.size() == v_.size();
-  DofVector v(v_), v_prev;
-  v.update_ghost_values();
-  if (centred)
-    v_prev = v_prev_;
+  // v at the cells' dofs, ghosts too: on one process v_ itself (it has none)
+  DofVector ghosted;
+  if (n_processes_ > 1) {
+    ghosted = v_;
+    ghosted.update_ghost_values();
+  }
+  const DofVector& v = n_processes_ > 1 ? ghosted : v_;
   double e = 0.0;
   for (const auto& cell : dof_handler_.active_cell_iterators()) {
     if (!cell->is_locally_owned() || (where && !where(cell->center())))
@@ -839,7 +855,7 @@ double ElasticitySolver::energy_in(const std::function<bool(const Point<3>&)>& w
       if (counted[l])
         continue;
       counted[l] = true;
-      const double vg = centred ? 0.5 * (v[g] + v_prev[g]) : v[g];
+      const double vg = centred ? 0.5 * (v[g] + v_prev_[g]) : v[g];
       e += 0.5 * lumped_mass_[g] * vg * vg;
     }
   }
@@ -874,26 +890,11 @@ double ElasticitySolver::leapfrog_energy() {
 double ElasticitySolver::strain_energy() {
   if (v_prev_.size() == u_.size())
     return strain_energy_at_step_;
-  assemble_explicit_operators();
-  if (!u_ghosts_current_) {
-    u_.update_ghost_values();
-    u_ghosts_current_ = true;
-  }
-  DofVector f;
-  reinit_vector(f);
-  apply_rows(u_, f);
-  return 0.5 * (u_ * f);
+  return 0.5 * (u_ * stiffness_times_displacement());
 }
 
 Tensor<1, 3> ElasticitySolver::internal_force_on(types::boundary_id boundary) {
-  assemble_explicit_operators();
-  if (!u_ghosts_current_) {
-    u_.update_ghost_values();
-    u_ghosts_current_ = true;
-  }
-  DofVector f;
-  reinit_vector(f);
-  apply_rows(u_, f);
+  const DofVector f = stiffness_times_displacement();
   Tensor<1, 3> sum;
   for (unsigned d = 0; d < 3; ++d)
     sum[d] = sum_in_serial_order(boundary_dofs(boundary, d), f);

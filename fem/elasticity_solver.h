@@ -271,6 +271,10 @@ private:
   void assemble_explicit_operators();
   /// f (owned rows) = K u, u's owned and ghost entries read (local indices).
   void apply_rows(const DofVector& u, DofVector& f) const;
+  /// u's ghost entries brought up to date if something may have written u since.
+  void update_displacement_ghosts();
+  /// K u (owned rows) with the explicit path's operators, u's ghosts brought up to date.
+  DofVector stiffness_times_displacement();
   /// The ghosted layout of every DofVector of this solver.
   void reinit_vector(DofVector& v) const;
   double weight_at(const dealii::Point<3>& p) const;
