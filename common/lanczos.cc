@@ -12,12 +12,16 @@ EigenvalueEstimate largest_eigenvalue(std::size_t n,
                                       const LinearOperator& A,
                                       unsigned max_iterations,
                                       double tolerance,
-                                      const std::function<void(std::vector<double>&)>& project) {
+                                      const std::function<void(std::vector<double>&)>& project,
+                                      const std::function<double(double)>& global_sum,
+                                      unsigned long long seed) {
   EigenvalueEstimate e;
-  if (n == 0)
+  const auto sum = [&](double x) { return global_sum ? global_sum(x) : x; };
+  const double n_all = sum(static_cast<double>(n));
+  if (n_all == 0.0)
     return e;
   std::vector<double> v(n), v_old(n, 0.0), w(n);
-  std::mt19937_64 gen(20261216);
+  std::mt19937_64 gen(seed);
   std::normal_distribution<double> n01;
   for (double& c : v)
     c = n01(gen);
@@ -26,6 +30,7 @@ EigenvalueEstimate largest_eigenvalue(std::size_t n,
   double norm = 0.0;
   for (double c : v)
     norm += c * c;
+  norm = sum(norm);
   if (!(norm > 0.0))
     return e;
   for (double& c : v)
@@ -33,18 +38,19 @@ EigenvalueEstimate largest_eigenvalue(std::size_t n,
   std::vector<double> alpha, beta;
   double beta_prev = 0.0;
   const unsigned max_it =
-      std::max(1u, std::min<unsigned>(max_iterations, static_cast<unsigned>(n)));
+      std::max(1u, static_cast<unsigned>(std::min<double>(max_iterations, n_all)));
   for (unsigned it = 1; it <= max_it; ++it) {
     A(v, w);
     double al = 0.0;
     for (std::size_t q = 0; q < n; ++q)
       al += w[q] * v[q];
+    al = sum(al);
     double be = 0.0;
     for (std::size_t q = 0; q < n; ++q) {
       w[q] -= al * v[q] + beta_prev * v_old[q];
       be += w[q] * w[q];
     }
-    be = std::sqrt(be);
+    be = std::sqrt(sum(be));
     alpha.push_back(al);
     beta.push_back(be);
     const bool invariant = !(be > 1e-14 * std::abs(al)); // an exact invariant subspace

@@ -24,11 +24,15 @@ using LinearOperator = std::function<void(const std::vector<double>& x, std::vec
 /// residual falls below `tolerance` times theta, or `max_iterations`. `project`, if given, is
 /// applied to the start vector: the iteration then stays in the operator's range when A itself
 /// projects (a constrained system whose A = P B P).
-EigenvalueEstimate
-largest_eigenvalue(std::size_t n,
-                   const LinearOperator& A,
-                   unsigned max_iterations = 150,
-                   double tolerance = 1e-3,
-                   const std::function<void(std::vector<double>&)>& project = {});
+/// On several processes each holds its part of the vectors (n entries here) and `global_sum`
+/// adds a number over the processes (the dot products' partial sums, the sizes); `seed` then
+/// differs per process, so that the start vector is random over the whole.
+EigenvalueEstimate largest_eigenvalue(std::size_t n,
+                                      const LinearOperator& A,
+                                      unsigned max_iterations = 150,
+                                      double tolerance = 1e-3,
+                                      const std::function<void(std::vector<double>&)>& project = {},
+                                      const std::function<double(double)>& global_sum = {},
+                                      unsigned long long seed = 20261216);
 
 } // namespace fdem

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -36,26 +37,44 @@ interpolation_rows(const fem::ElasticitySolver& continuum,
   // Locate every point (the cache's search, with the previous point's cell as the hint: the
   // points come in lattice order, neighbours mostly in one cell), then evaluate the shape
   // functions cell by cell, all of a cell's points in one quadrature.
-  dealii::GridTools::Cache<3> cache(dh.get_triangulation(), mapping);
+  // Locate every point (the cache's search, with the previous point's cell as the hint: the
+  // points come in lattice order, neighbours mostly in one cell); of the cells that hold a point
+  // on a face, the first in the serial mesh's order (the same cell on any partition). Then the
+  // shape functions cell by cell, all of a cell's points in one quadrature.
+  const auto& tria = dh.get_triangulation();
+  dealii::GridTools::Cache<3> cache(tria, mapping);
   std::map<std::pair<int, int>, std::vector<std::pair<std::size_t, Point<3>>>> by_cell;
-  auto hint = dh.get_triangulation().begin_active();
+  auto hint = tria.begin_active();
   for (std::size_t q = 0; q < points.size(); ++q) {
-    std::pair<dealii::Triangulation<3>::active_cell_iterator, Point<3>> found;
+    unsigned best = std::numeric_limits<unsigned>::max();
+    std::pair<dealii::Triangulation<3>::active_cell_iterator, Point<3>> chosen;
     try {
-      found = dealii::GridTools::find_active_cell_around_point(cache, points[q], hint);
+      const auto found = dealii::GridTools::find_active_cell_around_point(cache, points[q], hint);
+      if (found.first != tria.end() && found.first.state() == dealii::IteratorState::valid)
+        for (const auto& c : dealii::GridTools::find_all_active_cells_around_point(
+                 mapping, tria, points[q], 1e-10, found)) {
+          if (c.first->is_artificial())
+            continue;
+          const unsigned position = continuum.serial_cell(*c.first);
+          if (position < best) {
+            best = position;
+            chosen = c;
+          }
+        }
     } catch (...) {
-      found.first = dh.get_triangulation().end();
+      best = std::numeric_limits<unsigned>::max();
     }
-    if (found.first == dh.get_triangulation().end() ||
-        found.first.state() != dealii::IteratorState::valid) {
+    if (best == std::numeric_limits<unsigned>::max()) {
       std::ostringstream msg;
-      msg << "the point (" << points[q] << ") m lies outside the continuum's mesh";
+      msg << "the point (" << points[q] << ") m lies outside the continuum's mesh"
+          << (continuum.n_processes() > 1 ? " (outside this process's cells)" : "");
       throw InputError(msg.str());
     }
-    hint = found.first;
-    by_cell[{found.first->level(), found.first->index()}].emplace_back(
-        q, dealii::GeometryInfo<3>::project_to_unit_cell(found.second));
+    hint = chosen.first;
+    by_cell[{chosen.first->level(), chosen.first->index()}].emplace_back(
+        q, dealii::GeometryInfo<3>::project_to_unit_cell(chosen.second));
   }
+  const auto& part = *continuum.displacement().get_partitioner();
   using Triplet = Eigen::Triplet<double>;
   std::vector<Triplet> values, curls;
   const unsigned dpc = fe.n_dofs_per_cell();
@@ -77,24 +96,23 @@ interpolation_rows(const fem::ElasticitySolver& continuum,
       for (unsigned i = 0; i < dpc; ++i) {
         const unsigned c = fe.system_to_component_index(i).first;
         const double phi = fv.shape_value(i, k);
+        const auto local = static_cast<int>(part.global_to_local(indices[i]));
         if (phi != 0.0)
-          values.emplace_back(static_cast<int>(3 * q + c), static_cast<int>(indices[i]), phi);
+          values.emplace_back(static_cast<int>(3 * q + c), local, phi);
         if (curl_rows) {
           // omega = 1/2 curl v: omega_x = (dvz/dy - dvy/dz) / 2, and cyclically.
           const dealii::Tensor<1, 3> g = fv.shape_grad(i, k);
           const unsigned c1 = (c + 1) % 3, c2 = (c + 2) % 3;
           // (curl v)_i = eps_ijk d_j v_k: component c of v enters omega_{c1} with +d/dx_{c2}
           // and omega_{c2} with -d/dx_{c1}
-          curls.emplace_back(static_cast<int>(3 * q + c1), static_cast<int>(indices[i]),
-                             0.5 * g[c2]);
-          curls.emplace_back(static_cast<int>(3 * q + c2), static_cast<int>(indices[i]),
-                             -0.5 * g[c1]);
+          curls.emplace_back(static_cast<int>(3 * q + c1), local, 0.5 * g[c2]);
+          curls.emplace_back(static_cast<int>(3 * q + c2), local, -0.5 * g[c1]);
         }
       }
     }
   }
   const auto rows = static_cast<int>(3 * points.size());
-  const auto cols = static_cast<int>(dh.n_dofs());
+  const auto cols = static_cast<int>(part.locally_owned_size() + part.n_ghost_indices());
   Eigen::SparseMatrix<double, Eigen::RowMajor> N(rows, cols);
   N.setFromTriplets(values.begin(), values.end());
   if (curl_rows) {
@@ -112,7 +130,9 @@ Handshake::Handshake(fem::ElasticitySolver& continuum,
                      OverlapRotations rotations)
     : constrained_(constrained)
     , kind_(kind)
-    , rotations_(rotations) {
+    , rotations_(rotations)
+    , communicator_(continuum.communicator())
+    , n_processes_(continuum.n_processes()) {
   const std::size_t n = constrained.size();
   std::vector<Point<3>> points(n);
   for (std::size_t c = 0; c < n; ++c) {
@@ -124,14 +144,8 @@ Handshake::Handshake(fem::ElasticitySolver& continuum,
   const Eigen::SparseMatrix<double, Eigen::RowMajor> N_all =
       interpolation_rows(continuum, points, tied ? &curl : nullptr);
 
-  const fem::DofVector& M = continuum.lumped_mass();
-  inv_mass_C_.resize(static_cast<Eigen::Index>(M.size()));
-  for (global_dof_index i = 0; i < M.size(); ++i)
-    inv_mass_C_[static_cast<Eigen::Index>(i)] = 1.0 / M[i];
-  for (const auto i : continuum.prescribed_dofs())
-    inv_mass_C_[static_cast<Eigen::Index>(i)] = 0.0;
-
   // The rows: translations, then (tied) rotations; a row keeps when one side has a free dof.
+  // Their columns first the continuum's local indices.
   using Triplet = Eigen::Triplet<double>;
   std::vector<Triplet> kept;
   std::vector<double> inv_D;
@@ -162,9 +176,61 @@ Handshake::Handshake(fem::ElasticitySolver& continuum,
                   1.0 / particles.inertia[q]);
     }
   const auto rows = static_cast<int>(row_particle_.size());
-  N_.resize(rows, N_all.cols());
-  N_.setFromTriplets(kept.begin(), kept.end());
   inv_mass_D_ = Eigen::Map<const Eigen::VectorXd>(inv_D.data(), rows);
+
+  // N's columns: the continuum dofs the rows touch, in the serial mesh's dof order (so that A, S
+  // and their factors are the same matrices on any partition).
+  const auto& part = *continuum.displacement().get_partitioner();
+  std::vector<std::pair<global_dof_index, int>> touched;
+  {
+    std::vector<bool> seen(static_cast<std::size_t>(N_all.cols()), false);
+    for (const auto& t : kept)
+      if (!seen[static_cast<std::size_t>(t.col())]) {
+        seen[static_cast<std::size_t>(t.col())] = true;
+        touched.emplace_back(continuum.serial_index(part.local_to_global(t.col())), t.col());
+      }
+  }
+  std::sort(touched.begin(), touched.end());
+  const auto m = static_cast<int>(touched.size());
+  std::vector<int> canonical(static_cast<std::size_t>(N_all.cols()), -1);
+  column_local_.resize(touched.size());
+  for (int c = 0; c < m; ++c) {
+    column_local_[static_cast<std::size_t>(c)] = static_cast<unsigned>(touched[c].second);
+    canonical[static_cast<std::size_t>(touched[c].second)] = c;
+  }
+  for (auto& t : kept)
+    t = Triplet(t.row(), canonical[static_cast<std::size_t>(t.col())], t.value());
+  N_.resize(rows, m);
+  N_.setFromTriplets(kept.begin(), kept.end());
+  nonzero_local_.resize(static_cast<std::size_t>(N_.nonZeros()));
+  for (Eigen::Index k = 0; k < N_.nonZeros(); ++k)
+    nonzero_local_[static_cast<std::size_t>(k)] =
+        static_cast<int>(column_local_[static_cast<std::size_t>(N_.innerIndexPtr()[k])]);
+
+  // The columns' inverse masses: none where a boundary prescribes the dof (on whichever process
+  // owns it: the mask's ghosts tell).
+  const fem::DofVector& M = continuum.lumped_mass();
+  increments_.reinit(M.get_partitioner());
+  for (const auto i : continuum.prescribed_dofs())
+    increments_[i] = 1.0;
+  if (n_processes_ > 1)
+    increments_.update_ghost_values();
+  inv_mass_C_.resize(m);
+  for (int c = 0; c < m; ++c) {
+    const unsigned local = column_local_[static_cast<std::size_t>(c)];
+    inv_mass_C_[c] = increments_.local_element(local) != 0.0 ? 0.0 : 1.0 / M.local_element(local);
+  }
+  // The owned dofs that the increments of any process reach.
+  drop_ghosts(increments_);
+  increments_ = 0.0;
+  for (const unsigned local : column_local_)
+    increments_.local_element(local) = 1.0;
+  if (n_processes_ > 1)
+    increments_.compress(dealii::VectorOperation::add);
+  for (unsigned i = 0; i < part.locally_owned_size(); ++i)
+    if (increments_.local_element(i) != 0.0)
+      receivers_.push_back(i);
+  increments_ = 0.0;
 
   // A = N M_C^-1 N^T + M_D^-1.
   Eigen::SparseMatrix<double> A = N_ * inv_mass_C_.asDiagonal() * N_.transpose();
@@ -224,27 +290,57 @@ double Handshake::row_velocity(const dem::Particles& p, std::size_t r) const {
   return d < 3 ? p.v[3 * q + d] : p.w[3 * q + d - 3];
 }
 
+void Handshake::read_ghosts(const fem::DofVector& x) const {
+  if (n_processes_ > 1)
+    x.update_ghost_values();
+}
+
+void Handshake::drop_ghosts(const fem::DofVector& x) const {
+  if (n_processes_ > 1)
+    x.zero_out_ghost_values();
+}
+
+void Handshake::add_increments(fem::DofVector& x) const {
+  if (n_processes_ > 1)
+    increments_.compress(dealii::VectorOperation::add); // the ghosts' to their owners, zeroed
+  double* to = x.begin();
+  double* from = increments_.begin();
+  for (const unsigned i : receivers_) {
+    to[i] += from[i];
+    from[i] = 0.0;
+  }
+}
+
 void Handshake::correct(dem::Particles& p, fem::DofVector& vC) {
   if (kind_ == MultiplierKind::full) {
     correct_by_woodbury(p, vC);
     return;
   }
   const auto rows = static_cast<Eigen::Index>(row_particle_.size());
+  const int* start = N_.outerIndexPtr();
+  const double* val = N_.valuePtr();
+  const int* local = nonzero_local_.data();
+  read_ghosts(vC);
+  const double* v = vC.begin();
   for (Eigen::Index r = 0; r < rows; ++r) {
     double Nv = 0.0;
-    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N_, r); it; ++it)
-      Nv += it.value() * vC[static_cast<global_dof_index>(it.col())];
+    for (int k = start[r]; k < start[r + 1]; ++k)
+      Nv += val[k] * v[local[k]];
     g_[r] = row_velocity(p, static_cast<std::size_t>(r)) - Nv;
   }
+  drop_ghosts(vC);
   g_ = g_.cwiseQuotient(lumped_); // mu
+  double* dv = increments_.begin();
+  const int* col = N_.innerIndexPtr();
   for (Eigen::Index r = 0; r < rows; ++r) {
     const double mu = g_[r];
     const std::uint8_t d = row_dof_[r];
     const std::uint32_t q = row_particle_[r];
     (d < 3 ? p.v[3 * q + d] : p.w[3 * q + d - 3]) -= inv_mass_D_[r] * mu;
-    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N_, r); it; ++it)
-      vC[static_cast<global_dof_index>(it.col())] += inv_mass_C_[it.col()] * it.value() * mu;
+    for (int k = start[r]; k < start[r + 1]; ++k)
+      dv[local[k]] += inv_mass_C_[col[k]] * val[k] * mu;
   }
+  add_increments(vC);
 }
 
 // mu = A^-1 g through A^-1 = M_D - M_D N' S^-1 N'^T M_D, in two passes over N's rows:
@@ -256,26 +352,30 @@ void Handshake::correct_by_woodbury(dem::Particles& p, fem::DofVector& vC) {
   const auto rows = static_cast<std::size_t>(N_.rows());
   const int* start = N_.outerIndexPtr();
   const int* col = N_.innerIndexPtr();
+  const int* local = nonzero_local_.data();
   const double* val = N_.valuePtr();
   const int* compact = compact_column_.data(); // a prescribed dof's: the spare last entry of z
   const double* inv_mC = inv_mass_C_.data();
   const double* mD = mass_D_.data();
-  double* v = vC.begin();
   double* z = z_.data();
   double* Nv = Nv_.data(); // N v_C per row, kept for pass 2
   double* t = g_.data();   // M_D (v_D - N v_C) per row
   z_.setZero();
+  read_ghosts(vC);
+  const double* v = vC.begin();
   for (std::size_t r = 0; r < rows; ++r) {
     double sum = 0.0;
     for (int k = start[r]; k < start[r + 1]; ++k)
-      sum += val[k] * v[col[k]];
+      sum += val[k] * v[local[k]];
     Nv[r] = sum;
     t[r] = mD[r] * (row_velocity(p, r) - sum);
     for (int k = start[r]; k < start[r + 1]; ++k)
       z[compact[k]] += val[k] * t[r];
   }
+  drop_ghosts(vC);
   z[z_.size() - 1] = 0.0; // the spare entry (S's solve leaves it alone)
   woodbury_->solve(z_);
+  double* dv = increments_.begin();
   for (std::size_t r = 0; r < rows; ++r) {
     double Nz = 0.0;
     for (int k = start[r]; k < start[r + 1]; ++k)
@@ -285,18 +385,24 @@ void Handshake::correct_by_woodbury(dem::Particles& p, fem::DofVector& vC) {
     const std::uint32_t q = row_particle_[r];
     (d < 3 ? p.v[3 * q + d] : p.w[3 * q + d - 3]) = Nv[r] + Nz;
     for (int k = start[r]; k < start[r + 1]; ++k)
-      v[col[k]] += inv_mC[col[k]] * val[k] * mu;
+      dv[local[k]] += inv_mC[col[k]] * val[k] * mu;
   }
+  add_increments(vC);
 }
 
 void Handshake::transmit(const dem::Particles& p, fem::DofVector& f) const {
+  const int* start = N_.outerIndexPtr();
+  const double* val = N_.valuePtr();
+  const int* local = nonzero_local_.data();
+  double* df = increments_.begin();
   for (Eigen::Index r = 0; r < N_.rows(); ++r) {
     const std::uint8_t d = row_dof_[static_cast<std::size_t>(r)];
     const std::uint32_t q = row_particle_[static_cast<std::size_t>(r)];
     const double F = d < 3 ? p.f[3 * q + d] : p.t[3 * q + d - 3];
-    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N_, r); it; ++it)
-      f[static_cast<global_dof_index>(it.col())] += it.value() * F;
+    for (int k = start[r]; k < start[r + 1]; ++k)
+      df[local[k]] += val[k] * F;
   }
+  add_increments(f);
 }
 
 std::vector<std::uint8_t> Handshake::constrained_masks(std::size_t n_particles) const {
@@ -307,56 +413,67 @@ std::vector<std::uint8_t> Handshake::constrained_masks(std::size_t n_particles) 
   return m;
 }
 
-double Handshake::velocity_residual(const dem::Particles& p,
-                                    const fem::DofVector& vC) const {
-  double worst = 0.0;
-  for (Eigen::Index r = 0; r < N_.rows(); ++r) {
-    if (row_dof_[static_cast<std::size_t>(r)] >= 3)
-      continue;
-    double Nv = 0.0;
-    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N_, r); it; ++it)
-      Nv += it.value() * vC[static_cast<global_dof_index>(it.col())];
-    worst = std::max(worst, std::abs(row_velocity(p, static_cast<std::size_t>(r)) - Nv));
-  }
-  return worst;
-}
-
-double Handshake::displacement_residual(const dem::Particles& p,
-                                        const fem::DofVector& uC) const {
+double Handshake::largest_row_misfit(const dem::Particles& p,
+                                     const fem::DofVector& x,
+                                     bool displacement) const {
+  const int* start = N_.outerIndexPtr();
+  const double* val = N_.valuePtr();
+  const int* local = nonzero_local_.data();
+  read_ghosts(x);
+  const double* xc = x.begin();
   double worst = 0.0;
   for (Eigen::Index r = 0; r < N_.rows(); ++r) {
     const std::uint8_t d = row_dof_[static_cast<std::size_t>(r)];
     if (d >= 3)
       continue;
     const std::uint32_t q = row_particle_[static_cast<std::size_t>(r)];
-    double Nu = 0.0;
-    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N_, r); it; ++it)
-      Nu += it.value() * uC[static_cast<global_dof_index>(it.col())];
-    worst = std::max(worst, std::abs(p.x[3 * q + d] - p.x0[3 * q + d] - Nu));
+    double Nx = 0.0;
+    for (int k = start[r]; k < start[r + 1]; ++k)
+      Nx += val[k] * xc[local[k]];
+    const double xD = displacement ? p.x[3 * q + d] - p.x0[3 * q + d] : p.v[3 * q + d];
+    worst = std::max(worst, std::abs(xD - Nx));
   }
-  return worst;
+  if (!displacement)
+    drop_ghosts(x);
+  return n_processes_ > 1 ? dealii::Utilities::MPI::max(worst, communicator_) : worst;
 }
 
-void Handshake::project_mass_scaled(std::vector<double>& yD, std::vector<double>& yC) const {
+double Handshake::velocity_residual(const dem::Particles& p, const fem::DofVector& vC) const {
+  return largest_row_misfit(p, vC, false);
+}
+
+double Handshake::displacement_residual(const dem::Particles& p, const fem::DofVector& uC) const {
+  return largest_row_misfit(p, uC, true);
+}
+
+void Handshake::project_mass_scaled(std::vector<double>& yD, fem::DofVector& yC) const {
   const auto rows = static_cast<Eigen::Index>(row_particle_.size());
+  const int* start = N_.outerIndexPtr();
+  const int* col = N_.innerIndexPtr();
+  const double* val = N_.valuePtr();
+  const int* local = nonzero_local_.data();
   Eigen::VectorXd g(rows);
+  read_ghosts(yC);
+  const double* y = yC.begin();
   for (Eigen::Index r = 0; r < rows; ++r) {
     const std::uint32_t q = row_particle_[static_cast<std::size_t>(r)];
     const std::uint8_t d = row_dof_[static_cast<std::size_t>(r)];
     double s = std::sqrt(inv_mass_D_[r]) * yD[6 * q + d];
-    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N_, r); it; ++it)
-      s -= it.value() * std::sqrt(inv_mass_C_[it.col()]) * yC[static_cast<std::size_t>(it.col())];
+    for (int k = start[r]; k < start[r + 1]; ++k)
+      s -= val[k] * std::sqrt(inv_mass_C_[col[k]]) * y[local[k]];
     g[r] = s;
   }
+  drop_ghosts(yC);
   cholesky_->solve(g);
+  double* dy = increments_.begin();
   for (Eigen::Index r = 0; r < rows; ++r) {
     const std::uint32_t q = row_particle_[static_cast<std::size_t>(r)];
     const std::uint8_t d = row_dof_[static_cast<std::size_t>(r)];
     yD[6 * q + d] -= std::sqrt(inv_mass_D_[r]) * g[r];
-    for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(N_, r); it; ++it)
-      yC[static_cast<std::size_t>(it.col())] +=
-          it.value() * std::sqrt(inv_mass_C_[it.col()]) * g[r];
+    for (int k = start[r]; k < start[r + 1]; ++k)
+      dy[local[k]] += val[k] * std::sqrt(inv_mass_C_[col[k]]) * g[r];
   }
+  add_increments(yC);
 }
 
 } // namespace fdem::coupling

@@ -19,10 +19,12 @@
 namespace fdem::coupling {
 
 /// Rows of the continuum's interpolation at points: for each point three rows (x, y, z), row
-/// 3 q + d holding N_J(x_q) at the dofs J of component d of the cell that contains x_q, so that
-/// (N u)_{3q+d} = u_d(x_q). `gradient_rows`, if given, gets the rows of half the curl of the field
+/// 3 q + d holding N_J(x_q) at the dofs J of component d of the cell that contains x_q (of several,
+/// a point on a face, the first in the serial mesh's order), so that (N u)_{3q+d} = u_d(x_q). The
+/// columns are the dofs' local indices in the continuum's vectors (owned, then ghosts; the global
+/// index on one process). `curl_rows`, if given, gets the rows of half the curl of the field
 /// at the points (omega_x, omega_y, omega_z per point). Throws InputError naming the point if one
-/// lies outside the mesh.
+/// lies outside the mesh (on several processes: outside this process's cells).
 Eigen::SparseMatrix<double, Eigen::RowMajor>
 interpolation_rows(const fem::ElasticitySolver& continuum,
                    const std::vector<dealii::Point<3>>& points,
@@ -38,6 +40,13 @@ interpolation_rows(const fem::ElasticitySolver& continuum,
 /// left out: the boundary sets it). N is built once, from the
 /// particles' reference positions, and so is A's factor: neither the constrained set nor the
 /// prescribed dofs change during a run.
+///
+/// On several processes each holds the handshake of its own particles; the continuum's dofs its
+/// rows touch may be owned elsewhere (ghosts). N's columns are those dofs in the serial mesh's
+/// order, so A and S are the same matrices on any partition, and the increments N^T mu (and the
+/// forces N^T F) are summed per dof first, then added to the dof's value by its owner (one
+/// exchange): the same arithmetic on one process and on several, as long as one process's rows
+/// are all that touch a dof (each particle patch and the cells of its overlap on one process).
 class Handshake {
 public:
   /// `constrained`: the particle indices; `particle_prescribed`: per particle (all of them, or
@@ -71,7 +80,8 @@ public:
   /// G_s = [E M_D^-1/2, -N M_C^-1/2] (E picks a particle's row), on y_D with 6 entries per
   /// particle (translation, rotation: dem::MassScaledStiffness's layout) and y_C per dof. Exact
   /// (with A's factor) whatever the kind, for the coupled pair's stable step.
-  void project_mass_scaled(std::vector<double>& y_D, std::vector<double>& y_C) const;
+  /// y_C's owned entries are read and written.
+  void project_mass_scaled(std::vector<double>& y_D, fem::DofVector& y_C) const;
 
   std::size_t n_constrained() const { return constrained_.size(); }
   std::size_t n_rows() const { return row_particle_.size(); }
@@ -98,6 +108,14 @@ public:
 private:
   void correct_by_woodbury(dem::Particles& particles, fem::DofVector& continuum_velocity);
   double row_velocity(const dem::Particles& p, std::size_t r) const;
+  /// max |x_D - N x_C| over the translation rows, all processes (x: v, or u with `displacement`).
+  double
+  largest_row_misfit(const dem::Particles& p, const fem::DofVector& x, bool displacement) const;
+  /// x's ghosts current (several processes), and back to owned entries only.
+  void read_ghosts(const fem::DofVector& x) const;
+  void drop_ghosts(const fem::DofVector& x) const;
+  /// x += the increments summed per dof (increments_), each by the dof's owner; zeroes them.
+  void add_increments(fem::DofVector& x) const;
 
   std::vector<std::uint32_t> constrained_;
   MultiplierKind kind_;
@@ -106,9 +124,17 @@ private:
   std::vector<std::uint32_t> row_particle_;
   std::vector<std::uint8_t> row_dof_;
   Eigen::VectorXd inv_mass_D_;                     ///< per row
-  Eigen::VectorXd inv_mass_C_;                     ///< per continuum dof
-  Eigen::SparseMatrix<double, Eigen::RowMajor> N_; ///< active rows x continuum dofs
-  std::unique_ptr<MultiplierSolver> cholesky_;     ///< A's factor: the stable step's projection
+  Eigen::VectorXd inv_mass_C_;                     ///< per column of N
+  Eigen::SparseMatrix<double, Eigen::RowMajor> N_; ///< active rows x touched dofs (serial order)
+  std::vector<unsigned> column_local_;             ///< per column of N, the dof's local index
+  std::vector<int> nonzero_local_;                 ///< per non-zero of N, its dof's local index
+  MPI_Comm communicator_;
+  unsigned n_processes_ = 1;
+  /// Per dof (local index), the increments to add (zero between uses), and the owned dofs that
+  /// some process's rows add to.
+  mutable fem::DofVector increments_;
+  std::vector<unsigned> receivers_;
+  std::unique_ptr<MultiplierSolver> cholesky_; ///< A's factor: the stable step's projection
   // full: the step's solve by the Woodbury identity (correct_by_woodbury())
   Eigen::VectorXd mass_D_;          ///< per row, 1 / inv_mass_D_
   std::vector<int> compact_column_; ///< per non-zero of N_: its column in S, or (a prescribed

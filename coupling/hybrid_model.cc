@@ -15,16 +15,18 @@ CoupledStepBound coupled_stable_step(const dem::MassScaledStiffness& particles,
                                      fem::ElasticitySolver& continuum,
                                      const Handshake& handshake,
                                      double local_damping) {
-  const std::size_t nD = particles.size(); // 6 per node
+  // The vectors: this process's particles (6 per ball), then the continuum's owned dofs.
+  const std::size_t nD = particles.size();
   const std::size_t n_balls = prescribed.size();
   const fem::DofVector& M = continuum.lumped_mass();
-  const std::size_t nC = M.size();
+  const std::size_t nC = M.get_partitioner()->locally_owned_size();
   std::vector<double> inv_sqrt_M(nC);
   for (std::size_t i = 0; i < nC; ++i)
-    inv_sqrt_M[i] = 1.0 / std::sqrt(M[static_cast<dealii::types::global_dof_index>(i)]);
+    inv_sqrt_M[i] = 1.0 / std::sqrt(M.local_element(static_cast<unsigned>(i)));
   std::vector<bool> fixed_C(nC, false);
   for (const auto i : continuum.prescribed_dofs())
-    fixed_C[i] = true;
+    fixed_C[M.get_partitioner()->global_to_local(i)] = true;
+  fem::DofVector yC(M.get_partitioner());
   // Z, then P (they commute: P leaves the prescribed dofs, which carry no inverse mass, alone).
   const auto project = [&](std::vector<double>& y) {
     for (std::size_t q = 0; q < n_balls; ++q) {
@@ -40,28 +42,38 @@ CoupledStepBound coupled_stable_step(const dem::MassScaledStiffness& particles,
       if (fixed_C[i])
         y[nD + i] = 0.0;
     std::vector<double> yD(y.begin(), y.begin() + static_cast<std::ptrdiff_t>(nD));
-    std::vector<double> yC(y.begin() + static_cast<std::ptrdiff_t>(nD), y.end());
+    for (std::size_t i = 0; i < nC; ++i)
+      yC.local_element(static_cast<unsigned>(i)) = y[nD + i];
     handshake.project_mass_scaled(yD, yC);
     std::copy(yD.begin(), yD.end(), y.begin());
-    std::copy(yC.begin(), yC.end(), y.begin() + static_cast<std::ptrdiff_t>(nD));
+    for (std::size_t i = 0; i < nC; ++i)
+      y[nD + i] = yC.local_element(static_cast<unsigned>(i));
   };
-  fem::DofVector u(nC), f(nC);
+  fem::DofVector u(M.get_partitioner()), f(M.get_partitioner());
   std::vector<double> xD(nD), yD(nD);
   const LinearOperator S = [&](const std::vector<double>& x, std::vector<double>& y) {
     std::vector<double> z(x);
     project(z);
     std::copy(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(nD), xD.begin());
-    particles.apply(xD, yD);
+    if (nD > 0)
+      particles.apply(xD, yD);
     for (std::size_t i = 0; i < nC; ++i)
-      u[static_cast<dealii::types::global_dof_index>(i)] = z[nD + i] * inv_sqrt_M[i];
+      u.local_element(static_cast<unsigned>(i)) = z[nD + i] * inv_sqrt_M[i];
     continuum.apply_stiffness(u, f);
     y.resize(nD + nC);
     std::copy(yD.begin(), yD.end(), y.begin());
     for (std::size_t i = 0; i < nC; ++i)
-      y[nD + i] = f[static_cast<dealii::types::global_dof_index>(i)] * inv_sqrt_M[i];
+      y[nD + i] = f.local_element(static_cast<unsigned>(i)) * inv_sqrt_M[i];
     project(y);
   };
-  const EigenvalueEstimate e = largest_eigenvalue(nD + nC, S, 300, 1e-3, project);
+  const unsigned n_processes = continuum.n_processes();
+  const MPI_Comm comm = continuum.communicator();
+  const auto global_sum = [&](double x) {
+    return n_processes > 1 ? dealii::Utilities::MPI::sum(x, comm) : x;
+  };
+  const EigenvalueEstimate e =
+      largest_eigenvalue(nD + nC, S, 300, 1e-3, project, global_sum,
+                         20261216ull + dealii::Utilities::MPI::this_mpi_process(comm));
   CoupledStepBound b;
   b.lambda_max = e.upper();
   b.iterations = e.iterations;
@@ -129,34 +141,31 @@ void HybridModel::step(double continuum_velocity_scale) {
 }
 
 double HybridModel::leapfrog_energy() {
-  return particles_.leapfrog_kinetic_energy() + particles_.bond_strain_energy() +
-         continuum_.leapfrog_energy();
+  double e = particles_.leapfrog_kinetic_energy() + particles_.bond_strain_energy();
+  if (continuum_.n_processes() > 1)
+    e = dealii::Utilities::MPI::sum(e, continuum_.communicator());
+  return e + continuum_.leapfrog_energy();
 }
 
 dem::Vec3 HybridModel::momentum() {
-  dem::Vec3 m = particles_.momentum();
+  const dem::Vec3 m = particles_.momentum();
   const fem::DofVector& M = continuum_.lumped_mass();
   const fem::DofVector& v = continuum_.velocity();
-  const auto& dh = continuum_.dof_handler();
-  const auto& fe = dh.get_fe();
-  std::vector<dealii::types::global_dof_index> indices(fe.n_dofs_per_cell());
-  std::vector<bool> seen(dh.n_dofs(), false);
-  double c[3] = {0.0, 0.0, 0.0};
-  for (const auto& cell : dh.active_cell_iterators()) {
-    cell->get_dof_indices(indices);
-    for (unsigned i = 0; i < indices.size(); ++i)
-      if (!seen[indices[i]]) {
-        seen[indices[i]] = true;
-        c[fe.system_to_component_index(i).first] += M[indices[i]] * v[indices[i]];
-      }
-  }
-  return m + dem::Vec3{c[0], c[1], c[2]};
+  const unsigned n_owned = M.get_partitioner()->locally_owned_size();
+  double c[6] = {m.x, m.y, m.z, 0.0, 0.0, 0.0};
+  for (unsigned i = 0; i < n_owned; ++i)
+    c[3 + continuum_.component_of_local(i)] += M.local_element(i) * v.local_element(i);
+  if (continuum_.n_processes() > 1)
+    dealii::Utilities::MPI::sum(dealii::ArrayView<const double>(c, 6), continuum_.communicator(),
+                                dealii::ArrayView<double>(c, 6));
+  return dem::Vec3{c[0] + c[3], c[1] + c[4], c[2] + c[5]};
 }
 
 void HybridModel::save_state(StateArchive& a, const std::string& prefix) const {
   particles_.save_state(a, prefix + ".particles");
   continuum_.save_state(a, prefix + ".continuum");
-  a.put(prefix + ".sums", std::vector<double>{max_residual_, coupling_seconds_, continuum_seconds_});
+  a.put(prefix + ".sums",
+        std::vector<double>{max_residual_, coupling_seconds_, continuum_seconds_});
 }
 
 void HybridModel::restore_state(const StateArchive& a, const std::string& prefix) {

@@ -1,14 +1,77 @@
 #include "coupling/hybrid_tension.h"
 
+#include "common/errors.h"
+#include "coupling/handshake.h"
+
+#include <deal.II/grid/grid_tools.h>
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
 namespace fdem::coupling {
+
+namespace {
+
+bool several(const HybridModel& m) {
+  return m.continuum().n_processes() > 1;
+}
+
+/// The serial mesh's position of the first of this process's owned cells that holds x
+/// (max() if none).
+unsigned first_owned_cell_holding(const fem::ElasticitySolver& fe, const dealii::Point<3>& x) {
+  unsigned best = std::numeric_limits<unsigned>::max();
+  try {
+    for (const auto& [c, ref] : dealii::GridTools::find_all_active_cells_around_point(
+             fe.mapping(), fe.dof_handler().get_triangulation(), x, 1e-10))
+      if (c->is_locally_owned())
+        best = std::min(best, fe.serial_cell(*c));
+  } catch (const std::exception&) {
+    // not in a cell of this process
+  }
+  return best;
+}
+
+} // namespace
 
 double GaugePoint::displacement_x(const dem::Particles& p, const fem::DofVector& u) const {
   if (particle >= 0)
     return p.x[3 * particle] - p.x0[3 * particle];
   double s = 0.0;
   for (Eigen::SparseVector<double>::InnerIterator it(continuum_row); it; ++it)
-    s += it.value() * u[static_cast<dealii::types::global_dof_index>(it.index())];
+    s += it.value() * u.local_element(static_cast<unsigned>(it.index()));
   return s;
+}
+
+GaugePoint make_gauge_point(const dem::Particles& p,
+                            const fem::ElasticitySolver& fe,
+                            const dealii::Point<3>& x) {
+  const MPI_Comm comm = fe.communicator();
+  const unsigned n = fe.n_processes(), rank = dealii::Utilities::MPI::this_mpi_process(comm);
+  GaugePoint g;
+  for (std::size_t q = 0; q < p.size() && g.particle < 0; ++q)
+    if (std::abs(p.x0[3 * q] - x[0]) < 1e-9 && std::abs(p.x0[3 * q + 1] - x[1]) < 1e-9 &&
+        std::abs(p.x0[3 * q + 2] - x[2]) < 1e-9)
+      g.particle = static_cast<std::int64_t>(q);
+  const unsigned ball_owner = n > 1 ? dealii::Utilities::MPI::min(g.particle >= 0 ? rank : n, comm)
+                                    : (g.particle >= 0 ? 0 : n);
+  if (ball_owner < n) {
+    g.owner = ball_owner;
+    if (rank != ball_owner)
+      g.particle = -1;
+    return g;
+  }
+  const unsigned mine = first_owned_cell_holding(fe, x);
+  const unsigned first = n > 1 ? dealii::Utilities::MPI::min(mine, comm) : mine;
+  if (first == std::numeric_limits<unsigned>::max()) {
+    std::ostringstream msg;
+    msg << "the gauge point (" << x << ") m lies in neither the particles nor the continuum";
+    throw InputError(msg.str());
+  }
+  g.owner = n > 1 ? dealii::Utilities::MPI::min(mine == first ? rank : n, comm) : 0;
+  if (rank == g.owner)
+    g.continuum_row = interpolation_rows(fe, {x}).row(0);
+  return g;
 }
 
 HybridGrippedSpecimen::HybridGrippedSpecimen(
@@ -33,6 +96,7 @@ void HybridGrippedSpecimen::step(double v) {
   damage_.clear();
   const auto& sim = model_.particles();
   const auto& p = sim.particles();
+  std::vector<DamageEvent> mine;
   for (const auto& br : sim.new_breaks()) {
     const auto i = sim.bonds().i[br.bond], j = sim.bonds().j[br.bond];
     const DamageEvent e{br.bond,
@@ -41,19 +105,37 @@ void HybridGrippedSpecimen::step(double v) {
                         0.5 * (p.x0[3 * i] + p.x0[3 * j]),
                         0.5 * (p.x0[3 * i + 1] + p.x0[3 * j + 1]),
                         0.5 * (p.x0[3 * i + 2] + p.x0[3 * j + 2])};
+    mine.push_back(e);
+  }
+  if (several(model_)) {
+    // six numbers an event (the counts exact as doubles below 2^53)
+    std::vector<double> packed;
+    for (const auto& e : mine)
+      packed.insert(packed.end(), {static_cast<double>(e.bond), static_cast<double>(e.step),
+                                   static_cast<double>(e.mode), e.x, e.y, e.z});
+    for (const auto& part :
+         dealii::Utilities::MPI::all_gather(model_.continuum().communicator(), packed))
+      for (std::size_t k = 0; k + 5 < part.size(); k += 6)
+        damage_.push_back(
+            {static_cast<std::size_t>(part[k]), static_cast<std::uint64_t>(part[k + 1]),
+             static_cast<std::uint8_t>(part[k + 2]), part[k + 3], part[k + 4], part[k + 5]});
+  } else
+    damage_ = std::move(mine);
+  for (const auto& e : damage_)
     if (domain_.in_overlap(e.x, e.y) && overlap_breaks_++ == 0 && on_first_overlap_break)
       on_first_overlap_break(e);
-    damage_.push_back(e);
-  }
+  if (several(model_))
+    broken_ = dealii::Utilities::MPI::sum(model_.particles().broken_bond_count(),
+                                          model_.continuum().communicator());
+}
+
+std::size_t HybridGrippedSpecimen::broken_count() const {
+  return several(model_) ? broken_ : model_.particles().broken_bond_count();
 }
 
 double
 HybridGrippedSpecimen::sum_of(const std::vector<dealii::types::global_dof_index>& dofs) const {
-  const fem::DofVector& f = model_.continuum().internal_force();
-  double s = 0.0;
-  for (const auto i : dofs)
-    s += f[i];
-  return s;
+  return model_.continuum().sum_in_serial_order(dofs, model_.continuum().internal_force());
 }
 
 // The elements' force on the nodes is -K u: at the moving grip the reaction (tension positive)
@@ -69,11 +151,22 @@ double HybridGrippedSpecimen::held_grip_load() const {
 double HybridGrippedSpecimen::gauge_displacement() const {
   const auto& p = model_.particles().particles();
   const auto& u = model_.continuum().displacement();
-  return gauge_[1].displacement_x(p, u) - gauge_[0].displacement_x(p, u);
+  if (!several(model_))
+    return gauge_[1].displacement_x(p, u) - gauge_[0].displacement_x(p, u);
+  const unsigned rank = dealii::Utilities::MPI::this_mpi_process(model_.continuum().communicator());
+  double d[2];
+  for (int side = 0; side < 2; ++side)
+    d[side] = gauge_[side].owner == rank ? gauge_[side].displacement_x(p, u) : 0.0;
+  dealii::Utilities::MPI::sum(dealii::ArrayView<const double>(d, 2),
+                              model_.continuum().communicator(), dealii::ArrayView<double>(d, 2));
+  return d[1] - d[0];
 }
 
 double HybridGrippedSpecimen::kinetic_energy() const {
-  return model_.particles().kinetic_energy() + model_.continuum().kinetic_energy();
+  double e = model_.particles().kinetic_energy();
+  if (several(model_))
+    e = dealii::Utilities::MPI::sum(e, model_.continuum().communicator());
+  return e + model_.continuum().kinetic_energy();
 }
 
 void HybridGrippedSpecimen::save_state(StateArchive& a, const std::string& prefix) const {

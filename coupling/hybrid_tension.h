@@ -18,17 +18,31 @@
 namespace fdem::coupling {
 
 /// A gauge's target point: a ball (its x displacement) or the continuum at a point (its row of
-/// the interpolation for u_x).
+/// the interpolation for u_x, columns the dofs' local indices), read on the process `owner`.
 struct GaugePoint {
   std::int64_t particle = -1; ///< -1: the continuum
   Eigen::SparseVector<double> continuum_row;
+  unsigned owner = 0; ///< the process that holds the ball or the cell
 
+  /// On the owner (elsewhere 0).
   double displacement_x(const dem::Particles& p, const fem::DofVector& u) const;
 };
+
+/// The gauge at x: the ball there (its reference position within 1e-9 m) on whichever process
+/// holds it, or else the continuum at x, on the process that owns the first cell (in the serial
+/// mesh's order) that holds x. Collective. Throws InputError if x lies in neither model.
+GaugePoint make_gauge_point(const dem::Particles& p,
+                            const fem::ElasticitySolver& fe,
+                            const dealii::Point<3>& x);
 
 /// `moving_dofs`, `fixed_dofs`: the continuum's x dofs of the two grips (whose velocity the
 /// continuum's explicit conditions prescribe: the moving grip's as 1 m/s, scaled by the grip
 /// velocity each step). `transit`, `free_length`: the loading's time and length scales.
+/// On several processes (the continuum's communicator) every reading is the whole model's, the
+/// same on every process: the grips' loads summed in the serial mesh's dof order, the gauge read
+/// by its owner, the kinetic energy summed, the broken bonds summed and the new damage gathered
+/// (in the processes' order) at each step; every call but broken_count() (which a progress report
+/// on one process alone may make) is then collective.
 class HybridGrippedSpecimen : public GrippedSpecimen {
 public:
   HybridGrippedSpecimen(HybridModel& model,
@@ -46,7 +60,7 @@ public:
   double time_step() const override { return model_.time_step(); }
   std::uint64_t steps_done() const override { return model_.steps_done(); }
   double kinetic_energy() const override;
-  std::size_t broken_count() const override { return model_.particles().broken_bond_count(); }
+  std::size_t broken_count() const override;
   const std::vector<DamageEvent>& new_damage() const override { return damage_; }
   double wave_transit_time() const override { return transit_; }
   double free_length() const override { return free_length_; }
@@ -74,6 +88,7 @@ private:
   double transit_, free_length_;
   std::vector<DamageEvent> damage_;
   std::size_t overlap_breaks_ = 0;
+  std::size_t broken_ = 0; ///< on several processes: all of them's, summed at each step
   double work_ = 0.0;
 };
 

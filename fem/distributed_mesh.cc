@@ -7,6 +7,7 @@
 #include <array>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <tuple>
 
 namespace fdem::fem {
@@ -15,7 +16,9 @@ using namespace dealii;
 
 std::vector<unsigned> partition_along_x(const Triangulation<3>& serial,
                                         unsigned n_parts,
-                                        const std::function<double(const Point<3>&)>& weight) {
+                                        const std::function<double(const Point<3>&)>& weight,
+                                        const std::vector<int>& pinned,
+                                        const std::vector<double>& load) {
   const unsigned n_cells = serial.n_active_cells();
   if (n_parts == 0 || n_parts > n_cells) {
     std::ostringstream msg;
@@ -23,6 +26,11 @@ std::vector<unsigned> partition_along_x(const Triangulation<3>& serial,
         << n_cells << ")";
     throw std::invalid_argument(msg.str());
   }
+  if ((!pinned.empty() && pinned.size() != n_cells) || (!load.empty() && load.size() != n_parts))
+    throw std::invalid_argument("partition_along_x: " + std::to_string(pinned.size()) +
+                                " pins for " + std::to_string(n_cells) + " cells, " +
+                                std::to_string(load.size()) + " loads for " +
+                                std::to_string(n_parts) + " parts");
   struct Cell {
     std::array<double, 3> centre;
     unsigned index;
@@ -30,7 +38,12 @@ std::vector<unsigned> partition_along_x(const Triangulation<3>& serial,
   };
   std::vector<Cell> cells;
   cells.reserve(n_cells);
+  std::vector<unsigned> owner(n_cells, 0);
+  // Each part's share: the mean of all the work (cells and loads) less what it has already.
+  std::vector<double> budget(n_parts, 0.0);
   double total = 0.0;
+  for (unsigned p = 0; p < n_parts; ++p)
+    total += load.empty() ? 0.0 : load[p];
   for (const auto& cell : serial.active_cell_iterators()) {
     const Point<3> c = cell->center();
     const double w = weight ? weight(c) : 1.0;
@@ -39,28 +52,55 @@ std::vector<unsigned> partition_along_x(const Triangulation<3>& serial,
       msg << "partition_along_x: the weight at (" << c << ") is " << w << "; weights are positive";
       throw std::invalid_argument(msg.str());
     }
-    cells.push_back({{{c[0], c[1], c[2]}}, cell->active_cell_index(), w});
     total += w;
+    const int pin = pinned.empty() ? -1 : pinned[cell->active_cell_index()];
+    if (pin >= static_cast<int>(n_parts))
+      throw std::invalid_argument("partition_along_x: a cell is pinned to part " +
+                                  std::to_string(pin) + " of " + std::to_string(n_parts));
+    if (pin >= 0) {
+      owner[cell->active_cell_index()] = static_cast<unsigned>(pin);
+      budget[static_cast<unsigned>(pin)] -= w;
+    } else
+      cells.push_back({{{c[0], c[1], c[2]}}, cell->active_cell_index(), w});
+  }
+  double free_weight = 0.0, budgets = 0.0;
+  for (const auto& c : cells)
+    free_weight += c.weight;
+  for (unsigned p = 0; p < n_parts; ++p) {
+    budget[p] = std::max(0.0, budget[p] + total / n_parts - (load.empty() ? 0.0 : load[p]));
+    budgets += budget[p];
   }
   std::sort(cells.begin(), cells.end(), [](const Cell& a, const Cell& b) {
     return std::tie(a.centre, a.index) < std::tie(b.centre, b.index);
   });
-  std::vector<unsigned> owner(n_cells, 0);
+  // The free cells in slabs, part after part, each slab its budget's share of the free weight.
+  std::vector<double> end_of(n_parts, 0.0);
+  for (unsigned p = 0; p < n_parts; ++p)
+    end_of[p] = (p > 0 ? end_of[p - 1] : 0.0) +
+                (budgets > 0.0 ? budget[p] / budgets : 1.0 / n_parts) * free_weight;
+  const bool pins =
+      !pinned.empty() && std::any_of(pinned.begin(), pinned.end(), [](int p) { return p >= 0; });
   double before = 0.0;
+  unsigned part = 0;
   for (std::size_t k = 0; k < cells.size(); ++k) {
-    // the part whose share of the total holds this cell's middle, and never fewer cells left
-    // than parts still to fill
+    // the part whose slab holds this cell's middle; without pins, never fewer cells left than
+    // parts still to fill
     const double middle = before + 0.5 * cells[k].weight;
-    auto part = static_cast<unsigned>(middle / total * n_parts);
-    part = std::min(part, n_parts - 1);
-    part = std::max(
-        part, static_cast<unsigned>(n_parts - std::min<std::size_t>(n_parts, cells.size() - k)));
-    if (k > 0)
-      part = std::max(part, owner[cells[k - 1].index]);
-    part = std::min(part, k == 0 ? 0u : owner[cells[k - 1].index] + 1);
+    while (part + 1 < n_parts && middle >= end_of[part])
+      ++part;
+    if (!pins)
+      part = std::max(
+          part, static_cast<unsigned>(n_parts - std::min<std::size_t>(n_parts, cells.size() - k)));
     owner[cells[k].index] = part;
     before += cells[k].weight;
   }
+  std::vector<bool> has_cell(n_parts, false);
+  for (const unsigned p : owner)
+    has_cell[p] = true;
+  for (unsigned p = 0; p < n_parts; ++p)
+    if (!has_cell[p])
+      throw std::invalid_argument("partition_along_x: part " + std::to_string(p) +
+                                  " gets no cell (its load leaves no share of the mesh)");
   return owner;
 }
 

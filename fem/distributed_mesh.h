@@ -19,11 +19,18 @@ namespace fdem::fem {
 /// Per active cell of `serial` (by active_cell_index), its part in [0, n_parts): slabs along x,
 /// each holding as near as may be an equal share of the cells' weights (`weight` at the cell's
 /// centre; empty: 1 each), the cells taken in the order of their centres' x (then y, z, then the
-/// cell index). Throws std::invalid_argument if n_parts is 0 or exceeds the cells.
+/// cell index). With `pinned` (per active cell a part, or -1: free) some cells go to their part
+/// first, and with `load` (per part, in the weights' units) each part carries work besides its
+/// cells (a particle patch): the free cells then fill the parts in slabs so that each part's
+/// cells and load come as near the mean as may be (a part already above it gets no free cell).
+/// Throws std::invalid_argument if n_parts is 0 or exceeds the cells, the pins or loads have the
+/// wrong size or name a part out of range, or a part is left without a cell.
 std::vector<unsigned>
 partition_along_x(const dealii::Triangulation<3>& serial,
                   unsigned n_parts,
-                  const std::function<double(const dealii::Point<3>&)>& weight = {});
+                  const std::function<double(const dealii::Point<3>&)>& weight = {},
+                  const std::vector<int>& pinned = {},
+                  const std::vector<double>& load = {});
 
 /// `serial` over the processes of `comm`, active cell c to process owner[c] (the same on every
 /// process), as a parallel::fullydistributed::Triangulation: the same cells (ids, vertices,

@@ -917,9 +917,7 @@ std::vector<double> ElasticitySolver::evaluate_at(
          GridTools::find_all_active_cells_around_point(*mapping_, dof_handler_, p, 1e-10)) {
       if (!c->is_locally_owned())
         continue;
-      const unsigned position = serial_cell_of_active_.empty()
-                                    ? c->active_cell_index()
-                                    : serial_cell_of_active_[c->active_cell_index()];
+      const unsigned position = serial_cell(*c);
       if (position < best) {
         best = position;
         cell = c;

@@ -145,6 +145,14 @@ public:
   /// The serial mesh's index of a dof (global index; owned or ghost): the order the rows and the
   /// boundary sums are summed in. The dof itself on one process.
   dealii::types::global_dof_index serial_index(dealii::types::global_dof_index dof) const;
+  /// The serial mesh's active index of a cell this process holds (owned or ghost): the order
+  /// in which a point on a face picks its cell. The cell's own index on one process.
+  unsigned serial_cell(const dealii::CellAccessor<3>& cell) const {
+    return serial_cell_of_active_.empty() ? cell.active_cell_index()
+                                          : serial_cell_of_active_[cell.active_cell_index()];
+  }
+  /// Per local index (owned, then ghosts), the component (0, 1, 2) of the dof.
+  unsigned component_of_local(unsigned local) const { return component_of_local_[local]; }
   /// The sum of v over `dofs` (global indices, each listed once, on one process only: each
   /// process lists some of those it owns), added in the serial dof order: the same on every
   /// process and for every partition.

@@ -6,6 +6,9 @@
 //                       cg_iterations, peak_rss_MiB (the process's high-water mark so far)
 //   explicit_step/H/T   one central-difference step (K u, lumped-mass update) on that mesh on T
 //                       threads; counter unknown_steps_per_second = unknowns x steps per second
+//   allreduce           one MPI_Allreduce of a double (sum) over the processes: the latency of
+//                       the global reductions a distributed hybrid step makes (the scaling model,
+//                       apps/scripts/scaling_model.py, takes it per reduction)
 //
 // Under mpirun -np N each benchmark runs on the mesh distributed over the N processes in slabs
 // along x (fem::distribute_mesh; the explicit step a fixed number of times, the same on every
@@ -115,6 +118,16 @@ BENCHMARK(explicit_step)
     ->Iterations(400)
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
+
+void allreduce(benchmark::State& state) {
+  double x = 1.0, sum = 0.0;
+  for (auto _ : state) {
+    MPI_Allreduce(&x, &sum, 1, MPI_DOUBLE, MPI_SUM, world);
+    benchmark::DoNotOptimize(sum);
+  }
+  state.counters["processes"] = dealii::Utilities::MPI::n_mpi_processes(world);
+}
+BENCHMARK(allreduce)->Iterations(20000)->UseRealTime()->Unit(benchmark::kMicrosecond);
 
 } // namespace
 

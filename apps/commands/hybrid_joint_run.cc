@@ -11,7 +11,10 @@
 #include "dem/bolt_assembly.h"
 #include "dem/lap_joint_model.h"
 #include "dem/spectral_time_step.h"
+#include "fem/distributed_mesh.h"
 
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -93,11 +96,44 @@ std::array<coupling::GaugePoint, 2> joint_gauge(const coupling::HybridLapJointSp
   std::array<coupling::GaugePoint, 2> gauge;
   for (int side = 0; side < 2; ++side) {
     const auto q = pure.gauge[side];
-    gauge[side] = gauge_point(joint.lattice.particles, fe,
-                              Point<3>(whole.particles.x0[3 * q], whole.particles.x0[3 * q + 1],
-                                       whole.particles.x0[3 * q + 2]));
+    gauge[side] = coupling::make_gauge_point(joint.lattice.particles, fe,
+                                             Point<3>(whole.particles.x0[3 * q],
+                                                      whole.particles.x0[3 * q + 1],
+                                                      whole.particles.x0[3 * q + 2]));
   }
   return gauge;
+}
+
+/// The joint's mesh over the processes: the cells that hold an overlap ball (found with a
+/// straight-sided mapping, so the cells round them too: every cell that shares a vertex with
+/// one) on process 0, which holds every particle, the rest in slabs along x, process 0's share
+/// less its particles' work. A ball costs about as much as a cell of the continuum (a bond
+/// update and a quarter of its ball's step against a trilinear cell's K u and kick,
+/// docs/validation/benchmarks.md), so the balls count one each.
+std::vector<unsigned> joint_partition(const dealii::Triangulation<3>& serial,
+                                      const dem::Particles& balls,
+                                      const std::vector<std::uint32_t>& overlap,
+                                      unsigned n_processes) {
+  std::vector<int> pinned(serial.n_active_cells(), -1);
+  const dealii::MappingQ1<3> q1;
+  dealii::GridTools::Cache<3> cache(serial, q1);
+  const auto vertex_cells = dealii::GridTools::vertex_to_cell_map(serial);
+  auto hint = serial.begin_active();
+  for (const std::uint32_t q : overlap) {
+    const Point<3> x(balls.x0[3 * q], balls.x0[3 * q + 1], balls.x0[3 * q + 2]);
+    const auto found = dealii::GridTools::find_active_cell_around_point(cache, x, hint);
+    if (found.first == serial.end())
+      continue;
+    hint = found.first;
+    for (const auto& [cell, ref] :
+         dealii::GridTools::find_all_active_cells_around_point(q1, serial, x, 1e-6, found))
+      for (const unsigned v : cell->vertex_indices())
+        for (const auto& next : vertex_cells[cell->vertex_index(v)])
+          pinned[next->active_cell_index()] = 0;
+  }
+  std::vector<double> load(n_processes, 0.0);
+  load[0] = static_cast<double>(balls.size());
+  return fem::partition_along_x(serial, n_processes, {}, pinned, load);
 }
 
 std::uint64_t contact_updates_of(const dem::BondedParticleSimulation& sim,
@@ -134,6 +170,13 @@ nlohmann::json write_joint_results(const input::SceneParameters& scene,
   const auto& [result, status, error, loop_wall] = run;
   const dem::BondedParticleSimulation& sim = model.particles();
   const dem::LapJointLattice& lap = joint.lattice;
+  // Every process takes part in the whole model's numbers; process 0, which holds the
+  // particles, writes.
+  const nlohmann::json hybrid =
+      hybrid_summary(scene, hs, joint.domain.spec(), joint.element_size, model, handshake, specimen,
+                     bound, result, joint.mesh->n_active_cells(), wall, loop_wall, checkpoints);
+  if (!writes_results(model))
+    return {};
   write_load_displacement(out, result, g.width * g.thickness);
   const BrokenBondTally tally = write_broken_bonds(
       out, result, sim.bonds(), [&](std::size_t k) { return int(lap.plate[sim.bonds().i[k]]); });
@@ -146,9 +189,7 @@ nlohmann::json write_joint_results(const input::SceneParameters& scene,
   nlohmann::json summary =
       tension_summary(scene, "hybrid", status, error, result, tally,
                       first_break_json(result, sim.bonds()), sim.softening_bond_count());
-  summary.update(hybrid_summary(scene, hs, joint.domain.spec(), joint.element_size, model,
-                                handshake, specimen, bound, result, joint.mesh->n_active_cells(),
-                                wall, loop_wall, checkpoints));
+  summary.update(hybrid);
   const std::uint64_t contact_updates = contact_updates_of(sim, bolts);
   summary["performance"]["contact_updates"] = contact_updates;
   summary["performance"]["contact_updates_per_s"] = contact_updates / std::max(loop_wall, 1e-9);
@@ -170,8 +211,8 @@ void print_joint_report(const input::SceneParameters& scene,
                         const fs::path& out) {
   const dem::BondedParticleSimulation& sim = model.particles();
   const fem::ElasticitySolver& fe = model.continuum();
-  const bool plotted = scene.output.plots && summary.value("status", "") != "interrupted" &&
-                       write_plots(out);
+  const bool plotted =
+      scene.output.plots && summary.value("status", "") != "interrupted" && write_plots(out);
   std::vector<std::string> lines = {hybrid_report_line(model, specimen, loop_wall)};
   for (const auto& l : joint_report_lines(summary))
     lines.push_back(l);
@@ -204,12 +245,34 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   dem::Particles& balls = lap.particles;
   const double Lj = joint.joint_length, T = g.thickness, grip = scene.loading.grip_length;
 
+  // On several processes (mpirun): process 0 holds every particle and the cells round the
+  // overlap, the continuum's other cells go to the rest (joint_partition); the others' particle
+  // model is empty.
+  const MPI_Comm world = MPI_COMM_WORLD;
+  const unsigned n_processes = dealii::Utilities::MPI::n_mpi_processes(world);
+  const bool root = dealii::Utilities::MPI::this_mpi_process(world) == 0;
+  std::unique_ptr<dealii::parallel::fullydistributed::Triangulation<3>> distributed;
+  if (n_processes > 1) {
+    distributed = fem::distribute_mesh(
+        *joint.mesh, joint_partition(*joint.mesh, balls, joint.constrained, n_processes), world);
+    if (!root) {
+      lap.particles = dem::Particles{};
+      lap.bonds = dem::Bonds{};
+      lap.plate.clear();
+      lap.n_lower = 0;
+      lap.bolt_axes.clear();
+      joint.constrained.clear();
+    }
+  }
+
   // The continuum on both plates' far fields; the grips on each plate's jaws.
   const dem::PlateLattice lower_grid = plate_grid(jg, setup.lattice, 0.0);
   const dem::PlateLattice upper_grid = plate_grid(jg, setup.lattice, T);
   fem::ElasticitySolver fe(
-      *joint.mesh, fem::ElasticSolid{hs.continuum_constants.stiffness(), scene.material.density},
-      continuum_settings(hs, scene, setup, domain, {&lower_grid, &upper_grid}));
+      distributed ? static_cast<const dealii::Triangulation<3>&>(*distributed) : *joint.mesh,
+      fem::ElasticSolid{hs.continuum_constants.stiffness(), scene.material.density},
+      continuum_settings(hs, scene, setup, domain, {&lower_grid, &upper_grid}),
+      distributed ? joint.mesh.get() : nullptr);
   const FeGripDofs grips = set_fe_grips(fe, scene, Lj, {0.0, T, 2.0 * T}, FeGripHold::every_node);
 
   // The bolts, as in the particle model's joint (dem::make_bolts): each fitted to its hole as
@@ -253,19 +316,21 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   test.on_record = [&](const CurvePoint& p) { watch.record(p); };
 
   // --- work ------------------------------------------------------------------------------------
-  const std::unique_ptr<RunCheckpoints> checkpoints = RunCheckpoints::open(scene, out, resume);
-  if (!quiet)
+  const std::unique_ptr<RunCheckpoints> checkpoints =
+      RunCheckpoints::open(scene, out, resume, world);
+  if (!quiet && root)
     print_hybrid_start(scene, model, joint.constrained.size(), joint.mesh->n_active_cells(), bound);
   std::unique_ptr<ParticleSnapshotSeries> series =
-      wire_hybrid_test(test, specimen, scene, out, quiet, start);
+      wire_hybrid_test(test, specimen, scene, out, quiet || !root, start);
   const TensionRun run =
       run_hybrid_test(*checkpoints, test, specimen, &watch, series.get(), quiet, start);
 
   // --- results ---------------------------------------------------------------------------------
-  const nlohmann::json summary =
-      write_joint_results(scene, {setup, hs, joint, model, handshake, specimen, bound, bolts, watch},
-                          run, *checkpoints, checkpoints->wall(start), out);
-  print_joint_report(scene, summary, model, specimen, run.loop_s, out);
+  const nlohmann::json summary = write_joint_results(
+      scene, {setup, hs, joint, model, handshake, specimen, bound, bolts, watch}, run, *checkpoints,
+      checkpoints->wall(start), out);
+  if (root)
+    print_joint_report(scene, summary, model, specimen, run.loop_s, out);
   return exit_status(run);
 }
 

@@ -198,18 +198,8 @@ FeGripDofs set_fe_grips(fem::ElasticitySolver& fe,
   return dofs;
 }
 
-coupling::GaugePoint
-gauge_point(const dem::Particles& p, const fem::ElasticitySolver& fe, const Point<3>& x) {
-  coupling::GaugePoint g;
-  for (std::size_t q = 0; q < p.size(); ++q)
-    if (std::abs(p.x0[3 * q] - x[0]) < 1e-9 && std::abs(p.x0[3 * q + 1] - x[1]) < 1e-9 &&
-        std::abs(p.x0[3 * q + 2] - x[2]) < 1e-9) {
-      g.particle = static_cast<std::int64_t>(q);
-      return g;
-    }
-  const auto rows = coupling::interpolation_rows(fe, {x});
-  g.continuum_row = rows.row(0);
-  return g;
+bool writes_results(const coupling::HybridModel& model) {
+  return dealii::Utilities::MPI::this_mpi_process(model.continuum().communicator()) == 0;
 }
 
 nlohmann::json coupling_json(const HybridSetup& hs,
@@ -311,6 +301,8 @@ wire_hybrid_test(TensionLoading& test,
                  const fs::path& out,
                  bool quiet,
                  std::chrono::steady_clock::time_point start) {
+  if (!writes_results(specimen.model()))
+    return nullptr; // quiet, and neither snapshots nor warnings (process 0 writes them)
   specimen.on_first_overlap_break = [](const DamageEvent& e) {
     std::cerr << "fdem run: warning: the damage has reached the overlap: a bond broke at ("
               << e.x / units::mm << ", " << e.y / units::mm << ", " << e.z / units::mm
@@ -378,8 +370,16 @@ nlohmann::json hybrid_summary(const input::SceneParameters& scene,
   auto& sim = model.particles();
   auto& fe = model.continuum();
   const double alpha = scene.solver.local_damping;
-  const double kinetic = sim.kinetic_energy() + fe.kinetic_energy();
-  const double strain = sim.bond_strain_energy() + fe.strain_energy();
+  // The particles' sums over the processes (where a process holds none, it adds nothing).
+  const MPI_Comm comm = fe.communicator();
+  const auto over_processes = [&](double x) {
+    return fe.n_processes() > 1 ? dealii::Utilities::MPI::sum(x, comm) : x;
+  };
+  const double kinetic = over_processes(sim.kinetic_energy()) + fe.kinetic_energy();
+  const double strain = over_processes(sim.bond_strain_energy()) + fe.strain_energy();
+  const std::vector<double> memory =
+      fe.n_processes() > 1 ? dealii::Utilities::MPI::all_gather(comm, peak_memory_bytes())
+                           : std::vector<double>{peak_memory_bytes()};
   const double steps = std::max<double>(1.0, static_cast<double>(result.steps));
   const double spacing = 2.0 * scene.ball_radius();
   return {
@@ -399,11 +399,13 @@ nlohmann::json hybrid_summary(const input::SceneParameters& scene,
         {"lanczos_iterations", bound.iterations},
         {"continuum_alone_rigorous_s", fe.stable_time_step().rigorous}}},
       {"threads", sim.settings().threads},
+      {"n_processes", fe.n_processes()},
       {"wall_time_s", wall},
       {"performance",
        {{"time_loop_s", loop_wall},
         {"setup_s", wall - loop_wall},
-        {"peak_memory_bytes", peak_memory_bytes()},
+        {"peak_memory_bytes", memory.front()},
+        {"peak_memory_bytes_per_process", memory},
         {"bond_updates", sim.bond_updates()},
         {"bond_updates_per_s", sim.bond_updates() / std::max(loop_wall, 1e-9)},
         {"coupling_s", model.coupling_seconds()},
@@ -448,11 +450,12 @@ std::array<coupling::GaugePoint, 2> plate_gauge(const input::SceneParameters& sc
     throw InputError(msg.str());
   }
   const auto& balls = plate.lattice.particles;
-  return {
-      gauge_point(balls, fe,
-                  gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L - loading.gauge_length))),
-      gauge_point(balls, fe,
-                  gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L + loading.gauge_length)))};
+  return {coupling::make_gauge_point(
+              balls, fe,
+              gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L - loading.gauge_length))),
+          coupling::make_gauge_point(
+              balls, fe,
+              gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L + loading.gauge_length)))};
 }
 
 /// The plate's CSVs and summary.json, then the plots and the console report.
@@ -560,8 +563,8 @@ int run_hybrid_plate(const input::SceneParameters& scene,
       wire_hybrid_test(test, specimen, scene, out, quiet, start);
   const TensionRun run =
       run_hybrid_test(*checkpoints, test, specimen, nullptr, series.get(), quiet, start);
-  report_hybrid_plate(scene, setup, hs, plate, model, handshake, specimen, bound, run,
-                      *checkpoints, checkpoints->wall(start), out);
+  report_hybrid_plate(scene, setup, hs, plate, model, handshake, specimen, bound, run, *checkpoints,
+                      checkpoints->wall(start), out);
   return exit_status(run);
 }
 

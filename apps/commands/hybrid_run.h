@@ -72,10 +72,6 @@ FeGripDofs set_fe_grips(fem::ElasticitySolver& fe,
                         const std::vector<double>& jaw_heights,
                         FeGripHold hold = FeGripHold::jaw_faces);
 
-/// A gauge's target point at x: the ball standing there, else the continuum there.
-coupling::GaugePoint
-gauge_point(const dem::Particles& p, const fem::ElasticitySolver& fe, const dealii::Point<3>& x);
-
 /// The loading's wave transit along `length`: the stiffest bond's wave speed in balls of the
 /// unweighted `ball_mass` (as the particle model's).
 double wave_transit(const ParticleSetup& setup, double length, double spacing, double ball_mass);
@@ -110,8 +106,13 @@ TensionRun run_hybrid_test(RunCheckpoints& checkpoints,
                            bool quiet,
                            std::chrono::steady_clock::time_point start);
 
-/// The hybrid model's part of summary.json: sizes, overlap breaks, the time step and its bound,
-/// performance, the Coupling section as built with the handshake's residuals, the energy balance.
+/// Whether this process writes the run's results (process 0 of the continuum's communicator,
+/// which holds the particles; every process on one).
+bool writes_results(const coupling::HybridModel& model);
+
+/// The hybrid model's part of summary.json (collective on several processes): sizes, overlap
+/// breaks, the time step and its bound, performance, the Coupling section as built with the
+/// handshake's residuals, the energy balance.
 nlohmann::json hybrid_summary(const input::SceneParameters& scene,
                               const HybridSetup& hs,
                               const coupling::BridgingDomainSpec& built,

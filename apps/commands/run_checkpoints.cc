@@ -49,13 +49,38 @@ int InterruptGuard::signal() {
   return received_signal;
 }
 
-std::unique_ptr<RunCheckpoints>
-RunCheckpoints::open(const input::SceneParameters& scene, const fs::path& out, bool resume) {
-  fs::create_directories(out);
-  if (resume)
-    return std::make_unique<RunCheckpoints>(scene, out, true);
-  auto checkpoints = std::make_unique<RunCheckpoints>(scene, out);
-  fs::remove_all(out / "snapshots");
+std::unique_ptr<RunCheckpoints> RunCheckpoints::open(const input::SceneParameters& scene,
+                                                     const fs::path& out,
+                                                     bool resume,
+                                                     MPI_Comm comm) {
+  int n = 1, rank = 0, mpi = 0;
+  MPI_Initialized(&mpi); // a particle run has no MPI
+  if (mpi) {
+    MPI_Comm_size(comm, &n);
+    MPI_Comm_rank(comm, &rank);
+  }
+  if (n > 1 && (resume || scene.output.checkpoint_interval > 0.0))
+    throw InputError(std::string(resume ? "--resume" : "Output/checkpoint interval > 0") +
+                     ": checkpoints are written on one process only (" + std::to_string(n) +
+                     " processes started)");
+  const auto ready = [&] {
+    fs::create_directories(out);
+    if (resume)
+      return std::make_unique<RunCheckpoints>(scene, out, true);
+    auto checkpoints = std::make_unique<RunCheckpoints>(scene, out);
+    fs::remove_all(out / "snapshots");
+    return checkpoints;
+  };
+  std::unique_ptr<RunCheckpoints> checkpoints;
+  if (rank == 0)
+    checkpoints = ready();
+  if (n > 1) {
+    MPI_Barrier(comm);
+    if (rank != 0)
+      checkpoints = ready(); // finds it ready
+  }
+  checkpoints->comm_ = comm;
+  checkpoints->n_processes_ = n;
   return checkpoints;
 }
 
@@ -98,6 +123,17 @@ void RunCheckpoints::attach(TensionLoading& loading,
   steps_since_ = 0;
   const double interval = scene_.output.checkpoint_interval;
   const bool in_steps = scene_.output.checkpoint_unit == input::CheckpointUnit::steps;
+  if (n_processes_ > 1) {
+    // every process stops at the same step, when any has had a signal; nothing is saved
+    loading.interrupt_requested = [comm = comm_] {
+      int mine = InterruptGuard::signal() != 0 ? 1 : 0, any = 0;
+      MPI_Allreduce(&mine, &any, 1, MPI_INT, MPI_MAX, comm);
+      return any != 0;
+    };
+    loading.on_checkpoint = nullptr;
+    loading.checkpoint_due = nullptr;
+    return;
+  }
   loading.interrupt_requested = [] { return InterruptGuard::signal() != 0; };
   loading.on_checkpoint = [this] { write(); };
   loading.checkpoint_due = [this, interval, in_steps] {
@@ -158,8 +194,10 @@ TensionRun RunCheckpoints::run(TensionLoading& loading,
   if (run.status == "completed" && run.result.interrupted) {
     run.status = "interrupted";
     run.error = "by signal " + std::to_string(sig) + " at step " +
-                std::to_string(state.steps_done()) + "; fdem run --resume " + out_.string() +
-                " goes on from its checkpoint";
+                std::to_string(state.steps_done()) +
+                (n_processes_ > 1
+                     ? std::string("; no checkpoint on several processes")
+                     : "; fdem run --resume " + out_.string() + " goes on from its checkpoint");
   }
   run.loop_s += loop_before();
   finish(run.status == "interrupted");

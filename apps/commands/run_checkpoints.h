@@ -10,15 +10,16 @@
 #include "common/state_archive.h"
 #include "common/tension_loading.h"
 
+#include <nlohmann/json.hpp>
+
 #include <chrono>
 #include <csignal>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <mpi.h>
 #include <optional>
-
-#include <nlohmann/json.hpp>
 
 namespace fdem::app {
 
@@ -53,9 +54,14 @@ struct CheckpointedState {
 class RunCheckpoints {
 public:
   /// The results directory of a run, made ready: created; for a new run its old checkpoint and
-  /// snapshots removed; for a resumed one its checkpoint read.
-  static std::unique_ptr<RunCheckpoints>
-  open(const input::SceneParameters& scene, const std::filesystem::path& out, bool resume);
+  /// snapshots removed; for a resumed one its checkpoint read. On several processes of `comm`
+  /// (collective): process 0 readies the directory first; a signal to any process stops all of
+  /// them at the same step, and no checkpoint is written (the distributed state is not saved
+  /// yet: the scene's checkpoint interval must be 0 there, and --resume is refused).
+  static std::unique_ptr<RunCheckpoints> open(const input::SceneParameters& scene,
+                                              const std::filesystem::path& out,
+                                              bool resume,
+                                              MPI_Comm comm = MPI_COMM_SELF);
 
   /// A new run: removes a checkpoint an earlier run left in `out`.
   RunCheckpoints(const input::SceneParameters& scene, std::filesystem::path out);
@@ -110,6 +116,8 @@ private:
   std::function<void(StateArchive&)> save_;
   std::chrono::steady_clock::time_point process_start_, loop_start_, last_;
   std::uint64_t steps_since_ = 0;
+  MPI_Comm comm_ = MPI_COMM_SELF;
+  int n_processes_ = 1;
 };
 
 /// fdem run's exit status for a run: 0 completed, 128 + the signal interrupted (said on stderr),

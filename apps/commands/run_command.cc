@@ -84,8 +84,12 @@ stress_*_Pa) for ParaView.
 Several processes: under mpirun -np N (Debian's OpenMPI, the one deal.II links), Scene/model = fem
 runs on the mesh distributed over the N processes in slabs along x (deal.II's fully distributed
 triangulation, Trilinos' distributed matrix, CG and algebraic multigrid; one summary.json, one
-parallel HDF5 file): its results those of one process to the solver's tolerance. The particle and
-hybrid models run on one process only: under mpirun with N > 1 they are refused.
+parallel HDF5 file): its results those of one process to the solver's tolerance. A hybrid lap
+joint runs there too: process 0 holds the particles and the cells round the overlaps, the others
+the rest of the continuum; with Solver/time step set it is the one-process run to the last bit
+(it writes no snapshots or checkpoints there: Output/snapshots and Output/checkpoint interval
+must be 0). The particle model and the hybrid plates and wave test run on one process only:
+under mpirun with N > 1 they are refused.
 
 Checkpoints (tension tests, Scene/model = dem or hybrid): with Output/checkpoint interval > 0 the run writes its whole
 state to DIR/checkpoint/ (scene.prm: every entry as read; state.h5) every that many wall
@@ -186,15 +190,29 @@ unsigned launched_processes() {
   return 1;
 }
 
-/// Only the continuum scenes are distributed so far: any other run under mpirun -np N > 1 would
-/// run N times over, each process writing the same results.
+/// Only the continuum scenes and the hybrid lap joints are distributed so far: any other run
+/// under mpirun -np N > 1 would run N times over, each process writing the same results.
 void require_one_process(const std::string& what) {
   const unsigned n = launched_processes();
   if (n > 1)
     throw InputError(what +
-                     " runs on one process; under mpirun only Scene/model = fem is "
-                     "distributed so far (" +
+                     " runs on one process; under mpirun only Scene/model = fem and the hybrid "
+                     "lap joints are distributed so far (" +
                      std::to_string(n) + " processes started): run it without mpirun");
+}
+
+/// A hybrid lap joint under mpirun: what it does not write there yet is refused before any work.
+void check_distributed_hybrid(const input::SceneParameters& scene) {
+  const unsigned n = launched_processes();
+  if (n <= 1)
+    return;
+  if (scene.output.snapshots > 0)
+    throw InputError("Output/snapshots = " + std::to_string(scene.output.snapshots) +
+                     ": a hybrid run on several processes (" + std::to_string(n) +
+                     " started) writes no snapshots yet; use 0");
+  if (scene.output.checkpoint_interval > 0.0)
+    throw InputError("Output/checkpoint interval > 0: a hybrid run on several processes (" +
+                     std::to_string(n) + " started) writes no checkpoints yet; use 0");
 }
 } // namespace
 
@@ -221,7 +239,11 @@ int run_command(const std::vector<std::string>& args) {
   const std::filesystem::path scene_file = cl.positional().front();
   // Everything the user gave is read and checked before any work.
   const auto scene = input::SceneParameters::read(scene_file, cl.overrides());
-  if (scene.scene.model != input::Model::fem)
+  const bool distributed_hybrid = scene.scene.model == input::Model::hybrid &&
+                                  scene.scene.specimen == input::Specimen::lap_joint;
+  if (distributed_hybrid)
+    check_distributed_hybrid(scene);
+  else if (scene.scene.model != input::Model::fem)
     require_one_process("Scene/model = " + std::string(name(scene.scene.model)) +
                         (scene.scene.specimen == input::Specimen::wave ? " (the wave test)" : ""));
   const std::filesystem::path out = cl.value("--output")

@@ -35,7 +35,8 @@ CSV_FILES = ["load_displacement.csv", "broken_bonds.csv", "bolt_loads.csv", "par
 # Keys of summary.json that differ between two runs of one scene: the clocks and what follows
 # from them, and the checkpoints themselves.
 VOLATILE = {"wall_time_s", "checkpoints"}
-VOLATILE_PERFORMANCE = {"time_loop_s", "peak_memory_bytes", "bond_updates_per_s",
+VOLATILE_PERFORMANCE = {"time_loop_s", "peak_memory_bytes",
+                        "peak_memory_bytes_per_process", "bond_updates_per_s",
                         "contact_updates_per_s"}
 
 
