@@ -132,9 +132,10 @@ HybridLapJoint build_hybrid_lap_joint(const HybridLapJointSpec& asked) {
     check_band(s, o, h, n_x, shift, joint_length);
   const double w = d.overlap_width;
   const BridgingDomain domain(d);
-  HybridLapJoint j{dem::build_lap_joint_lattice(
-                       g, s.lattice, s.density,
-                       [&](double x, double y, double) { return domain.has_particles(x, y); }),
+  HybridLapJoint j{dem::build_lap_joint_lattice(g, s.lattice, s.density,
+                                                [&](double x, double y, double) {
+                                                  return s.particles && domain.has_particles(x, y);
+                                                }),
                    {},
                    0.0,
                    std::make_unique<dealii::Triangulation<3>>(),

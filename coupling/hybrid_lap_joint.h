@@ -38,6 +38,9 @@ struct HybridLapJointSpec {
   double growth = 1.3;           ///< of the cell lengths from the overlap outward
   double grip_length = 0.0;      ///< m, of each plate's grip (Loading/grip length)
   double washer_diameter = 0.0;  ///< m (0: no washers)
+  /// false: the joint without its balls (the mesh, the domain and the checks only), for a
+  /// process that holds no particle.
+  bool particles = true;
 };
 
 struct HybridLapJoint {

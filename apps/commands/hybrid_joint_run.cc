@@ -237,7 +237,14 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   ParticleSetup setup = particle_setup(scene);
   HybridSetup hs = hybrid_setup(scene, setup);
   const dem::LapJointGeometry jg = joint_geometry(scene);
-  const coupling::HybridLapJointSpec spec = joint_spec(scene, setup, hs, jg);
+  // On several processes (mpirun): process 0 holds every particle and the cells round the
+  // overlap, the continuum's other cells go to the rest (joint_partition); the others build the
+  // joint without its balls.
+  const MPI_Comm world = MPI_COMM_WORLD;
+  const unsigned n_processes = dealii::Utilities::MPI::n_mpi_processes(world);
+  const bool root = dealii::Utilities::MPI::this_mpi_process(world) == 0;
+  coupling::HybridLapJointSpec spec = joint_spec(scene, setup, hs, jg);
+  spec.particles = root;
   coupling::HybridLapJoint joint = coupling::build_hybrid_lap_joint(spec); // checks the region
   choose_continuum_constants(hs, scene, setup);
   const coupling::BridgingDomain& domain = joint.domain;
@@ -245,24 +252,15 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   dem::Particles& balls = lap.particles;
   const double Lj = joint.joint_length, T = g.thickness, grip = scene.loading.grip_length;
 
-  // On several processes (mpirun): process 0 holds every particle and the cells round the
-  // overlap, the continuum's other cells go to the rest (joint_partition); the others' particle
-  // model is empty.
-  const MPI_Comm world = MPI_COMM_WORLD;
-  const unsigned n_processes = dealii::Utilities::MPI::n_mpi_processes(world);
-  const bool root = dealii::Utilities::MPI::this_mpi_process(world) == 0;
   std::unique_ptr<dealii::parallel::fullydistributed::Triangulation<3>> distributed;
   if (n_processes > 1) {
-    distributed = fem::distribute_mesh(
-        *joint.mesh, joint_partition(*joint.mesh, balls, joint.constrained, n_processes), world);
-    if (!root) {
-      lap.particles = dem::Particles{};
-      lap.bonds = dem::Bonds{};
-      lap.plate.clear();
-      lap.n_lower = 0;
-      lap.bolt_axes.clear();
-      joint.constrained.clear();
-    }
+    std::vector<unsigned> owner;
+    if (root)
+      owner = joint_partition(*joint.mesh, balls, joint.constrained, n_processes);
+    distributed =
+        fem::distribute_mesh(*joint.mesh, dealii::Utilities::MPI::broadcast(world, owner), world);
+    if (!root)
+      lap.bolt_axes.clear(); // the bolts are process 0's
   }
 
   // The continuum on both plates' far fields; the grips on each plate's jaws.

@@ -11,16 +11,19 @@ Measured here (2 cores), each run a fixed number of steps so that only the step'
 The model: a step's time on P processes is its slowest process's work plus its communication,
   T(P) = max(particles on the busiest process, all the work / P)
          + R * alpha * ceil(log2 P) + E * (alpha + halo bytes / beta),
-with the per-part costs measured on joint_5x10_hybrid at one thread: c_ball (particle model, s
-per ball and step), c_dof (continuum, s per unknown and step), c_overlap (handshake, s per overlap
-ball and step); R global reductions and gathers a step and E neighbour exchanges a step (counted
-in the code: coupling/hybrid_tension.cc, coupling/handshake.cc, fem/elasticity_solver.cc); and an
-interconnect of latency alpha and bandwidth beta (named below: assumed, not measured here). Two
-placements of the particles:
-  - today's: every particle on process 0 (apps/commands/hybrid_joint_run.cc), the continuum over
-    the rest;
-  - patches spread: each bolt's patch on a process of its own (a patch is not split), the
-    continuum balanced round them: what the next step of the code is to give.
+with the per-part costs measured at one thread: c_ball (particle model, s per ball and step),
+c_dof (continuum, s per unknown and step), c_overlap (handshake, s per overlap ball and step);
+R global reductions and gathers a step and E neighbour exchanges a step (counted in the code:
+coupling/hybrid_tension.cc, coupling/handshake.cc, fem/elasticity_solver.cc); and an interconnect
+of latency alpha and bandwidth beta (named below: assumed, not measured here). A particle patch is
+not split, so two joints:
+  - joint_5x10_hybrid as shipped: its 31 mm patches meet and the particles are one region over
+    the whole lap (the net-section cracks run from hole to hole), on one process whatever the
+    count, which is also where today's code puts every particle (apps/commands/hybrid_joint_run.cc);
+  - the same joint with 12.5 mm patches (--set Coupling/size=0.0125: each washer and a ball
+    spacing; fifty separate patches), each patch on a process of its own and the continuum
+    balanced round them: what spreading the patches, the code's next step, gives. Such patches
+    hold bearing damage, not the cracks between the holes.
 
 Usage: scaling_model.py --fdem build/apps/fdem --bench build/apps/bench/fem_bench
                         [--steps 300] [--output docs/validation/distributed_scaling.md]
@@ -54,12 +57,12 @@ def run(cmd, what):
     return r.stdout
 
 
-def hybrid_run(fdem, scene, processes, threads, steps, work):
-    out = os.path.join(work, "%s_%dx%d" % (scene, processes, threads))
+def hybrid_run(fdem, scene, processes, threads, steps, work, extra=()):
+    out = os.path.join(work, "%s_%dx%d%s" % (scene, processes, threads, "_variant" if extra else ""))
     cmd = [fdem, "run", os.path.join(ROOT, "apps", "scenes", scene + ".prm"), "--output", out,
            "--quiet", "--set", "Loading/max steps=%d" % steps, "--set",
            "Solver/threads=%d" % threads, "--set", "Output/snapshots=0", "--set",
-           "Output/plots=false"]
+           "Output/plots=false"] + list(extra)
     if processes > 1:
         cmd = ["mpirun", "--oversubscribe", "-np", str(processes)] + cmd
     run(cmd, "%s on %d x %d" % (scene, processes, threads))
@@ -123,23 +126,40 @@ def main():
                 1e3 * (p["time_loop_s"] - p["continuum_s"] - p["coupling_s"]) / s["steps"],
                 1e3 * p["continuum_s"] / s["steps"], 1e3 * p["coupling_s"] / s["steps"],
                 " / ".join("%.0f" % (m / 2**20) for m in mem)))
+    small = hybrid_run(a.fdem, "joint_5x10_hybrid", 1, 1, a.steps, work,
+                       ["--set", "Coupling/size=0.0125"])
+    p = small["performance"]
+    rows.append("| joint_5x10_hybrid, 12.5 mm patches | 1 x 1 | %d | %d | %.2f | %.1f | %.1f | "
+                "%.1f | %.1f | %.0f |" % (
+                    small["n_particles"], small["n_fe_dofs"], p["setup_s"],
+                    1e3 * p["time_per_step_s"],
+                    1e3 * (p["time_loop_s"] - p["continuum_s"] - p["coupling_s"]) / small["steps"],
+                    1e3 * p["continuum_s"] / small["steps"], 1e3 * p["coupling_s"] / small["steps"],
+                    p["peak_memory_bytes"] / 2**20))
     alpha_here = allreduce_latency(a.bench)
     big = measured[("joint_5x10_hybrid", 1, 1)]
-    c = part_costs(big)
     bolts = len(big["coupling"]["axes_m"]) or 1
-    balls, overlap, dofs = big["n_particles"], big["n_overlap_particles"], big["n_fe_dofs"]
     # a slab's halo: the plates' cross-section in nodes (both plates, 3 components, 8 bytes),
     # from the mesh's unknowns over its length in element sizes
-    halo_bytes = 8.0 * 3.0 * dofs ** (2.0 / 3.0)
+    def joint(s):
+        return s["n_particles"], s["n_overlap_particles"], s["n_fe_dofs"], part_costs(s)
+
+    halo_bytes = 8.0 * 3.0 * big["n_fe_dofs"] ** (2.0 / 3.0)
     model_rows = []
-    t1 = model_step(1, bolts, balls, overlap, dofs, c, halo_bytes, True)
+    one, sep = joint(big), joint(small)
+    t1_one = model_step(1, 1, *one, halo_bytes, False)
+    t1_sep = model_step(1, bolts, *sep, halo_bytes, True)
     for P in (1, 2, 8, 50, 64, 1024):
-        today = model_step(P, bolts, balls, overlap, dofs, c, halo_bytes, False)
-        spread = model_step(P, bolts, balls, overlap, dofs, c, halo_bytes, True)
+        shipped = model_step(P, 1, *one, halo_bytes, False)
+        spread = model_step(P, bolts, *sep, halo_bytes, True)
         comm = 0.0 if P == 1 else (REDUCTIONS * ALPHA * math.ceil(math.log2(P)) +
                                    EXCHANGES * (ALPHA + halo_bytes / BETA))
-        model_rows.append("| %d | %.1f | %.1f | %.1f | %.1f | %.0f %% |" % (
-            P, 1e3 * today, t1 / today, 1e3 * spread, t1 / spread, 100.0 * comm / spread))
+        model_rows.append("| %d | %.1f | %.2f | %.2f | %.1f | %.0f %% |" % (
+            P, 1e3 * shipped, t1_one / shipped, 1e3 * spread, t1_sep / spread,
+            100.0 * comm / spread))
+    c = one[3]
+    two = measured[("joint_5x10_hybrid", 2, 1)]["performance"]["time_per_step_s"]
+    check = model_step(2, 1, *one, halo_bytes, False)
     lines = [
         "# The hybrid model on several processes",
         "",
@@ -163,11 +183,13 @@ def main():
         "",
         "## A model for the fifty-bolt joint",
         "",
-        "Per-part costs from joint_5x10_hybrid on 1 process x 1 thread: c_ball = %.3g s (a ball "
-        "and a step, its bonds and contacts included), c_dof = %.3g s (an FE unknown and a step), "
-        "c_overlap = %.3g s (an overlap ball and a step of the handshake). The joint: %d bolts, "
-        "%d balls, %d overlap balls, %d FE unknowns." % (c["ball"], c["dof"], c["overlap"], bolts,
-                                                         balls, overlap, dofs),
+        "Per-part costs from joint_5x10_hybrid as shipped on 1 process x 1 thread: c_ball = %.3g s "
+        "(a ball and a step, its bonds and contacts included), c_dof = %.3g s (an FE unknown and a "
+        "step), c_overlap = %.3g s (an overlap ball and a step of the handshake); the 12.5 mm "
+        "variant's own, measured the same way, for its column. The joint: %d bolts; as shipped "
+        "%d balls, %d overlap balls, %d FE unknowns; with 12.5 mm patches %d, %d, %d." % (
+            c["ball"], c["dof"], c["overlap"], bolts, one[0], one[1], one[2], sep[0], sep[1],
+            sep[2]),
         "",
         "Assumptions: the costs stay per ball, unknown and overlap ball at any count (each "
         "process's part fits its cache as here); %d global reductions a step, each %.0f us x "
@@ -179,13 +201,19 @@ def main():
         "continuum spreads further." % (REDUCTIONS, 1e6 * ALPHA, 1e6 * ALPHA, 1e6 * alpha_here,
                                          EXCHANGES, halo_bytes / 1e3, BETA / 1e9, bolts),
         "",
-        "| processes | today: ms a step | speed-up | patches spread: ms a step | speed-up "
-        "| communication share |",
+        "| processes | as shipped (one region): ms a step | speed-up | 12.5 mm patches spread: "
+        "ms a step | speed-up | communication share |",
         "|---|---|---|---|---|---|",
     ] + model_rows + [
         "",
-        "Today's placement gains nothing from more processes: the particles, most of the work, "
-        "stay on process 0. With the patches spread the step falls with the processes until each "
+        "The model against this machine: today's placement on 2 processes, %.1f ms a step "
+        "modelled, %.1f ms measured (2 x 1 above)." % (1e3 * check, 1e3 * two),
+        "",
+        "As shipped the joint gains nothing from more processes: its particles, most of the work, "
+        "are one region, which a patch-per-process design keeps on one process. Spreading that "
+        "needs the particle region itself decomposed (the particle engine distributed: ghost balls "
+        "and bonds across a cut), or separate patches, which hold bearing damage but not the cracks "
+        "between the holes. With separate patches the step falls with the processes until each "
         "holds one patch, then stays at one patch's time plus the reductions.",
         "",
     ]
