@@ -8,29 +8,42 @@
 
 namespace fdem {
 
+std::vector<double> lanczos_start_draws(std::size_t count) {
+  std::vector<double> v(count);
+  std::mt19937_64 gen(20261216);
+  std::normal_distribution<double> n01;
+  for (double& c : v)
+    c = n01(gen);
+  return v;
+}
+
 EigenvalueEstimate largest_eigenvalue(std::size_t n,
                                       const LinearOperator& A,
                                       unsigned max_iterations,
                                       double tolerance,
                                       const std::function<void(std::vector<double>&)>& project,
-                                      const std::function<double(double)>& global_sum,
-                                      unsigned long long seed) {
+                                      const LanczosVectors& vectors) {
   EigenvalueEstimate e;
-  const auto sum = [&](double x) { return global_sum ? global_sum(x) : x; };
-  const double n_all = sum(static_cast<double>(n));
+  const auto dot = [&](const std::vector<double>& x, const std::vector<double>& y) {
+    if (vectors.dot)
+      return vectors.dot(x, y);
+    double s = 0.0;
+    for (std::size_t q = 0; q < x.size(); ++q)
+      s += x[q] * y[q];
+    return s;
+  };
+  std::vector<double> ones(n, 1.0);
+  const double n_all = vectors.dot ? vectors.dot(ones, ones) : static_cast<double>(n);
   if (n_all == 0.0)
     return e;
   std::vector<double> v(n), v_old(n, 0.0), w(n);
-  std::mt19937_64 gen(seed);
-  std::normal_distribution<double> n01;
-  for (double& c : v)
-    c = n01(gen);
+  if (vectors.start)
+    vectors.start(v);
+  else
+    v = lanczos_start_draws(n);
   if (project)
     project(v);
-  double norm = 0.0;
-  for (double c : v)
-    norm += c * c;
-  norm = sum(norm);
+  const double norm = dot(v, v);
   if (!(norm > 0.0))
     return e;
   for (double& c : v)
@@ -41,16 +54,10 @@ EigenvalueEstimate largest_eigenvalue(std::size_t n,
       std::max(1u, static_cast<unsigned>(std::min<double>(max_iterations, n_all)));
   for (unsigned it = 1; it <= max_it; ++it) {
     A(v, w);
-    double al = 0.0;
+    const double al = dot(w, v);
     for (std::size_t q = 0; q < n; ++q)
-      al += w[q] * v[q];
-    al = sum(al);
-    double be = 0.0;
-    for (std::size_t q = 0; q < n; ++q) {
       w[q] -= al * v[q] + beta_prev * v_old[q];
-      be += w[q] * w[q];
-    }
-    be = std::sqrt(sum(be));
+    const double be = std::sqrt(dot(w, w));
     alpha.push_back(al);
     beta.push_back(be);
     const bool invariant = !(be > 1e-14 * std::abs(al)); // an exact invariant subspace

@@ -24,15 +24,23 @@ using LinearOperator = std::function<void(const std::vector<double>& x, std::vec
 /// residual falls below `tolerance` times theta, or `max_iterations`. `project`, if given, is
 /// applied to the start vector: the iteration then stays in the operator's range when A itself
 /// projects (a constrained system whose A = P B P).
-/// On several processes each holds its part of the vectors (n entries here) and `global_sum`
-/// adds a number over the processes (the dot products' partial sums, the sizes); `seed` then
-/// differs per process, so that the start vector is random over the whole.
+/// On several processes each holds its part of the vectors (n entries here): `dot` then gives the
+/// whole vectors' dot product (the same on every process) and `start` fills this process's part
+/// of the start vector (its entries of the one-process run's, for the same iteration to the last
+/// bit); empty, the local dot product in index order and the fixed pseudo-random start.
+struct LanczosVectors {
+  std::function<double(const std::vector<double>&, const std::vector<double>&)> dot;
+  std::function<void(std::vector<double>&)> start;
+};
 EigenvalueEstimate largest_eigenvalue(std::size_t n,
                                       const LinearOperator& A,
                                       unsigned max_iterations = 150,
                                       double tolerance = 1e-3,
                                       const std::function<void(std::vector<double>&)>& project = {},
-                                      const std::function<double(double)>& global_sum = {},
-                                      unsigned long long seed = 20261216);
+                                      const LanczosVectors& vectors = {});
+
+/// The start vector's entries of the one-process run (a fixed seed): `count` standard normal
+/// draws in order.
+std::vector<double> lanczos_start_draws(std::size_t count);
 
 } // namespace fdem

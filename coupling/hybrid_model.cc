@@ -2,6 +2,7 @@
 
 #include "common/lanczos.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -66,14 +67,51 @@ CoupledStepBound coupled_stable_step(const dem::MassScaledStiffness& particles,
       y[nD + i] = f.local_element(static_cast<unsigned>(i)) * inv_sqrt_M[i];
     project(y);
   };
+  // The vectors as the one-process run's: its particles' entries, then the continuum's in the
+  // serial dof order; every dot product summed in that order (the particles' part on each
+  // process, added in the processes' order: the one-process sum while one process holds them).
   const unsigned n_processes = continuum.n_processes();
   const MPI_Comm comm = continuum.communicator();
-  const auto global_sum = [&](double x) {
-    return n_processes > 1 ? dealii::Utilities::MPI::sum(x, comm) : x;
-  };
-  const EigenvalueEstimate e =
-      largest_eigenvalue(nD + nC, S, 300, 1e-3, project, global_sum,
-                         20261216ull + dealii::Utilities::MPI::this_mpi_process(comm));
+  const auto& part = *M.get_partitioner();
+  std::vector<dealii::types::global_dof_index> serial(nC);
+  for (std::size_t i = 0; i < nC; ++i)
+    serial[i] = continuum.serial_index(part.local_to_global(static_cast<unsigned>(i)));
+  LanczosVectors vectors;
+  if (n_processes > 1) {
+    vectors.dot = [&](const std::vector<double>& x, const std::vector<double>& y) {
+      double particle_sum = 0.0;
+      for (std::size_t q = 0; q < nD; ++q)
+        particle_sum += x[q] * y[q];
+      std::vector<std::pair<dealii::types::global_dof_index, double>> terms(nC);
+      for (std::size_t i = 0; i < nC; ++i)
+        terms[i] = {serial[i], x[nD + i] * y[nD + i]};
+      double sum = 0.0;
+      for (const double p : dealii::Utilities::MPI::all_gather(comm, particle_sum))
+        sum += p;
+      std::vector<std::pair<dealii::types::global_dof_index, double>> all;
+      for (const auto& t : dealii::Utilities::MPI::all_gather(comm, terms))
+        all.insert(all.end(), t.begin(), t.end());
+      std::sort(all.begin(), all.end());
+      for (const auto& t : all)
+        sum += t.second;
+      return sum;
+    };
+    vectors.start = [&](std::vector<double>& v) {
+      unsigned long long mine = nD, before = 0;
+      MPI_Exscan(&mine, &before, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
+      if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
+        before = 0; // MPI_Exscan leaves process 0's undefined
+      const auto n_particle_entries =
+          static_cast<std::size_t>(dealii::Utilities::MPI::sum(mine, comm));
+      const std::vector<double> draws =
+          lanczos_start_draws(n_particle_entries + continuum.n_dofs());
+      for (std::size_t q = 0; q < nD; ++q)
+        v[q] = draws[before + q];
+      for (std::size_t i = 0; i < nC; ++i)
+        v[nD + i] = draws[n_particle_entries + serial[i]];
+    };
+  }
+  const EigenvalueEstimate e = largest_eigenvalue(nD + nC, S, 300, 1e-3, project, vectors);
   CoupledStepBound b;
   b.lambda_max = e.upper();
   b.iterations = e.iterations;

@@ -22,7 +22,9 @@ namespace fdem::coupling {
 /// Its largest eigenvalue (Lanczos) is at most either model's own (Courant-Fischer: a subspace's
 /// largest Rayleigh quotient is at most the space's), so the pair is never stiffer than its
 /// stiffer part, and the light particles of the overlap, whose weighted bonds alone would need
-/// a far smaller step, do not set it.
+/// a far smaller step, do not set it. On several processes (collective) the iteration is the
+/// one-process run's to the last bit while one process holds every particle: its vectors and
+/// dot products are taken in the one-process run's order.
 struct CoupledStepBound {
   double lambda_max = 0.0; ///< largest eigenvalue of Z P B P Z (Lanczos, upper estimate), 1/s^2
   double undamped = 0.0;   ///< 2 / sqrt(lambda_max), s

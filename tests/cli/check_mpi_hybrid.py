@@ -2,10 +2,9 @@
 """A hybrid lap joint under mpirun: the scene on one process and on two (process 0 holding the
 particles and the cells round the overlap, the rest of the continuum on process 1) gives the same
 run to the last bit: load_displacement.csv, broken_bonds.csv and bolt_loads.csv byte for byte, the
-same capacity in summary.json, one summary that says two processes and lists the memory of each.
-The time step is set (Solver/time step): the automatic one comes from a Lanczos iteration whose
-sums the partition orders differently. A hybrid plate under mpirun -np 2 is refused, naming why,
-and writes nothing; so are snapshots on two processes.
+same capacity and automatic time step in summary.json, one summary that says two processes and
+lists the memory of each. A hybrid plate under mpirun -np 2 is refused, naming why, and writes
+nothing; so are snapshots on two processes.
 
 usage: check_mpi_hybrid.py FDEM MPIEXEC JOINT_SCENE PLATE_SCENE WORKDIR [--set ENTRY=VALUE ...]
 """
@@ -68,7 +67,7 @@ def main():
     memory = s2.get("performance", {}).get("peak_memory_bytes_per_process")
     if not isinstance(memory, list) or len(memory) != 2 or not all(m > 0 for m in memory):
         failures.append(f"peak_memory_bytes_per_process on two processes: {memory}")
-    for key in ("equilibrium_peak_load_N", "peak_load_N", "broken_bonds.total", "joint.sections",
+    for key in ("time_step_s", "equilibrium_peak_load_N", "peak_load_N", "broken_bonds.total", "joint.sections",
                 "joint.bolt_loads"):
         x1, x2 = s1, s2
         for part in key.split("."):
