@@ -20,8 +20,9 @@
 namespace fdem::app {
 
 const char* const run_help =
-    R"(usage: fdem run SCENE.prm [--output DIR] [--set "Section/entry=value"]... [--quiet]
-       fdem run --resume DIR [--set "Solver/threads=N"] [--quiet]
+    R"(usage: fdem run SCENE.prm [--output DIR] [--set "Section/entry=value"]... [--threads N]
+                [--quiet]
+       fdem run --resume DIR [--set "Solver/threads=N"] [--threads N] [--quiet]
 
 Runs a scene: a tension test of a plate or of a lap joint (Scene/specimen) in the
 bonded-particle model (Scene/model = dem), a static elastic test of a plate in the continuum
@@ -103,6 +104,7 @@ options:
   --output DIR   results directory
   --set S/E=V    override an entry (repeatable; with --resume only Solver/threads and
                  Output/progress interval, checkpoint interval, checkpoint unit, plots)
+  --threads N    threads (of each process, under mpirun): --set Solver/threads=N
   --resume DIR   go on from DIR/checkpoint/ (the scene is read from there)
   --quiet        no progress lines on stderr
   -h, --help     this text
@@ -145,13 +147,16 @@ namespace {
 
 /// fdem run --resume DIR: the scene from DIR/checkpoint/scene.prm, with the few overrides that
 /// leave the run's arithmetic as it was.
-int resume_command(const CommandLine& cl, bool quiet, std::chrono::steady_clock::time_point start) {
+int resume_command(const CommandLine& cl,
+                   const std::vector<input::ParameterOverride>& overrides,
+                   bool quiet,
+                   std::chrono::steady_clock::time_point start) {
   if (!cl.positional().empty())
     throw InputError("run --resume DIR takes no SCENE.prm (got '" + cl.positional().front() +
                      "'): the scene is the checkpoint's");
   if (cl.value("--output"))
     throw InputError("run --resume DIR takes no --output: the results go on in DIR");
-  for (const auto& o : cl.overrides()) {
+  for (const auto& o : overrides) {
     const std::string path = (o.subsections.empty() ? "" : o.subsections.front() + "/") + o.entry;
     const bool allowed = path == "Solver/threads" || path == "Output/progress interval" ||
                          path == "Output/checkpoint interval" || path == "Output/checkpoint unit" ||
@@ -167,7 +172,7 @@ int resume_command(const CommandLine& cl, bool quiet, std::chrono::steady_clock:
   if (!std::filesystem::is_regular_file(scene_file))
     throw InputError("--resume " + out.string() + ": no checkpoint there (" + scene_file.string() +
                      " is missing; a completed run removes its checkpoint)");
-  const auto scene = input::SceneParameters::read(scene_file, cl.overrides());
+  const auto scene = input::SceneParameters::read(scene_file, overrides);
   if (scene.scene.model == input::Model::fem || scene.scene.specimen == input::Specimen::wave)
     throw InputError("--resume: the checkpoint's scene is not a tension test (Scene/model = " +
                      std::string(name(scene.scene.model)) + ", Scene/specimen = " +
@@ -216,7 +221,7 @@ void check_distributed_hybrid(const input::SceneParameters& scene) {
 } // namespace
 
 int run_command(const std::vector<std::string>& args) {
-  const CommandLine cl(args, {"--output", "--resume"}, {"--quiet"});
+  const CommandLine cl(args, {"--output", "--resume", "--threads"}, {"--quiet"});
   if (cl.help()) {
     std::cout << run_help << "\nThe CSV files' columns:\n"
               << "  load_displacement.csv   " << columns::load_displacement_columns << "\n"
@@ -228,16 +233,30 @@ int run_command(const std::vector<std::string>& args) {
   }
   const bool quiet = cl.flag("--quiet");
   const auto start = std::chrono::steady_clock::now();
+  // --threads N is --set Solver/threads=N, after the --set entries.
+  std::vector<input::ParameterOverride> overrides = cl.overrides();
+  if (const auto threads = cl.value("--threads")) {
+    std::size_t used = 0;
+    long n = 0;
+    try {
+      n = std::stol(*threads, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != threads->size() || n < 1)
+      throw InputError("--threads " + *threads + ": a whole number of threads, 1 or more");
+    overrides.push_back(input::ParameterOverride::parse("Solver/threads=" + *threads));
+  }
   if (cl.value("--resume")) {
     require_one_process("run --resume");
-    return resume_command(cl, quiet, start);
+    return resume_command(cl, overrides, quiet, start);
   }
   if (cl.positional().size() != 1)
     throw InputError("run needs exactly one SCENE.prm (got " +
                      std::to_string(cl.positional().size()) + "); see fdem run --help");
   const std::filesystem::path scene_file = cl.positional().front();
   // Everything the user gave is read and checked before any work.
-  const auto scene = input::SceneParameters::read(scene_file, cl.overrides());
+  const auto scene = input::SceneParameters::read(scene_file, overrides);
   const bool distributed_hybrid = scene.scene.model == input::Model::hybrid &&
                                   scene.scene.specimen == input::Specimen::lap_joint;
   if (distributed_hybrid)

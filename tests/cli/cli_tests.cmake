@@ -232,6 +232,9 @@ add_test(NAME validation.hybrid_3bolt_patches_shares_against_spring_estimate
                  --set "Coupling/region=around axis" --set "Coupling/size=0.0125")
 set_tests_properties(validation.hybrid_3bolt_patches_shares_against_spring_estimate PROPERTIES
                      LABELS validation TIMEOUT 300 PROCESSORS 2 RUN_SERIAL TRUE)
+fdem_cli_test(run_threads_not_a_count unit 2
+              "--threads 0: a whole number of threads, 1 or more"
+              run ${PROJECT_SOURCE_DIR}/apps/scenes/joint_3bolt_hybrid.prm --threads 0 --output out)
 fdem_cli_test(run_joint_patch_cuts_washer unit 2
               "Coupling/size = 0.011 m cuts a washer: each bolt's particle patch must hold its washer"
               run ${PROJECT_SOURCE_DIR}/apps/scenes/joint_3bolt_hybrid.prm
