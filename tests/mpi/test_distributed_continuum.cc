@@ -237,6 +237,47 @@ TEST(DistributedMesh, SlabsAlongXHoldEqualSharesAndEveryProcessACell) {
                std::invalid_argument);
 }
 
+TEST(DistributedMesh, PinnedCellsKeepTheirPartAndEachPartCarriesTheMeanOfCellsAndLoad) {
+  // The cells left of the bar's first sixth pinned to part 2, a load of 30 cells on part 0: each
+  // part's cells and load then come to the mean of the whole (cells + loads) / parts within a
+  // cell, the pinned cells where they were put.
+  Triangulation<3> serial;
+  make_bar(serial);
+  const unsigned n_cells = serial.n_active_cells(), n = 3;
+  double x_min = 1.0, x_max = -1.0;
+  for (const auto& cell : serial.active_cell_iterators()) {
+    x_min = std::min(x_min, cell->center()[0]);
+    x_max = std::max(x_max, cell->center()[0]);
+  }
+  std::vector<int> pinned(n_cells, -1);
+  unsigned n_pinned = 0;
+  for (const auto& cell : serial.active_cell_iterators())
+    if (cell->center()[0] < x_min + (x_max - x_min) / 6.0) {
+      pinned[cell->active_cell_index()] = 2;
+      ++n_pinned;
+    }
+  ASSERT_GT(n_pinned, 0u);
+  const std::vector<double> load = {30.0, 0.0, 0.0};
+  const auto owner = fem::partition_along_x(serial, n, {}, pinned, load);
+  std::vector<double> work(load);
+  for (unsigned c = 0; c < n_cells; ++c) {
+    work[owner[c]] += 1.0;
+    if (pinned[c] >= 0)
+      EXPECT_EQ(owner[c], 2u) << "pinned cell " << c;
+  }
+  const double mean = (n_cells + 30.0) / n;
+  for (unsigned p = 0; p < n; ++p) {
+    EXPECT_NEAR(work[p], mean, 1.0) << "part " << p;
+    EXPECT_GT(work[p] - load[p], 0.0) << "part " << p << " has no cell";
+  }
+  EXPECT_THROW(fem::partition_along_x(serial, n, {}, std::vector<int>(n_cells, 3), {}),
+               std::invalid_argument);
+  EXPECT_THROW(fem::partition_along_x(serial, n, {}, {}, {1.0}), std::invalid_argument);
+  // a load above the whole mesh leaves its part no cell
+  EXPECT_THROW(fem::partition_along_x(serial, n, {}, {}, {1000.0, 0.0, 0.0}),
+               std::invalid_argument);
+}
+
 TEST(DistributedMesh, EveryCellKeepsItsSerialGeometry) {
   // The holed plate's mesh: an O-grid refined under its transfinite interpolation (then, with a
   // local refinement round the hole, flattened but for the wall's cylinder). Each cell of the
