@@ -3,10 +3,7 @@
 #include "common/errors.h"
 #include "coupling/handshake.h"
 
-#include <deal.II/grid/grid_tools.h>
-
 #include <cmath>
-#include <limits>
 #include <sstream>
 
 namespace fdem::coupling {
@@ -15,21 +12,6 @@ namespace {
 
 bool several(const HybridModel& m) {
   return m.continuum().n_processes() > 1;
-}
-
-/// The serial mesh's position of the first of this process's owned cells that holds x
-/// (max() if none).
-unsigned first_owned_cell_holding(const fem::ElasticitySolver& fe, const dealii::Point<3>& x) {
-  unsigned best = std::numeric_limits<unsigned>::max();
-  try {
-    for (const auto& [c, ref] : dealii::GridTools::find_all_active_cells_around_point(
-             fe.mapping(), fe.dof_handler().get_triangulation(), x, 1e-10))
-      if (c->is_locally_owned())
-        best = std::min(best, fe.serial_cell(*c));
-  } catch (const std::exception&) {
-    // not in a cell of this process
-  }
-  return best;
 }
 
 } // namespace
@@ -61,14 +43,12 @@ GaugePoint make_gauge_point(const dem::Particles& p,
       g.particle = -1;
     return g;
   }
-  const unsigned mine = first_owned_cell_holding(fe, x);
-  const unsigned first = n > 1 ? dealii::Utilities::MPI::min(mine, comm) : mine;
-  if (first == std::numeric_limits<unsigned>::max()) {
+  g.owner = fe.owner_of_point(x);
+  if (g.owner == n) {
     std::ostringstream msg;
     msg << "the gauge point (" << x << ") m lies in neither the particles nor the continuum";
     throw InputError(msg.str());
   }
-  g.owner = n > 1 ? dealii::Utilities::MPI::min(mine == first ? rank : n, comm) : 0;
   if (rank == g.owner)
     g.continuum_row = interpolation_rows(fe, {x}).row(0);
   return g;
@@ -92,7 +72,8 @@ HybridGrippedSpecimen::HybridGrippedSpecimen(
 
 void HybridGrippedSpecimen::step(double v) {
   model_.step(v);
-  work_ += moving_grip_load() * v * model_.time_step();
+  moving_load_ = sum_of(moving_dofs_);
+  work_ += moving_load_ * v * model_.time_step();
   damage_.clear();
   const auto& sim = model_.particles();
   const auto& p = sim.particles();
@@ -141,7 +122,7 @@ HybridGrippedSpecimen::sum_of(const std::vector<dealii::types::global_dof_index>
 // The elements' force on the nodes is -K u: at the moving grip the reaction (tension positive)
 // is sum (K u)_x, at the held one -sum (K u)_x.
 double HybridGrippedSpecimen::moving_grip_load() const {
-  return sum_of(moving_dofs_);
+  return moving_load_;
 }
 
 double HybridGrippedSpecimen::held_grip_load() const {
@@ -179,6 +160,7 @@ void HybridGrippedSpecimen::restore_state(const StateArchive& a, const std::stri
   model_.restore_state(a, prefix + ".model");
   overlap_breaks_ = static_cast<std::size_t>(a.get_uint64(prefix + ".overlap_breaks"));
   work_ = a.get_double(prefix + ".work");
+  moving_load_ = sum_of(moving_dofs_);
   damage_.clear();
 }
 

@@ -88,7 +88,8 @@ private:
   double transit_, free_length_;
   std::vector<DamageEvent> damage_;
   std::size_t overlap_breaks_ = 0;
-  std::size_t broken_ = 0; ///< on several processes: all of them's, summed at each step
+  std::size_t broken_ = 0;   ///< on several processes: all of them's, summed at each step
+  double moving_load_ = 0.0; ///< the moving grip's reaction at the last step (sum_of: collective)
   double work_ = 0.0;
 };
 

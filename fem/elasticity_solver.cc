@@ -901,17 +901,12 @@ Tensor<1, 3> ElasticitySolver::internal_force_on(types::boundary_id boundary) {
   return sum;
 }
 
-std::vector<double> ElasticitySolver::evaluate_at(
-    const Point<3>& p,
-    const char* what,
-    const std::function<std::vector<double>(const FEValues<3>&)>& evaluate,
-    UpdateFlags flags) const {
+unsigned ElasticitySolver::first_owned_cell_holding(const Point<3>& p,
+                                                    DoFHandler<3>::active_cell_iterator& cell,
+                                                    Point<3>& reference) const {
   // Of the cells that hold p (several where it lies on a face, where the stress jumps), the one
   // first in the serial mesh's order: the same cell on any partition.
-  constexpr unsigned none = std::numeric_limits<unsigned>::max();
-  unsigned best = none;
-  DoFHandler<3>::active_cell_iterator cell;
-  Point<3> reference;
+  unsigned best = std::numeric_limits<unsigned>::max();
   try {
     for (const auto& [c, x] :
          GridTools::find_all_active_cells_around_point(*mapping_, dof_handler_, p, 1e-10)) {
@@ -927,14 +922,37 @@ std::vector<double> ElasticitySolver::evaluate_at(
   } catch (const std::exception&) {
     // not in a cell of this process
   }
-  const unsigned first = n_processes_ > 1 ? Utilities::MPI::min(best, communicator_) : best;
-  if (first == none) {
+  return best;
+}
+
+unsigned ElasticitySolver::owner_of_first(unsigned mine) const {
+  constexpr unsigned none = std::numeric_limits<unsigned>::max();
+  const unsigned first = n_processes_ > 1 ? Utilities::MPI::min(mine, communicator_) : mine;
+  const unsigned candidate = first != none && mine == first ? rank_ : n_processes_;
+  return n_processes_ > 1 ? Utilities::MPI::min(candidate, communicator_) : candidate;
+}
+
+unsigned ElasticitySolver::owner_of_point(const Point<3>& p) const {
+  DoFHandler<3>::active_cell_iterator cell;
+  Point<3> reference;
+  return owner_of_first(first_owned_cell_holding(p, cell, reference));
+}
+
+std::vector<double> ElasticitySolver::evaluate_at(
+    const Point<3>& p,
+    const char* what,
+    const std::function<std::vector<double>(const FEValues<3>&)>& evaluate,
+    UpdateFlags flags) const {
+  DoFHandler<3>::active_cell_iterator cell;
+  Point<3> reference;
+  const unsigned owner = owner_of_first(first_owned_cell_holding(p, cell, reference));
+  if (owner == n_processes_) {
     std::ostringstream msg;
     msg << what << ": the point (" << p << ") lies outside the mesh";
     throw std::invalid_argument(msg.str());
   }
   std::vector<double> values;
-  if (best == first) {
+  if (owner == rank_) {
     const Quadrature<3> q(GeometryInfo<3>::project_to_unit_cell(reference));
     FEValues<3> fv(*mapping_, fe_, q, flags);
     fv.reinit(cell);
@@ -942,7 +960,6 @@ std::vector<double> ElasticitySolver::evaluate_at(
   }
   if (n_processes_ == 1)
     return values;
-  const unsigned owner = Utilities::MPI::min(best == first ? rank_ : n_processes_, communicator_);
   return Utilities::MPI::broadcast(communicator_, values, owner);
 }
 

@@ -252,6 +252,10 @@ public:
   /// a face), the first in the serial mesh's order, whatever the partition (its owner's value,
   /// sent to all). Throws std::invalid_argument if the point lies outside the mesh.
   dealii::SymmetricTensor<2, 3> stress_at(const dealii::Point<3>& p) const;
+  /// The process that owns the cell stress_at() would evaluate p in (the first in the serial
+  /// mesh's order that holds it), the same on every process; n_processes() if p lies outside the
+  /// mesh. Collective.
+  unsigned owner_of_point(const dealii::Point<3>& p) const;
   /// Displacement at a point inside the solid (m), as stress_at() finds it.
   dealii::Tensor<1, 3> displacement_at(const dealii::Point<3>& p) const;
   /// The mesh in its current shape with the displacement and the weight at its vertices and the
@@ -268,6 +272,14 @@ private:
   /// K_e of a cell, with the cell's quadrature (ElasticitySettings::subdivisions).
   void element_stiffness(const dealii::DoFHandler<3>::active_cell_iterator& cell,
                          dealii::FullMatrix<double>& Ke) const;
+  /// Of this process's owned cells that hold p, the first in the serial mesh's order: its serial
+  /// position (max() if none), and the cell and p in its reference cell.
+  unsigned first_owned_cell_holding(const dealii::Point<3>& p,
+                                    dealii::DoFHandler<3>::active_cell_iterator& cell,
+                                    dealii::Point<3>& reference) const;
+  /// From each process's first_owned_cell_holding(): the process that has the first position
+  /// over all processes (n_processes() where none holds the point). Collective.
+  unsigned owner_of_first(unsigned mine) const;
   /// `evaluate` on FEValues (with `flags`) at p in the cell that holds it (the first in the serial
   /// mesh's order), on the process that owns that cell; the result sent to every process.
   std::vector<double>

@@ -107,9 +107,9 @@ std::array<coupling::GaugePoint, 2> joint_gauge(const coupling::HybridLapJointSp
 /// The joint's mesh over the processes: the cells that hold an overlap ball (found with a
 /// straight-sided mapping, so the cells round them too: every cell that shares a vertex with
 /// one) on process 0, which holds every particle, the rest in slabs along x, process 0's share
-/// less its particles' work. A ball costs about as much as a cell of the continuum (a bond
-/// update and a quarter of its ball's step against a trilinear cell's K u and kick,
-/// docs/validation/benchmarks.md), so the balls count one each.
+/// less its particles' work. A ball counts as one cell: per step a ball and a trilinear cell
+/// (about one node, three unknowns) cost within a factor of two of each other
+/// (docs/validation/distributed_scaling.md, c_ball and c_dof).
 std::vector<unsigned> joint_partition(const dealii::Triangulation<3>& serial,
                                       const dem::Particles& balls,
                                       const std::vector<std::uint32_t>& overlap,

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -235,17 +236,12 @@ int run_command(const std::vector<std::string>& args) {
   const auto start = std::chrono::steady_clock::now();
   // --threads N is --set Solver/threads=N, after the --set entries.
   std::vector<input::ParameterOverride> overrides = cl.overrides();
-  if (const auto threads = cl.value("--threads")) {
-    std::size_t used = 0;
-    long n = 0;
-    try {
-      n = std::stol(*threads, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != threads->size() || n < 1)
-      throw InputError("--threads " + *threads + ": a whole number of threads, 1 or more");
-    overrides.push_back(input::ParameterOverride::parse("Solver/threads=" + *threads));
+  if (const auto threads = cl.number("--threads")) {
+    if (*threads < 1.0 || *threads != std::floor(*threads))
+      throw InputError("--threads " + *cl.value("--threads") +
+                       ": a whole number of threads, 1 or more");
+    overrides.push_back(
+        input::ParameterOverride::parse("Solver/threads=" + *cl.value("--threads")));
   }
   if (cl.value("--resume")) {
     require_one_process("run --resume");

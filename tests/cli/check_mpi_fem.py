@@ -8,18 +8,11 @@ mpirun -np 2 is refused, naming why, and writes nothing.
 usage: check_mpi_fem.py FDEM MPIEXEC FEM_SCENE DEM_SCENE WORKDIR [--tolerance 1e-7]
 """
 import argparse
-import json
 import os
 import shutil
-import subprocess
 import sys
 
-
-def run(cmd, env):
-    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
-    print(" ".join(cmd), "->", r.returncode)
-    print(r.stdout, end="")
-    return r
+from mpi_runs import one_and_two, refusal_failures
 
 
 def main():
@@ -33,18 +26,7 @@ def main():
     a = ap.parse_args()
     shutil.rmtree(a.workdir, ignore_errors=True)
     os.makedirs(a.workdir)
-    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-               OMP_NUM_THREADS="1")
-    one, two = os.path.join(a.workdir, "one"), os.path.join(a.workdir, "two")
-    if run([a.fdem, "run", a.fem_scene, "--output", one, "--quiet"], env).returncode != 0:
-        sys.exit("the one-process run failed")
-    mpi = [a.mpiexec, "--oversubscribe", "-np", "2"]
-    if run(mpi + [a.fdem, "run", a.fem_scene, "--output", two, "--quiet"], env).returncode != 0:
-        sys.exit("the two-process run failed")
-    with open(os.path.join(one, "summary.json")) as f:
-        s1 = json.load(f)
-    with open(os.path.join(two, "summary.json")) as f:
-        s2 = json.load(f)
+    _, two, s1, s2 = one_and_two(a.fdem, a.mpiexec, a.fem_scene, a.workdir)
     failures = []
     if s2.get("n_processes") != 2 or s1.get("n_processes") != 1:
         failures.append(f"n_processes {s1.get('n_processes')} and {s2.get('n_processes')}, "
@@ -63,13 +45,8 @@ def main():
     for name in ("fem.h5", "fem.xdmf"):
         if not os.path.isfile(os.path.join(two, name)):
             failures.append(f"{name} missing from the two-process run")
-    refused_dir = os.path.join(a.workdir, "dem")
-    r = run(mpi + [a.fdem, "run", a.dem_scene, "--output", refused_dir, "--quiet"], env)
-    if r.returncode == 0 or "runs on one process" not in r.stdout:
-        failures.append(f"the particle scene under mpirun -np 2 exited {r.returncode} "
-                        "without saying it runs on one process")
-    if os.path.exists(refused_dir) and os.listdir(refused_dir):
-        failures.append(f"the refused run wrote {os.listdir(refused_dir)}")
+    failures += refusal_failures(a.fdem, a.mpiexec, a.dem_scene, [], a.workdir,
+                                 "the particle scene", "runs on one process")
     if failures:
         sys.exit("check_mpi_fem.py:\n  " + "\n  ".join(failures))
     print("check_mpi_fem.py: the same plate on one and two processes")

@@ -10,18 +10,11 @@ usage: check_mpi_hybrid.py FDEM MPIEXEC JOINT_SCENE PLATE_SCENE WORKDIR [--set E
 """
 import argparse
 import filecmp
-import json
 import os
 import shutil
-import subprocess
 import sys
 
-
-def run(cmd, env):
-    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
-    print(" ".join(cmd), "->", r.returncode)
-    print(r.stdout, end="")
-    return r
+from mpi_runs import one_and_two, refusal_failures
 
 
 def main():
@@ -35,18 +28,10 @@ def main():
     a = ap.parse_args()
     shutil.rmtree(a.workdir, ignore_errors=True)
     os.makedirs(a.workdir)
-    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-               OMP_NUM_THREADS="1")
     sets = []
     for s in a.set + ["Solver/threads=1", "Output/snapshots=0", "Output/plots=false"]:
         sets += ["--set", s]
-    one, two = os.path.join(a.workdir, "one"), os.path.join(a.workdir, "two")
-    mpi = [a.mpiexec, "--oversubscribe", "-np", "2"]
-    if run([a.fdem, "run", a.joint_scene, "--output", one, "--quiet"] + sets, env).returncode:
-        sys.exit("the one-process run failed")
-    if run(mpi + [a.fdem, "run", a.joint_scene, "--output", two, "--quiet"] + sets,
-           env).returncode:
-        sys.exit("the two-process run failed")
+    one, two, s1, s2 = one_and_two(a.fdem, a.mpiexec, a.joint_scene, a.workdir, sets)
     failures = []
     for name in ("load_displacement.csv", "broken_bonds.csv", "bolt_loads.csv"):
         f1, f2 = os.path.join(one, name), os.path.join(two, name)
@@ -57,18 +42,14 @@ def main():
         else:
             with open(f1) as f:
                 print(f"{name}: the same {sum(1 for _ in f) - 1} rows on one and two processes")
-    with open(os.path.join(one, "summary.json")) as f:
-        s1 = json.load(f)
-    with open(os.path.join(two, "summary.json")) as f:
-        s2 = json.load(f)
     if s1.get("n_processes") != 1 or s2.get("n_processes") != 2:
         failures.append(f"n_processes {s1.get('n_processes')} and {s2.get('n_processes')}, "
                         "not 1 and 2")
     memory = s2.get("performance", {}).get("peak_memory_bytes_per_process")
     if not isinstance(memory, list) or len(memory) != 2 or not all(m > 0 for m in memory):
         failures.append(f"peak_memory_bytes_per_process on two processes: {memory}")
-    for key in ("time_step_s", "equilibrium_peak_load_N", "peak_load_N", "broken_bonds.total", "joint.sections",
-                "joint.bolt_loads"):
+    for key in ("time_step_s", "equilibrium_peak_load_N", "peak_load_N", "broken_bonds.total",
+                "joint.sections", "joint.bolt_loads"):
         x1, x2 = s1, s2
         for part in key.split("."):
             x1 = x1.get(part) if isinstance(x1, dict) else None
@@ -83,14 +64,7 @@ def main():
     for scene, extra, what, said in (
             (a.plate_scene, [], "the hybrid plate", "runs on one process"),
             (a.joint_scene, ["--set", "Output/snapshots=3"], "snapshots", "writes no snapshots")):
-        refused_dir = os.path.join(a.workdir, "refused")
-        r = run(mpi + [a.fdem, "run", scene, "--output", refused_dir, "--quiet"] + extra, env)
-        if r.returncode == 0 or said not in r.stdout:
-            failures.append(f"{what} under mpirun -np 2 exited {r.returncode} without saying "
-                            f"it {said}")
-        if os.path.exists(refused_dir) and os.listdir(refused_dir):
-            failures.append(f"the refused run ({what}) wrote {os.listdir(refused_dir)}")
-        shutil.rmtree(refused_dir, ignore_errors=True)
+        failures += refusal_failures(a.fdem, a.mpiexec, scene, extra, a.workdir, what, said)
     if failures:
         sys.exit("check_mpi_hybrid.py:\n  " + "\n  ".join(failures))
     print("check_mpi_hybrid.py: the same joint to the last bit on one and two processes")
