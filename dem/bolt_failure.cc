@@ -95,12 +95,12 @@ BoltFailure bolt_failure(const LapJointLattice& j,
   }
   const auto forward = [&](double x) { return s * (x - c.x); };
   const auto in_plane = [&](std::size_t b) {
-    const auto k = static_cast<BondClass>(bonds.cls[b]);
-    return bonds.interlaminar[b] == 0 &&
+    const auto k = bonds.bond_class(b);
+    return !bonds.is_interlaminar(b) &&
            (k == BondClass::xx || k == BondClass::yy || k == BondClass::xy);
   };
   const auto yy = [&](std::size_t b) {
-    return static_cast<BondClass>(bonds.cls[b]) == BondClass::yy;
+    return bonds.bond_class(b) == BondClass::yy;
   };
 
   BoltFailure f;

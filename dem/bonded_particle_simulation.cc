@@ -44,8 +44,9 @@ BondedParticleSimulation::BondedParticleSimulation(Particles particles,
   if (settings_.contact)
     contact_model_.emplace(*settings_.contact);
   const std::size_t N = p_.size(), M = b_.size();
-  prescribed_.assign(N, 0);
-  group_of_.assign(N, -1);
+  group_of_.assign(N, no_group);
+  // the laminae serve the lattice's bond classes, built before; the engine needs none
+  std::vector<std::uint8_t>().swap(p_.lamina);
   if (!b_.weight.empty()) {
     if (b_.weight.size() != M)
       throw std::invalid_argument("BondedParticleSimulation: " + std::to_string(b_.weight.size()) +
@@ -131,10 +132,11 @@ void BondedParticleSimulation::colour_bonds() {
 
 std::size_t BondedParticleSimulation::add_boundary_group(BoundaryGroup g) {
   const std::size_t k = groups_.size();
-  for (auto q : g.particles) {
-    prescribed_[q] = g.dofs;
-    group_of_[q] = static_cast<std::int32_t>(k);
-  }
+  if (k >= no_group)
+    throw std::invalid_argument("BondedParticleSimulation::add_boundary_group: " +
+                                std::to_string(no_group) + " groups at most");
+  for (auto q : g.particles)
+    group_of_[q] = static_cast<std::uint16_t>(k);
   groups_.push_back(std::move(g));
   return k;
 }
@@ -373,9 +375,11 @@ FDEM_INLINE bool BondedParticleSimulation::update_bond_block(std::size_t k) {
       Vec3xN::gather(p_.v.data(), i),    Vec3xN::gather(p_.v.data(), j),
       Vec3xN::gather(p_.w.data(), i),    Vec3xN::gather(p_.w.data(), j),
       simd::gather(p_.radius.data(), i), simd::gather(p_.radius.data(), j)};
-  const BondType* t[L];
-  for (int l = 0; l < L; ++l)
-    t[l] = &types_[b_.type[k + l]];
+  // a block of one type (most are: a colour's bonds run along the lattice, direction by
+  // direction) takes that type's fields broadcast, a mixed one gathers them lane by lane
+  std::uint32_t type_word;
+  std::memcpy(&type_word, &b_.type[k], sizeof type_word);
+  const bool one_type = type_word == 0x01010101u * (type_word & 0xffu);
   Vec3xN fs = Vec3xN::load(&b_.fs[3 * k]);
   Vec3xN mb = Vec3xN::load(&b_.mb[3 * k]);
   DoubleN mt = simd::load(&b_.mt[k]);
@@ -383,7 +387,16 @@ FDEM_INLINE bool BondedParticleSimulation::update_bond_block(std::size_t k) {
   DoubleN damage = dk ? simd::load(dk) : simd::broadcast(0.0);
   ParallelBondBlock::Result u;
   const ParallelBondBlock block(settings_.beta);
-  if (!block.update(ParallelBondBlock::Types::gather(t), simd::load(&b_.length0[k]), pair,
+  ParallelBondBlock::Types types;
+  if (one_type) {
+    types = ParallelBondBlock::Types::broadcast(types_[b_.type[k]]);
+  } else {
+    const BondType* t[L];
+    for (int l = 0; l < L; ++l)
+      t[l] = &types_[b_.type[k + l]];
+    types = ParallelBondBlock::Types::gather(t);
+  }
+  if (!block.update(types, simd::load(&b_.length0[k]), pair,
                     settings_.time_step, fs, mt, mb, damage, u))
     return false;
   fs.store(&b_.fs[3 * k]);
@@ -417,6 +430,7 @@ FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
   if (!energy && !plugged && settings_.vector_bonds) {
     constexpr std::size_t L = simd::lanes;
     static_assert(sizeof(BondState) == 1 && L == 4, "the intact test reads the states as one word");
+    static_assert(sizeof(b_.type[0]) == 1, "the one-type test reads the types as one word");
     for (; k + L <= k1; k += L) {
       std::uint32_t states;
       std::memcpy(&states, &b_.state[k], sizeof states);
@@ -581,8 +595,8 @@ FDEM_INLINE bool BondedParticleSimulation::kick(std::size_t q0, std::size_t q1) 
   bool finite = true;
   for (std::size_t q = q0; q < q1; ++q) {
     const double inv_m = 1.0 / p_.mass[q], inv_I = 1.0 / p_.inertia[q];
-    const std::uint8_t mask = prescribed_[q];
-    const BoundaryGroup* g = mask ? &groups_[group_of_[q]] : nullptr;
+    const BoundaryGroup* g = group_of_[q] == no_group ? nullptr : &groups_[group_of_[q]];
+    const std::uint8_t mask = g ? g->dofs : 0;
     const std::uint8_t free_of_damping = undamped_.empty() ? 0 : undamped_[q];
     for (int d = 0; d < 3; ++d) {
       const std::size_t k = 3 * q + d;
@@ -832,9 +846,9 @@ std::size_t BondedParticleSimulation::memory_bytes() const {
     n += bytes_of(*v);
   for (const auto* v : {&b_.i, &b_.j, &bond_offsets_, &bond_entries_, &contacts_i_, &contacts_j_})
     n += bytes_of(*v);
-  for (const auto* v : {&p_.lamina, &b_.type, &b_.cls, &b_.interlaminar, &prescribed_})
+  for (const auto* v : {&p_.lamina, &b_.type})
     n += bytes_of(*v);
-  n += bytes_of(b_.state) + bytes_of(group_of_) + bytes_of(undamped_) + bytes_of(colour_offsets_) +
+  n += bytes_of(b_.state) + bytes_of(b_.kind_of_type) + bytes_of(group_of_) + bytes_of(undamped_) + bytes_of(colour_offsets_) +
        bytes_of(colour_first_block_);
   return n;
 }

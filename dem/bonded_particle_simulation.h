@@ -159,8 +159,6 @@ public:
   /// alone: those a coupled model ties to another one, whose own force is not their unbalanced
   /// force (the coupled model damps the dofs they are tied to with the whole force instead).
   void set_undamped(std::vector<std::uint8_t> mask);
-  /// The mask of prescribed degrees of freedom of every particle (PrescribedDof bits).
-  const std::vector<std::uint8_t>& prescribed_masks() const { return prescribed_; }
   /// Elastic energy stored in the intact bonds: normal, shear, twist and bending springs. With
   /// track_energy it is the value at the time level of the last force evaluation (the level
   /// kinetic_energy() is centred on); without, it is evaluated at the current positions.
@@ -218,8 +216,11 @@ private:
   std::optional<LinearContactModel> contact_model_;
   std::vector<BoundaryGroup> groups_;
   std::vector<ExternalBody*> bodies_;
-  std::vector<std::uint8_t> prescribed_; ///< per particle: mask
-  std::vector<std::int32_t> group_of_;   ///< per particle: group index or -1
+  /// Per particle: the boundary group it belongs to (its prescribed dofs are the group's), or
+  /// no_group. Two bytes: a scene has a few grips, the virtual material test a group per
+  /// boundary ball (add_boundary_group refuses the 65 535th).
+  std::vector<std::uint16_t> group_of_;
+  static constexpr std::uint16_t no_group = 0xffff;
   std::vector<std::uint8_t> undamped_;   ///< per particle (or empty): set_undamped()
 
   // Per-particle list of its bonds (CSR), each entry bond index * 2 + (0: is i, 1: is j).

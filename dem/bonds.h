@@ -4,6 +4,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace fdem::dem {
@@ -19,8 +21,6 @@ enum class BondState : std::uint8_t { intact = 0, broken_tension = 1, broken_she
 struct Bonds {
   std::vector<std::uint32_t> i, j;
   std::vector<std::uint8_t> type; ///< index into the bond-type table
-  std::vector<std::uint8_t> cls;  ///< BondClass
-  std::vector<std::uint8_t> interlaminar;
   std::vector<BondState> state;
   std::vector<double> length0; ///< reference centre distance (m)
   std::vector<double> fs;      ///< shear force on i (3M), in the contact plane
@@ -34,7 +34,18 @@ struct Bonds {
   /// its breakage stay those of the unweighted springs. Empty (every bond whole): no coupling.
   std::vector<double> weight;
 
+  /// What a bond type is: one class, within a lamina or across two. A bond's class and side are
+  /// its type's (kept per type, not per bond: a byte less per bond twice over).
+  struct Kind {
+    BondClass cls = BondClass::xx;
+    bool interlaminar = false;
+    bool used = false; ///< some bond has the type
+  };
+  std::vector<Kind> kind_of_type; ///< by type index
+
   std::size_t size() const { return i.size(); }
+  BondClass bond_class(std::size_t k) const { return kind_of_type[type[k]].cls; }
+  bool is_interlaminar(std::size_t k) const { return kind_of_type[type[k]].interlaminar; }
 
   /// Puts the bonds in the given order: bond k becomes old bond order[k]. Every per-bond array is
   /// permuted here, beside the list of arrays, so a new array cannot be forgotten.
@@ -42,8 +53,6 @@ struct Bonds {
     permute(i, order, 1);
     permute(j, order, 1);
     permute(type, order, 1);
-    permute(cls, order, 1);
-    permute(interlaminar, order, 1);
     permute(state, order, 1);
     permute(length0, order, 1);
     permute(fs, order, 3);
@@ -53,12 +62,20 @@ struct Bonds {
     permute(weight, order, 1);
   }
 
+  /// Appends a bond of type t, which is class c within a lamina (inter false) or across two;
+  /// throws std::invalid_argument if an earlier bond gave type t another class or side.
   void add(std::uint32_t a, std::uint32_t b, std::uint8_t t, BondClass c, bool inter, double L0) {
+    if (kind_of_type.size() <= t)
+      kind_of_type.resize(t + std::size_t(1));
+    Kind& kind = kind_of_type[t];
+    if (kind.used && (kind.cls != c || kind.interlaminar != inter))
+      throw std::invalid_argument("Bonds::add: bond type " + std::to_string(t) + " is " +
+                                  name(kind.cls) + (kind.interlaminar ? " interlaminar" : "") +
+                                  ", not " + name(c) + (inter ? " interlaminar" : ""));
+    kind = {c, inter, true};
     i.push_back(a);
     j.push_back(b);
     type.push_back(t);
-    cls.push_back(static_cast<std::uint8_t>(c));
-    interlaminar.push_back(inter ? 1 : 0);
     state.push_back(BondState::intact);
     length0.push_back(L0);
     for (int k = 0; k < 3; ++k) {

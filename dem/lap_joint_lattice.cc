@@ -122,7 +122,7 @@ LapJointLattice build_lap_joint_lattice(const LapJointGeometry& g,
   const auto offset = static_cast<std::uint32_t>(j.n_lower);
   for (std::size_t k = 0; k < b.bonds.size(); ++k)
     j.bonds.add(b.bonds.i[k] + offset, b.bonds.j[k] + offset, b.bonds.type[k],
-                static_cast<BondClass>(b.bonds.cls[k]), b.bonds.interlaminar[k] != 0,
+                b.bonds.bond_class(k), b.bonds.is_interlaminar(k),
                 b.bonds.length0[k]);
   return j;
 }
@@ -257,7 +257,7 @@ CleavageSplit cleavage_split(const LapJointLattice& j,
   s.columns = columns.size();
   std::vector<char> split(columns.size(), 0);
   for (const auto& r : broken) {
-    if (static_cast<BondClass>(bonds.cls[r.bond]) != BondClass::yy ||
+    if (bonds.bond_class(r.bond) != BondClass::yy ||
         j.plate[bonds.i[r.bond]] != plate || !in_strip(r.x, r.y))
       continue;
     ++s.yy_broken;

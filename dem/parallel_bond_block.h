@@ -49,6 +49,26 @@ public:
       }
       return g;
     }
+    /// All lanes of one type: its fields broadcast.
+    static FDEM_INLINE Types broadcast(const BondType& b) {
+      Types g{};
+      g.kn_area = simd::broadcast(b.kn_area);
+      g.ks_area = simd::broadcast(b.ks_area);
+      g.kn_inertia = simd::broadcast(b.kn_inertia);
+      g.ks_polar = simd::broadcast(b.ks_polar);
+      g.area = simd::broadcast(b.area);
+      g.inv_area = simd::broadcast(b.inv_area);
+      g.tensile_strength = simd::broadcast(b.tensile_strength);
+      g.cohesion = simd::broadcast(b.cohesion);
+      g.tan_friction = simd::broadcast(b.tan_friction);
+      g.rb_over_inertia = simd::broadcast(b.rb_over_inertia);
+      g.rb_over_polar = simd::broadcast(b.rb_over_polar);
+      g.softening_tension = simd::broadcast(b.softening_tension);
+      g.softening_shear = simd::broadcast(b.softening_shear);
+      const MaskN none{};
+      g.softens = b.softens ? ~none : none;
+      return g;
+    }
   };
 
   /// The pairs (PairState lane by lane).

@@ -56,7 +56,7 @@ void MassScaledStiffness::add_bonds(const Particles& p,
     const double L = d.norm();
     const Vec3 n = d * (1.0 / L);
     const double a = 0.5 * (L + p.radius[i] - p.radius[j]);
-    const bool face = is_face_bond(static_cast<BondClass>(b.cls[k]));
+    const bool face = is_face_bond(b.bond_class(k));
     const double w = b.weight.empty() ? 1.0 : b.weight[k]; // as in compute_stable_time_step
     add_springs(
         i, j, n, n * a, n * (a - L), w * (face ? std::max(t.kn_area, contact_kn) : t.kn_area),

@@ -57,7 +57,7 @@ StableTimeStep compute_stable_time_step(const Particles& p,
     const Eigen::Vector3d ri = a * n, rj = (a - L) * n;
     Eigen::Vector3d t1, t2;
     tangents(n, t1, t2);
-    const bool face = is_face_bond(static_cast<BondClass>(b.cls[k]));
+    const bool face = is_face_bond(b.bond_class(k));
     // a weighted bond (the bridging domain) and, once broken, its pair's contact carry its weight
     const double w = b.weight.empty() ? 1.0 : b.weight[k];
     const double kn = w * (face ? std::max(t.kn_area, contact_kn) : t.kn_area);

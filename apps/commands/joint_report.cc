@@ -128,7 +128,7 @@ nlohmann::json section_cuts(const input::SceneParameters& scene,
               (result.broken[k].*(longitudinal ? &BrokenBondRecord::y : &BrokenBondRecord::x)) - at;
           d >= -R * (1.0 + 1e-6) && d < R * (1.0 - 1e-6)) {
         rows.push_back(k);
-        inter += bonds.interlaminar[result.broken[k].bond] != 0;
+        inter += bonds.is_interlaminar(result.broken[k].bond);
       }
     return nlohmann::json{{longitudinal ? "y_m" : "x_m", at},
                           {"broken", rows.size()},
@@ -150,7 +150,7 @@ nlohmann::json broken_by_plate(const dem::LapJointLattice& lap,
   std::size_t upper = 0, upper_inter = 0, lower_inter = 0;
   for (const auto& r : result.broken) {
     const bool up = lap.plate[bonds.i[r.bond]] == 1;
-    const bool inter = bonds.interlaminar[r.bond] != 0;
+    const bool inter = bonds.is_interlaminar(r.bond);
     upper += up;
     (up ? upper_inter : lower_inter) += inter;
   }

@@ -69,13 +69,15 @@ ParticleSnapshot snapshot_of(const dem::BondedParticleSimulation& sim) {
   s.radii = p.radius;
   s.bond_particles.resize(2 * b.size());
   s.bond_state.resize(b.size());
+  s.bond_class.resize(b.size());
+  s.bond_interlaminar.resize(b.size());
   for (std::size_t k = 0; k < b.size(); ++k) {
     s.bond_particles[2 * k] = b.i[k];
     s.bond_particles[2 * k + 1] = b.j[k];
     s.bond_state[k] = static_cast<std::uint8_t>(b.state[k]);
+    s.bond_class[k] = static_cast<std::uint8_t>(b.bond_class(k));
+    s.bond_interlaminar[k] = b.is_interlaminar(k) ? 1 : 0;
   }
-  s.bond_class = b.cls;
-  s.bond_interlaminar = b.interlaminar;
   return s;
 }
 
@@ -113,8 +115,8 @@ BrokenBondTally write_broken_bonds(const fs::path& out,
   std::ostringstream csv;
   csv << columns::broken_bonds_columns << '\n' << std::setprecision(10);
   for (const auto& r : result.broken) {
-    const auto cls = static_cast<dem::BondClass>(bonds.cls[r.bond]);
-    const bool inter = bonds.interlaminar[r.bond] != 0;
+    const auto cls = bonds.bond_class(r.bond);
+    const bool inter = bonds.is_interlaminar(r.bond);
     csv << r.step << ',' << r.x << ',' << r.y << ',' << r.z << ',' << dem::name(cls) << ','
         << break_mode_name(r.mode) << ',' << int(inter) << ',' << r.load << ','
         << (plate ? plate(r.bond) : 0) << '\n';
@@ -145,9 +147,9 @@ nlohmann::json first_break_json(const TensionTestResult& result, const dem::Bond
   return {{"x_m", r.x},
           {"y_m", r.y},
           {"z_m", r.z},
-          {"class", dem::name(static_cast<dem::BondClass>(bonds.cls[r.bond]))},
+          {"class", dem::name(bonds.bond_class(r.bond))},
           {"mode", break_mode_name(r.mode)},
-          {"interlaminar", bonds.interlaminar[r.bond] != 0},
+          {"interlaminar", bonds.is_interlaminar(r.bond)},
           {"load_N", r.load},
           {"step", r.step}};
 }

@@ -25,11 +25,11 @@ std::vector<BrokenBondRecord> breaks(const LapJointLattice& j,
   const auto& b = j.bonds;
   const auto& x0 = j.particles.x0;
   for (std::size_t k = 0; k < b.size(); ++k) {
-    if (j.plate[b.i[k]] != plate || b.interlaminar[k])
+    if (j.plate[b.i[k]] != plate || b.is_interlaminar(k))
       continue;
     const double x = 0.5 * (x0[3 * b.i[k]] + x0[3 * b.j[k]]);
     const double y = 0.5 * (x0[3 * b.i[k] + 1] + x0[3 * b.j[k] + 1]);
-    if (pick(static_cast<BondClass>(b.cls[k]), x, y)) {
+    if (pick(b.bond_class(k), x, y)) {
       BrokenBondRecord r;
       r.bond = k;
       r.x = x;

@@ -73,7 +73,7 @@ break_bonds(const LapJointLattice& j, int plate, BondClass cls, Pick pick) {
   for (std::size_t k = 0; k < j.bonds.size(); ++k) {
     const auto a = j.bonds.i[k], b = j.bonds.j[k];
     const double mx = 0.5 * (x0[3 * a] + x0[3 * b]), my = 0.5 * (x0[3 * a + 1] + x0[3 * b + 1]);
-    if (j.plate[a] == plate && static_cast<BondClass>(j.bonds.cls[k]) == cls && pick(mx, my)) {
+    if (j.plate[a] == plate && j.bonds.bond_class(k) == cls && pick(mx, my)) {
       BrokenBondRecord r;
       r.bond = k;
       r.mode = static_cast<std::uint8_t>(BondState::broken_tension);

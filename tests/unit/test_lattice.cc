@@ -1,3 +1,4 @@
+#include "dem/bonds.h"
 #include "dem/lattice.h"
 
 #include <gtest/gtest.h>
@@ -51,4 +52,30 @@ TEST(Lattice, ForwardHalfCreatesEachBondOnce) {
     }
     EXPECT_EQ(seen.size(), all.size());
   }
+}
+
+TEST(Bonds, ABondsClassAndSideAreItsTypes) {
+  Bonds b;
+  b.add(0, 1, 3, BondClass::xy, false, 1e-3);
+  b.add(1, 2, 0, BondClass::xx, true, 1e-3);
+  b.add(2, 3, 3, BondClass::xy, false, 1e-3);
+  EXPECT_EQ(b.bond_class(0), BondClass::xy);
+  EXPECT_FALSE(b.is_interlaminar(0));
+  EXPECT_EQ(b.bond_class(1), BondClass::xx);
+  EXPECT_TRUE(b.is_interlaminar(1));
+  EXPECT_EQ(b.bond_class(2), BondClass::xy);
+  // the order is the bonds' own: a type follows its bond when they are reordered
+  b.reorder({1, 2, 0});
+  EXPECT_EQ(b.bond_class(0), BondClass::xx);
+  EXPECT_TRUE(b.is_interlaminar(0));
+  EXPECT_EQ(b.bond_class(2), BondClass::xy);
+  // one type, one class on one side: another class or side for type 3 is refused, naming both
+  try {
+    b.add(3, 4, 3, BondClass::yy, false, 1e-3);
+    FAIL() << "a second class for type 3 was taken";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("bond type 3 is xy, not yy"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(b.add(3, 4, 3, BondClass::xy, true, 1e-3), std::invalid_argument);
+  EXPECT_EQ(b.size(), 3u); // nothing added by the refused bonds
 }

@@ -264,3 +264,17 @@ TEST(ParallelBond, FractureEnergyBelowTheBrittleBondsWorkIsRefused) {
   EXPECT_FALSE(BondType::make(kn, ks, R, {sigma_c, 1e12, 0.0, brittle, 0.0}).softens);
   EXPECT_FALSE(BondType::make(kn, ks, R, {sigma_c, 1e12, 0.0, 0.0, 0.0}).softens);
 }
+
+// A ball's group is kept in two bytes: the 65 535th group is refused, not wrapped onto another.
+TEST(ParallelBond, AGroupPastTheLastOneIsRefused) {
+  Pair pair = make_pair({330e6, 1e12, 0.0}, 1.0);
+  for (std::size_t k = 2; k < 65535; ++k)
+    EXPECT_EQ(pair.sim.add_boundary_group({{0}, 0, {}, {}}), k);
+  EXPECT_THROW(pair.sim.add_boundary_group({{0}, 0, {}, {}}), std::invalid_argument);
+  // ball 0 is in the last group taken, with its dofs (none): it moves freely, ball 1 stays held
+  pair.sim.boundary_group(pair.right).velocity = {1.0, 0.0, 0.0};
+  pair.sim.step(); // ball 1 moves away
+  pair.sim.step(); // the stretched bond pulls ball 0
+  EXPECT_EQ(pair.sim.particles().v[3], 1.0);
+  EXPECT_NE(pair.sim.particles().v[0], 0.0);
+}
