@@ -211,6 +211,7 @@ void BondedParticleSimulation::restore_state(const StateArchive& a, const std::s
   a.get(n("bond_mb"), b_.mb, 3 * M);
   a.get(n("bond_damage"), b_.damage, b_.damage.size());
   a.get(n("contacts_i"), contacts_i_);
+  contacts_indexed_ = false;
   const std::size_t C = contacts_i_.size();
   a.get(n("contacts_j"), contacts_j_, C);
   for (std::size_t c = 0; c < C; ++c)
@@ -541,6 +542,7 @@ void BondedParticleSimulation::compute_bond_forces() {
   if (contact_model_ && !new_breaks_.empty()) {
     // A broken pair may touch again: it becomes a contact candidate at once.
     for (const auto& br : new_breaks_) {
+      contacts_indexed_ = false;
       contacts_i_.push_back(b_.i[br.bond]);
       contacts_j_.push_back(b_.j[br.bond]);
       for (int c = 0; c < 3; ++c)
@@ -554,31 +556,86 @@ void BondedParticleSimulation::compute_bond_forces() {
   }
 }
 
+void BondedParticleSimulation::index_contacts() {
+  contact_entries_.clear();
+  contact_entries_.reserve(2 * contacts_i_.size());
+  for (std::size_t c = 0; c < contacts_i_.size(); ++c) {
+    contact_entries_.push_back((std::uint64_t(contacts_i_[c]) << 32) | (2 * c));
+    contact_entries_.push_back((std::uint64_t(contacts_j_[c]) << 32) | (2 * c + 1));
+  }
+  std::sort(contact_entries_.begin(), contact_entries_.end());
+  contacts_indexed_ = true;
+}
+
 void BondedParticleSimulation::compute_contact_forces() {
   const double dt = settings_.time_step;
+  const std::size_t C = contacts_i_.size();
+  contact_updates_ += C;
   n_touching_ = 0;
-  contact_updates_ += contacts_i_.size();
-  for (std::size_t c = 0; c < contacts_i_.size(); ++c) {
-    const std::uint32_t i = contacts_i_[c], j = contacts_j_[c];
-    Vec3 fs = Vec3::load(&contacts_fs_[3 * c]);
-    const PairState pair{Vec3::load(&p_.x[3 * i]),
-                         Vec3::load(&p_.x[3 * j]),
-                         p_.radius[i],
-                         p_.radius[j],
-                         Vec3::load(&p_.v[3 * i]),
-                         Vec3::load(&p_.v[3 * j]),
-                         Vec3::load(&p_.w[3 * i]),
-                         Vec3::load(&p_.w[3 * j])};
-    const ContactUpdate u = contact_model_->update(pair, dt, contacts_kn_[c], contacts_ks_[c], fs);
-    fs.store(&contacts_fs_[3 * c]);
-    if (!u.touching)
-      continue;
-    ++n_touching_;
-    u.force_i.add_to(&p_.f[3 * i]);
-    (-u.force_i).add_to(&p_.f[3 * j]);
-    u.torque_i.add_to(&p_.t[3 * i]);
-    u.torque_j.add_to(&p_.t[3 * j]);
+  if (C == 0)
+    return;
+  if (2 * C >= (std::uint64_t(1) << 32))
+    throw std::runtime_error("BondedParticleSimulation: " + std::to_string(C) +
+                             " contact candidates, more than the contact index holds");
+  if (!contacts_indexed_)
+    index_contacts();
+  contact_results_.resize(9 * C);
+  contact_touching_.resize(C);
+  const std::size_t E = contact_entries_.size();
+  // where thread t of n starts on the entries: at E t / n, moved on to a ball's first entry
+  const auto split = [&](int t, int n) {
+    std::size_t e = E * static_cast<std::size_t>(t) / static_cast<std::size_t>(n);
+    while (e > 0 && e < E && (contact_entries_[e] >> 32) == (contact_entries_[e - 1] >> 32))
+      ++e;
+    return e;
+  };
+  std::size_t touching = 0;
+  // Each contact's update first, in parallel (a contact writes only its own spring and result);
+  // then each ball adds its contacts' results in contact order, which is the order the contacts
+  // would add them one after the other: the sums are the serial loop's, on any thread count.
+#pragma omp parallel num_threads(std::max(1, settings_.threads)) reduction(+ : touching)
+  {
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < C; ++c) {
+      const std::uint32_t i = contacts_i_[c], j = contacts_j_[c];
+      Vec3 fs = Vec3::load(&contacts_fs_[3 * c]);
+      const PairState pair{Vec3::load(&p_.x[3 * i]),
+                           Vec3::load(&p_.x[3 * j]),
+                           p_.radius[i],
+                           p_.radius[j],
+                           Vec3::load(&p_.v[3 * i]),
+                           Vec3::load(&p_.v[3 * j]),
+                           Vec3::load(&p_.w[3 * i]),
+                           Vec3::load(&p_.w[3 * j])};
+      const ContactUpdate u =
+          contact_model_->update(pair, dt, contacts_kn_[c], contacts_ks_[c], fs);
+      fs.store(&contacts_fs_[3 * c]);
+      contact_touching_[c] = u.touching ? 1 : 0;
+      if (!u.touching)
+        continue;
+      ++touching;
+      u.force_i.store(&contact_results_[9 * c]);
+      u.torque_i.store(&contact_results_[9 * c + 3]);
+      u.torque_j.store(&contact_results_[9 * c + 6]);
+    }
+    const int t = omp_get_thread_num(), n = omp_get_num_threads();
+    const std::size_t e1 = split(t + 1, n);
+    for (std::size_t e = split(t, n); e < e1; ++e) {
+      const std::size_t q = contact_entries_[e] >> 32;
+      const std::size_t c = (contact_entries_[e] & 0xffffffffu) >> 1;
+      if (!contact_touching_[c])
+        continue;
+      const double* r = &contact_results_[9 * c];
+      if (contact_entries_[e] & 1u) { // ball j: the opposite force, torque_j
+        (-Vec3::load(r)).add_to(&p_.f[3 * q]);
+        Vec3::load(r + 6).add_to(&p_.t[3 * q]);
+      } else {
+        Vec3::load(r).add_to(&p_.f[3 * q]);
+        Vec3::load(r + 3).add_to(&p_.t[3 * q]);
+      }
+    }
   }
+  n_touching_ = touching;
 }
 
 void BondedParticleSimulation::set_undamped(std::vector<std::uint8_t> mask) {
@@ -726,6 +783,7 @@ void BondedParticleSimulation::rebuild_contact_candidates() {
   // Old shear forces are carried over to pairs that stay candidates.
   std::vector<std::uint32_t> old_i, old_j;
   std::vector<double> old_fs;
+  contacts_indexed_ = false;
   std::swap(old_i, contacts_i_);
   std::swap(old_j, contacts_j_);
   std::swap(old_fs, contacts_fs_);
@@ -842,12 +900,13 @@ std::size_t BondedParticleSimulation::memory_bytes() const {
        {&p_.x,          &p_.x0,     &p_.v,       &p_.w,         &p_.f,         &p_.t,
         &p_.radius,     &p_.mass,   &p_.inertia, &b_.length0,   &b_.fs,        &b_.mt,
         &b_.mb,         &b_.damage, &b_.weight,  &contacts_fs_, &contacts_kn_, &contacts_ks_,
-        &x_at_rebuild_, &v_prev_,   &w_prev_,    &block_energy_})
+        &x_at_rebuild_, &v_prev_,   &w_prev_,    &block_energy_, &contact_results_})
     n += bytes_of(*v);
   for (const auto* v : {&b_.i, &b_.j, &bond_offsets_, &bond_entries_, &contacts_i_, &contacts_j_})
     n += bytes_of(*v);
   for (const auto* v : {&p_.lamina, &b_.type})
     n += bytes_of(*v);
+  n += bytes_of(contact_entries_) + bytes_of(contact_touching_);
   n += bytes_of(b_.state) + bytes_of(b_.kind_of_type) + bytes_of(group_of_) + bytes_of(undamped_) + bytes_of(colour_offsets_) +
        bytes_of(colour_first_block_);
   return n;

@@ -203,6 +203,8 @@ private:
   /// bodies' motion, the step count.
   void finish_step(double max_move2);
   void rebuild_contact_candidates();
+  /// contact_entries_ from the candidates.
+  void index_contacts();
   bool bonded_intact(std::uint32_t a, std::uint32_t b) const;
   /// The type of the broken bond between a and b, or nullptr if they have none (or it is intact);
   /// `weight` gets the bond's bridging-domain weight when they have one.
@@ -235,6 +237,13 @@ private:
   std::vector<double> contacts_fs_;
   std::vector<double> contacts_kn_, contacts_ks_;
   std::vector<double> x_at_rebuild_;
+  // The contacts' forces in parallel (compute_contact_forces): each contact's result (force on
+  // i, torque on i, torque on j), then each ball's sum of them from its entries, (ball << 32) |
+  // (2 contact + 0 for i, 1 for j), sorted: a ball's contacts in contact order.
+  std::vector<double> contact_results_;
+  std::vector<std::uint8_t> contact_touching_;
+  std::vector<std::uint64_t> contact_entries_;
+  bool contacts_indexed_ = false; ///< contact_entries_ holds the current candidates
   std::size_t n_touching_ = 0;
 
   std::vector<double> v_prev_, w_prev_; ///< velocities before the last update (for energy)
