@@ -1,6 +1,7 @@
 // The engine's dynamics against analytic answers: the longitudinal wave speed of the paper lattice
 // under uniaxial strain (sqrt(c11 / rho)), conservation of energy in an undamped vibrating bar, and
-// the claimed determinism of the coloured, threaded bond loop (1 and 2 threads bit-identical).
+// the claimed determinism of the coloured, threaded bond loop and of the threaded contact loop (1 and
+// 2 threads bit-identical).
 #include "dem/bonded_particle_simulation.h"
 #include "dem/contact_stiffness.h"
 #include "dem/plate_lattice.h"
@@ -305,4 +306,60 @@ TEST(Dynamics, OneAndTwoThreadsGiveBitIdenticalPositions) {
     differing += std::memcmp(&one.x[k], &two.x[k], sizeof(double)) != 0;
   EXPECT_EQ(differing, 0u) << "final positions differ between 1 and 2 threads in " << differing
                            << " of " << one.x.size() << " coordinates after " << steps << " steps";
+}
+
+namespace {
+// A cube of 8 x 8 x 8 unbonded balls, packed 0.2 % closer than touching and shaken by a velocity
+// field inside its held outer shell, for 200 steps: each ball meets its neighbours through the
+// contact law only, no bond holds it. Returns the final positions.
+std::vector<double> run_shaken_packing(int threads) {
+  const int n = 8;
+  const double m = density * 8.0 * radius * radius * radius;
+  Particles p;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        p.add(0.998 * spacing * i, 0.998 * spacing * j, 0.998 * spacing * k, radius, m,
+              0.4 * m * radius * radius, 0);
+  for (std::size_t q = 0; q < p.size(); ++q) {
+    p.v[3 * q] = 0.1 * std::sin(1.7 * q);
+    p.v[3 * q + 1] = 0.1 * std::cos(2.3 * q);
+    p.w[3 * q + 2] = 50.0 * std::sin(0.9 * q);
+  }
+  const double kn = 1e4;
+  SimulationSettings s;
+  s.contact = LinearContactCoefficients{kn, 0.5 * kn, 0.5};
+  s.verlet_skin = 0.2 * radius;
+  s.time_step = 0.1 * std::sqrt(m / kn);
+  s.local_damping = 0.0;
+  s.threads = threads;
+  BondedParticleSimulation sim(p, Bonds{}, {}, s);
+  // the outer shell held: the compressed interior pushes on it and rattles inside
+  BoundaryGroup shell{{}, prescribe_all, {}, {}};
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+        if (i == 0 || j == 0 || k == 0 || i == n - 1 || j == n - 1 || k == n - 1)
+          shell.particles.push_back(static_cast<std::uint32_t>((k * n + j) * n + i));
+  sim.add_boundary_group(shell);
+  std::size_t in_contact_steps = 0;
+  for (int step = 0; step < 200; ++step) {
+    sim.step();
+    in_contact_steps += sim.touching_contact_count() > p.size();
+  }
+  EXPECT_EQ(in_contact_steps, 200u) << "the packing should stay in contact throughout";
+  return sim.particles().x;
+}
+} // namespace
+
+// The contact loop's claim: each ball sums its contacts in contact order whatever thread updates
+// them, so 1 and 2 threads agree to the last bit.
+TEST(Dynamics, ContactsOnOneAndTwoThreadsGiveBitIdenticalPositions) {
+  const std::vector<double> one = run_shaken_packing(1), two = run_shaken_packing(2);
+  ASSERT_EQ(one.size(), two.size());
+  std::size_t differing = 0;
+  for (std::size_t k = 0; k < one.size(); ++k)
+    differing += std::memcmp(&one[k], &two[k], sizeof(double)) != 0;
+  EXPECT_EQ(differing, 0u) << "final positions differ between 1 and 2 threads in " << differing
+                           << " of " << one.size() << " coordinates";
 }
