@@ -99,9 +99,7 @@ BoltFailure bolt_failure(const LapJointLattice& j,
     return !bonds.is_interlaminar(b) &&
            (k == BondClass::xx || k == BondClass::yy || k == BondClass::xy);
   };
-  const auto yy = [&](std::size_t b) {
-    return bonds.bond_class(b) == BondClass::yy;
-  };
+  const auto yy = [&](std::size_t b) { return bonds.bond_class(b) == BondClass::yy; };
 
   BoltFailure f;
   f.cleavage = strip_fraction(

@@ -397,8 +397,8 @@ FDEM_INLINE bool BondedParticleSimulation::update_bond_block(std::size_t k) {
       t[l] = &types_[b_.type[k + l]];
     types = ParallelBondBlock::Types::gather(t);
   }
-  if (!block.update(types, simd::load(&b_.length0[k]), pair,
-                    settings_.time_step, fs, mt, mb, damage, u))
+  if (!block.update(types, simd::load(&b_.length0[k]), pair, settings_.time_step, fs, mt, mb,
+                    damage, u))
     return false;
   fs.store(&b_.fs[3 * k]);
   mb.store(&b_.mb[3 * k]);
@@ -896,19 +896,37 @@ std::size_t bytes_of(const std::vector<T>& v) {
 
 std::size_t BondedParticleSimulation::memory_bytes() const {
   std::size_t n = 0;
-  for (const auto* v :
-       {&p_.x,          &p_.x0,     &p_.v,       &p_.w,         &p_.f,         &p_.t,
-        &p_.radius,     &p_.mass,   &p_.inertia, &b_.length0,   &b_.fs,        &b_.mt,
-        &b_.mb,         &b_.damage, &b_.weight,  &contacts_fs_, &contacts_kn_, &contacts_ks_,
-        &x_at_rebuild_, &v_prev_,   &w_prev_,    &block_energy_, &contact_results_})
+  for (const auto* v : {&p_.x,
+                        &p_.x0,
+                        &p_.v,
+                        &p_.w,
+                        &p_.f,
+                        &p_.t,
+                        &p_.radius,
+                        &p_.mass,
+                        &p_.inertia,
+                        &b_.length0,
+                        &b_.fs,
+                        &b_.mt,
+                        &b_.mb,
+                        &b_.damage,
+                        &b_.weight,
+                        &contacts_fs_,
+                        &contacts_kn_,
+                        &contacts_ks_,
+                        &x_at_rebuild_,
+                        &v_prev_,
+                        &w_prev_,
+                        &block_energy_,
+                        &contact_results_})
     n += bytes_of(*v);
   for (const auto* v : {&b_.i, &b_.j, &bond_offsets_, &bond_entries_, &contacts_i_, &contacts_j_})
     n += bytes_of(*v);
   for (const auto* v : {&p_.lamina, &b_.type})
     n += bytes_of(*v);
   n += bytes_of(contact_entries_) + bytes_of(contact_touching_);
-  n += bytes_of(b_.state) + bytes_of(b_.kind_of_type) + bytes_of(group_of_) + bytes_of(undamped_) + bytes_of(colour_offsets_) +
-       bytes_of(colour_first_block_);
+  n += bytes_of(b_.state) + bytes_of(b_.kind_of_type) + bytes_of(group_of_) + bytes_of(undamped_) +
+       bytes_of(colour_offsets_) + bytes_of(colour_first_block_);
   return n;
 }
 

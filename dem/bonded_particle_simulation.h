@@ -223,7 +223,7 @@ private:
   /// boundary ball (add_boundary_group refuses the 65 535th).
   std::vector<std::uint16_t> group_of_;
   static constexpr std::uint16_t no_group = 0xffff;
-  std::vector<std::uint8_t> undamped_;   ///< per particle (or empty): set_undamped()
+  std::vector<std::uint8_t> undamped_; ///< per particle (or empty): set_undamped()
 
   // Per-particle list of its bonds (CSR), each entry bond index * 2 + (0: is i, 1: is j).
   std::vector<std::uint32_t> bond_offsets_, bond_entries_;

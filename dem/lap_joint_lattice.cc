@@ -122,8 +122,7 @@ LapJointLattice build_lap_joint_lattice(const LapJointGeometry& g,
   const auto offset = static_cast<std::uint32_t>(j.n_lower);
   for (std::size_t k = 0; k < b.bonds.size(); ++k)
     j.bonds.add(b.bonds.i[k] + offset, b.bonds.j[k] + offset, b.bonds.type[k],
-                b.bonds.bond_class(k), b.bonds.is_interlaminar(k),
-                b.bonds.length0[k]);
+                b.bonds.bond_class(k), b.bonds.is_interlaminar(k), b.bonds.length0[k]);
   return j;
 }
 
@@ -257,8 +256,8 @@ CleavageSplit cleavage_split(const LapJointLattice& j,
   s.columns = columns.size();
   std::vector<char> split(columns.size(), 0);
   for (const auto& r : broken) {
-    if (bonds.bond_class(r.bond) != BondClass::yy ||
-        j.plate[bonds.i[r.bond]] != plate || !in_strip(r.x, r.y))
+    if (bonds.bond_class(r.bond) != BondClass::yy || j.plate[bonds.i[r.bond]] != plate ||
+        !in_strip(r.x, r.y))
       continue;
     ++s.yy_broken;
     // a yy bond's midpoint lies on its balls' column

@@ -74,7 +74,8 @@ TEST(Bonds, ABondsClassAndSideAreItsTypes) {
     b.add(3, 4, 3, BondClass::yy, false, 1e-3);
     FAIL() << "a second class for type 3 was taken";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("bond type 3 is xy, not yy"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("bond type 3 is xy, not yy"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW(b.add(3, 4, 3, BondClass::xy, true, 1e-3), std::invalid_argument);
   EXPECT_EQ(b.size(), 3u); // nothing added by the refused bonds

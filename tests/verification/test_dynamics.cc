@@ -1,7 +1,7 @@
 // The engine's dynamics against analytic answers: the longitudinal wave speed of the paper lattice
 // under uniaxial strain (sqrt(c11 / rho)), conservation of energy in an undamped vibrating bar, and
-// the claimed determinism of the coloured, threaded bond loop and of the threaded contact loop (1 and
-// 2 threads bit-identical).
+// the claimed determinism of the coloured, threaded bond loop and of the threaded contact loop (1
+// and 2 threads bit-identical).
 #include "dem/bonded_particle_simulation.h"
 #include "dem/contact_stiffness.h"
 #include "dem/plate_lattice.h"
