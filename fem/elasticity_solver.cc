@@ -34,6 +34,8 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <array>
+#include <cstring>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -1032,6 +1034,43 @@ MeshSnapshot ElasticitySolver::mesh_snapshot() const {
       m.stress.push_back(c);
   }
   return m;
+}
+
+MeshSnapshot ElasticitySolver::gathered_mesh_snapshot() {
+  update_displacement_ghosts();
+  MeshSnapshot mine = mesh_snapshot();
+  if (Utilities::MPI::n_mpi_processes(communicator_) == 1)
+    return mine;
+  const auto positions = Utilities::MPI::gather(communicator_, mine.positions);
+  const auto displacements = Utilities::MPI::gather(communicator_, mine.displacements);
+  const auto weight = Utilities::MPI::gather(communicator_, mine.weight);
+  const auto hexahedra = Utilities::MPI::gather(communicator_, mine.hexahedra);
+  const auto stress = Utilities::MPI::gather(communicator_, mine.stress);
+  // A vertex two processes share has the same coordinates and displacement (its owner's) to the
+  // bit on both: it is kept once, from the first process that has it.
+  MeshSnapshot all;
+  std::map<std::array<std::uint64_t, 6>, std::uint32_t> seen;
+  for (std::size_t r = 0; r < positions.size(); ++r) { // process 0 only: the others get none
+    std::vector<std::uint32_t> index(positions[r].size() / 3);
+    for (std::size_t v = 0; v < index.size(); ++v) {
+      std::array<std::uint64_t, 6> key;
+      std::memcpy(key.data(), &positions[r][3 * v], 3 * sizeof(double));
+      std::memcpy(key.data() + 3, &displacements[r][3 * v], 3 * sizeof(double));
+      const auto [it, added] = seen.emplace(key, static_cast<std::uint32_t>(all.n_points()));
+      index[v] = it->second;
+      if (!added)
+        continue;
+      all.positions.insert(all.positions.end(), &positions[r][3 * v], &positions[r][3 * v] + 3);
+      all.displacements.insert(all.displacements.end(), &displacements[r][3 * v],
+                               &displacements[r][3 * v] + 3);
+      if (!weight[r].empty())
+        all.weight.push_back(weight[r][v]);
+    }
+    for (const std::uint32_t v : hexahedra[r])
+      all.hexahedra.push_back(index[v]);
+    all.stress.insert(all.stress.end(), stress[r].begin(), stress[r].end());
+  }
+  return all;
 }
 
 void ElasticitySolver::write_output(const std::string& directory, const std::string& name) const {

@@ -301,8 +301,16 @@ wire_hybrid_test(TensionLoading& test,
                  const fs::path& out,
                  bool quiet,
                  std::chrono::steady_clock::time_point start) {
-  if (!writes_results(specimen.model()))
-    return nullptr; // quiet, and neither snapshots nor warnings (process 0 writes them)
+  if (!writes_results(specimen.model())) {
+    // quiet and without warnings; a snapshot's mesh is gathered from every process, and process
+    // 0 writes it
+    if (scene.output.snapshots > 0) {
+      test.snapshot_count = scene.output.snapshots;
+      coupling::HybridModel* model = &specimen.model();
+      test.on_snapshot = [model] { model->continuum().gathered_mesh_snapshot(); };
+    }
+    return nullptr;
+  }
   specimen.on_first_overlap_break = [](const DamageEvent& e) {
     std::cerr << "fdem run: warning: the damage has reached the overlap: a bond broke at ("
               << e.x / units::mm << ", " << e.y / units::mm << ", " << e.z / units::mm
@@ -317,7 +325,7 @@ wire_hybrid_test(TensionLoading& test,
     ParticleSnapshotSeries* to = series.get();
     test.on_snapshot = [model, to] {
       ParticleSnapshot s = snapshot_of(model->particles());
-      s.mesh = model->continuum().mesh_snapshot();
+      s.mesh = model->continuum().gathered_mesh_snapshot();
       to->write(s);
     };
   }

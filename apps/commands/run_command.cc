@@ -88,8 +88,8 @@ runs on the mesh distributed over the N processes in slabs along x (deal.II's fu
 triangulation, Trilinos' distributed matrix, CG and algebraic multigrid; one summary.json, one
 parallel HDF5 file): its results those of one process to the solver's tolerance. A hybrid lap
 joint runs there too: process 0 holds the particles and the cells round the overlaps, the others
-the rest of the continuum; it is the one-process run to the last bit (it writes no snapshots or
-checkpoints there: Output/snapshots and Output/checkpoint interval must be 0). The particle model and the hybrid plates and wave test run on one process only:
+the rest of the continuum; it is the one-process run to the last bit, its snapshots' meshes
+gathered onto process 0 (it writes no checkpoints there: Output/checkpoint interval must be 0). The particle model and the hybrid plates and wave test run on one process only:
 under mpirun with N > 1 they are refused.
 
 Checkpoints (tension tests, Scene/model = dem or hybrid): with Output/checkpoint interval > 0 the run writes its whole
@@ -211,10 +211,6 @@ void check_distributed_hybrid(const input::SceneParameters& scene) {
   const unsigned n = launched_processes();
   if (n <= 1)
     return;
-  if (scene.output.snapshots > 0)
-    throw InputError("Output/snapshots = " + std::to_string(scene.output.snapshots) +
-                     ": a hybrid run on several processes (" + std::to_string(n) +
-                     " started) writes no snapshots yet; use 0");
   if (scene.output.checkpoint_interval > 0.0)
     throw InputError("Output/checkpoint interval > 0: a hybrid run on several processes (" +
                      std::to_string(n) + " started) writes no checkpoints yet; use 0");

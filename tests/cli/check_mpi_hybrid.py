@@ -3,14 +3,17 @@
 particles and the cells round the overlap, the rest of the continuum on process 1) gives the same
 run to the last bit: load_displacement.csv, broken_bonds.csv and bolt_loads.csv byte for byte, the
 same capacity and automatic time step in summary.json, one summary that says two processes and
-lists the memory of each. A hybrid plate under mpirun -np 2 is refused, naming why, and writes
-nothing; so are snapshots on two processes.
+lists the memory of each; snapshots whose particles, bonds and mesh (gathered onto process 0,
+a vertex between two processes' cells kept once) have the one-process run's sizes. A hybrid plate
+under mpirun -np 2 is refused, naming why, and writes nothing; so are checkpoints on two
+processes.
 
 usage: check_mpi_hybrid.py FDEM MPIEXEC JOINT_SCENE PLATE_SCENE WORKDIR [--set ENTRY=VALUE ...]
 """
 import argparse
 import filecmp
 import os
+import re
 import shutil
 import sys
 
@@ -29,7 +32,7 @@ def main():
     shutil.rmtree(a.workdir, ignore_errors=True)
     os.makedirs(a.workdir)
     sets = []
-    for s in a.set + ["Solver/threads=1", "Output/snapshots=0", "Output/plots=false"]:
+    for s in a.set + ["Solver/threads=1", "Output/snapshots=2", "Output/plots=false"]:
         sets += ["--set", s]
     one, two, s1, s2 = one_and_two(a.fdem, a.mpiexec, a.joint_scene, a.workdir, sets)
     failures = []
@@ -42,6 +45,23 @@ def main():
         else:
             with open(f1) as f:
                 print(f"{name}: the same {sum(1 for _ in f) - 1} rows on one and two processes")
+    sizes = []
+    for run in (one, two):
+        xdmf = os.path.join(run, "particles.xdmf")
+        if not os.path.isfile(xdmf):
+            failures.append(f"{xdmf} missing")
+            sizes.append(None)
+            continue
+        with open(xdmf) as f:
+            sizes.append(re.findall(r'(?:Dimensions|NumberOfElements)="([^"]*)"', f.read()))
+    if None not in sizes:
+        if not sizes[0] or sizes[0] != sizes[1]:
+            failures.append(f"the snapshots' sizes differ: {sizes[0]} on one process, "
+                            f"{sizes[1]} on two")
+        elif not any(m.endswith(" 8") for m in sizes[0]):
+            failures.append("the snapshots hold no mesh")
+        else:
+            print(f"particles.xdmf: the same {len(sizes[0])} array sizes on one and two processes")
     if s1.get("n_processes") != 1 or s2.get("n_processes") != 2:
         failures.append(f"n_processes {s1.get('n_processes')} and {s2.get('n_processes')}, "
                         "not 1 and 2")
@@ -63,7 +83,8 @@ def main():
         failures.append(f"the run broke no bond ({total}): it tests no damage")
     for scene, extra, what, said in (
             (a.plate_scene, [], "the hybrid plate", "runs on one process"),
-            (a.joint_scene, ["--set", "Output/snapshots=3"], "snapshots", "writes no snapshots")):
+            (a.joint_scene, ["--set", "Output/checkpoint interval=60"], "checkpoints",
+             "writes no checkpoints")):
         failures += refusal_failures(a.fdem, a.mpiexec, scene, extra, a.workdir, what, said)
     if failures:
         sys.exit("check_mpi_hybrid.py:\n  " + "\n  ".join(failures))
