@@ -104,38 +104,6 @@ std::array<coupling::GaugePoint, 2> joint_gauge(const coupling::HybridLapJointSp
   return gauge;
 }
 
-/// The joint's mesh over the processes: the cells that hold an overlap ball (found with a
-/// straight-sided mapping, so the cells round them too: every cell that shares a vertex with
-/// one) on process 0, which holds every particle, the rest in slabs along x, process 0's share
-/// less its particles' work. A ball counts as one cell: per step a ball and a trilinear cell
-/// (about one node, three unknowns) cost within a factor of two of each other
-/// (docs/validation/distributed_scaling.md, c_ball and c_dof).
-std::vector<unsigned> joint_partition(const dealii::Triangulation<3>& serial,
-                                      const dem::Particles& balls,
-                                      const std::vector<std::uint32_t>& overlap,
-                                      unsigned n_processes) {
-  std::vector<int> pinned(serial.n_active_cells(), -1);
-  const dealii::MappingQ1<3> q1;
-  dealii::GridTools::Cache<3> cache(serial, q1);
-  const auto vertex_cells = dealii::GridTools::vertex_to_cell_map(serial);
-  auto hint = serial.begin_active();
-  for (const std::uint32_t q : overlap) {
-    const Point<3> x(balls.x0[3 * q], balls.x0[3 * q + 1], balls.x0[3 * q + 2]);
-    const auto found = dealii::GridTools::find_active_cell_around_point(cache, x, hint);
-    if (found.first == serial.end())
-      continue;
-    hint = found.first;
-    for (const auto& [cell, ref] :
-         dealii::GridTools::find_all_active_cells_around_point(q1, serial, x, 1e-6, found))
-      for (const unsigned v : cell->vertex_indices())
-        for (const auto& next : vertex_cells[cell->vertex_index(v)])
-          pinned[next->active_cell_index()] = 0;
-  }
-  std::vector<double> load(n_processes, 0.0);
-  load[0] = static_cast<double>(balls.size());
-  return fem::partition_along_x(serial, n_processes, {}, pinned, load);
-}
-
 std::uint64_t contact_updates_of(const dem::BondedParticleSimulation& sim,
                                  const std::vector<std::unique_ptr<dem::BoltAssembly>>& bolts) {
   std::uint64_t n = sim.contact_updates();
@@ -238,7 +206,7 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   HybridSetup hs = hybrid_setup(scene, setup);
   const dem::LapJointGeometry jg = joint_geometry(scene);
   // On several processes (mpirun): process 0 holds every particle and the cells round the
-  // overlap, the continuum's other cells go to the rest (joint_partition); the others build the
+  // overlap, the continuum's other cells go to the rest (overlap_partition); the others build the
   // joint without its balls.
   const MPI_Comm world = MPI_COMM_WORLD;
   const unsigned n_processes = dealii::Utilities::MPI::n_mpi_processes(world);
@@ -256,7 +224,7 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   if (n_processes > 1) {
     std::vector<unsigned> owner;
     if (root)
-      owner = joint_partition(*joint.mesh, balls, joint.constrained, n_processes);
+      owner = overlap_partition(*joint.mesh, balls, joint.constrained, n_processes);
     distributed =
         fem::distribute_mesh(*joint.mesh, dealii::Utilities::MPI::broadcast(world, owner), world);
     if (!root)

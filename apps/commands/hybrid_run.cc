@@ -16,11 +16,15 @@
 #include "coupling/hybrid_tension.h"
 #include "coupling/lattice_continuum.h"
 #include "dem/spectral_time_step.h"
+#include "fem/distributed_mesh.h"
 #include "fem/elasticity_solver.h"
 #include "fem/plate_mesh.h"
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/mapping_q1.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -200,6 +204,32 @@ FeGripDofs set_fe_grips(fem::ElasticitySolver& fe,
 
 bool writes_results(const coupling::HybridModel& model) {
   return dealii::Utilities::MPI::this_mpi_process(model.continuum().communicator()) == 0;
+}
+
+std::vector<unsigned> overlap_partition(const dealii::Triangulation<3>& serial,
+                                        const dem::Particles& balls,
+                                        const std::vector<std::uint32_t>& overlap,
+                                        unsigned n_processes) {
+  std::vector<int> pinned(serial.n_active_cells(), -1);
+  const dealii::MappingQ1<3> q1;
+  dealii::GridTools::Cache<3> cache(serial, q1);
+  const auto vertex_cells = dealii::GridTools::vertex_to_cell_map(serial);
+  auto hint = serial.begin_active();
+  for (const std::uint32_t q : overlap) {
+    const Point<3> x(balls.x0[3 * q], balls.x0[3 * q + 1], balls.x0[3 * q + 2]);
+    const auto found = dealii::GridTools::find_active_cell_around_point(cache, x, hint);
+    if (found.first == serial.end())
+      continue;
+    hint = found.first;
+    for (const auto& [cell, ref] :
+         dealii::GridTools::find_all_active_cells_around_point(q1, serial, x, 1e-6, found))
+      for (const unsigned v : cell->vertex_indices())
+        for (const auto& next : vertex_cells[cell->vertex_index(v)])
+          pinned[next->active_cell_index()] = 0;
+  }
+  std::vector<double> load(n_processes, 0.0);
+  load[0] = static_cast<double>(balls.size());
+  return fem::partition_along_x(serial, n_processes, {}, pinned, load);
 }
 
 nlohmann::json coupling_json(const HybridSetup& hs,
@@ -445,11 +475,10 @@ namespace {
 
 /// The plate's gauge: the particle model's gauge balls (checked between the grips), or the
 /// continuum where they lie in elements.
-std::array<coupling::GaugePoint, 2> plate_gauge(const input::SceneParameters& scene,
-                                                const HybridSetup& hs,
-                                                const coupling::HybridPlate& plate,
-                                                const fem::ElasticitySolver& fe,
-                                                const dem::TensionTestSettings& loading) {
+std::array<Point<3>, 2> plate_gauge_positions(const input::SceneParameters& scene,
+                                              const HybridSetup& hs,
+                                              const coupling::HybridPlate& plate,
+                                              const dem::TensionTestSettings& loading) {
   const double L = scene.geometry.length, grip = scene.loading.grip_length;
   if (loading.gauge_length >= L - 2.0 * grip) {
     std::ostringstream msg;
@@ -457,13 +486,8 @@ std::array<coupling::GaugePoint, 2> plate_gauge(const input::SceneParameters& sc
         << " m does not fit between the grips (free length " << L - 2.0 * grip << " m)";
     throw InputError(msg.str());
   }
-  const auto& balls = plate.lattice.particles;
-  return {coupling::make_gauge_point(
-              balls, fe,
-              gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L - loading.gauge_length))),
-          coupling::make_gauge_point(
-              balls, fe,
-              gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L + loading.gauge_length)))};
+  return {gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L - loading.gauge_length)),
+          gauge_ball(plate.lattice, hs.plate.geometry, 0.5 * (L + loading.gauge_length))};
 }
 
 /// The plate's CSVs and summary.json, then the plots and the console report.
@@ -482,15 +506,20 @@ void report_hybrid_plate(const input::SceneParameters& scene,
   const auto& g = scene.geometry;
   const auto& [result, status, error, loop_wall] = run;
   const dem::BondedParticleSimulation& sim = model.particles();
+  // Every process takes part in the whole model's numbers; process 0, which holds the
+  // particles, writes.
+  const nlohmann::json hybrid =
+      hybrid_summary(scene, hs, plate.domain.spec(), plate.element_size, model, handshake, specimen,
+                     bound, result, plate.mesh->n_active_cells(), wall, loop_wall, checkpoints);
+  if (!writes_results(model))
+    return;
   write_load_displacement(out, result, g.width * g.thickness);
   const BrokenBondTally tally = write_broken_bonds(out, result, sim.bonds());
   write_particles_final(out, sim.particles());
   nlohmann::json summary =
       tension_summary(scene, "hybrid", status, error, result, tally,
                       first_break_json(result, sim.bonds()), sim.softening_bond_count());
-  summary.update(hybrid_summary(scene, hs, plate.domain.spec(), plate.element_size, model,
-                                handshake, specimen, bound, result, plate.mesh->n_active_cells(),
-                                wall, loop_wall, checkpoints));
+  summary.update(hybrid);
   summary.update({
       {"geometry",
        {{"length_m", g.length},
@@ -529,13 +558,37 @@ int run_hybrid_plate(const input::SceneParameters& scene,
   coupling::HybridPlate plate = coupling::build_hybrid_plate(hs.plate); // checks the region
   choose_continuum_constants(hs, scene, setup);
   const coupling::BridgingDomain& domain = plate.domain;
+  // On several processes (mpirun): process 0 holds every particle and the cells round the
+  // overlaps, the continuum's other cells go to the rest (overlap_partition).
+  const MPI_Comm world = MPI_COMM_WORLD;
+  const unsigned n_processes = dealii::Utilities::MPI::n_mpi_processes(world);
+  const bool root = dealii::Utilities::MPI::this_mpi_process(world) == 0;
+  std::unique_ptr<dealii::parallel::fullydistributed::Triangulation<3>> distributed;
+  if (n_processes > 1) {
+    std::vector<unsigned> owner;
+    if (root)
+      owner =
+          overlap_partition(*plate.mesh, plate.lattice.particles, plate.constrained, n_processes);
+    distributed =
+        fem::distribute_mesh(*plate.mesh, dealii::Utilities::MPI::broadcast(world, owner), world);
+  }
 
   // The continuum on the far-field mesh, its weight the domain's.
   fem::ElasticitySolver fe(
-      *plate.mesh, fem::ElasticSolid{hs.continuum_constants.stiffness(), scene.material.density},
-      continuum_settings(hs, scene, setup, domain, {&plate.lattice}));
+      distributed ? static_cast<const dealii::Triangulation<3>&>(*distributed) : *plate.mesh,
+      fem::ElasticSolid{hs.continuum_constants.stiffness(), scene.material.density},
+      continuum_settings(hs, scene, setup, domain, {&plate.lattice}),
+      distributed ? plate.mesh.get() : nullptr);
   const double T = g.thickness, L = g.length, grip = scene.loading.grip_length;
   const FeGripDofs grips = set_fe_grips(fe, scene, L, {0.0, T});
+  // The gauge's points from the lattice every process built; then the balls are process 0's.
+  const dem::TensionTestSettings loading = tension_settings(scene.loading);
+  const std::array<Point<3>, 2> gauge_at = plate_gauge_positions(scene, hs, plate, loading);
+  if (!root) {
+    plate.lattice.particles = dem::Particles{};
+    plate.lattice.bonds = dem::Bonds{};
+    plate.constrained.clear();
+  }
 
   // The handshake, then the pair's stable step.
   const std::vector<std::uint8_t> no_grips(plate.lattice.particles.size(), 0);
@@ -555,8 +608,9 @@ int run_hybrid_plate(const input::SceneParameters& scene,
   coupling::HybridModel model(sim, fe, handshake, bound);
 
   // The loading: the particle model's control with the continuum's grips and the same gauge.
-  const dem::TensionTestSettings loading = tension_settings(scene.loading);
-  const std::array<coupling::GaugePoint, 2> gauge = plate_gauge(scene, hs, plate, fe, loading);
+  const std::array<coupling::GaugePoint, 2> gauge = {
+      coupling::make_gauge_point(plate.lattice.particles, fe, gauge_at[0]),
+      coupling::make_gauge_point(plate.lattice.particles, fe, gauge_at[1])};
   const double spacing = 2.0 * plate.lattice.radius;
   coupling::HybridGrippedSpecimen specimen(model, domain, grips.moving, grips.fixed, gauge,
                                            wave_transit(setup, L, spacing, plate.ball_mass),
@@ -564,11 +618,12 @@ int run_hybrid_plate(const input::SceneParameters& scene,
   TensionLoading test(specimen, loading);
 
   // --- work ------------------------------------------------------------------------------------
-  const std::unique_ptr<RunCheckpoints> checkpoints = RunCheckpoints::open(scene, out, resume);
-  if (!quiet)
+  const std::unique_ptr<RunCheckpoints> checkpoints =
+      RunCheckpoints::open(scene, out, resume, world);
+  if (!quiet && root)
     print_hybrid_start(scene, model, plate.constrained.size(), plate.mesh->n_active_cells(), bound);
   std::unique_ptr<ParticleSnapshotSeries> series =
-      wire_hybrid_test(test, specimen, scene, out, quiet, start);
+      wire_hybrid_test(test, specimen, scene, out, quiet || !root, start);
   const TensionRun run =
       run_hybrid_test(*checkpoints, test, specimen, nullptr, series.get(), quiet, start);
   report_hybrid_plate(scene, setup, hs, plate, model, handshake, specimen, bound, run, *checkpoints,

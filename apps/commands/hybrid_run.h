@@ -110,6 +110,17 @@ TensionRun run_hybrid_test(RunCheckpoints& checkpoints,
 /// which holds the particles; every process on one).
 bool writes_results(const coupling::HybridModel& model);
 
+/// A hybrid model's mesh over the processes: the cells that hold an overlap ball (found with a
+/// straight-sided mapping, so the cells round them too: every cell that shares a vertex with
+/// one) on process 0, which holds every particle, the rest in slabs along x, process 0's share
+/// less its particles' work. A ball counts as one cell: per step a ball and a trilinear cell
+/// (about one node, three unknowns) cost within a factor of two of each other
+/// (docs/validation/distributed_scaling.md, c_ball and c_dof). Each cell's process.
+std::vector<unsigned> overlap_partition(const dealii::Triangulation<3>& serial,
+                                        const dem::Particles& balls,
+                                        const std::vector<std::uint32_t>& overlap,
+                                        unsigned n_processes);
+
 /// The hybrid model's part of summary.json (collective on several processes): sizes, overlap
 /// breaks, the time step and its bound, performance, the Coupling section as built with the
 /// handshake's residuals, the energy balance.

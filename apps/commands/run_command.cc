@@ -86,11 +86,12 @@ stress_*_Pa) for ParaView.
 Several processes: under mpirun -np N (Debian's OpenMPI, the one deal.II links), Scene/model = fem
 runs on the mesh distributed over the N processes in slabs along x (deal.II's fully distributed
 triangulation, Trilinos' distributed matrix, CG and algebraic multigrid; one summary.json, one
-parallel HDF5 file): its results those of one process to the solver's tolerance. A hybrid lap
-joint runs there too: process 0 holds the particles and the cells round the overlaps, the others
-the rest of the continuum; it is the one-process run to the last bit, its snapshots' meshes
-gathered onto process 0 (it writes no checkpoints there: Output/checkpoint interval must be 0). The particle model and the hybrid plates and wave test run on one process only:
-under mpirun with N > 1 they are refused.
+parallel HDF5 file): its results those of one process to the solver's tolerance. A hybrid plate
+or lap joint runs there too: process 0 holds the particles and the cells round the overlaps, the
+others the rest of the continuum; it is the one-process run to the last bit, its snapshots'
+meshes gathered onto process 0 (it writes no checkpoints there: Output/checkpoint interval must
+be 0). The particle model and the wave test run on one process only: under mpirun with N > 1
+they are refused.
 
 Checkpoints (tension tests, Scene/model = dem or hybrid): with Output/checkpoint interval > 0 the run writes its whole
 state to DIR/checkpoint/ (scene.prm: every entry as read; state.h5) every that many wall
@@ -202,11 +203,12 @@ void require_one_process(const std::string& what) {
   if (n > 1)
     throw InputError(what +
                      " runs on one process; under mpirun only Scene/model = fem and the hybrid "
-                     "lap joints are distributed so far (" +
+                     "plates and lap joints are distributed so far (" +
                      std::to_string(n) + " processes started): run it without mpirun");
 }
 
-/// A hybrid lap joint under mpirun: what it does not write there yet is refused before any work.
+/// A hybrid plate or lap joint under mpirun: what it does not write there yet is refused before
+/// any work.
 void check_distributed_hybrid(const input::SceneParameters& scene) {
   const unsigned n = launched_processes();
   if (n <= 1)
@@ -249,8 +251,8 @@ int run_command(const std::vector<std::string>& args) {
   const std::filesystem::path scene_file = cl.positional().front();
   // Everything the user gave is read and checked before any work.
   const auto scene = input::SceneParameters::read(scene_file, overrides);
-  const bool distributed_hybrid = scene.scene.model == input::Model::hybrid &&
-                                  scene.scene.specimen == input::Specimen::lap_joint;
+  const bool distributed_hybrid =
+      scene.scene.model == input::Model::hybrid && scene.scene.specimen != input::Specimen::wave;
   if (distributed_hybrid)
     check_distributed_hybrid(scene);
   else if (scene.scene.model != input::Model::fem)

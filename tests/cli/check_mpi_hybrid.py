@@ -1,14 +1,15 @@
 #!/usr/bin/python3
-"""A hybrid lap joint under mpirun: the scene on one process and on two (process 0 holding the
-particles and the cells round the overlap, the rest of the continuum on process 1) gives the same
-run to the last bit: load_displacement.csv, broken_bonds.csv and bolt_loads.csv byte for byte, the
-same capacity and automatic time step in summary.json, one summary that says two processes and
-lists the memory of each; snapshots whose particles, bonds and mesh (gathered onto process 0,
-a vertex between two processes' cells kept once) have the one-process run's sizes. A hybrid plate
-under mpirun -np 2 is refused, naming why, and writes nothing; so are checkpoints on two
-processes.
+"""The hybrid tension tests under mpirun: a lap joint and a plate, each on one process and on two
+(process 0 holding the particles and the cells round the overlaps, the rest of the continuum on
+process 1), give the same run to the last bit: load_displacement.csv, broken_bonds.csv and
+particles_final.csv (the joint's bolt_loads.csv too) byte for byte, the same capacity and
+automatic time step in summary.json, one summary that says two processes and lists the memory of
+each; snapshots whose particles, bonds and mesh (gathered onto process 0, a vertex between two
+processes' cells kept once) have the one-process run's sizes. The wave test under mpirun -np 2 is
+refused, naming why, and writes nothing; so are checkpoints on two processes.
 
-usage: check_mpi_hybrid.py FDEM MPIEXEC JOINT_SCENE PLATE_SCENE WORKDIR [--set ENTRY=VALUE ...]
+usage: check_mpi_hybrid.py FDEM MPIEXEC JOINT_SCENE PLATE_SCENE WAVE_SCENE WORKDIR
+                           [--set ENTRY=VALUE ...]
 """
 import argparse
 import filecmp
@@ -20,12 +21,66 @@ import sys
 from mpi_runs import one_and_two, refusal_failures
 
 
+def xdmf_sizes(run):
+    xdmf = os.path.join(run, "particles.xdmf")
+    if not os.path.isfile(xdmf):
+        return None
+    with open(xdmf) as f:
+        return re.findall(r'(?:Dimensions|NumberOfElements)="([^"]*)"', f.read())
+
+
+def compare(what, one, two, s1, s2, files, keys):
+    """The failures of the two-process run `two` against the one-process `one`."""
+    failures = []
+    for name in files:
+        f1, f2 = os.path.join(one, name), os.path.join(two, name)
+        if not os.path.isfile(f1) or not os.path.isfile(f2):
+            failures.append(f"{what}: {name} missing")
+        elif not filecmp.cmp(f1, f2, shallow=False):
+            failures.append(f"{what}: {name} differs between one and two processes")
+        else:
+            with open(f1) as f:
+                print(f"{what}, {name}: the same {sum(1 for _ in f) - 1} rows on one and two "
+                      "processes")
+    sizes = [xdmf_sizes(one), xdmf_sizes(two)]
+    if None in sizes:
+        failures.append(f"{what}: particles.xdmf missing")
+    elif not sizes[0] or sizes[0] != sizes[1]:
+        failures.append(f"{what}: the snapshots' sizes differ: {sizes[0]} on one process, "
+                        f"{sizes[1]} on two")
+    elif not any(m.endswith(" 8") for m in sizes[0]):
+        failures.append(f"{what}: the snapshots hold no mesh")
+    else:
+        print(f"{what}, particles.xdmf: the same {len(sizes[0])} array sizes on one and two "
+              "processes")
+    if s1.get("n_processes") != 1 or s2.get("n_processes") != 2:
+        failures.append(f"{what}: n_processes {s1.get('n_processes')} and "
+                        f"{s2.get('n_processes')}, not 1 and 2")
+    memory = s2.get("performance", {}).get("peak_memory_bytes_per_process")
+    if not isinstance(memory, list) or len(memory) != 2 or not all(m > 0 for m in memory):
+        failures.append(f"{what}: peak_memory_bytes_per_process on two processes: {memory}")
+    for key in keys:
+        x1, x2 = s1, s2
+        for part in key.split("."):
+            x1 = x1.get(part) if isinstance(x1, dict) else None
+            x2 = x2.get(part) if isinstance(x2, dict) else None
+        if x1 is None or x1 != x2:
+            failures.append(f"{what}: {key}: {x1} on one process, {x2} on two")
+        else:
+            print(f"{what}, {key}: {x1!r} on one and two processes")
+    total = s1.get("broken_bonds", {}).get("total")
+    if not (isinstance(total, int) and total > 0):
+        failures.append(f"{what}: the run broke no bond ({total}): it tests no damage")
+    return failures
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("fdem")
     ap.add_argument("mpiexec")
     ap.add_argument("joint_scene")
     ap.add_argument("plate_scene")
+    ap.add_argument("wave_scene")
     ap.add_argument("workdir")
     ap.add_argument("--set", action="append", default=[])
     a = ap.parse_args()
@@ -34,61 +89,25 @@ def main():
     sets = []
     for s in a.set + ["Solver/threads=1", "Output/snapshots=2", "Output/plots=false"]:
         sets += ["--set", s]
-    one, two, s1, s2 = one_and_two(a.fdem, a.mpiexec, a.joint_scene, a.workdir, sets)
     failures = []
-    for name in ("load_displacement.csv", "broken_bonds.csv", "bolt_loads.csv"):
-        f1, f2 = os.path.join(one, name), os.path.join(two, name)
-        if not os.path.isfile(f1) or not os.path.isfile(f2):
-            failures.append(f"{name} missing")
-        elif not filecmp.cmp(f1, f2, shallow=False):
-            failures.append(f"{name} differs between one and two processes")
-        else:
-            with open(f1) as f:
-                print(f"{name}: the same {sum(1 for _ in f) - 1} rows on one and two processes")
-    sizes = []
-    for run in (one, two):
-        xdmf = os.path.join(run, "particles.xdmf")
-        if not os.path.isfile(xdmf):
-            failures.append(f"{xdmf} missing")
-            sizes.append(None)
-            continue
-        with open(xdmf) as f:
-            sizes.append(re.findall(r'(?:Dimensions|NumberOfElements)="([^"]*)"', f.read()))
-    if None not in sizes:
-        if not sizes[0] or sizes[0] != sizes[1]:
-            failures.append(f"the snapshots' sizes differ: {sizes[0]} on one process, "
-                            f"{sizes[1]} on two")
-        elif not any(m.endswith(" 8") for m in sizes[0]):
-            failures.append("the snapshots hold no mesh")
-        else:
-            print(f"particles.xdmf: the same {len(sizes[0])} array sizes on one and two processes")
-    if s1.get("n_processes") != 1 or s2.get("n_processes") != 2:
-        failures.append(f"n_processes {s1.get('n_processes')} and {s2.get('n_processes')}, "
-                        "not 1 and 2")
-    memory = s2.get("performance", {}).get("peak_memory_bytes_per_process")
-    if not isinstance(memory, list) or len(memory) != 2 or not all(m > 0 for m in memory):
-        failures.append(f"peak_memory_bytes_per_process on two processes: {memory}")
-    for key in ("time_step_s", "equilibrium_peak_load_N", "peak_load_N", "broken_bonds.total",
-                "joint.sections", "joint.bolt_loads"):
-        x1, x2 = s1, s2
-        for part in key.split("."):
-            x1 = x1.get(part) if isinstance(x1, dict) else None
-            x2 = x2.get(part) if isinstance(x2, dict) else None
-        if x1 is None or x1 != x2:
-            failures.append(f"{key}: {x1} on one process, {x2} on two")
-        else:
-            print(f"{key}: {x1!r} on one and two processes")
-    total = s1.get("broken_bonds", {}).get("total")
-    if not (isinstance(total, int) and total > 0):
-        failures.append(f"the run broke no bond ({total}): it tests no damage")
+    common = ["load_displacement.csv", "broken_bonds.csv", "particles_final.csv"]
+    keys = ["time_step_s", "equilibrium_peak_load_N", "peak_load_N", "broken_bonds.total"]
+    for what, scene, files, more in (
+            ("the joint", a.joint_scene, common + ["bolt_loads.csv"],
+             ["joint.sections", "joint.bolt_loads"]),
+            ("the plate", a.plate_scene, common, ["first_break"])):
+        work = os.path.join(a.workdir, what.split()[-1])
+        os.makedirs(work)
+        one, two, s1, s2 = one_and_two(a.fdem, a.mpiexec, scene, work, sets)
+        failures += compare(what, one, two, s1, s2, files, keys + more)
     for scene, extra, what, said in (
-            (a.plate_scene, [], "the hybrid plate", "runs on one process"),
+            (a.wave_scene, [], "the wave test", "runs on one process"),
             (a.joint_scene, ["--set", "Output/checkpoint interval=60"], "checkpoints",
              "writes no checkpoints")):
         failures += refusal_failures(a.fdem, a.mpiexec, scene, extra, a.workdir, what, said)
     if failures:
         sys.exit("check_mpi_hybrid.py:\n  " + "\n  ".join(failures))
-    print("check_mpi_hybrid.py: the same joint to the last bit on one and two processes")
+    print("check_mpi_hybrid.py: the same joint and plate to the last bit on one and two processes")
 
 
 if __name__ == "__main__":

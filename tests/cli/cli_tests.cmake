@@ -411,19 +411,20 @@ add_test(NAME cli.killed_hybrid_run_resumes_bit_for_bit
 set_tests_properties(cli.killed_hybrid_run_resumes_bit_for_bit PROPERTIES LABELS unit TIMEOUT 600
                      PROCESSORS 2 RUN_SERIAL TRUE)
 
-# The three-bolt hybrid joint (one particle band over the lap) at 3 layers, on one process and on
-# two (mpirun: the particles and the cells round the overlap on process 0, the rest of the
-# continuum on process 1): the same curve, broken bonds, bolt loads and capacity to the last bit.
-# The grip at 1 m/s and the stop at 0.8 of the peak keep it short (the test is of the partition,
-# not of the joint's capacity).
-add_test(NAME cli.hybrid_joint_on_two_processes_is_bit_for_bit
+# The three-bolt hybrid joint and the hybrid holed plate at 3 layers, each on one process and on
+# two (mpirun: the particles and the cells round the overlaps on process 0, the rest of the
+# continuum on process 1): the same curve, broken bonds, bolt loads and capacity to the last bit,
+# snapshots of the same sizes. The grip at 1 m/s and the stop at 0.8 of the peak keep it short
+# (the test is of the partition, not of the capacities).
+add_test(NAME cli.hybrid_runs_on_two_processes_are_bit_for_bit
          COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_mpi_hybrid.py
                  $<TARGET_FILE:fdem> ${FDEM_MPIEXEC}
                  ${PROJECT_SOURCE_DIR}/apps/scenes/joint_3bolt_hybrid.prm
                  ${PROJECT_SOURCE_DIR}/apps/scenes/plate_hole_hybrid.prm
+                 ${PROJECT_SOURCE_DIR}/apps/scenes/wave_hybrid.prm
                  ${CMAKE_CURRENT_BINARY_DIR}/cli_work/hybrid_on_two_processes
                  --set "Lattice/layers through thickness=3"
                  --set "Bond strength/calibrated ball radius=0"
                  --set "Loading/grip velocity=1" --set "Loading/stop load fraction=0.8")
-set_tests_properties(cli.hybrid_joint_on_two_processes_is_bit_for_bit PROPERTIES
+set_tests_properties(cli.hybrid_runs_on_two_processes_are_bit_for_bit PROPERTIES
                      LABELS verification PROCESSORS 2 RUN_SERIAL TRUE TIMEOUT 600)
