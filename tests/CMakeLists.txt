@@ -118,6 +118,9 @@ set_tests_properties(scripts.calibrate_strengths PROPERTIES LABELS unit)
 add_test(NAME scripts.sweep
          COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_sweep.py)
 set_tests_properties(scripts.sweep PROPERTIES LABELS unit)
+add_test(NAME scripts.engine_speed
+         COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_engine_speed.py)
+set_tests_properties(scripts.engine_speed PROPERTIES LABELS unit)
 # docs/parameters.md is generated from `fdem template scene` (apps/scripts/parameter_docs.py), so
 # that the parameter reference cannot drift from the declarations: this fails, naming the first
 # line that differs, until the page is regenerated.
