@@ -196,8 +196,9 @@ unsigned launched_processes() {
   return 1;
 }
 
-/// Only the continuum scenes and the hybrid lap joints are distributed so far: any other run
-/// under mpirun -np N > 1 would run N times over, each process writing the same results.
+/// Only the continuum scenes and the hybrid plates and lap joints are distributed so far: any
+/// other run under mpirun -np N > 1 would run N times over, each process writing the same
+/// results.
 void require_one_process(const std::string& what) {
   const unsigned n = launched_processes();
   if (n > 1)
