@@ -541,8 +541,8 @@ void BondedParticleSimulation::compute_bond_forces() {
   n_broken_ += new_breaks_.size();
   if (contact_model_ && !new_breaks_.empty()) {
     // A broken pair may touch again: it becomes a contact candidate at once.
+    contacts_indexed_ = false;
     for (const auto& br : new_breaks_) {
-      contacts_indexed_ = false;
       contacts_i_.push_back(b_.i[br.bond]);
       contacts_j_.push_back(b_.j[br.bond]);
       for (int c = 0; c < 3; ++c)

@@ -28,45 +28,49 @@ public:
         tan_friction, rb_over_inertia, rb_over_polar, softening_tension, softening_shear;
     MaskN softens; ///< all ones where the bond type softens
 
+    /// Lane l from *t[l].
     static FDEM_INLINE Types gather(const BondType* const t[simd::lanes]) {
-      Types g{};
-      for (int l = 0; l < simd::lanes; ++l) {
-        const BondType& b = *t[l];
-        g.kn_area[l] = b.kn_area;
-        g.ks_area[l] = b.ks_area;
-        g.kn_inertia[l] = b.kn_inertia;
-        g.ks_polar[l] = b.ks_polar;
-        g.area[l] = b.area;
-        g.inv_area[l] = b.inv_area;
-        g.tensile_strength[l] = b.tensile_strength;
-        g.cohesion[l] = b.cohesion;
-        g.tan_friction[l] = b.tan_friction;
-        g.rb_over_inertia[l] = b.rb_over_inertia;
-        g.rb_over_polar[l] = b.rb_over_polar;
-        g.softening_tension[l] = b.softening_tension;
-        g.softening_shear[l] = b.softening_shear;
-        g.softens[l] = b.softens ? -1 : 0;
-      }
-      return g;
+      return from(
+          [t](double BondType::*f) {
+            DoubleN v{};
+            for (int l = 0; l < simd::lanes; ++l)
+              v[l] = t[l]->*f;
+            return v;
+          },
+          [t] {
+            MaskN m{};
+            for (int l = 0; l < simd::lanes; ++l)
+              m[l] = t[l]->softens ? -1 : 0;
+            return m;
+          });
     }
     /// All lanes of one type: its fields broadcast.
     static FDEM_INLINE Types broadcast(const BondType& b) {
-      Types g{};
-      g.kn_area = simd::broadcast(b.kn_area);
-      g.ks_area = simd::broadcast(b.ks_area);
-      g.kn_inertia = simd::broadcast(b.kn_inertia);
-      g.ks_polar = simd::broadcast(b.ks_polar);
-      g.area = simd::broadcast(b.area);
-      g.inv_area = simd::broadcast(b.inv_area);
-      g.tensile_strength = simd::broadcast(b.tensile_strength);
-      g.cohesion = simd::broadcast(b.cohesion);
-      g.tan_friction = simd::broadcast(b.tan_friction);
-      g.rb_over_inertia = simd::broadcast(b.rb_over_inertia);
-      g.rb_over_polar = simd::broadcast(b.rb_over_polar);
-      g.softening_tension = simd::broadcast(b.softening_tension);
-      g.softening_shear = simd::broadcast(b.softening_shear);
-      const MaskN none{};
-      g.softens = b.softens ? ~none : none;
+      return from([&b](double BondType::*f) { return simd::broadcast(b.*f); },
+                  [&b] {
+                    const MaskN none{};
+                    return b.softens ? ~none : none;
+                  });
+    }
+    /// The one list of the fields: each as `field` takes it from the types, the mask as
+    /// `softens` does.
+    template <class Field, class Softens>
+    static FDEM_INLINE Types from(Field field, Softens softens) {
+      Types g;
+      g.kn_area = field(&BondType::kn_area);
+      g.ks_area = field(&BondType::ks_area);
+      g.kn_inertia = field(&BondType::kn_inertia);
+      g.ks_polar = field(&BondType::ks_polar);
+      g.area = field(&BondType::area);
+      g.inv_area = field(&BondType::inv_area);
+      g.tensile_strength = field(&BondType::tensile_strength);
+      g.cohesion = field(&BondType::cohesion);
+      g.tan_friction = field(&BondType::tan_friction);
+      g.rb_over_inertia = field(&BondType::rb_over_inertia);
+      g.rb_over_polar = field(&BondType::rb_over_polar);
+      g.softening_tension = field(&BondType::softening_tension);
+      g.softening_shear = field(&BondType::softening_shear);
+      g.softens = softens();
       return g;
     }
   };

@@ -30,12 +30,12 @@
 #include <boost/serialization/utility.hpp>
 #include <boost/serialization/vector.hpp>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
-#include <array>
-#include <cstring>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -1039,7 +1039,7 @@ MeshSnapshot ElasticitySolver::mesh_snapshot() const {
 MeshSnapshot ElasticitySolver::gathered_mesh_snapshot() {
   update_displacement_ghosts();
   MeshSnapshot mine = mesh_snapshot();
-  if (Utilities::MPI::n_mpi_processes(communicator_) == 1)
+  if (n_processes_ == 1)
     return mine;
   const auto positions = Utilities::MPI::gather(communicator_, mine.positions);
   const auto displacements = Utilities::MPI::gather(communicator_, mine.displacements);

@@ -262,8 +262,8 @@ public:
   /// stress at its cells' centres, for a hybrid run's snapshot series (this process's cells).
   MeshSnapshot mesh_snapshot() const;
   /// The whole continuum's mesh_snapshot() on process 0, empty on the others: each process's
-  /// cells in process order (a vertex on a face between two processes' cells appears once for
-  /// each). Updates the displacement's ghosts first. Collective.
+  /// cells in process order, a vertex two processes share kept once. Updates the displacement's
+  /// ghosts first. Collective.
   MeshSnapshot gathered_mesh_snapshot();
   /// Displacement and stress (six components) as HDF5 with an XDMF index: DIR/NAME.h5, NAME.xdmf
   /// (parallel HDF5: one file for all processes).

@@ -13,8 +13,6 @@
 #include "dem/spectral_time_step.h"
 #include "fem/distributed_mesh.h"
 
-#include <deal.II/grid/grid_tools.h>
-#include <deal.II/grid/grid_tools_cache.h>
 #include <nlohmann/json.hpp>
 
 #include <cmath>
@@ -206,10 +204,9 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   HybridSetup hs = hybrid_setup(scene, setup);
   const dem::LapJointGeometry jg = joint_geometry(scene);
   // On several processes (mpirun): process 0 holds every particle and the cells round the
-  // overlap, the continuum's other cells go to the rest (overlap_partition); the others build the
-  // joint without its balls.
+  // overlap, the continuum's other cells go to the rest (distribute_hybrid_mesh); the others build
+  // the joint without its balls.
   const MPI_Comm world = MPI_COMM_WORLD;
-  const unsigned n_processes = dealii::Utilities::MPI::n_mpi_processes(world);
   const bool root = dealii::Utilities::MPI::this_mpi_process(world) == 0;
   coupling::HybridLapJointSpec spec = joint_spec(scene, setup, hs, jg);
   spec.particles = root;
@@ -220,16 +217,9 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   dem::Particles& balls = lap.particles;
   const double Lj = joint.joint_length, T = g.thickness, grip = scene.loading.grip_length;
 
-  std::unique_ptr<dealii::parallel::fullydistributed::Triangulation<3>> distributed;
-  if (n_processes > 1) {
-    std::vector<unsigned> owner;
-    if (root)
-      owner = overlap_partition(*joint.mesh, balls, joint.constrained, n_processes);
-    distributed =
-        fem::distribute_mesh(*joint.mesh, dealii::Utilities::MPI::broadcast(world, owner), world);
-    if (!root)
-      lap.bolt_axes.clear(); // the bolts are process 0's
-  }
+  const auto distributed = distribute_hybrid_mesh(*joint.mesh, balls, joint.constrained, world);
+  if (!root)
+    lap.bolt_axes.clear(); // the bolts are process 0's
 
   // The continuum on both plates' far fields; the grips on each plate's jaws.
   const dem::PlateLattice lower_grid = plate_grid(jg, setup.lattice, 0.0);

@@ -206,6 +206,8 @@ bool writes_results(const coupling::HybridModel& model) {
   return dealii::Utilities::MPI::this_mpi_process(model.continuum().communicator()) == 0;
 }
 
+namespace {
+/// distribute_hybrid_mesh()'s partition: each cell's process.
 std::vector<unsigned> overlap_partition(const dealii::Triangulation<3>& serial,
                                         const dem::Particles& balls,
                                         const std::vector<std::uint32_t>& overlap,
@@ -230,6 +232,21 @@ std::vector<unsigned> overlap_partition(const dealii::Triangulation<3>& serial,
   std::vector<double> load(n_processes, 0.0);
   load[0] = static_cast<double>(balls.size());
   return fem::partition_along_x(serial, n_processes, {}, pinned, load);
+}
+} // namespace
+
+std::unique_ptr<dealii::parallel::fullydistributed::Triangulation<3>>
+distribute_hybrid_mesh(const dealii::Triangulation<3>& serial,
+                       const dem::Particles& balls,
+                       const std::vector<std::uint32_t>& overlap,
+                       MPI_Comm world) {
+  const unsigned n_processes = dealii::Utilities::MPI::n_mpi_processes(world);
+  if (n_processes == 1)
+    return nullptr;
+  std::vector<unsigned> owner;
+  if (dealii::Utilities::MPI::this_mpi_process(world) == 0)
+    owner = overlap_partition(serial, balls, overlap, n_processes);
+  return fem::distribute_mesh(serial, dealii::Utilities::MPI::broadcast(world, owner), world);
 }
 
 nlohmann::json coupling_json(const HybridSetup& hs,
@@ -559,19 +576,11 @@ int run_hybrid_plate(const input::SceneParameters& scene,
   choose_continuum_constants(hs, scene, setup);
   const coupling::BridgingDomain& domain = plate.domain;
   // On several processes (mpirun): process 0 holds every particle and the cells round the
-  // overlaps, the continuum's other cells go to the rest (overlap_partition).
+  // overlaps, the continuum's other cells go to the rest (distribute_hybrid_mesh).
   const MPI_Comm world = MPI_COMM_WORLD;
-  const unsigned n_processes = dealii::Utilities::MPI::n_mpi_processes(world);
   const bool root = dealii::Utilities::MPI::this_mpi_process(world) == 0;
-  std::unique_ptr<dealii::parallel::fullydistributed::Triangulation<3>> distributed;
-  if (n_processes > 1) {
-    std::vector<unsigned> owner;
-    if (root)
-      owner =
-          overlap_partition(*plate.mesh, plate.lattice.particles, plate.constrained, n_processes);
-    distributed =
-        fem::distribute_mesh(*plate.mesh, dealii::Utilities::MPI::broadcast(world, owner), world);
-  }
+  const auto distributed =
+      distribute_hybrid_mesh(*plate.mesh, plate.lattice.particles, plate.constrained, world);
 
   // The continuum on the far-field mesh, its weight the domain's.
   fem::ElasticitySolver fe(

@@ -9,6 +9,7 @@
 #include "coupling/hybrid_model.h"
 #include "coupling/hybrid_plate.h"
 #include "coupling/hybrid_tension.h"
+#include "fem/distributed_mesh.h"
 #include "fem/elasticity_solver.h"
 
 #include <nlohmann/json.hpp>
@@ -110,16 +111,18 @@ TensionRun run_hybrid_test(RunCheckpoints& checkpoints,
 /// which holds the particles; every process on one).
 bool writes_results(const coupling::HybridModel& model);
 
-/// A hybrid model's mesh over the processes: the cells that hold an overlap ball (found with a
-/// straight-sided mapping, so the cells round them too: every cell that shares a vertex with
-/// one) on process 0, which holds every particle, the rest in slabs along x, process 0's share
-/// less its particles' work. A ball counts as one cell: per step a ball and a trilinear cell
-/// (about one node, three unknowns) cost within a factor of two of each other
-/// (docs/validation/distributed_scaling.md, c_ball and c_dof). Each cell's process.
-std::vector<unsigned> overlap_partition(const dealii::Triangulation<3>& serial,
-                                        const dem::Particles& balls,
-                                        const std::vector<std::uint32_t>& overlap,
-                                        unsigned n_processes);
+/// A hybrid model's mesh over the processes of `world`: the cells that hold an overlap ball
+/// (found with a straight-sided mapping, so the cells round them too: every cell that shares a
+/// vertex with one) on process 0, which holds every particle, the rest in slabs along x, process
+/// 0's share less its particles' work. A ball counts as one cell: per step a ball and a
+/// trilinear cell (about one node, three unknowns) cost within a factor of two of each other
+/// (docs/validation/distributed_scaling.md, c_ball and c_dof). Process 0's `balls` and `overlap`
+/// decide (the others' are not read); null on one process. Collective.
+std::unique_ptr<dealii::parallel::fullydistributed::Triangulation<3>>
+distribute_hybrid_mesh(const dealii::Triangulation<3>& serial,
+                       const dem::Particles& balls,
+                       const std::vector<std::uint32_t>& overlap,
+                       MPI_Comm world);
 
 /// The hybrid model's part of summary.json (collective on several processes): sizes, overlap
 /// breaks, the time step and its bound, performance, the Coupling section as built with the
