@@ -8,6 +8,7 @@ add_library(fdem_coupling
   hybrid_tension.cc
   lattice_continuum.cc
   multiplier_solver.cc
+  particle_patches.cc
 )
 target_include_directories(fdem_coupling PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                                 $<INSTALL_INTERFACE:include/fdem>)

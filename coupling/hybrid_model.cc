@@ -2,6 +2,8 @@
 
 #include "common/lanczos.h"
 
+#include <deal.II/base/mpi.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -15,7 +17,9 @@ CoupledStepBound coupled_stable_step(const dem::MassScaledStiffness& particles,
                                      const std::vector<std::uint8_t>& prescribed,
                                      fem::ElasticitySolver& continuum,
                                      const Handshake& handshake,
-                                     double local_damping) {
+                                     double local_damping,
+                                     const std::vector<std::uint32_t>& node_patch,
+                                     std::size_t n_patches) {
   // The vectors: this process's particles (6 per ball), then the continuum's owned dofs.
   const std::size_t nD = particles.size();
   const std::size_t n_balls = prescribed.size();
@@ -70,23 +74,57 @@ CoupledStepBound coupled_stable_step(const dem::MassScaledStiffness& particles,
   // The vectors as the one-process run's: its particles' entries, then the continuum's in the
   // serial dof order; every dot product summed in that order (the particles' part on each
   // process, added in the processes' order: the one-process sum while one process holds them).
+  // With patches, the particles' entries patch by patch (their part of a dot product summed per
+  // patch, the patches in order): the same on any placement of the patches, and for one patch
+  // the one-process run's.
   const unsigned n_processes = continuum.n_processes();
   const MPI_Comm comm = continuum.communicator();
   const auto& part = *M.get_partitioner();
   std::vector<dealii::types::global_dof_index> serial(nC);
   for (std::size_t i = 0; i < nC; ++i)
     serial[i] = continuum.serial_index(part.local_to_global(static_cast<unsigned>(i)));
+  if (n_patches > 1 && node_patch.size() * 6 != nD)
+    throw std::invalid_argument("coupled_stable_step: " + std::to_string(node_patch.size()) +
+                                " node patches for " + std::to_string(nD / 6) + " nodes");
+  const auto patch_of = [&](std::size_t entry) -> std::size_t {
+    return n_patches > 1 ? node_patch[entry / 6] : 0;
+  };
+  // Each particle entry's number patch by patch, over every process.
+  std::vector<double> entries_of_patch(n_patches, 0.0); // counts, exact as doubles below 2^53
+  for (std::size_t q = 0; q < nD; ++q)
+    entries_of_patch[patch_of(q)] += 1.0;
+  const auto sum_over_processes = [&](std::vector<double>& v) {
+    if (n_processes > 1 && !v.empty()) {
+      const std::vector<double> mine = v;
+      dealii::Utilities::MPI::sum(dealii::ArrayView<const double>(mine.data(), mine.size()), comm,
+                                  dealii::ArrayView<double>(v.data(), v.size()));
+    }
+  };
+  sum_over_processes(entries_of_patch);
+  std::vector<std::size_t> entry_number(nD);
+  std::size_t n_particle_entries = 0;
+  {
+    std::vector<std::size_t> next(n_patches);
+    for (std::size_t p = 0; p < n_patches; ++p) {
+      next[p] = n_particle_entries;
+      n_particle_entries += static_cast<std::size_t>(entries_of_patch[p]);
+    }
+    for (std::size_t q = 0; q < nD; ++q)
+      entry_number[q] = next[patch_of(q)]++;
+  }
   LanczosVectors vectors;
-  if (n_processes > 1) {
+  if (n_processes > 1 || n_patches > 1) {
     vectors.dot = [&](const std::vector<double>& x, const std::vector<double>& y) {
-      double particle_sum = 0.0;
+      std::vector<double> by_patch(n_patches, 0.0);
       for (std::size_t q = 0; q < nD; ++q)
-        particle_sum += x[q] * y[q];
+        by_patch[patch_of(q)] += x[q] * y[q];
       std::vector<std::pair<dealii::types::global_dof_index, double>> terms(nC);
       for (std::size_t i = 0; i < nC; ++i)
         terms[i] = {serial[i], x[nD + i] * y[nD + i]};
       double sum = 0.0;
-      for (const double p : dealii::Utilities::MPI::all_gather(comm, particle_sum))
+      // a patch's part is one process's, the others' exact zeros
+      sum_over_processes(by_patch);
+      for (const double p : by_patch)
         sum += p;
       std::vector<std::pair<dealii::types::global_dof_index, double>> all;
       for (const auto& t : dealii::Utilities::MPI::all_gather(comm, terms))
@@ -97,16 +135,10 @@ CoupledStepBound coupled_stable_step(const dem::MassScaledStiffness& particles,
       return sum;
     };
     vectors.start = [&](std::vector<double>& v) {
-      unsigned long long mine = nD, before = 0;
-      MPI_Exscan(&mine, &before, 1, MPI_UNSIGNED_LONG_LONG, MPI_SUM, comm);
-      if (dealii::Utilities::MPI::this_mpi_process(comm) == 0)
-        before = 0; // MPI_Exscan leaves process 0's undefined
-      const auto n_particle_entries =
-          static_cast<std::size_t>(dealii::Utilities::MPI::sum(mine, comm));
       const std::vector<double> draws =
           lanczos_start_draws(n_particle_entries + continuum.n_dofs());
       for (std::size_t q = 0; q < nD; ++q)
-        v[q] = draws[before + q];
+        v[q] = draws[entry_number[q]];
       for (std::size_t i = 0; i < nC; ++i)
         v[nD + i] = draws[n_particle_entries + serial[i]];
     };

@@ -34,11 +34,18 @@ struct CoupledStepBound {
 
 /// `particles`: the particle model's mass-scaled stiffness (weighted masses and bonds, with the
 /// contacts its bound counts); `particle_prescribed`: per particle its PrescribedDof mask.
+/// With `n_patches` > 1 the particles are patches (`node_patch`: per node of `particles`, its
+/// patch; a process holds whole patches) and the iteration is the same whichever process holds
+/// which patch: its particle entries are numbered patch by patch (each patch's nodes in this
+/// process's order) and each dot product sums each patch's entries, then the patches in order,
+/// then the continuum's dofs in the serial order.
 CoupledStepBound coupled_stable_step(const dem::MassScaledStiffness& particles,
                                      const std::vector<std::uint8_t>& particle_prescribed,
                                      fem::ElasticitySolver& continuum,
                                      const Handshake& handshake,
-                                     double local_damping);
+                                     double local_damping,
+                                     const std::vector<std::uint32_t>& node_patch = {},
+                                     std::size_t n_patches = 1);
 
 /// One step of the hybrid model (leapfrog, v at half steps):
 ///   forces of both models at x_n; each model's own kick; the handshake's correction of both

@@ -3,6 +3,7 @@
 #include "common/errors.h"
 #include "coupling/handshake.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -80,7 +81,7 @@ void HybridGrippedSpecimen::step(double v) {
   std::vector<DamageEvent> mine;
   for (const auto& br : sim.new_breaks()) {
     const auto i = sim.bonds().i[br.bond], j = sim.bonds().j[br.bond];
-    const DamageEvent e{br.bond,
+    const DamageEvent e{bond_ids_.empty() ? br.bond : bond_ids_[br.bond],
                         br.step,
                         static_cast<std::uint8_t>(br.mode),
                         0.5 * (p.x0[3 * i] + p.x0[3 * j]),
@@ -100,6 +101,9 @@ void HybridGrippedSpecimen::step(double v) {
         damage_.push_back(
             {static_cast<std::size_t>(part[k]), static_cast<std::uint64_t>(part[k + 1]),
              static_cast<std::uint8_t>(part[k + 2]), part[k + 3], part[k + 4], part[k + 5]});
+    if (!bond_ids_.empty())
+      std::stable_sort(damage_.begin(), damage_.end(),
+                       [](const DamageEvent& a, const DamageEvent& b) { return a.bond < b.bond; });
   } else
     damage_ = std::move(mine);
   for (const auto& e : damage_)

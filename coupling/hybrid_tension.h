@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fdem::coupling {
@@ -65,6 +66,10 @@ public:
   double wave_transit_time() const override { return transit_; }
   double free_length() const override { return free_length_; }
 
+  /// With the particles on several processes (a process's patches each): per bond of this
+  /// process's particle model, its index in the whole run's (the bond order a one-process run
+  /// has). The new damage then names those, each step's in that order on every process.
+  void set_bond_ids(std::vector<std::uint32_t> ids) { bond_ids_ = std::move(ids); }
   /// Bonds that broke in the overlap so far (their midpoint in it).
   std::size_t overlap_breaks() const { return overlap_breaks_; }
   /// Called once, at the first bond that breaks in the overlap.
@@ -87,6 +92,7 @@ private:
   std::array<GaugePoint, 2> gauge_;
   double transit_, free_length_;
   std::vector<DamageEvent> damage_;
+  std::vector<std::uint32_t> bond_ids_; ///< set_bond_ids(); empty: this process's own
   std::size_t overlap_breaks_ = 0;
   std::size_t broken_ = 0;   ///< on several processes: all of them's, summed at each step
   double moving_load_ = 0.0; ///< the moving grip's reaction at the last step (sum_of: collective)

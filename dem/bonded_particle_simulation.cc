@@ -92,35 +92,58 @@ BondedParticleSimulation::BondedParticleSimulation(Particles particles,
   }
 }
 
-void BondedParticleSimulation::colour_bonds() {
-  const std::size_t N = p_.size(), M = b_.size();
-  // Greedy edge colouring in bond order: each bond takes the lowest colour that neither of its
-  // balls has yet. At most 2 (max bonds per ball) - 1 colours.
-  std::vector<std::uint64_t> used(N, 0);
-  std::vector<std::uint8_t> colour(M);
+namespace {
+/// Greedy edge colouring in bond order: each bond takes the lowest colour that neither of its
+/// balls has yet. At most 2 (max bonds per ball) - 1 colours. Returns the colour count.
+std::size_t
+colour_greedily(std::size_t n_particles, const Bonds& b, std::vector<std::uint8_t>& colour) {
+  std::vector<std::uint64_t> used(n_particles, 0);
+  colour.resize(b.size());
   std::size_t n_colours = 0;
-  for (std::size_t k = 0; k < M; ++k) {
-    const std::uint64_t taken = used[b_.i[k]] | used[b_.j[k]];
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    const std::uint64_t taken = used[b.i[k]] | used[b.j[k]];
     if (taken == ~std::uint64_t(0))
-      throw std::invalid_argument("bond colouring: balls " + std::to_string(b_.i[k]) + " and " +
-                                  std::to_string(b_.j[k]) +
+      throw std::invalid_argument("bond colouring: balls " + std::to_string(b.i[k]) + " and " +
+                                  std::to_string(b.j[k]) +
                                   " have 64 colours taken (more than 32 bonds per ball)");
     const auto c = static_cast<std::size_t>(__builtin_ctzll(~taken));
     colour[k] = static_cast<std::uint8_t>(c);
-    used[b_.i[k]] |= std::uint64_t(1) << c;
-    used[b_.j[k]] |= std::uint64_t(1) << c;
+    used[b.i[k]] |= std::uint64_t(1) << c;
+    used[b.j[k]] |= std::uint64_t(1) << c;
     n_colours = std::max(n_colours, c + 1);
   }
-  // Bonds grouped by colour, in their old order within a colour (a stable counting sort).
-  colour_offsets_.assign(n_colours + 1, 0);
-  for (std::size_t k = 0; k < M; ++k)
-    ++colour_offsets_[colour[k] + 1];
+  return n_colours;
+}
+
+/// The bonds grouped by colour, in their old order within a colour (a stable counting sort);
+/// `offsets` gets each colour's first position.
+std::vector<std::size_t> order_by_colour(const std::vector<std::uint8_t>& colour,
+                                         std::size_t n_colours,
+                                         std::vector<std::size_t>& offsets) {
+  offsets.assign(n_colours + 1, 0);
+  for (const std::uint8_t c : colour)
+    ++offsets[c + 1];
   for (std::size_t c = 0; c < n_colours; ++c)
-    colour_offsets_[c + 1] += colour_offsets_[c];
-  std::vector<std::size_t> order(M), fill(colour_offsets_.begin(), colour_offsets_.end() - 1);
-  for (std::size_t k = 0; k < M; ++k)
+    offsets[c + 1] += offsets[c];
+  std::vector<std::size_t> order(colour.size()), fill(offsets.begin(), offsets.end() - 1);
+  for (std::size_t k = 0; k < colour.size(); ++k)
     order[fill[colour[k]]++] = k;
-  b_.reorder(order);
+  return order;
+}
+} // namespace
+
+std::vector<std::size_t> BondedParticleSimulation::bond_order(std::size_t n_particles,
+                                                              const Bonds& bonds) {
+  std::vector<std::uint8_t> colour;
+  const std::size_t n_colours = colour_greedily(n_particles, bonds, colour);
+  std::vector<std::size_t> offsets;
+  return order_by_colour(colour, n_colours, offsets);
+}
+
+void BondedParticleSimulation::colour_bonds() {
+  std::vector<std::uint8_t> colour;
+  const std::size_t n_colours = colour_greedily(p_.size(), b_, colour);
+  b_.reorder(order_by_colour(colour, n_colours, colour_offsets_));
   // Each colour's bonds in fixed blocks (the unit of parallel work and of the energy sum).
   colour_first_block_.assign(n_colours + 1, 0);
   for (std::size_t c = 0; c < n_colours; ++c)
@@ -307,6 +330,8 @@ void BondedParticleSimulation::update_positions() {
 }
 
 void BondedParticleSimulation::finish_step(double max_move2) {
+  if (contact_model_ && settings_.max_over_partners)
+    settings_.max_over_partners(&max_move2, 1);
   rebuild_if_moved(max_move2);
   for (auto* body : bodies_)
     body->advance(settings_.time_step, settings_.local_damping);
@@ -746,8 +771,6 @@ bool BondedParticleSimulation::bonded_intact(std::uint32_t a, std::uint32_t b) c
 void BondedParticleSimulation::rebuild_contact_candidates() {
   const std::size_t N = p_.size();
   x_at_rebuild_ = p_.x;
-  if (N == 0)
-    return;
   double rmax = 0.0;
   double lo[3] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::max(),
                   std::numeric_limits<double>::max()};
@@ -759,6 +782,18 @@ void BondedParticleSimulation::rebuild_contact_candidates() {
       hi[d] = std::max(hi[d], p_.x[3 * q + d]);
     }
   }
+  if (settings_.max_over_partners) {
+    // the grid of the whole model: a ball's candidates come in the same order in any part of it
+    double v[7] = {rmax, -lo[0], -lo[1], -lo[2], hi[0], hi[1], hi[2]};
+    settings_.max_over_partners(v, 7);
+    rmax = v[0];
+    for (int d = 0; d < 3; ++d) {
+      lo[d] = -v[1 + d];
+      hi[d] = v[4 + d];
+    }
+  }
+  if (N == 0)
+    return;
   const double h = 2.0 * rmax + settings_.verlet_skin;
   long nc[3];
   for (int d = 0; d < 3; ++d)

@@ -10,6 +10,7 @@
 #include "dem/vec3.h"
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -51,6 +52,13 @@ struct SimulationSettings {
   /// (ParallelBondBlock); false: bond by bond (ParallelBondModel::update), the reference the
   /// vector path is tested against. The same forces either way but for round-off.
   bool vector_bonds = true;
+  /// For a model split into parts each simulated on its own (a hybrid run's particle patches on
+  /// several processes): takes each of the n values' maximum over all the parts, in place, and
+  /// is called by every part at the same points (collective). The contacts' rebuild then comes
+  /// at the same step in every part, on the whole model's cell grid, so that each ball's contact
+  /// candidates, and the order its contacts are summed in, are those of the whole model. Empty:
+  /// the model is whole.
+  std::function<void(double* values, std::size_t n)> max_over_partners;
 };
 
 /// A bond that broke, and where.
@@ -131,6 +139,11 @@ public:
   /// and the engine's own bookkeeping (bond colours, boundary masks, the bond CSR of a model with
   /// contact); not the bodies'.
   std::size_t memory_bytes() const;
+  /// The order the simulation puts `bonds` in (of balls [0, n_particles)): bond k of the
+  /// simulation is bonds' order[k]. The colouring is greedy in the bonds' order, so a set of
+  /// bonds that shares no ball with the others (a particle patch) gets the same colours alone as
+  /// among them, and its bonds keep their order among themselves.
+  static std::vector<std::size_t> bond_order(std::size_t n_particles, const Bonds& bonds);
   /// Number of bond colours (parallel sweeps per step).
   std::size_t bond_colour_count() const { return colour_offsets_.size() - 1; }
 

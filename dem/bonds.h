@@ -47,8 +47,10 @@ struct Bonds {
   BondClass bond_class(std::size_t k) const { return kind_of_type[type[k]].cls; }
   bool is_interlaminar(std::size_t k) const { return kind_of_type[type[k]].interlaminar; }
 
-  /// Puts the bonds in the given order: bond k becomes old bond order[k]. Every per-bond array is
-  /// permuted here, beside the list of arrays, so a new array cannot be forgotten.
+  /// Puts the bonds in the given order: bond k becomes old bond order[k] (a permutation, or a
+  /// selection: the bonds not in `order` are dropped; the balls' indices i, j stay as they were).
+  /// Every per-bond array is taken here, beside the list of arrays, so a new array cannot be
+  /// forgotten.
   void reorder(const std::vector<std::size_t>& order) {
     permute(i, order, 1);
     permute(j, order, 1);
@@ -91,7 +93,7 @@ private:
   static void permute(std::vector<T>& v, const std::vector<std::size_t>& order, std::size_t per) {
     if (v.empty()) // an optional array
       return;
-    std::vector<T> out(v.size());
+    std::vector<T> out(per * order.size());
     for (std::size_t k = 0; k < order.size(); ++k)
       for (std::size_t c = 0; c < per; ++c)
         out[per * k + c] = v[per * order[k] + c];

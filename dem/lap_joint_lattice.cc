@@ -5,7 +5,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <unordered_map>
 
 namespace fdem::dem {
@@ -124,6 +127,40 @@ LapJointLattice build_lap_joint_lattice(const LapJointGeometry& g,
     j.bonds.add(b.bonds.i[k] + offset, b.bonds.j[k] + offset, b.bonds.type[k],
                 b.bonds.bond_class(k), b.bonds.is_interlaminar(k), b.bonds.length0[k]);
   return j;
+}
+
+LapJointLattice select_balls(const LapJointLattice& whole,
+                             const std::vector<std::uint32_t>& kept,
+                             std::vector<std::size_t>* kept_bonds) {
+  constexpr std::uint32_t dropped = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> new_index(whole.particles.size(), dropped);
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    if (kept[k] >= new_index.size() || (k > 0 && kept[k] <= kept[k - 1]))
+      throw std::invalid_argument("select_balls: the kept balls must be increasing indices below " +
+                                  std::to_string(new_index.size()) + " (entry " +
+                                  std::to_string(k) + " is " + std::to_string(kept[k]) + ")");
+    new_index[kept[k]] = static_cast<std::uint32_t>(k);
+  }
+  LapJointLattice part = whole;
+  part.particles = whole.particles.select(kept);
+  part.plate.resize(kept.size());
+  part.n_lower = 0;
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    part.plate[k] = whole.plate[kept[k]];
+    part.n_lower += kept[k] < whole.n_lower;
+  }
+  std::vector<std::size_t> bonds;
+  for (std::size_t b = 0; b < whole.bonds.size(); ++b)
+    if (new_index[whole.bonds.i[b]] != dropped && new_index[whole.bonds.j[b]] != dropped)
+      bonds.push_back(b);
+  part.bonds.reorder(bonds);
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    part.bonds.i[b] = new_index[part.bonds.i[b]];
+    part.bonds.j[b] = new_index[part.bonds.j[b]];
+  }
+  if (kept_bonds)
+    *kept_bonds = std::move(bonds);
+  return part;
 }
 
 std::vector<double> hole_wall_reach(const LapJointLattice& j, double hole_diameter) {

@@ -68,6 +68,14 @@ build_lap_joint_lattice(const LapJointGeometry& g,
                         double density,
                         const std::function<bool(double, double, double)>& keep = {});
 
+/// The balls `kept` of `whole` (indices, increasing) and the bonds whose two balls are kept, each
+/// in its order in `whole` (`kept_bonds`, if given, gets each kept bond's index there): a part of
+/// the joint (a process's particle patches). The lower plate's balls stay first. The bolt axes
+/// are whole's; the caller keeps those of its part. Throws std::invalid_argument if `kept` is not
+/// increasing or names a ball out of range.
+LapJointLattice select_balls(const LapJointLattice& whole,
+                             const std::vector<std::uint32_t>& kept,
+                             std::vector<std::size_t>* kept_bonds = nullptr);
 /// How far each ball reaches towards a bolt's shank (a radius of the hole's diameter): the
 /// balls of a hole's wall (those with an in-plane face neighbour position inside the hole) reach
 /// exactly to the hole's circle, r - D/2 for a centre at r from its axis; every other ball by its

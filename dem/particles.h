@@ -21,6 +21,22 @@ struct Particles {
   std::vector<std::uint8_t> lamina; ///< index of the lamina (layer group) the ball belongs to
 
   std::size_t size() const { return radius.size(); }
+  /// The balls `kept` (indices, in the order given): ball k becomes old ball kept[k]. Every
+  /// per-ball array is taken here, beside the list of arrays, so a new array cannot be forgotten.
+  Particles select(const std::vector<std::uint32_t>& kept) const {
+    Particles out;
+    take(x, out.x, kept, 3);
+    take(x0, out.x0, kept, 3);
+    take(v, out.v, kept, 3);
+    take(w, out.w, kept, 3);
+    take(f, out.f, kept, 3);
+    take(t, out.t, kept, 3);
+    take(radius, out.radius, kept, 1);
+    take(mass, out.mass, kept, 1);
+    take(inertia, out.inertia, kept, 1);
+    take(lamina, out.lamina, kept, 1);
+    return out;
+  }
 
   /// Appends a ball at rest; f, t, v, w start at zero.
   void add(double px, double py, double pz, double r, double m, double I, std::uint8_t lam) {
@@ -36,6 +52,18 @@ struct Particles {
     mass.push_back(m);
     inertia.push_back(I);
     lamina.push_back(lam);
+  }
+
+private:
+  template <class T>
+  static void take(const std::vector<T>& from,
+                   std::vector<T>& to,
+                   const std::vector<std::uint32_t>& kept,
+                   std::size_t per) {
+    to.resize(per * kept.size());
+    for (std::size_t k = 0; k < kept.size(); ++k)
+      for (std::size_t c = 0; c < per; ++c)
+        to[per * k + c] = from[per * kept[k] + c];
   }
 };
 

@@ -999,12 +999,15 @@ Tensor<1, 3> ElasticitySolver::displacement_at(const Point<3>& p) const {
   return Tensor<1, 3>({d[0], d[1], d[2]});
 }
 
+namespace {
+// deal.II numbers a hexahedron's vertices lexicographically; XDMF (as VTK) goes round the bottom
+// face, then the top.
+constexpr unsigned xdmf_order[8] = {0, 1, 3, 2, 4, 5, 7, 6};
+} // namespace
+
 MeshSnapshot ElasticitySolver::mesh_snapshot() const {
   MeshSnapshot m;
   std::vector<std::int64_t> index(triangulation_.n_vertices(), -1);
-  // deal.II numbers a hexahedron's vertices lexicographically; XDMF (as VTK) goes round the bottom
-  // face, then the top.
-  static constexpr unsigned xdmf_order[8] = {0, 1, 3, 2, 4, 5, 7, 6};
   const QMidpoint<3> centre;
   FEValues<3> fv(*mapping_, fe_, centre, update_gradients | update_quadrature_points);
   std::vector<Tensor<2, 3>> grad(1);
@@ -1046,17 +1049,28 @@ MeshSnapshot ElasticitySolver::gathered_mesh_snapshot() {
   const auto weight = Utilities::MPI::gather(communicator_, mine.weight);
   const auto hexahedra = Utilities::MPI::gather(communicator_, mine.hexahedra);
   const auto stress = Utilities::MPI::gather(communicator_, mine.stress);
-  // A vertex two processes share has the same coordinates and displacement (its owner's) to the
-  // bit on both: it is kept once, from the first process that has it.
+  // Each point's node, by its x dof in the serial order (in mesh_snapshot()'s order of points): a
+  // vertex two processes share is kept once, from the first process that has it; two nodes at
+  // one place (the plates of a joint, which pass through each other) stay two.
+  std::vector<types::global_dof_index> node;
+  {
+    std::vector<bool> seen_here(triangulation_.n_vertices(), false);
+    for (const auto& cell : dof_handler_.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const unsigned v : xdmf_order)
+          if (!seen_here[cell->vertex_index(v)]) {
+            seen_here[cell->vertex_index(v)] = true;
+            node.push_back(serial_index(cell->vertex_dof_index(v, 0)));
+          }
+  }
+  const auto nodes = Utilities::MPI::gather(communicator_, node);
   MeshSnapshot all;
-  std::map<std::array<std::uint64_t, 6>, std::uint32_t> seen;
+  std::map<types::global_dof_index, std::uint32_t> seen;
   for (std::size_t r = 0; r < positions.size(); ++r) { // process 0 only: the others get none
     std::vector<std::uint32_t> index(positions[r].size() / 3);
     for (std::size_t v = 0; v < index.size(); ++v) {
-      std::array<std::uint64_t, 6> key;
-      std::memcpy(key.data(), &positions[r][3 * v], 3 * sizeof(double));
-      std::memcpy(key.data() + 3, &displacements[r][3 * v], 3 * sizeof(double));
-      const auto [it, added] = seen.emplace(key, static_cast<std::uint32_t>(all.n_points()));
+      const auto [it, added] =
+          seen.emplace(nodes[r][v], static_cast<std::uint32_t>(all.n_points()));
       index[v] = it->second;
       if (!added)
         continue;

@@ -19,6 +19,7 @@ fdem_test_executable(fdem_unit_tests unit
   unit/test_hybrid_lap_joint.cc
   unit/test_bolt_pattern.cc
   unit/test_bolt_failure.cc
+  unit/test_particle_patches.cc
 )
 target_link_libraries(fdem_unit_tests PRIVATE fdem_dem fdem_coupling fdem_common)
 fdem_use_deal_ii(fdem_unit_tests)

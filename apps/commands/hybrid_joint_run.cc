@@ -8,6 +8,7 @@
 #include "common/errors.h"
 #include "common/results_writer.h"
 #include "coupling/hybrid_lap_joint.h"
+#include "coupling/particle_patches.h"
 #include "dem/bolt_assembly.h"
 #include "dem/lap_joint_model.h"
 #include "dem/spectral_time_step.h"
@@ -15,10 +16,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace fdem::app {
 
@@ -110,6 +114,120 @@ std::uint64_t contact_updates_of(const dem::BondedParticleSimulation& sim,
   return n;
 }
 
+/// This process's share of the joint's particles under mpirun: its patches' balls, bonds, overlap
+/// balls and bolts, and what the process that writes needs to gather the others' onto the whole.
+struct JointPart {
+  coupling::ParticlePatches patches;
+  bool spread = false;                 ///< the particles on more than one process
+  std::vector<std::uint32_t> balls;    ///< this process's, as the whole region's indices
+  std::vector<std::uint32_t> bond_ids; ///< spread: per bond of this process's simulation, the
+                                       ///< whole run's index (the one-process run's bond order)
+  std::vector<std::size_t> bolts;      ///< the joint's bolts this process holds
+  std::vector<dem::Vec3> axes;         ///< every bolt's axis
+  /// Spread, on process 0: the whole region, its bonds in the whole run's order, the balls'
+  /// final positions gathered into it at the end.
+  dem::LapJointLattice whole;
+};
+
+/// The patches of the joint's region (find_particle_patches): discs within two ball spacings of
+/// each other (a bond's or a contact's reach, with room) are one patch, and so are those whose
+/// overlaps lie in cells that share a vertex (patches_meeting_in_cells: their multipliers would
+/// be coupled through the continuum's dofs there). The same on every process.
+coupling::ParticlePatches joint_patches(const coupling::HybridLapJoint& joint, MPI_Comm world) {
+  const unsigned n = dealii::Utilities::MPI::n_mpi_processes(world);
+  const double reach = 4.0 * joint.lattice.radius;
+  const auto& d = joint.domain.spec();
+  const dem::Particles& balls = joint.lattice.particles;
+  const coupling::ParticlePatches apart = coupling::find_particle_patches(d, reach, balls, n);
+  if (apart.size() < 2)
+    return apart;
+  return coupling::find_particle_patches(
+      d, reach, balls, n, patches_meeting_in_cells(*joint.mesh, balls, joint.constrained, apart));
+}
+
+/// This process's patches of the joint: `joint` keeps their balls, bonds, overlap balls and bolt
+/// axes.
+JointPart
+take_patches(coupling::HybridLapJoint& joint, coupling::ParticlePatches patches, MPI_Comm world) {
+  const unsigned rank = dealii::Utilities::MPI::this_mpi_process(world);
+  dem::LapJointLattice& lap = joint.lattice;
+  JointPart part;
+  part.axes = lap.bolt_axes;
+  part.patches = std::move(patches);
+  for (const unsigned r : part.patches.process)
+    part.spread = part.spread || r != 0;
+  const auto bolt_patch = [&](std::size_t k) {
+    return part.patches.of_axis.empty() ? 0u : part.patches.of_axis[k];
+  };
+  for (std::size_t k = 0; k < part.axes.size(); ++k)
+    if (part.patches.process[bolt_patch(k)] == rank)
+      part.bolts.push_back(k);
+  part.balls = coupling::balls_of_process(part.patches, rank);
+  if (!part.spread && rank == 0)
+    return part; // process 0 holds every particle, as on one process
+  // This process's balls, their bonds in the simulation's order named by the whole run's.
+  const std::vector<std::size_t> whole_order =
+      dem::BondedParticleSimulation::bond_order(lap.particles.size(), lap.bonds);
+  std::vector<std::uint32_t> whole_index(whole_order.size());
+  for (std::size_t k = 0; k < whole_order.size(); ++k)
+    whole_index[whole_order[k]] = static_cast<std::uint32_t>(k);
+  std::vector<std::size_t> kept_bonds;
+  dem::LapJointLattice mine = dem::select_balls(lap, part.balls, &kept_bonds);
+  for (const std::size_t k :
+       dem::BondedParticleSimulation::bond_order(mine.particles.size(), mine.bonds))
+    part.bond_ids.push_back(whole_index[kept_bonds[k]]);
+  mine.bolt_axes.clear();
+  for (const std::size_t k : part.bolts)
+    mine.bolt_axes.push_back(part.axes[k]);
+  std::vector<std::uint32_t> constrained;
+  for (const std::uint32_t q : joint.constrained) {
+    const auto at = std::lower_bound(part.balls.begin(), part.balls.end(), q);
+    if (at != part.balls.end() && *at == q)
+      constrained.push_back(static_cast<std::uint32_t>(at - part.balls.begin()));
+  }
+  joint.constrained = std::move(constrained);
+  if (rank == 0) {
+    part.whole = std::move(lap);
+    part.whole.bonds.reorder(whole_order);
+  }
+  lap = std::move(mine);
+  return part;
+}
+
+/// Per node of the joint's mass-scaled stiffness (this process's balls, then its bolts' bodies),
+/// its patch.
+std::vector<std::uint32_t> node_patches(const JointPart& part, std::size_t n_nodes) {
+  std::vector<std::uint32_t> of_node;
+  for (const std::uint32_t q : part.balls)
+    of_node.push_back(part.patches.of_ball[q]);
+  const std::size_t bodies = n_nodes - of_node.size();
+  if (part.bolts.empty() ? bodies != 0 : bodies % part.bolts.size() != 0)
+    throw std::logic_error("node_patches: " + std::to_string(bodies) + " body nodes for " +
+                           std::to_string(part.bolts.size()) + " bolts");
+  for (const std::size_t k : part.bolts)
+    for (std::size_t b = 0; b < bodies / part.bolts.size(); ++b)
+      of_node.push_back(part.patches.of_axis.empty() ? 0u : part.patches.of_axis[k]);
+  return of_node;
+}
+
+/// Spread: every process's balls' positions into `whole` on process 0 (collective).
+void gather_positions(const JointPart& part,
+                      const dem::Particles& mine,
+                      dem::LapJointLattice& whole,
+                      MPI_Comm world) {
+  const unsigned n = dealii::Utilities::MPI::n_mpi_processes(world),
+                 rank = dealii::Utilities::MPI::this_mpi_process(world);
+  const std::vector<std::vector<double>> all = dealii::Utilities::MPI::gather(world, mine.x, 0);
+  if (rank != 0)
+    return;
+  for (unsigned r = 0; r < n; ++r) {
+    const std::vector<std::uint32_t> balls = coupling::balls_of_process(part.patches, r);
+    for (std::size_t k = 0; k < balls.size(); ++k)
+      for (int d = 0; d < 3; ++d)
+        whole.particles.x[3 * balls[k] + d] = all[r][3 * k + d];
+  }
+}
+
 /// The hybrid joint's parts, for its results.
 struct JointParts {
   const ParticleSetup& setup;
@@ -121,6 +239,8 @@ struct JointParts {
   const coupling::CoupledStepBound& bound;
   const std::vector<std::unique_ptr<dem::BoltAssembly>>& bolts;
   const BoltWatch& watch;
+  JointPart& part;
+  const ParticleTotals& totals;
 };
 
 /// load_displacement.csv, broken_bonds.csv, the joint's files and summary.json; returns the
@@ -132,33 +252,46 @@ nlohmann::json write_joint_results(const input::SceneParameters& scene,
                                    double wall,
                                    const fs::path& out) {
   const auto& g = scene.geometry;
-  const auto& [setup, hs, joint, model, handshake, specimen, bound, bolts, watch] = p;
+  const auto& [setup, hs, joint, model, handshake, specimen, bound, bolts, watch, part, totals] = p;
   const auto& [result, status, error, loop_wall] = run;
   const dem::BondedParticleSimulation& sim = model.particles();
-  const dem::LapJointLattice& lap = joint.lattice;
-  // Every process takes part in the whole model's numbers; process 0, which holds the
-  // particles, writes.
+  // Every process takes part in the whole model's numbers; process 0 writes, from the whole
+  // joint's balls (with the particles spread, gathered onto it).
   const nlohmann::json hybrid =
       hybrid_summary(scene, hs, joint.domain.spec(), joint.element_size, model, handshake, specimen,
                      bound, result, joint.mesh->n_active_cells(), wall, loop_wall, checkpoints);
+  const MPI_Comm comm = model.continuum().communicator();
+  const bool several = model.continuum().n_processes() > 1;
+  const std::size_t softening = several
+                                    ? dealii::Utilities::MPI::sum(sim.softening_bond_count(), comm)
+                                    : sim.softening_bond_count();
+  const std::uint64_t contact_updates =
+      several ? dealii::Utilities::MPI::sum(contact_updates_of(sim, bolts), comm)
+              : contact_updates_of(sim, bolts);
+  if (part.spread)
+    gather_positions(part, sim.particles(), part.whole, comm);
   if (!writes_results(model))
     return {};
+  const dem::LapJointLattice& lap = part.spread ? part.whole : joint.lattice;
+  const dem::Bonds& bonds = part.spread ? part.whole.bonds : sim.bonds();
+  const dem::Particles& balls = part.spread ? part.whole.particles : sim.particles();
   write_load_displacement(out, result, g.width * g.thickness);
   const BrokenBondTally tally = write_broken_bonds(
-      out, result, sim.bonds(), [&](std::size_t k) { return int(lap.plate[sim.bonds().i[k]]); });
+      out, result, bonds, [&](std::size_t k) { return int(lap.plate[bonds.i[k]]); });
   nlohmann::json geometry = {{"length_m", g.length},
                              {"width_m", g.width},
                              {"thickness_m", g.thickness},
                              {"hole_diameter_m", g.hole_diameter}};
   const nlohmann::json joint_json =
-      joint_results(scene, lap, watch, 1.0, sim, result, geometry, out);
-  nlohmann::json summary =
-      tension_summary(scene, "hybrid", status, error, result, tally,
-                      first_break_json(result, sim.bonds()), sim.softening_bond_count());
+      joint_results(scene, lap, watch, 1.0, bonds, balls, result, geometry, out);
+  nlohmann::json summary = tension_summary(scene, "hybrid", status, error, result, tally,
+                                           first_break_json(result, bonds), softening);
   summary.update(hybrid);
-  const std::uint64_t contact_updates = contact_updates_of(sim, bolts);
   summary["performance"]["contact_updates"] = contact_updates;
   summary["performance"]["contact_updates_per_s"] = contact_updates / std::max(loop_wall, 1e-9);
+  summary["particle_patches"] = {{"count", part.patches.size()},
+                                 {"balls", part.patches.balls},
+                                 {"process", part.patches.process}};
   summary.update({
       {"geometry", geometry},
       {"lattice", {{"kind", dem::name(setup.kind)}, {"radius_m", setup.radius}}},
@@ -173,18 +306,18 @@ void print_joint_report(const input::SceneParameters& scene,
                         const nlohmann::json& summary,
                         const coupling::HybridModel& model,
                         const coupling::HybridGrippedSpecimen& specimen,
+                        const ParticleTotals& totals,
                         double loop_wall,
                         const fs::path& out) {
-  const dem::BondedParticleSimulation& sim = model.particles();
   const fem::ElasticitySolver& fe = model.continuum();
   const bool plotted =
       scene.output.plots && summary.value("status", "") != "interrupted" && write_plots(out);
-  std::vector<std::string> lines = {hybrid_report_line(model, specimen, loop_wall)};
+  std::vector<std::string> lines = {hybrid_report_line(model, specimen, totals, loop_wall)};
   for (const auto& l : joint_report_lines(summary))
     lines.push_back(l);
   print_tension_report(
       scene, summary, lines,
-      std::to_string(sim.particles().size()) + " particles, " + std::to_string(sim.bonds().size()) +
+      std::to_string(totals.particles) + " particles, " + std::to_string(totals.bonds) +
           " bonds, " + std::to_string(fe.n_dofs()) + " FE unknowns",
       out,
       plotted ? " (plots: load_displacement.png, damage_map.png, "
@@ -203,23 +336,24 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   ParticleSetup setup = particle_setup(scene);
   HybridSetup hs = hybrid_setup(scene, setup);
   const dem::LapJointGeometry jg = joint_geometry(scene);
-  // On several processes (mpirun): process 0 holds every particle and the cells round the
-  // overlap, the continuum's other cells go to the rest (distribute_hybrid_mesh); the others build
-  // the joint without its balls.
+  // On several processes (mpirun): each particle patch (coupling::find_particle_patches) with the
+  // cells round its overlap on one process, the patches spread over the processes, the
+  // continuum's other cells shared out round them (distribute_hybrid_mesh). Every process builds
+  // the whole region, then keeps its patches (take_patches).
   const MPI_Comm world = MPI_COMM_WORLD;
   const bool root = dealii::Utilities::MPI::this_mpi_process(world) == 0;
   coupling::HybridLapJointSpec spec = joint_spec(scene, setup, hs, jg);
-  spec.particles = root;
   coupling::HybridLapJoint joint = coupling::build_hybrid_lap_joint(spec); // checks the region
   choose_continuum_constants(hs, scene, setup);
   const coupling::BridgingDomain& domain = joint.domain;
-  dem::LapJointLattice& lap = joint.lattice;
-  dem::Particles& balls = lap.particles;
   const double Lj = joint.joint_length, T = g.thickness, grip = scene.loading.grip_length;
 
-  const auto distributed = distribute_hybrid_mesh(*joint.mesh, balls, joint.constrained, world);
-  if (!root)
-    lap.bolt_axes.clear(); // the bolts are process 0's
+  coupling::ParticlePatches patches = joint_patches(joint, world);
+  const auto distributed = distribute_hybrid_mesh(*joint.mesh, joint.lattice.particles,
+                                                  joint.constrained, world, &patches);
+  JointPart part = take_patches(joint, std::move(patches), world);
+  dem::LapJointLattice& lap = joint.lattice;
+  dem::Particles& balls = lap.particles;
 
   // The continuum on both plates' far fields; the grips on each plate's jaws.
   const dem::PlateLattice lower_grid = plate_grid(jg, setup.lattice, 0.0);
@@ -247,9 +381,14 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   const dem::MassScaledStiffness A =
       dem::joint_mass_scaled_stiffness(lap, bolts, setup.types, contact);
   const coupling::CoupledStepBound bound =
-      coupling::coupled_stable_step(A, no_grips, fe, handshake, scene.solver.local_damping);
+      coupling::coupled_stable_step(A, no_grips, fe, handshake, scene.solver.local_damping,
+                                    node_patches(part, A.n_nodes()), part.patches.size());
   dem::SimulationSettings settings = setup.settings;
   settings.time_step = hybrid_time_step(scene, bound);
+  if (part.spread) // the contacts' rebuilds as the whole model's (collective)
+    settings.max_over_partners = [world](double* v, std::size_t n) {
+      MPI_Allreduce(MPI_IN_PLACE, v, static_cast<int>(n), MPI_DOUBLE, MPI_MAX, world);
+    };
   dem::BondedParticleSimulation sim(balls, lap.bonds, setup.types, settings);
   std::vector<const dem::BoltAssembly*> watched;
   for (const auto& bolt : bolts) {
@@ -266,16 +405,21 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   coupling::HybridGrippedSpecimen specimen(model, domain, grips.moving, grips.fixed, gauge,
                                            wave_transit(setup, Lj, spacing, joint.ball_mass),
                                            Lj - 2.0 * grip);
+  if (part.spread)
+    specimen.set_bond_ids(std::move(part.bond_ids));
   TensionLoading test(specimen, loading);
-  BoltWatch watch(watched, lap.bolt_axes);
+  BoltWatch watch(watched, part.axes);
+  if (fe.n_processes() > 1)
+    watch.spread(part.bolts, world);
   test.on_new_peak = [&] { watch.at_peak(); };
   test.on_record = [&](const CurvePoint& p) { watch.record(p); };
 
   // --- work ------------------------------------------------------------------------------------
   const std::unique_ptr<RunCheckpoints> checkpoints =
       RunCheckpoints::open(scene, out, resume, world);
+  const ParticleTotals totals = particle_totals(model);
   if (!quiet && root)
-    print_hybrid_start(scene, model, joint.constrained.size(), joint.mesh->n_active_cells(), bound);
+    print_hybrid_start(scene, model, totals, joint.mesh->n_active_cells(), bound);
   std::unique_ptr<ParticleSnapshotSeries> series =
       wire_hybrid_test(test, specimen, scene, out, quiet || !root, start);
   const TensionRun run =
@@ -283,10 +427,10 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
 
   // --- results ---------------------------------------------------------------------------------
   const nlohmann::json summary = write_joint_results(
-      scene, {setup, hs, joint, model, handshake, specimen, bound, bolts, watch}, run, *checkpoints,
-      checkpoints->wall(start), out);
+      scene, {setup, hs, joint, model, handshake, specimen, bound, bolts, watch, part, totals}, run,
+      *checkpoints, checkpoints->wall(start), out);
   if (root)
-    print_joint_report(scene, summary, model, specimen, run.loop_s, out);
+    print_joint_report(scene, summary, model, specimen, totals, run.loop_s, out);
   return exit_status(run);
 }
 

@@ -35,6 +35,8 @@
 #include <map>
 #include <memory>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 
 namespace fdem::app {
 
@@ -207,17 +209,18 @@ bool writes_results(const coupling::HybridModel& model) {
 }
 
 namespace {
-/// distribute_hybrid_mesh()'s partition: each cell's process.
-std::vector<unsigned> overlap_partition(const dealii::Triangulation<3>& serial,
-                                        const dem::Particles& balls,
-                                        const std::vector<std::uint32_t>& overlap,
-                                        unsigned n_processes) {
-  std::vector<int> pinned(serial.n_active_cells(), -1);
+/// Per overlap ball, the active cells (active_cell_index) that hold it, found with a
+/// straight-sided mapping (a ball on a face or an edge is in each cell there; a ball outside the
+/// mesh in none).
+std::vector<std::vector<unsigned>> cells_holding(const dealii::Triangulation<3>& serial,
+                                                 const dem::Particles& balls,
+                                                 const std::vector<std::uint32_t>& overlap) {
+  std::vector<std::vector<unsigned>> holding(overlap.size());
   const dealii::MappingQ1<3> q1;
   dealii::GridTools::Cache<3> cache(serial, q1);
-  const auto vertex_cells = dealii::GridTools::vertex_to_cell_map(serial);
   auto hint = serial.begin_active();
-  for (const std::uint32_t q : overlap) {
+  for (std::size_t k = 0; k < overlap.size(); ++k) {
+    const std::uint32_t q = overlap[k];
     const Point<3> x(balls.x0[3 * q], balls.x0[3 * q + 1], balls.x0[3 * q + 2]);
     const auto found = dealii::GridTools::find_active_cell_around_point(cache, x, hint);
     if (found.first == serial.end())
@@ -225,27 +228,97 @@ std::vector<unsigned> overlap_partition(const dealii::Triangulation<3>& serial,
     hint = found.first;
     for (const auto& [cell, ref] :
          dealii::GridTools::find_all_active_cells_around_point(q1, serial, x, 1e-6, found))
-      for (const unsigned v : cell->vertex_indices())
-        for (const auto& next : vertex_cells[cell->vertex_index(v)])
-          pinned[next->active_cell_index()] = 0;
+      holding[k].push_back(cell->active_cell_index());
   }
+  return holding;
+}
+
+/// distribute_hybrid_mesh()'s partition: each cell's process.
+std::vector<unsigned> overlap_partition(const dealii::Triangulation<3>& serial,
+                                        const dem::Particles& balls,
+                                        const std::vector<std::uint32_t>& overlap,
+                                        const coupling::ParticlePatches* patches,
+                                        unsigned n_processes) {
+  const auto process_of = [&](std::uint32_t q) {
+    return static_cast<int>(patches ? patches->process[patches->of_ball[q]] : 0u);
+  };
+  std::vector<dealii::Triangulation<3>::active_cell_iterator> cell_of(serial.n_active_cells());
+  for (const auto& cell : serial.active_cell_iterators())
+    cell_of[cell->active_cell_index()] = cell;
+  const auto holding = cells_holding(serial, balls, overlap);
+  // The cells that hold an overlap ball on its process (two processes' there would be one
+  // patch: patches_meeting_in_cells), then the cells that share a vertex with one, where free.
+  std::vector<int> pinned(serial.n_active_cells(), -1);
+  for (std::size_t k = 0; k < overlap.size(); ++k)
+    for (const unsigned c : holding[k]) {
+      const int owner = process_of(overlap[k]);
+      if (pinned[c] >= 0 && pinned[c] != owner)
+        throw std::logic_error("distribute_hybrid_mesh: a cell holds overlap balls of processes " +
+                               std::to_string(pinned[c]) + " and " + std::to_string(owner));
+      pinned[c] = owner;
+    }
+  const auto vertex_cells = dealii::GridTools::vertex_to_cell_map(serial);
+  std::vector<int> next_to = pinned;
+  for (std::size_t k = 0; k < overlap.size(); ++k)
+    for (const unsigned c : holding[k])
+      for (const unsigned v : cell_of[c]->vertex_indices())
+        for (const auto& next : vertex_cells[cell_of[c]->vertex_index(v)])
+          if (next_to[next->active_cell_index()] < 0)
+            next_to[next->active_cell_index()] = pinned[c];
   std::vector<double> load(n_processes, 0.0);
-  load[0] = static_cast<double>(balls.size());
-  return fem::partition_along_x(serial, n_processes, {}, pinned, load);
+  if (patches)
+    for (unsigned r = 0; r < n_processes; ++r)
+      load[r] = static_cast<double>(patches->balls_on(r));
+  else
+    load[0] = static_cast<double>(balls.size());
+  return fem::partition_along_x(serial, n_processes, {}, next_to, load);
 }
 } // namespace
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>>
+patches_meeting_in_cells(const dealii::Triangulation<3>& serial,
+                         const dem::Particles& balls,
+                         const std::vector<std::uint32_t>& overlap,
+                         const coupling::ParticlePatches& patches) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> joined;
+  if (patches.size() < 2)
+    return joined;
+  std::vector<std::uint32_t> first_axis(patches.size(), 0);
+  for (std::size_t a = patches.of_axis.size(); a-- > 0;)
+    first_axis[patches.of_axis[a]] = static_cast<std::uint32_t>(a);
+  std::vector<dealii::Triangulation<3>::active_cell_iterator> cell_of(serial.n_active_cells());
+  for (const auto& cell : serial.active_cell_iterators())
+    cell_of[cell->active_cell_index()] = cell;
+  const auto holding = cells_holding(serial, balls, overlap);
+  constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> vertex_patch(serial.n_vertices(), none);
+  for (std::size_t k = 0; k < overlap.size(); ++k) {
+    const std::uint32_t patch = patches.of_ball[overlap[k]];
+    for (const unsigned c : holding[k])
+      for (const unsigned v : cell_of[c]->vertex_indices()) {
+        std::uint32_t& at = vertex_patch[cell_of[c]->vertex_index(v)];
+        if (at != none && at != patch)
+          joined.emplace_back(first_axis[at], first_axis[patch]);
+        at = patch;
+      }
+  }
+  std::sort(joined.begin(), joined.end());
+  joined.erase(std::unique(joined.begin(), joined.end()), joined.end());
+  return joined;
+}
 
 std::unique_ptr<dealii::parallel::fullydistributed::Triangulation<3>>
 distribute_hybrid_mesh(const dealii::Triangulation<3>& serial,
                        const dem::Particles& balls,
                        const std::vector<std::uint32_t>& overlap,
-                       MPI_Comm world) {
+                       MPI_Comm world,
+                       const coupling::ParticlePatches* patches) {
   const unsigned n_processes = dealii::Utilities::MPI::n_mpi_processes(world);
   if (n_processes == 1)
     return nullptr;
   std::vector<unsigned> owner;
   if (dealii::Utilities::MPI::this_mpi_process(world) == 0)
-    owner = overlap_partition(serial, balls, overlap, n_processes);
+    owner = overlap_partition(serial, balls, overlap, patches, n_processes);
   return fem::distribute_mesh(serial, dealii::Utilities::MPI::broadcast(world, owner), world);
 }
 
@@ -257,6 +330,13 @@ nlohmann::json coupling_json(const HybridSetup& hs,
                              coupling::HybridModel& model,
                              const coupling::Handshake& handshake) {
   const auto& sim = model.particles();
+  // The handshake's sizes over every process (each holds its patches' rows).
+  std::size_t n[5] = {handshake.n_rows(), handshake.n_nonzeros_N(), handshake.n_nonzeros_factor(),
+                      handshake.n_blocks(), handshake.n_factors()};
+  if (model.continuum().n_processes() > 1)
+    dealii::Utilities::MPI::sum(dealii::ArrayView<const std::size_t>(n, 5),
+                                model.continuum().communicator(),
+                                dealii::ArrayView<std::size_t>(n, 5));
   return {
       {"region", coupling::name(built.region)},
       {"band_x_m", built.region == coupling::RegionKind::band ? nlohmann::json{built.x0, built.x1}
@@ -283,11 +363,11 @@ nlohmann::json coupling_json(const HybridSetup& hs,
       {"max_velocity_residual_m_per_s", model.max_velocity_residual()},
       {"final_displacement_residual_m",
        handshake.displacement_residual(sim.particles(), model.continuum().displacement())},
-      {"multiplier_rows", handshake.n_rows()},
-      {"nonzeros_N", handshake.n_nonzeros_N()},
-      {"nonzeros_factor", handshake.n_nonzeros_factor()},
-      {"multiplier_blocks", handshake.n_blocks()},
-      {"multiplier_factors", handshake.n_factors()}};
+      {"multiplier_rows", n[0]},
+      {"nonzeros_N", n[1]},
+      {"nonzeros_factor", n[2]},
+      {"multiplier_blocks", n[3]},
+      {"multiplier_factors", n[4]}};
 }
 
 namespace {
@@ -325,21 +405,70 @@ double wave_transit(const ParticleSetup& setup, double length, double spacing, d
   return length / (spacing * std::sqrt(kn_max / ball_mass));
 }
 
+ParticleTotals particle_totals(const coupling::HybridModel& model) {
+  const auto& sim = model.particles();
+  ParticleTotals t{sim.particles().size(), sim.bonds().size(), model.handshake().n_constrained()};
+  const fem::ElasticitySolver& fe = model.continuum();
+  if (fe.n_processes() > 1) {
+    std::size_t n[3] = {t.particles, t.bonds, t.overlap};
+    dealii::Utilities::MPI::sum(dealii::ArrayView<const std::size_t>(n, 3), fe.communicator(),
+                                dealii::ArrayView<std::size_t>(n, 3));
+    t = {n[0], n[1], n[2]};
+  }
+  return t;
+}
+
 void print_hybrid_start(const input::SceneParameters& scene,
                         const coupling::HybridModel& model,
-                        std::size_t n_overlap,
+                        const ParticleTotals& totals,
                         std::size_t n_cells,
                         const coupling::CoupledStepBound& bound) {
   const auto& sim = model.particles();
   const double alpha = scene.solver.local_damping;
-  std::cerr << "fdem run " << scene.scene.name << ": hybrid, " << sim.particles().size()
-            << " particles (" << n_overlap << " in the overlap), " << sim.bonds().size()
-            << " bonds, " << model.continuum().n_dofs() << " FE unknowns (" << n_cells
-            << " hexahedra, FE_Q(" << scene.mesh.degree << ")), time step " << model.time_step()
+  std::cerr << "fdem run " << scene.scene.name << ": hybrid, " << totals.particles << " particles ("
+            << totals.overlap << " in the overlap), " << totals.bonds << " bonds, "
+            << model.continuum().n_dofs() << " FE unknowns (" << n_cells << " hexahedra, FE_Q("
+            << scene.mesh.degree << ")), time step " << model.time_step()
             << " s (coupled pair's stable step " << (alpha > 0.0 ? bound.damped : bound.undamped)
             << " s, Lanczos, " << bound.iterations << " iterations), " << sim.settings().threads
             << " thread(s)\n";
 }
+
+namespace {
+/// Every process's particles in one snapshot on process 0, each process's balls and bonds after
+/// the previous one's (collective; where process 0 holds every particle, its own snapshot).
+ParticleSnapshot gathered_particle_snapshot(const coupling::HybridModel& model) {
+  ParticleSnapshot mine = snapshot_of(model.particles());
+  const fem::ElasticitySolver& fe = model.continuum();
+  if (fe.n_processes() == 1)
+    return mine;
+  const MPI_Comm comm = fe.communicator();
+  const auto gather = [&](auto& v) {
+    const auto parts = dealii::Utilities::MPI::gather(comm, v, 0);
+    v.clear();
+    for (const auto& part : parts)
+      v.insert(v.end(), part.begin(), part.end());
+  };
+  // each process's bonds name its own balls: offset by the balls before it
+  const auto counts = dealii::Utilities::MPI::gather(comm, mine.radii.size(), 0);
+  std::vector<std::size_t> first(counts.size(), 0);
+  for (std::size_t r = 1; r < counts.size(); ++r)
+    first[r] = first[r - 1] + counts[r - 1];
+  const auto bond_counts = dealii::Utilities::MPI::gather(comm, mine.bond_state.size(), 0);
+  gather(mine.positions);
+  gather(mine.displacements);
+  gather(mine.radii);
+  gather(mine.bond_particles);
+  gather(mine.bond_state);
+  gather(mine.bond_class);
+  gather(mine.bond_interlaminar);
+  std::size_t b = 0;
+  for (std::size_t r = 0; r < bond_counts.size(); ++r)
+    for (std::size_t k = 0; k < 2 * bond_counts[r]; ++k, ++b)
+      mine.bond_particles[b] += static_cast<std::uint32_t>(first[r]);
+  return mine;
+}
+} // namespace
 
 std::unique_ptr<ParticleSnapshotSeries>
 wire_hybrid_test(TensionLoading& test,
@@ -349,12 +478,15 @@ wire_hybrid_test(TensionLoading& test,
                  bool quiet,
                  std::chrono::steady_clock::time_point start) {
   if (!writes_results(specimen.model())) {
-    // quiet and without warnings; a snapshot's mesh is gathered from every process, and process
-    // 0 writes it
+    // quiet and without warnings; a snapshot's particles and mesh are gathered from every
+    // process, and process 0 writes them
     if (scene.output.snapshots > 0) {
       test.snapshot_count = scene.output.snapshots;
       coupling::HybridModel* model = &specimen.model();
-      test.on_snapshot = [model] { model->continuum().gathered_mesh_snapshot(); };
+      test.on_snapshot = [model] {
+        gathered_particle_snapshot(*model);
+        model->continuum().gathered_mesh_snapshot();
+      };
     }
     return nullptr;
   }
@@ -371,7 +503,7 @@ wire_hybrid_test(TensionLoading& test,
     coupling::HybridModel* model = &specimen.model();
     ParticleSnapshotSeries* to = series.get();
     test.on_snapshot = [model, to] {
-      ParticleSnapshot s = snapshot_of(model->particles());
+      ParticleSnapshot s = gathered_particle_snapshot(*model);
       s.mesh = model->continuum().gathered_mesh_snapshot();
       to->write(s);
     };
@@ -430,6 +562,11 @@ nlohmann::json hybrid_summary(const input::SceneParameters& scene,
   const auto over_processes = [&](double x) {
     return fe.n_processes() > 1 ? dealii::Utilities::MPI::sum(x, comm) : x;
   };
+  const auto count_over_processes = [&](std::size_t n) {
+    return fe.n_processes() > 1 ? dealii::Utilities::MPI::sum(n, comm) : n;
+  };
+  const ParticleTotals totals = particle_totals(model);
+  const std::size_t bond_updates = count_over_processes(sim.bond_updates());
   const double kinetic = over_processes(sim.kinetic_energy()) + fe.kinetic_energy();
   const double strain = over_processes(sim.bond_strain_energy()) + fe.strain_energy();
   const std::vector<double> memory =
@@ -438,11 +575,11 @@ nlohmann::json hybrid_summary(const input::SceneParameters& scene,
   const double steps = std::max<double>(1.0, static_cast<double>(result.steps));
   const double spacing = 2.0 * scene.ball_radius();
   return {
-      {"n_particles", sim.particles().size()},
-      {"n_bonds", sim.bonds().size()},
+      {"n_particles", totals.particles},
+      {"n_bonds", totals.bonds},
       {"n_fe_dofs", fe.n_dofs()},
       {"n_fe_cells", n_cells},
-      {"n_overlap_particles", handshake.n_constrained()},
+      {"n_overlap_particles", totals.overlap},
       {"overlap_breaks", specimen.overlap_breaks()},
       {"time_step_s", model.time_step()},
       {"stable_time_step_s", alpha > 0.0 ? bound.damped : bound.undamped},
@@ -461,8 +598,8 @@ nlohmann::json hybrid_summary(const input::SceneParameters& scene,
         {"setup_s", wall - loop_wall},
         {"peak_memory_bytes", memory.front()},
         {"peak_memory_bytes_per_process", memory},
-        {"bond_updates", sim.bond_updates()},
-        {"bond_updates_per_s", sim.bond_updates() / std::max(loop_wall, 1e-9)},
+        {"bond_updates", bond_updates},
+        {"bond_updates_per_s", bond_updates / std::max(loop_wall, 1e-9)},
         {"coupling_s", model.coupling_seconds()},
         {"continuum_s", model.continuum_seconds()},
         {"coupling_time_per_step_s", model.coupling_seconds() / steps},
@@ -479,10 +616,11 @@ nlohmann::json hybrid_summary(const input::SceneParameters& scene,
 
 std::string hybrid_report_line(const coupling::HybridModel& model,
                                const coupling::HybridGrippedSpecimen& specimen,
+                               const ParticleTotals& totals,
                                double loop_wall) {
   std::ostringstream line;
-  line << "hybrid: " << model.handshake().n_constrained() << " balls in the overlap, "
-       << model.continuum().n_dofs() << " FE unknowns, coupling " << std::setprecision(3)
+  line << "hybrid: " << totals.overlap << " balls in the overlap, " << model.continuum().n_dofs()
+       << " FE unknowns, coupling " << std::setprecision(3)
        << 100.0 * model.coupling_seconds() / std::max(loop_wall, 1e-9) << " % of the time loop, "
        << specimen.overlap_breaks() << " bonds broken in the overlap";
   return line.str();
@@ -528,6 +666,7 @@ void report_hybrid_plate(const input::SceneParameters& scene,
   const nlohmann::json hybrid =
       hybrid_summary(scene, hs, plate.domain.spec(), plate.element_size, model, handshake, specimen,
                      bound, result, plate.mesh->n_active_cells(), wall, loop_wall, checkpoints);
+  const ParticleTotals totals = particle_totals(model);
   if (!writes_results(model))
     return;
   write_load_displacement(out, result, g.width * g.thickness);
@@ -554,7 +693,7 @@ void report_hybrid_plate(const input::SceneParameters& scene,
 
   const bool plotted = scene.output.plots && status != "interrupted" && write_plots(out);
   print_tension_report(
-      scene, summary, {hybrid_report_line(model, specimen, loop_wall)},
+      scene, summary, {hybrid_report_line(model, specimen, totals, loop_wall)},
       std::to_string(sim.particles().size()) + " particles, " + std::to_string(sim.bonds().size()) +
           " bonds, " + std::to_string(model.continuum().n_dofs()) + " FE unknowns",
       out, plotted ? " (plots: load_displacement.png, damage_map.png, layout.png)" : "");
@@ -629,8 +768,9 @@ int run_hybrid_plate(const input::SceneParameters& scene,
   // --- work ------------------------------------------------------------------------------------
   const std::unique_ptr<RunCheckpoints> checkpoints =
       RunCheckpoints::open(scene, out, resume, world);
+  const ParticleTotals totals = particle_totals(model);
   if (!quiet && root)
-    print_hybrid_start(scene, model, plate.constrained.size(), plate.mesh->n_active_cells(), bound);
+    print_hybrid_start(scene, model, totals, plate.mesh->n_active_cells(), bound);
   std::unique_ptr<ParticleSnapshotSeries> series =
       wire_hybrid_test(test, specimen, scene, out, quiet || !root, start);
   const TensionRun run =

@@ -9,6 +9,7 @@
 #include "coupling/hybrid_model.h"
 #include "coupling/hybrid_plate.h"
 #include "coupling/hybrid_tension.h"
+#include "coupling/particle_patches.h"
 #include "fem/distributed_mesh.h"
 #include "fem/elasticity_solver.h"
 
@@ -18,6 +19,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fdem::app {
@@ -77,10 +79,16 @@ FeGripDofs set_fe_grips(fem::ElasticitySolver& fe,
 /// unweighted `ball_mass` (as the particle model's).
 double wave_transit(const ParticleSetup& setup, double length, double spacing, double ball_mass);
 
+/// The particle model's sizes over every process (collective: each process holds its patches).
+struct ParticleTotals {
+  std::size_t particles = 0, bonds = 0, overlap = 0;
+};
+ParticleTotals particle_totals(const coupling::HybridModel& model);
+
 /// The start line on stderr.
 void print_hybrid_start(const input::SceneParameters& scene,
                         const coupling::HybridModel& model,
-                        std::size_t n_overlap,
+                        const ParticleTotals& totals,
                         std::size_t n_cells,
                         const coupling::CoupledStepBound& bound);
 
@@ -113,16 +121,28 @@ bool writes_results(const coupling::HybridModel& model);
 
 /// A hybrid model's mesh over the processes of `world`: the cells that hold an overlap ball
 /// (found with a straight-sided mapping, so the cells round them too: every cell that shares a
-/// vertex with one) on process 0, which holds every particle, the rest in slabs along x, process
-/// 0's share less its particles' work. A ball counts as one cell: per step a ball and a
-/// trilinear cell (about one node, three unknowns) cost within a factor of two of each other
-/// (docs/validation/distributed_scaling.md, c_ball and c_dof). Process 0's `balls` and `overlap`
-/// decide (the others' are not read); null on one process. Collective.
+/// vertex with one) on the process that holds the ball (its patch's, `patches`; null: process 0
+/// holds every particle), the rest in slabs along x, each process's share less its particles'
+/// work. A ball counts as one cell: per step a ball and a trilinear cell (about one node, three
+/// unknowns) cost within a factor of two of each other (docs/validation/distributed_scaling.md,
+/// c_ball and c_dof). Process 0's `balls`, `overlap` and `patches` decide (the others' are not
+/// read); null on one process. Collective.
 std::unique_ptr<dealii::parallel::fullydistributed::Triangulation<3>>
 distribute_hybrid_mesh(const dealii::Triangulation<3>& serial,
                        const dem::Particles& balls,
                        const std::vector<std::uint32_t>& overlap,
-                       MPI_Comm world);
+                       MPI_Comm world,
+                       const coupling::ParticlePatches* patches = nullptr);
+
+/// The pairs of bolt axes (coupling::ParticlePatches::of_axis; each patch's first) whose patches'
+/// overlap balls lie in cells that share a vertex: the handshake's rows of the two would touch
+/// the same continuum dofs, so that the multipliers' solve couples them, and they must be one
+/// patch (find_particle_patches' `joined`). Of the serial mesh, by its vertices.
+std::vector<std::pair<std::uint32_t, std::uint32_t>>
+patches_meeting_in_cells(const dealii::Triangulation<3>& serial,
+                         const dem::Particles& balls,
+                         const std::vector<std::uint32_t>& overlap,
+                         const coupling::ParticlePatches& patches);
 
 /// The hybrid model's part of summary.json (collective on several processes): sizes, overlap
 /// breaks, the time step and its bound, performance, the Coupling section as built with the
@@ -144,6 +164,7 @@ nlohmann::json hybrid_summary(const input::SceneParameters& scene,
 /// The console report's hybrid line.
 std::string hybrid_report_line(const coupling::HybridModel& model,
                                const coupling::HybridGrippedSpecimen& specimen,
+                               const ParticleTotals& totals,
                                double loop_wall);
 
 /// Scene/model = hybrid, Scene/specimen = lap joint (hybrid_joint_run.cc).

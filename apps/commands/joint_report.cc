@@ -6,9 +6,11 @@
 #include "dem/bolt_failure.h"
 #include "dem/spring_bolt_estimate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 namespace fdem::app {
 
@@ -32,32 +34,80 @@ dem::LapJointGeometry joint_geometry(const input::SceneParameters& scene) {
 BoltWatch::BoltWatch(std::vector<const dem::BoltAssembly*> bolts, std::vector<dem::Vec3> axes)
     : bolts_(std::move(bolts))
     , axes_(std::move(axes))
-    , tilt_(bolts_.size(), 0.0)
-    , load_(bolts_.size(), 0.0)
-    , shift_(bolts_.size()) {}
+    , tilt_(axes_.size(), 0.0)
+    , load_(axes_.size(), 0.0)
+    , shift_(axes_.size()) {
+  for (std::size_t k = 0; k < bolts_.size(); ++k)
+    ids_.push_back(k);
+}
 
-double BoltWatch::load(std::size_t k) const {
-  return bolts_[k]->force_by_plate()[1].x;
+void BoltWatch::spread(std::vector<std::size_t> ids, MPI_Comm comm) {
+  if (ids.size() != bolts_.size())
+    throw std::invalid_argument("BoltWatch::spread: " + std::to_string(ids.size()) + " ids for " +
+                                std::to_string(bolts_.size()) + " bolts");
+  ids_ = std::move(ids);
+  comm_ = comm;
+  spread_ = true;
+}
+
+const dem::BoltAssembly& BoltWatch::first_bolt() const {
+  if (ids_.empty() || ids_.front() != 0)
+    throw std::logic_error("BoltWatch::first_bolt: the joint's first bolt is on another process");
+  return *bolts_.front();
+}
+
+std::vector<double> BoltWatch::values_now() const {
+  constexpr std::size_t per = 5;
+  std::vector<double> mine;
+  for (std::size_t k = 0; k < bolts_.size(); ++k) {
+    const dem::Vec3 shift = bolts_[k]->bolt().centre - axes_[ids_[k]];
+    mine.insert(mine.end(), {static_cast<double>(ids_[k]), bolts_[k]->tilt(),
+                             bolts_[k]->force_by_plate()[1].x, shift.x, shift.y, shift.z});
+  }
+  std::vector<double> all(per * axes_.size(), 0.0);
+  if (spread_) {
+    int n = 0;
+    MPI_Comm_size(comm_, &n);
+    const int count = static_cast<int>(mine.size());
+    std::vector<int> counts(static_cast<std::size_t>(n)), offsets(static_cast<std::size_t>(n), 0);
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
+    for (int r = 1; r < n; ++r)
+      offsets[static_cast<std::size_t>(r)] =
+          offsets[static_cast<std::size_t>(r - 1)] + counts[static_cast<std::size_t>(r - 1)];
+    std::vector<double> gathered(static_cast<std::size_t>(offsets.back() + counts.back()));
+    MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, gathered.data(), counts.data(), offsets.data(),
+                   MPI_DOUBLE, comm_);
+    mine.swap(gathered);
+  }
+  for (std::size_t e = 0; e + per < mine.size(); e += per + 1) {
+    const auto k = static_cast<std::size_t>(mine[e]);
+    std::copy(mine.begin() + static_cast<std::ptrdiff_t>(e + 1),
+              mine.begin() + static_cast<std::ptrdiff_t>(e + 1 + per),
+              all.begin() + static_cast<std::ptrdiff_t>(per * k));
+  }
+  return all;
 }
 
 void BoltWatch::at_peak() {
-  for (std::size_t k = 0; k < bolts_.size(); ++k) {
-    tilt_[k] = bolts_[k]->tilt();
-    shift_[k] = bolts_[k]->bolt().centre - axes_[k];
-    load_[k] = load(k);
+  const std::vector<double> v = values_now();
+  for (std::size_t k = 0; k < size(); ++k) {
+    tilt_[k] = v[5 * k];
+    load_[k] = v[5 * k + 1];
+    shift_[k] = dem::Vec3::load(&v[5 * k + 2]);
   }
 }
 
 void BoltWatch::record(const CurvePoint& p) {
-  std::vector<double> loads(bolts_.size());
-  for (std::size_t k = 0; k < bolts_.size(); ++k)
-    loads[k] = load(k);
+  const std::vector<double> v = values_now();
+  std::vector<double> loads(size());
+  for (std::size_t k = 0; k < size(); ++k)
+    loads[k] = v[5 * k + 1];
   history_.emplace_back(p, std::move(loads));
 }
 
 void BoltWatch::save_state(StateArchive& a, const std::string& prefix) const {
   std::vector<double> peak;
-  for (std::size_t k = 0; k < bolts_.size(); ++k)
+  for (std::size_t k = 0; k < size(); ++k)
     peak.insert(peak.end(), {tilt_[k], load_[k], shift_[k].x, shift_[k].y, shift_[k].z});
   a.put(prefix + ".at_peak", peak);
   std::vector<std::uint64_t> steps;
@@ -72,7 +122,7 @@ void BoltWatch::save_state(StateArchive& a, const std::string& prefix) const {
 }
 
 void BoltWatch::restore_state(const StateArchive& a, const std::string& prefix) {
-  const std::size_t B = bolts_.size();
+  const std::size_t B = size();
   std::vector<double> peak;
   a.get(prefix + ".at_peak", peak, 5 * B);
   for (std::size_t k = 0; k < B; ++k) {
@@ -97,7 +147,7 @@ void BoltWatch::restore_state(const StateArchive& a, const std::string& prefix) 
 void BoltWatch::write_csv(const fs::path& file) const {
   std::ostringstream csv;
   csv << columns::bolt_loads_columns;
-  for (std::size_t k = 0; k < bolts_.size(); ++k)
+  for (std::size_t k = 0; k < size(); ++k)
     csv << ",bolt_" << k << "_N";
   csv << "\n" << std::setprecision(10);
   for (const auto& [p, loads] : history_) {
@@ -265,11 +315,12 @@ nlohmann::json joint_results(const input::SceneParameters& scene,
                              const dem::LapJointLattice& lap,
                              const BoltWatch& bolts,
                              double bolt_mass_scale,
-                             const dem::BondedParticleSimulation& sim,
+                             const dem::Bonds& bonds,
+                             const dem::Particles& particles,
                              const TensionTestResult& result,
                              nlohmann::json& geometry,
                              const fs::path& out) {
-  const dem::BoltAssembly& bolt = bolts.bolt(0);
+  const dem::BoltAssembly& bolt = bolts.first_bolt();
   const dem::RigidBolt& b = bolt.bolt();
   const dem::LapJointGeometry jg = joint_geometry(scene);
   geometry["lap_length_m"] = jg.lap_length;
@@ -279,7 +330,6 @@ nlohmann::json joint_results(const input::SceneParameters& scene,
   geometry["upper_plate_x_m"] = {lap.upper_shift, lap.upper_shift + lap.plate_length};
   geometry["hole_center_m"] = {lap.bolt_axis.x, lap.bolt_axis.y};
   geometry["washer_diameter_m"] = scene.joint.washer_diameter;
-  const dem::Bonds& bonds = sim.bonds();
   nlohmann::json per_bolt;
   const nlohmann::json loads = bolt_loads(scene, lap, bolts, bonds, result, jg, per_bolt);
   // Where the joint broke first: the first broken bond's bolt (the nearest) and plate.
@@ -291,7 +341,7 @@ nlohmann::json joint_results(const input::SceneParameters& scene,
   }
   bolts.write_csv(out / "bolt_loads.csv");
   // The final state, for the side view and the section pictures.
-  write_particles_final(out, sim.particles(), [&](std::size_t q) { return int(lap.plate[q]); });
+  write_particles_final(out, particles, [&](std::size_t q) { return int(lap.plate[q]); });
   const dem::Vec3& shift = bolts.shift_at_peak(0);
   return {
       {"bolt",

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
+#include <mpi.h>
 #include <string>
 #include <utility>
 #include <vector>
@@ -23,16 +24,22 @@ dem::LapJointGeometry joint_geometry(const input::SceneParameters& scene);
 /// A joint's bolts watched over a run: each bolt's load (the x force the pulled, upper plate puts
 /// on it: the load it carries from plate to plate), tilt and displacement at the peak, and its
 /// load at every point of the curve (bolt_loads.csv).
+/// With the bolts spread over processes (a particle patch per process, spread()), each holds its
+/// own and at_peak() and record() gather every bolt's values onto every process (collective).
 class BoltWatch {
 public:
+  /// `axes`: every bolt's, in the joint's order; `bolts`: those this process holds (all of them
+  /// unless spread()).
   BoltWatch(std::vector<const dem::BoltAssembly*> bolts, std::vector<dem::Vec3> axes);
+  /// This process's bolts are the joint's `ids` (increasing); the others are elsewhere on `comm`.
+  void spread(std::vector<std::size_t> ids, MPI_Comm comm);
   /// Hooked to the test's on_new_peak and on_record.
   void at_peak();
   void record(const CurvePoint& p);
 
-  std::size_t size() const { return bolts_.size(); }
-  const dem::BoltAssembly& bolt(std::size_t k) const { return *bolts_[k]; }
-  double load(std::size_t k) const; ///< now, N
+  std::size_t size() const { return axes_.size(); } ///< the joint's bolts
+  /// The joint's first bolt (its pattern's first axis), which the process that writes holds.
+  const dem::BoltAssembly& first_bolt() const;
   double tilt_at_peak(std::size_t k) const { return tilt_[k]; }
   const dem::Vec3& shift_at_peak(std::size_t k) const { return shift_[k]; }
   double load_at_peak(std::size_t k) const { return load_[k]; }
@@ -43,8 +50,13 @@ public:
   void restore_state(const StateArchive& a, const std::string& prefix);
 
 private:
+  /// Per bolt of the joint: tilt, load, shift (x, y, z), now (gathered when spread).
+  std::vector<double> values_now() const;
   std::vector<const dem::BoltAssembly*> bolts_;
   std::vector<dem::Vec3> axes_;
+  std::vector<std::size_t> ids_; ///< per bolt held here, its index in the joint
+  MPI_Comm comm_ = MPI_COMM_SELF;
+  bool spread_ = false;
   std::vector<double> tilt_, load_;
   std::vector<dem::Vec3> shift_;
   std::vector<std::pair<CurvePoint, std::vector<double>>> history_;
@@ -53,13 +65,15 @@ private:
 /// summary.json's `joint` (the bolt, or the bolts with their loads and shares at the peak, broken
 /// bonds by plate and by section, each plate's cleavage split) from the joint's balls `lap` (the
 /// whole joint, or the hybrid's particle region: the breaks all lie in it), and
-/// particles_final.csv with each ball's plate and bolt_loads.csv. Adds the joint's lengths to
-/// `geometry`.
+/// particles_final.csv with each ball's plate and bolt_loads.csv. `bonds`, `particles`: the
+/// simulation's (or, with the particles on several processes, the whole run's gathered in the
+/// one-process run's order), the balls `lap`'s. Adds the joint's lengths to `geometry`.
 nlohmann::json joint_results(const input::SceneParameters& scene,
                              const dem::LapJointLattice& lap,
                              const BoltWatch& bolts,
                              double bolt_mass_scale,
-                             const dem::BondedParticleSimulation& sim,
+                             const dem::Bonds& bonds,
+                             const dem::Particles& particles,
                              const TensionTestResult& result,
                              nlohmann::json& geometry,
                              const std::filesystem::path& out);

@@ -223,7 +223,8 @@ struct ParticleRunReport {
     nlohmann::json joint_json = nullptr;
     if (lap)
       joint_json =
-          joint_results(scene, *lap, *watch, m.bolt_mass_scale, sim, result, geometry_json, out);
+          joint_results(scene, *lap, *watch, m.bolt_mass_scale, sim.bonds(), sim.particles(), result,
+                        geometry_json, out);
     const std::size_t n_softening = sim.softening_bond_count(); // past their strength, unbroken
     nlohmann::json summary = tension_summary(scene, "dem", run.status, run.error, result, tally,
                                              first_break_json(result, sim.bonds()), n_softening);

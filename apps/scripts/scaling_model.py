@@ -17,13 +17,15 @@ R global reductions and gathers a step and E neighbour exchanges a step (counted
 coupling/hybrid_tension.cc, coupling/handshake.cc, fem/elasticity_solver.cc); and an interconnect
 of latency alpha and bandwidth beta (named below: assumed, not measured here). A particle patch is
 not split, so two joints:
-  - joint_5x10_hybrid as shipped: its 31 mm patches meet and the particles are one region over
+  - joint_5x10_hybrid as shipped: its 31 mm patches meet and the particles are one patch over
     the whole lap (the net-section cracks run from hole to hole), on one process whatever the
-    count, which is also where today's code puts every particle (apps/commands/hybrid_joint_run.cc);
-  - the same joint with 12.5 mm patches (--set Coupling/size=0.0125: each washer and a ball
-    spacing; fifty separate patches), each patch on a process of its own and the continuum
-    balanced round them: what spreading the patches, the code's next step, gives. Such patches
-    hold bearing damage, not the cracks between the holes.
+    count (apps/commands/hybrid_joint_run.cc puts a patch and the cells round its overlap on one
+    process);
+  - the same joint with 12 mm patches and an overlap of two spacings (VARIANT: each washer and a
+    ball spacing; fifty patches whose overlaps' cells stand apart), which the code spreads over
+    the processes, largest first to the least loaded, the continuum balanced round them. Such
+    patches hold bearing damage, not the cracks between the holes. It is measured on 1 x 1 and
+    on 2 x 1 (a patch set on each process).
 
 Usage: scaling_model.py --fdem build/apps/fdem --bench build/apps/bench/fem_bench
                         [--steps 300] [--output docs/validation/distributed_scaling.md]
@@ -48,6 +50,9 @@ EXCHANGES = 5  # u's ghosts, v's ghosts, the increments (correction, damping), f
 # Assumed interconnect beyond this machine: an InfiniBand-class network.
 ALPHA = 2e-6  # s a message
 BETA = 10e9  # bytes/s
+# The joint with separate patches.
+VARIANT = ["--set", "Coupling/size=0.012", "--set", "Coupling/overlap width=2"]
+VARIANT_NAME = "12 mm patches, overlap 2 spacings"
 
 
 def run(cmd, what):
@@ -126,16 +131,19 @@ def main():
                 1e3 * (p["time_loop_s"] - p["continuum_s"] - p["coupling_s"]) / s["steps"],
                 1e3 * p["continuum_s"] / s["steps"], 1e3 * p["coupling_s"] / s["steps"],
                 " / ".join("%.0f" % (m / 2**20) for m in mem)))
-    small = hybrid_run(a.fdem, "joint_5x10_hybrid", 1, 1, a.steps, work,
-                       ["--set", "Coupling/size=0.0125"])
-    p = small["performance"]
-    rows.append("| joint_5x10_hybrid, 12.5 mm patches | 1 x 1 | %d | %d | %.2f | %.1f | %.1f | "
-                "%.1f | %.1f | %.0f |" % (
-                    small["n_particles"], small["n_fe_dofs"], p["setup_s"],
-                    1e3 * p["time_per_step_s"],
-                    1e3 * (p["time_loop_s"] - p["continuum_s"] - p["coupling_s"]) / small["steps"],
-                    1e3 * p["continuum_s"] / small["steps"], 1e3 * p["coupling_s"] / small["steps"],
-                    p["peak_memory_bytes"] / 2**20))
+    for processes in (1, 2):
+        s = hybrid_run(a.fdem, "joint_5x10_hybrid", processes, 1, a.steps, work, VARIANT)
+        measured[("variant", processes, 1)] = s
+        p = s["performance"]
+        mem = p.get("peak_memory_bytes_per_process", [p["peak_memory_bytes"]])
+        rows.append("| joint_5x10_hybrid, %s (%d patches) | %d x 1 | %d | %d | %.2f | %.1f | "
+                    "%.1f | %.1f | %.1f | %s |" % (
+                        VARIANT_NAME, s["particle_patches"]["count"], processes, s["n_particles"],
+                        s["n_fe_dofs"], p["setup_s"], 1e3 * p["time_per_step_s"],
+                        1e3 * (p["time_loop_s"] - p["continuum_s"] - p["coupling_s"]) / s["steps"],
+                        1e3 * p["continuum_s"] / s["steps"], 1e3 * p["coupling_s"] / s["steps"],
+                        " / ".join("%.0f" % (m / 2**20) for m in mem)))
+    small = measured[("variant", 1, 1)]
     alpha_here = allreduce_latency(a.bench)
     big = measured[("joint_5x10_hybrid", 1, 1)]
     bolts = len(big["coupling"]["axes_m"]) or 1
@@ -148,10 +156,11 @@ def main():
     model_rows = []
     one, sep = joint(big), joint(small)
     t1_one = model_step(1, 1, *one, halo_bytes, False)
-    t1_sep = model_step(1, bolts, *sep, halo_bytes, True)
+    patches = small["particle_patches"]["count"]
+    t1_sep = model_step(1, patches, *sep, halo_bytes, True)
     for P in (1, 2, 8, 50, 64, 1024):
         shipped = model_step(P, 1, *one, halo_bytes, False)
-        spread = model_step(P, bolts, *sep, halo_bytes, True)
+        spread = model_step(P, patches, *sep, halo_bytes, True)
         comm = 0.0 if P == 1 else (REDUCTIONS * ALPHA * math.ceil(math.log2(P)) +
                                    EXCHANGES * (ALPHA + halo_bytes / BETA))
         model_rows.append("| %d | %.1f | %.2f | %.2f | %.1f | %.0f %% |" % (
@@ -169,9 +178,12 @@ def main():
         "## Measured here",
         "",
         "Each run %d steps of the shipped scene (`Loading/max steps`), snapshots and plots off. "
-        "Today process 0 holds every particle and the cells round the overlaps, the other process "
-        "the rest of the continuum (apps/commands/hybrid_joint_run.cc). The parts' ms a step are "
-        "process 0's." % a.steps,
+        "A particle patch and the cells round its overlap are on one process, the patches spread "
+        "over the processes and the rest of the continuum shared out round them "
+        "(apps/commands/hybrid_joint_run.cc): the shipped joints' particles are one patch each, "
+        "on process 0; the variant's (%s: `%s`) are %d, spread. The parts' ms a step are "
+        "process 0's." % (a.steps, VARIANT_NAME, " ".join(VARIANT[1::2]),
+                          small["particle_patches"]["count"]),
         "",
         "| scene | processes x threads | balls | FE unknowns | setup s | ms a step | particles "
         "| continuum | handshake | peak memory per process, MiB |",
@@ -187,7 +199,7 @@ def main():
         "(a ball and a step, its bonds and contacts included), c_dof = %.3g s (an FE unknown and a "
         "step), c_overlap = %.3g s (an overlap ball and a step of the handshake); the 12.5 mm "
         "variant's own, measured the same way, for its column. The joint: %d bolts; as shipped "
-        "%d balls, %d overlap balls, %d FE unknowns; with 12.5 mm patches %d, %d, %d." % (
+        "%d balls, %d overlap balls, %d FE unknowns; with separate patches %d, %d, %d." % (
             c["ball"], c["dof"], c["overlap"], bolts, one[0], one[1], one[2], sep[0], sep[1],
             sep[2]),
         "",
@@ -197,24 +209,26 @@ def main():
         "here a reduction costs %.1f us); %d neighbour exchanges a step of a slab's halo, "
         "%.0f kB (the plates' cross-section in nodes), at %.0f GB/s; the continuum balanced round "
         "the particles (a ball's work counts as it costs). A patch is not split, so with spread "
-        "patches no process does less than one bolt's patch: beyond %d processes only the "
+        "patches no process does less than one patch: beyond %d processes only the "
         "continuum spreads further." % (REDUCTIONS, 1e6 * ALPHA, 1e6 * ALPHA, 1e6 * alpha_here,
-                                         EXCHANGES, halo_bytes / 1e3, BETA / 1e9, bolts),
+                                         EXCHANGES, halo_bytes / 1e3, BETA / 1e9, patches),
         "",
-        "| processes | as shipped (one region): ms a step | speed-up | 12.5 mm patches spread: "
+        "| processes | as shipped (one patch): ms a step | speed-up | separate patches spread: "
         "ms a step | speed-up | communication share |",
         "|---|---|---|---|---|---|",
     ] + model_rows + [
         "",
-        "The model against this machine: today's placement on 2 processes, %.1f ms a step "
-        "modelled, %.1f ms measured (2 x 1 above)." % (1e3 * check, 1e3 * two),
+        "The model against this machine on 2 processes (2 x 1 above): as shipped %.1f ms a step "
+        "modelled, %.1f ms measured; the separate patches spread %.1f ms modelled, %.1f ms "
+        "measured." % (1e3 * check, 1e3 * two, 1e3 * model_step(2, patches, *sep, halo_bytes, True),
+                       1e3 * measured[("variant", 2, 1)]["performance"]["time_per_step_s"]),
         "",
         "As shipped the joint gains nothing from more processes: its particles, most of the work, "
-        "are one region, which a patch-per-process design keeps on one process. Spreading that "
-        "needs the particle region itself decomposed (the particle engine distributed: ghost balls "
-        "and bonds across a cut), or separate patches, which hold bearing damage but not the cracks "
-        "between the holes. With separate patches the step falls with the processes until each "
-        "holds one patch, then stays at one patch's time plus the reductions.",
+        "are one patch, which the code keeps on one process. Spreading that needs the particle "
+        "region itself decomposed (the particle engine distributed: ghost balls and bonds across "
+        "a cut), or separate patches, which hold bearing damage but not the cracks between the "
+        "holes. With separate patches the step falls with the processes until each holds one "
+        "patch, then stays at one patch's time plus the reductions.",
         "",
     ]
     os.makedirs(os.path.dirname(a.output), exist_ok=True)

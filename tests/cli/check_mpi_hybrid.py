@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """The hybrid tension tests under mpirun: a lap joint and a plate, each on one process and on two
 (process 0 holding the particles and the cells round the overlaps, the rest of the continuum on
-process 1), give the same run to the last bit: load_displacement.csv, broken_bonds.csv and
+process 1), and a joint of two bolts whose particle patches stand apart (one patch on each
+process, with the cells round its overlap), give the same run to the last bit: load_displacement.csv, broken_bonds.csv and
 particles_final.csv (the joint's bolt_loads.csv too) byte for byte, the same capacity and
 automatic time step in summary.json, one summary that says two processes and lists the memory of
 each; snapshots whose particles, bonds and mesh (gathered onto process 0, a vertex between two
@@ -9,7 +10,9 @@ processes' cells kept once) have the one-process run's sizes. The wave test unde
 refused, naming why, and writes nothing; so are checkpoints on two processes.
 
 usage: check_mpi_hybrid.py FDEM MPIEXEC JOINT_SCENE PLATE_SCENE WAVE_SCENE WORKDIR
-                           [--set ENTRY=VALUE ...]
+                           [--set ENTRY=VALUE ...] [--patches ENTRY=VALUE ...]
+
+--set applies to every run; --patches makes the joint scene the two-patch joint.
 """
 import argparse
 import filecmp
@@ -83,6 +86,7 @@ def main():
     ap.add_argument("wave_scene")
     ap.add_argument("workdir")
     ap.add_argument("--set", action="append", default=[])
+    ap.add_argument("--patches", action="append", default=[])
     a = ap.parse_args()
     shutil.rmtree(a.workdir, ignore_errors=True)
     os.makedirs(a.workdir)
@@ -92,14 +96,28 @@ def main():
     failures = []
     common = ["load_displacement.csv", "broken_bonds.csv", "particles_final.csv"]
     keys = ["time_step_s", "equilibrium_peak_load_N", "peak_load_N", "broken_bonds.total"]
-    for what, scene, files, more in (
-            ("the joint", a.joint_scene, common + ["bolt_loads.csv"],
-             ["joint.sections", "joint.bolt_loads"]),
-            ("the plate", a.plate_scene, common, ["first_break"])):
-        work = os.path.join(a.workdir, what.split()[-1])
+    patch_sets = []
+    for s in a.patches:
+        patch_sets += ["--set", s]
+    joint_files, joint_keys = common + ["bolt_loads.csv"], ["joint.sections", "joint.bolt_loads"]
+    cases = [("the joint", a.joint_scene, joint_files, joint_keys, []),
+             ("the plate", a.plate_scene, common, ["first_break"], [])]
+    if patch_sets:
+        cases.append(("the two-patch joint", a.joint_scene, joint_files,
+                      joint_keys + ["particle_patches.balls", "n_particles", "n_bonds",
+                                    "n_overlap_particles"], patch_sets))
+    for what, scene, files, more, extra in cases:
+        work = os.path.join(a.workdir, what.split()[-1] if not extra else "patches")
         os.makedirs(work)
-        one, two, s1, s2 = one_and_two(a.fdem, a.mpiexec, scene, work, sets)
+        one, two, s1, s2 = one_and_two(a.fdem, a.mpiexec, scene, work, sets + extra)
         failures += compare(what, one, two, s1, s2, files, keys + more)
+        if extra:
+            placed = [s.get("particle_patches", {}).get("process") for s in (s1, s2)]
+            if placed != [[0, 0], [0, 1]]:
+                failures.append(f"{what}: the patches' processes {placed[0]} on one process and "
+                                f"{placed[1]} on two, not [0, 0] and [0, 1]")
+            else:
+                print(f"{what}: its two patches on process 0 alone, then one on each process")
     for scene, extra, what, said in (
             (a.wave_scene, [], "the wave test", "runs on one process"),
             (a.joint_scene, ["--set", "Output/checkpoint interval=60"], "checkpoints",
@@ -107,7 +125,8 @@ def main():
         failures += refusal_failures(a.fdem, a.mpiexec, scene, extra, a.workdir, what, said)
     if failures:
         sys.exit("check_mpi_hybrid.py:\n  " + "\n  ".join(failures))
-    print("check_mpi_hybrid.py: the same joint and plate to the last bit on one and two processes")
+    print("check_mpi_hybrid.py: the same joints and plate to the last bit on one and two "
+          "processes")
 
 
 if __name__ == "__main__":

@@ -413,8 +413,9 @@ set_tests_properties(cli.killed_hybrid_run_resumes_bit_for_bit PROPERTIES LABELS
 
 # The three-bolt hybrid joint and the hybrid holed plate at 3 layers, each on one process and on
 # two (mpirun: the particles and the cells round the overlaps on process 0, the rest of the
-# continuum on process 1): the same curve, broken bonds, bolt loads and capacity to the last bit,
-# snapshots of the same sizes. The grip at 1 m/s and the stop at 0.8 of the peak keep it short
+# continuum on process 1), and a two-bolt joint whose two particle patches two processes hold one
+# each: the same curve, broken bonds, bolt loads and capacity to the last bit, snapshots of the
+# same sizes. The grip at 1 m/s and the stop at 0.8 of the peak keep it short
 # (the test is of the partition, not of the capacities).
 add_test(NAME cli.hybrid_runs_on_two_processes_are_bit_for_bit
          COMMAND ${FDEM_SCRIPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli/check_mpi_hybrid.py
@@ -425,6 +426,12 @@ add_test(NAME cli.hybrid_runs_on_two_processes_are_bit_for_bit
                  ${CMAKE_CURRENT_BINARY_DIR}/cli_work/hybrid_on_two_processes
                  --set "Lattice/layers through thickness=3"
                  --set "Bond strength/calibrated ball radius=0"
-                 --set "Loading/grip velocity=1" --set "Loading/stop load fraction=0.8")
+                 --set "Loading/grip velocity=1" --set "Loading/stop load fraction=0.8"
+                 # two bolts 60 mm apart, a 13 mm patch round each with an overlap of two
+                 # spacings: two patches, which two processes hold one each; 8000 steps (the
+                 # first bond breaks at step 3156)
+                 --patches "Joint/bolt columns=2" --patches "Joint/pitch=0.06"
+                 --patches "Coupling/region=around axis" --patches "Coupling/size=0.013"
+                 --patches "Coupling/overlap width=2" --patches "Loading/max steps=8000")
 set_tests_properties(cli.hybrid_runs_on_two_processes_are_bit_for_bit PROPERTIES
                      LABELS verification PROCESSORS 2 RUN_SERIAL TRUE TIMEOUT 600)

@@ -12,8 +12,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstring>
+#include <functional>
+#include <mutex>
+#include <thread>
 #include <vector>
 
 using namespace fdem;
@@ -306,6 +310,124 @@ TEST(Dynamics, OneAndTwoThreadsGiveBitIdenticalPositions) {
     differing += std::memcmp(&one.x[k], &two.x[k], sizeof(double)) != 0;
   EXPECT_EQ(differing, 0u) << "final positions differ between 1 and 2 threads in " << differing
                            << " of " << one.x.size() << " coordinates after " << steps << " steps";
+}
+
+namespace {
+// Cubes of 8 x 8 x 8 unbonded balls side by side along x, about 20 spacings apart, each packed
+// 0.2 % closer than touching with its balls jittered by 5 % of a spacing, and shaken (cube c by
+// its own velocity field) inside its held outer shell.
+Particles shaken_packings(const std::vector<int>& cubes) {
+  const int n = 8;
+  const double m = density * 8.0 * radius * radius * radius;
+  Particles p;
+  for (const int c : cubes)
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i) {
+          const std::size_t seed = static_cast<std::size_t>((k * n + j) * n + i) + 1000 * c;
+          // jittered, and the cubes 20.37 spacings apart: the cubes' own cell grids are not
+          // the whole's
+          p.add(spacing * (0.998 * i + 20.37 * c + 0.05 * std::sin(3.1 * seed)),
+                spacing * (0.998 * j + 0.05 * std::sin(4.3 * seed)),
+                spacing * (0.998 * k + 0.05 * std::sin(5.7 * seed)), radius, m,
+                0.4 * m * radius * radius, 0);
+          const std::size_t q = p.size() - 1;
+          p.v[3 * q] = 0.1 * std::sin(1.7 * seed);
+          p.v[3 * q + 1] = 0.1 * std::cos(2.3 * seed);
+          p.w[3 * q + 2] = 50.0 * std::sin(0.9 * seed);
+        }
+  return p;
+}
+
+/// The cubes' simulation: the contact law, each cube's shell held.
+BondedParticleSimulation shaken_simulation(const std::vector<int>& cubes,
+                                           std::function<void(double*, std::size_t)> partners) {
+  const int n = 8;
+  const double m = density * 8.0 * radius * radius * radius, kn = 1e4;
+  SimulationSettings s;
+  s.contact = LinearContactCoefficients{kn, 0.5 * kn, 0.5};
+  s.verlet_skin = 0.2 * radius;
+  s.time_step = 0.1 * std::sqrt(m / kn);
+  s.local_damping = 0.0;
+  s.max_over_partners = std::move(partners);
+  BondedParticleSimulation sim(shaken_packings(cubes), Bonds{}, {}, s);
+  BoundaryGroup shell{{}, prescribe_all, {}, {}};
+  for (std::size_t c = 0; c < cubes.size(); ++c)
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+          if (i == 0 || j == 0 || k == 0 || i == n - 1 || j == n - 1 || k == n - 1)
+            shell.particles.push_back(
+                static_cast<std::uint32_t>(c * n * n * n + (k * n + j) * n + i));
+  sim.add_boundary_group(shell);
+  return sim;
+}
+
+/// The maximum over two partners, each calling from its own thread (a two-process
+/// MPI_Allreduce's stand-in).
+class TwoPartnerMax {
+public:
+  void operator()(double* v, std::size_t n) {
+    std::unique_lock<std::mutex> lock(m_);
+    const std::uint64_t round = round_;
+    if (arrived_ == 0)
+      acc_.assign(v, v + n);
+    else
+      for (std::size_t k = 0; k < n; ++k)
+        acc_[k] = std::max(acc_[k], v[k]);
+    if (++arrived_ == 2) {
+      result_ = acc_;
+      arrived_ = 0;
+      ++round_;
+      done_.notify_all();
+    } else
+      done_.wait(lock, [&] { return round_ != round; });
+    std::copy(result_.begin(), result_.end(), v);
+  }
+
+private:
+  std::mutex m_;
+  std::condition_variable done_;
+  int arrived_ = 0;
+  std::uint64_t round_ = 0;
+  std::vector<double> acc_, result_;
+};
+} // namespace
+
+// A model in two parts that share no contact (two packings apart), each simulated on its own with
+// max_over_partners joining them, is the whole model's simulation to the last bit: its contacts
+// rebuilt at the same steps, on the whole model's grid, so each ball's contacts come and are
+// summed in the same order (what a hybrid run's particle patches on several processes rest on).
+TEST(Dynamics, APartSimulatedAloneWithItsPartnersIsTheWholeModelToTheLastBit) {
+  const int steps = 300;
+  BondedParticleSimulation whole = shaken_simulation({0, 1}, {});
+  for (int step = 0; step < steps; ++step)
+    whole.step();
+  TwoPartnerMax partners;
+  const auto join = [&](double* v, std::size_t n) { partners(v, n); };
+  std::vector<double> x[2];
+  std::uint64_t touching[2] = {0, 0};
+  std::thread parts[2];
+  for (int c = 0; c < 2; ++c)
+    parts[c] = std::thread([&, c] {
+      BondedParticleSimulation part = shaken_simulation({c}, join);
+      for (int step = 0; step < steps; ++step) {
+        part.step();
+        touching[c] += part.touching_contact_count();
+      }
+      x[c] = part.particles().x;
+    });
+  for (auto& t : parts)
+    t.join();
+  std::vector<double> joined(x[0]);
+  joined.insert(joined.end(), x[1].begin(), x[1].end());
+  ASSERT_EQ(joined.size(), whole.particles().x.size());
+  EXPECT_GT(touching[0] + touching[1], std::uint64_t(steps) * 1024) << "the packings should touch";
+  std::size_t differing = 0;
+  for (std::size_t k = 0; k < joined.size(); ++k)
+    differing += std::memcmp(&joined[k], &whole.particles().x[k], sizeof(double)) != 0;
+  EXPECT_EQ(differing, 0u) << "the parts' positions differ from the whole's in " << differing
+                           << " of " << joined.size() << " coordinates after " << steps << " steps";
 }
 
 namespace {
