@@ -35,9 +35,6 @@ interpolation_rows(const fem::ElasticitySolver& continuum,
   const auto& fe = dh.get_fe();
   const auto& mapping = continuum.mapping();
   // Locate every point (the cache's search, with the previous point's cell as the hint: the
-  // points come in lattice order, neighbours mostly in one cell), then evaluate the shape
-  // functions cell by cell, all of a cell's points in one quadrature.
-  // Locate every point (the cache's search, with the previous point's cell as the hint: the
   // points come in lattice order, neighbours mostly in one cell); of the cells that hold a point
   // on a face, the first in the serial mesh's order (the same cell on any partition). Then the
   // shape functions cell by cell, all of a cell's points in one quadrature.

@@ -197,8 +197,8 @@ def main():
         "",
         "Per-part costs from joint_5x10_hybrid as shipped on 1 process x 1 thread: c_ball = %.3g s "
         "(a ball and a step, its bonds and contacts included), c_dof = %.3g s (an FE unknown and a "
-        "step), c_overlap = %.3g s (an overlap ball and a step of the handshake); the 12.5 mm "
-        "variant's own, measured the same way, for its column. The joint: %d bolts; as shipped "
+        "step), c_overlap = %.3g s (an overlap ball and a step of the handshake); the variant's "
+        "own, measured the same way, for its column. The joint: %d bolts; as shipped "
         "%d balls, %d overlap balls, %d FE unknowns; with separate patches %d, %d, %d." % (
             c["ball"], c["dof"], c["overlap"], bolts, one[0], one[1], one[2], sep[0], sep[1],
             sep[2]),
