@@ -19,6 +19,8 @@ struct ParticlePatches {
   std::vector<std::size_t> balls; ///< per patch, its balls
   std::vector<unsigned> process;  ///< per patch, the process that holds it
   std::size_t size() const { return balls.size(); }
+  /// The patch of axis (bolt) `a`: a band's one patch for every axis.
+  std::uint32_t patch_of_axis(std::size_t a) const { return of_axis.empty() ? 0u : of_axis[a]; }
   /// Balls the patches of process `rank` hold.
   std::size_t balls_on(unsigned rank) const;
 };

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -132,8 +133,11 @@ struct JointPart {
 /// The patches of the joint's region (find_particle_patches): discs within two ball spacings of
 /// each other (a bond's or a contact's reach, with room) are one patch, and so are those whose
 /// overlaps lie in cells that share a vertex (patches_meeting_in_cells: their multipliers would
-/// be coupled through the continuum's dofs there). The same on every process.
-coupling::ParticlePatches joint_patches(const coupling::HybridLapJoint& joint, MPI_Comm world) {
+/// be coupled through the continuum's dofs there). The same on every process. `cells` gets the
+/// overlap balls' cells where they were needed (two patches or more), for the partition.
+coupling::ParticlePatches joint_patches(const coupling::HybridLapJoint& joint,
+                                        MPI_Comm world,
+                                        std::optional<OverlapCells>& cells) {
   const unsigned n = dealii::Utilities::MPI::n_mpi_processes(world);
   const double reach = 4.0 * joint.lattice.radius;
   const auto& d = joint.domain.spec();
@@ -141,8 +145,9 @@ coupling::ParticlePatches joint_patches(const coupling::HybridLapJoint& joint, M
   const coupling::ParticlePatches apart = coupling::find_particle_patches(d, reach, balls, n);
   if (apart.size() < 2)
     return apart;
+  cells = overlap_cells(*joint.mesh, balls, joint.constrained);
   return coupling::find_particle_patches(
-      d, reach, balls, n, patches_meeting_in_cells(*joint.mesh, balls, joint.constrained, apart));
+      d, reach, balls, n, patches_meeting_in_cells(*joint.mesh, *cells, joint.constrained, apart));
 }
 
 /// This process's patches of the joint: `joint` keeps their balls, bonds, overlap balls and bolt
@@ -156,11 +161,8 @@ take_patches(coupling::HybridLapJoint& joint, coupling::ParticlePatches patches,
   part.patches = std::move(patches);
   for (const unsigned r : part.patches.process)
     part.spread = part.spread || r != 0;
-  const auto bolt_patch = [&](std::size_t k) {
-    return part.patches.of_axis.empty() ? 0u : part.patches.of_axis[k];
-  };
   for (std::size_t k = 0; k < part.axes.size(); ++k)
-    if (part.patches.process[bolt_patch(k)] == rank)
+    if (part.patches.process[part.patches.patch_of_axis(k)] == rank)
       part.bolts.push_back(k);
   part.balls = coupling::balls_of_process(part.patches, rank);
   if (!part.spread && rank == 0)
@@ -206,7 +208,7 @@ std::vector<std::uint32_t> node_patches(const JointPart& part, std::size_t n_nod
                            std::to_string(part.bolts.size()) + " bolts");
   for (const std::size_t k : part.bolts)
     for (std::size_t b = 0; b < bodies / part.bolts.size(); ++b)
-      of_node.push_back(part.patches.of_axis.empty() ? 0u : part.patches.of_axis[k]);
+      of_node.push_back(part.patches.patch_of_axis(k));
   return of_node;
 }
 
@@ -348,9 +350,12 @@ int run_hybrid_lap_joint(const input::SceneParameters& scene,
   const coupling::BridgingDomain& domain = joint.domain;
   const double Lj = joint.joint_length, T = g.thickness, grip = scene.loading.grip_length;
 
-  coupling::ParticlePatches patches = joint_patches(joint, world);
-  const auto distributed = distribute_hybrid_mesh(*joint.mesh, joint.lattice.particles,
-                                                  joint.constrained, world, &patches);
+  std::optional<OverlapCells> cells;
+  coupling::ParticlePatches patches = joint_patches(joint, world, cells);
+  const auto distributed =
+      distribute_hybrid_mesh(*joint.mesh, joint.lattice.particles, joint.constrained, world,
+                             &patches, cells ? &*cells : nullptr);
+  cells.reset();
   JointPart part = take_patches(joint, std::move(patches), world);
   dem::LapJointLattice& lap = joint.lattice;
   dem::Particles& balls = lap.particles;

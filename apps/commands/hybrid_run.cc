@@ -48,6 +48,13 @@ namespace {
 // The least weight floor lumped multipliers are stable with (HybridBar.StabilityMatrix: bounded
 // at the automatic step from 0.25 on; floors of 1e-3 and 1e-2 grow even at 0.3 x the bound).
 constexpr double lumped_weight_floor = 0.25;
+
+/// n[0..count) summed over the continuum's processes, in place (collective; nothing on one).
+void sum_over_processes(const fem::ElasticitySolver& fe, std::size_t* n, std::size_t count) {
+  if (fe.n_processes() > 1)
+    dealii::Utilities::MPI::sum(dealii::ArrayView<const std::size_t>(n, count), fe.communicator(),
+                                dealii::ArrayView<std::size_t>(n, count));
+}
 } // namespace
 
 HybridSetup hybrid_setup(const input::SceneParameters& scene, const ParticleSetup& particles) {
@@ -208,14 +215,14 @@ bool writes_results(const coupling::HybridModel& model) {
   return dealii::Utilities::MPI::this_mpi_process(model.continuum().communicator()) == 0;
 }
 
-namespace {
-/// Per overlap ball, the active cells (active_cell_index) that hold it, found with a
-/// straight-sided mapping (a ball on a face or an edge is in each cell there; a ball outside the
-/// mesh in none).
-std::vector<std::vector<unsigned>> cells_holding(const dealii::Triangulation<3>& serial,
-                                                 const dem::Particles& balls,
-                                                 const std::vector<std::uint32_t>& overlap) {
-  std::vector<std::vector<unsigned>> holding(overlap.size());
+OverlapCells overlap_cells(const dealii::Triangulation<3>& serial,
+                           const dem::Particles& balls,
+                           const std::vector<std::uint32_t>& overlap) {
+  OverlapCells o;
+  o.holding.resize(overlap.size());
+  o.cell.resize(serial.n_active_cells());
+  for (const auto& cell : serial.active_cell_iterators())
+    o.cell[cell->active_cell_index()] = cell;
   const dealii::MappingQ1<3> q1;
   dealii::GridTools::Cache<3> cache(serial, q1);
   auto hint = serial.begin_active();
@@ -228,29 +235,27 @@ std::vector<std::vector<unsigned>> cells_holding(const dealii::Triangulation<3>&
     hint = found.first;
     for (const auto& [cell, ref] :
          dealii::GridTools::find_all_active_cells_around_point(q1, serial, x, 1e-6, found))
-      holding[k].push_back(cell->active_cell_index());
+      o.holding[k].push_back(cell->active_cell_index());
   }
-  return holding;
+  return o;
 }
 
+namespace {
 /// distribute_hybrid_mesh()'s partition: each cell's process.
 std::vector<unsigned> overlap_partition(const dealii::Triangulation<3>& serial,
                                         const dem::Particles& balls,
                                         const std::vector<std::uint32_t>& overlap,
                                         const coupling::ParticlePatches* patches,
+                                        const OverlapCells& cells,
                                         unsigned n_processes) {
   const auto process_of = [&](std::uint32_t q) {
     return static_cast<int>(patches ? patches->process[patches->of_ball[q]] : 0u);
   };
-  std::vector<dealii::Triangulation<3>::active_cell_iterator> cell_of(serial.n_active_cells());
-  for (const auto& cell : serial.active_cell_iterators())
-    cell_of[cell->active_cell_index()] = cell;
-  const auto holding = cells_holding(serial, balls, overlap);
   // The cells that hold an overlap ball on its process (two processes' there would be one
   // patch: patches_meeting_in_cells), then the cells that share a vertex with one, where free.
   std::vector<int> pinned(serial.n_active_cells(), -1);
   for (std::size_t k = 0; k < overlap.size(); ++k)
-    for (const unsigned c : holding[k]) {
+    for (const unsigned c : cells.holding[k]) {
       const int owner = process_of(overlap[k]);
       if (pinned[c] >= 0 && pinned[c] != owner)
         throw std::logic_error("distribute_hybrid_mesh: a cell holds overlap balls of processes " +
@@ -260,9 +265,9 @@ std::vector<unsigned> overlap_partition(const dealii::Triangulation<3>& serial,
   const auto vertex_cells = dealii::GridTools::vertex_to_cell_map(serial);
   std::vector<int> next_to = pinned;
   for (std::size_t k = 0; k < overlap.size(); ++k)
-    for (const unsigned c : holding[k])
-      for (const unsigned v : cell_of[c]->vertex_indices())
-        for (const auto& next : vertex_cells[cell_of[c]->vertex_index(v)])
+    for (const unsigned c : cells.holding[k])
+      for (const unsigned v : cells.cell[c]->vertex_indices())
+        for (const auto& next : vertex_cells[cells.cell[c]->vertex_index(v)])
           if (next_to[next->active_cell_index()] < 0)
             next_to[next->active_cell_index()] = pinned[c];
   std::vector<double> load(n_processes, 0.0);
@@ -277,7 +282,7 @@ std::vector<unsigned> overlap_partition(const dealii::Triangulation<3>& serial,
 
 std::vector<std::pair<std::uint32_t, std::uint32_t>>
 patches_meeting_in_cells(const dealii::Triangulation<3>& serial,
-                         const dem::Particles& balls,
+                         const OverlapCells& cells,
                          const std::vector<std::uint32_t>& overlap,
                          const coupling::ParticlePatches& patches) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> joined;
@@ -286,17 +291,13 @@ patches_meeting_in_cells(const dealii::Triangulation<3>& serial,
   std::vector<std::uint32_t> first_axis(patches.size(), 0);
   for (std::size_t a = patches.of_axis.size(); a-- > 0;)
     first_axis[patches.of_axis[a]] = static_cast<std::uint32_t>(a);
-  std::vector<dealii::Triangulation<3>::active_cell_iterator> cell_of(serial.n_active_cells());
-  for (const auto& cell : serial.active_cell_iterators())
-    cell_of[cell->active_cell_index()] = cell;
-  const auto holding = cells_holding(serial, balls, overlap);
   constexpr std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
   std::vector<std::uint32_t> vertex_patch(serial.n_vertices(), none);
   for (std::size_t k = 0; k < overlap.size(); ++k) {
     const std::uint32_t patch = patches.of_ball[overlap[k]];
-    for (const unsigned c : holding[k])
-      for (const unsigned v : cell_of[c]->vertex_indices()) {
-        std::uint32_t& at = vertex_patch[cell_of[c]->vertex_index(v)];
+    for (const unsigned c : cells.holding[k])
+      for (const unsigned v : cells.cell[c]->vertex_indices()) {
+        std::uint32_t& at = vertex_patch[cells.cell[c]->vertex_index(v)];
         if (at != none && at != patch)
           joined.emplace_back(first_axis[at], first_axis[patch]);
         at = patch;
@@ -312,13 +313,15 @@ distribute_hybrid_mesh(const dealii::Triangulation<3>& serial,
                        const dem::Particles& balls,
                        const std::vector<std::uint32_t>& overlap,
                        MPI_Comm world,
-                       const coupling::ParticlePatches* patches) {
+                       const coupling::ParticlePatches* patches,
+                       const OverlapCells* cells) {
   const unsigned n_processes = dealii::Utilities::MPI::n_mpi_processes(world);
   if (n_processes == 1)
     return nullptr;
   std::vector<unsigned> owner;
   if (dealii::Utilities::MPI::this_mpi_process(world) == 0)
-    owner = overlap_partition(serial, balls, overlap, patches, n_processes);
+    owner = overlap_partition(serial, balls, overlap, patches,
+                              cells ? *cells : overlap_cells(serial, balls, overlap), n_processes);
   return fem::distribute_mesh(serial, dealii::Utilities::MPI::broadcast(world, owner), world);
 }
 
@@ -333,10 +336,7 @@ nlohmann::json coupling_json(const HybridSetup& hs,
   // The handshake's sizes over every process (each holds its patches' rows).
   std::size_t n[5] = {handshake.n_rows(), handshake.n_nonzeros_N(), handshake.n_nonzeros_factor(),
                       handshake.n_blocks(), handshake.n_factors()};
-  if (model.continuum().n_processes() > 1)
-    dealii::Utilities::MPI::sum(dealii::ArrayView<const std::size_t>(n, 5),
-                                model.continuum().communicator(),
-                                dealii::ArrayView<std::size_t>(n, 5));
+  sum_over_processes(model.continuum(), n, 5);
   return {
       {"region", coupling::name(built.region)},
       {"band_x_m", built.region == coupling::RegionKind::band ? nlohmann::json{built.x0, built.x1}
@@ -407,15 +407,10 @@ double wave_transit(const ParticleSetup& setup, double length, double spacing, d
 
 ParticleTotals particle_totals(const coupling::HybridModel& model) {
   const auto& sim = model.particles();
-  ParticleTotals t{sim.particles().size(), sim.bonds().size(), model.handshake().n_constrained()};
-  const fem::ElasticitySolver& fe = model.continuum();
-  if (fe.n_processes() > 1) {
-    std::size_t n[3] = {t.particles, t.bonds, t.overlap};
-    dealii::Utilities::MPI::sum(dealii::ArrayView<const std::size_t>(n, 3), fe.communicator(),
-                                dealii::ArrayView<std::size_t>(n, 3));
-    t = {n[0], n[1], n[2]};
-  }
-  return t;
+  std::size_t n[3] = {sim.particles().size(), sim.bonds().size(),
+                      model.handshake().n_constrained()};
+  sum_over_processes(model.continuum(), n, 3);
+  return {n[0], n[1], n[2]};
 }
 
 void print_hybrid_start(const input::SceneParameters& scene,
@@ -559,14 +554,11 @@ nlohmann::json hybrid_summary(const input::SceneParameters& scene,
   const double alpha = scene.solver.local_damping;
   // The particles' sums over the processes (where a process holds none, it adds nothing).
   const MPI_Comm comm = fe.communicator();
-  const auto over_processes = [&](double x) {
+  const auto over_processes = [&](auto x) {
     return fe.n_processes() > 1 ? dealii::Utilities::MPI::sum(x, comm) : x;
   };
-  const auto count_over_processes = [&](std::size_t n) {
-    return fe.n_processes() > 1 ? dealii::Utilities::MPI::sum(n, comm) : n;
-  };
   const ParticleTotals totals = particle_totals(model);
-  const std::size_t bond_updates = count_over_processes(sim.bond_updates());
+  const std::uint64_t bond_updates = over_processes(sim.bond_updates());
   const double kinetic = over_processes(sim.kinetic_energy()) + fe.kinetic_energy();
   const double strain = over_processes(sim.bond_strain_energy()) + fe.strain_energy();
   const std::vector<double> memory =

@@ -119,28 +119,41 @@ TensionRun run_hybrid_test(RunCheckpoints& checkpoints,
 /// which holds the particles; every process on one).
 bool writes_results(const coupling::HybridModel& model);
 
+/// Per overlap ball, the active cells (active_cell_index) of `serial` that hold it, found with a
+/// straight-sided mapping (a ball on a face or an edge is in each cell there; a ball outside the
+/// mesh in none), and each active cell by its index.
+struct OverlapCells {
+  std::vector<std::vector<unsigned>> holding;
+  std::vector<dealii::Triangulation<3>::active_cell_iterator> cell;
+};
+OverlapCells overlap_cells(const dealii::Triangulation<3>& serial,
+                           const dem::Particles& balls,
+                           const std::vector<std::uint32_t>& overlap);
+
 /// A hybrid model's mesh over the processes of `world`: the cells that hold an overlap ball
-/// (found with a straight-sided mapping, so the cells round them too: every cell that shares a
-/// vertex with one) on the process that holds the ball (its patch's, `patches`; null: process 0
-/// holds every particle), the rest in slabs along x, each process's share less its particles'
-/// work. A ball counts as one cell: per step a ball and a trilinear cell (about one node, three
-/// unknowns) cost within a factor of two of each other (docs/validation/distributed_scaling.md,
-/// c_ball and c_dof). Process 0's `balls`, `overlap` and `patches` decide (the others' are not
+/// (`cells`, or found here: overlap_cells) on the process that holds the ball (its patch's,
+/// `patches`; null: process 0 holds every particle), then the cells that share a vertex with
+/// one, the rest in slabs along x, each process's share less its particles' work. A ball counts
+/// as one cell: per step a ball and a trilinear cell (about one node, three unknowns) cost
+/// within a factor of two of each other (docs/validation/distributed_scaling.md, c_ball and
+/// c_dof). Process 0's `balls`, `overlap`, `patches` and `cells` decide (the others' are not
 /// read); null on one process. Collective.
 std::unique_ptr<dealii::parallel::fullydistributed::Triangulation<3>>
 distribute_hybrid_mesh(const dealii::Triangulation<3>& serial,
                        const dem::Particles& balls,
                        const std::vector<std::uint32_t>& overlap,
                        MPI_Comm world,
-                       const coupling::ParticlePatches* patches = nullptr);
+                       const coupling::ParticlePatches* patches = nullptr,
+                       const OverlapCells* cells = nullptr);
 
 /// The pairs of bolt axes (coupling::ParticlePatches::of_axis; each patch's first) whose patches'
-/// overlap balls lie in cells that share a vertex: the handshake's rows of the two would touch
-/// the same continuum dofs, so that the multipliers' solve couples them, and they must be one
-/// patch (find_particle_patches' `joined`). Of the serial mesh, by its vertices.
+/// overlap balls (`overlap`, their cells `cells`) lie in cells that share a vertex: the
+/// handshake's rows of the two would touch the same continuum dofs, so that the multipliers'
+/// solve couples them, and they must be one patch (find_particle_patches' `joined`). Of the
+/// serial mesh, by its vertices.
 std::vector<std::pair<std::uint32_t, std::uint32_t>>
 patches_meeting_in_cells(const dealii::Triangulation<3>& serial,
-                         const dem::Particles& balls,
+                         const OverlapCells& cells,
                          const std::vector<std::uint32_t>& overlap,
                          const coupling::ParticlePatches& patches);
 

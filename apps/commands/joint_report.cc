@@ -6,6 +6,8 @@
 #include "dem/bolt_failure.h"
 #include "dem/spring_bolt_estimate.h"
 
+#include <deal.II/base/mpi.h>
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -57,6 +59,7 @@ const dem::BoltAssembly& BoltWatch::first_bolt() const {
 }
 
 std::vector<double> BoltWatch::values_now() const {
+  // per bolt held here: its index, then the five values
   constexpr std::size_t per = 5;
   std::vector<double> mine;
   for (std::size_t k = 0; k < bolts_.size(); ++k) {
@@ -64,27 +67,15 @@ std::vector<double> BoltWatch::values_now() const {
     mine.insert(mine.end(), {static_cast<double>(ids_[k]), bolts_[k]->tilt(),
                              bolts_[k]->force_by_plate()[1].x, shift.x, shift.y, shift.z});
   }
+  const std::vector<std::vector<double>> parts =
+      spread_ ? dealii::Utilities::MPI::all_gather(comm_, mine)
+              : std::vector<std::vector<double>>{mine};
   std::vector<double> all(per * axes_.size(), 0.0);
-  if (spread_) {
-    int n = 0;
-    MPI_Comm_size(comm_, &n);
-    const int count = static_cast<int>(mine.size());
-    std::vector<int> counts(static_cast<std::size_t>(n)), offsets(static_cast<std::size_t>(n), 0);
-    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
-    for (int r = 1; r < n; ++r)
-      offsets[static_cast<std::size_t>(r)] =
-          offsets[static_cast<std::size_t>(r - 1)] + counts[static_cast<std::size_t>(r - 1)];
-    std::vector<double> gathered(static_cast<std::size_t>(offsets.back() + counts.back()));
-    MPI_Allgatherv(mine.data(), count, MPI_DOUBLE, gathered.data(), counts.data(), offsets.data(),
-                   MPI_DOUBLE, comm_);
-    mine.swap(gathered);
-  }
-  for (std::size_t e = 0; e + per < mine.size(); e += per + 1) {
-    const auto k = static_cast<std::size_t>(mine[e]);
-    std::copy(mine.begin() + static_cast<std::ptrdiff_t>(e + 1),
-              mine.begin() + static_cast<std::ptrdiff_t>(e + 1 + per),
-              all.begin() + static_cast<std::ptrdiff_t>(per * k));
-  }
+  for (const auto& part : parts)
+    for (std::size_t e = 0; e + per < part.size(); e += per + 1)
+      std::copy(part.begin() + static_cast<std::ptrdiff_t>(e + 1),
+                part.begin() + static_cast<std::ptrdiff_t>(e + 1 + per),
+                all.begin() + static_cast<std::ptrdiff_t>(per * static_cast<std::size_t>(part[e])));
   return all;
 }
 
