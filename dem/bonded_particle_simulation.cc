@@ -68,6 +68,24 @@ BondedParticleSimulation::BondedParticleSimulation(Particles particles,
     b_.damage.resize(M, 0.0);
   else
     std::vector<double>().swap(b_.damage);
+  if (b_.length0.size() != M)
+    throw std::invalid_argument("BondedParticleSimulation: " + std::to_string(b_.length0.size()) +
+                                " bond reference lengths for " + std::to_string(M) + " bonds");
+  // A regular lattice gives every bond of a type one reference length (its offset's): kept per
+  // type, 8 bytes a bond less. Any bond whose length differs from its type's first by one bit
+  // keeps the array.
+  type_length0_.assign(types_.size(), -1.0);
+  bool one_length = true;
+  for (std::size_t k = 0; k < M && one_length; ++k) {
+    double& L0 = type_length0_.at(b_.type[k]);
+    if (L0 < 0.0)
+      L0 = b_.length0[k];
+    one_length = std::memcmp(&L0, &b_.length0[k], sizeof L0) == 0;
+  }
+  if (one_length)
+    std::vector<double>().swap(b_.length0);
+  else
+    std::vector<double>().swap(type_length0_);
   colour_bonds();
 
   for (std::size_t k = 0; k < M; ++k)
@@ -161,7 +179,83 @@ std::size_t BondedParticleSimulation::add_boundary_group(BoundaryGroup g) {
   for (auto q : g.particles)
     group_of_[q] = static_cast<std::uint16_t>(k);
   groups_.push_back(std::move(g));
+  held_fresh_ = false;
   return k;
+}
+
+void BondedParticleSimulation::refresh_held_bonds() {
+  if (!settings_.skip_held_bonds || settings_.bond_law)
+    return;
+  const auto rigid = [](const BoundaryGroup& g) {
+    return g.dofs == prescribe_all && g.angular_velocity.x == 0.0 && g.angular_velocity.y == 0.0 &&
+           g.angular_velocity.z == 0.0;
+  };
+  bool fresh = held_fresh_ && rigid_groups_.size() == groups_.size();
+  for (std::size_t g = 0; fresh && g < groups_.size(); ++g)
+    fresh = rigid_groups_[g] == (rigid(groups_[g]) ? 1 : 0);
+  if (fresh)
+    return;
+  rigid_groups_.resize(groups_.size());
+  bool any_rigid = false;
+  for (std::size_t g = 0; g < groups_.size(); ++g)
+    any_rigid |= (rigid_groups_[g] = rigid(groups_[g]) ? 1 : 0) != 0;
+  std::vector<std::uint64_t>().swap(held_);
+  n_held_skipped_ = 0;
+  held_fresh_ = true;
+  if (!any_rigid)
+    return;
+  const std::size_t M = b_.size();
+  std::vector<std::uint64_t> held((M + 63) / 64, 0);
+  bool any_held = false, moving = false;
+  for (std::size_t k = 0; k < M; ++k) {
+    const std::uint16_t g = group_of_[b_.i[k]];
+    if (g == no_group || g != group_of_[b_.j[k]] || !rigid_groups_[g] ||
+        b_.state[k] != BondState::intact || b_.mt[k] != 0.0 ||
+        (!b_.damage.empty() && b_.damage[k] != 0.0))
+      continue;
+    bool at_rest = true;
+    for (int d = 0; d < 3; ++d)
+      at_rest = at_rest && b_.fs[3 * k + d] == 0.0 && b_.mb[3 * k + d] == 0.0;
+    const double L = (Vec3::load(&p_.x[3 * b_.j[k]]) - Vec3::load(&p_.x[3 * b_.i[k]])).norm();
+    const double L0 = bond_length0(k);
+    if (!at_rest || !(std::abs(L - L0) <= 1e-9 * L0))
+      continue;
+    // this step's update moves the springs by the balls' relative motion over the last step:
+    // none only if the group's kick has already made the two balls' velocities its own
+    const std::size_t i = b_.i[k], j = b_.j[k];
+    bool still = true;
+    for (int d = 0; d < 3; ++d)
+      still = still && p_.v[3 * i + d] == p_.v[3 * j + d] && p_.w[3 * i + d] == 0.0 &&
+              p_.w[3 * j + d] == 0.0;
+    if (!still) {
+      moving = true; // at rest but not yet still: looked at again at the next step
+      continue;
+    }
+    held[k >> 6] |= std::uint64_t(1) << (k & 63);
+    any_held = true;
+  }
+  held_fresh_ = !moving;
+  if (!any_held)
+    return;
+  held_ = std::move(held);
+  // the runs the bond loop skips: its units of simd::lanes bonds from each block's start
+  constexpr std::size_t L = simd::lanes;
+  for (std::size_t c = 0; c + 1 < colour_offsets_.size(); ++c) {
+    const std::size_t k1 = colour_offsets_[c + 1];
+    for (std::size_t k0 = colour_offsets_[c]; k0 < k1; k0 += bond_block)
+      for (std::size_t k = k0; k < std::min(k1, k0 + bond_block); k += L) {
+        const std::size_t e = std::min({k + L, k1, k0 + bond_block});
+        if (all_held(k, e))
+          n_held_skipped_ += e - k;
+      }
+  }
+}
+
+bool BondedParticleSimulation::all_held(std::size_t k, std::size_t e) const {
+  for (; k < e; ++k)
+    if (!((held_[k >> 6] >> (k & 63)) & 1u))
+      return false;
+  return true;
 }
 
 void BondedParticleSimulation::save_state(StateArchive& a, const std::string& prefix) const {
@@ -263,6 +357,7 @@ void BondedParticleSimulation::restore_state(const StateArchive& a, const std::s
   contact_updates_ = counts[4];
   strain_energy_ = a.get_double(n("strain_energy"));
   new_breaks_.clear();
+  held_fresh_ = false;
   for (std::size_t k = 0; k < bodies_.size(); ++k)
     bodies_[k]->restore_state(a, prefix + ".body" + std::to_string(k));
 }
@@ -295,7 +390,8 @@ void BondedParticleSimulation::keep_previous_velocities() {
 }
 
 void BondedParticleSimulation::compute_forces() {
-  bond_updates_ += b_.size() - n_broken_;
+  refresh_held_bonds();
+  bond_updates_ += b_.size() - n_broken_ - n_held_skipped_;
   compute_bond_forces();
   if (contact_model_)
     compute_contact_forces();
@@ -366,8 +462,8 @@ FDEM_INLINE double BondedParticleSimulation::update_bond(std::size_t k,
   double no_damage = 0.0;
   double& damage = b_.damage.empty() ? no_damage : b_.damage[k];
   const BondUpdate u =
-      plugged ? settings_.bond_law->update(t, b_.length0[k], pair, dt, fs, mt, mb, damage)
-              : bond_model_.update(t, b_.length0[k], pair, dt, fs, mt, mb, damage);
+      plugged ? settings_.bond_law->update(t, bond_length0(k), pair, dt, fs, mt, mb, damage)
+              : bond_model_.update(t, bond_length0(k), pair, dt, fs, mt, mb, damage);
   fs.store(&b_.fs[3 * k]);
   mb.store(&b_.mb[3 * k]);
   b_.mt[k] = mt;
@@ -414,16 +510,20 @@ FDEM_INLINE bool BondedParticleSimulation::update_bond_block(std::size_t k) {
   ParallelBondBlock::Result u;
   const ParallelBondBlock block(settings_.beta);
   ParallelBondBlock::Types types;
+  DoubleN length0;
   if (one_type) {
     types = ParallelBondBlock::Types::broadcast(types_[b_.type[k]]);
+    length0 = b_.length0.empty() ? simd::broadcast(type_length0_[b_.type[k]])
+                                 : simd::load(&b_.length0[k]);
   } else {
     const BondType* t[L];
     for (int l = 0; l < L; ++l)
       t[l] = &types_[b_.type[k + l]];
     types = ParallelBondBlock::Types::gather(t);
+    length0 = b_.length0.empty() ? simd::gather(type_length0_.data(), &b_.type[k])
+                                 : simd::load(&b_.length0[k]);
   }
-  if (!block.update(types, simd::load(&b_.length0[k]), pair, settings_.time_step, fs, mt, mb,
-                    damage, u))
+  if (!block.update(types, length0, pair, settings_.time_step, fs, mt, mb, damage, u))
     return false;
   fs.store(&b_.fs[3 * k]);
   mb.store(&b_.mb[3 * k]);
@@ -449,27 +549,29 @@ FDEM_INLINE double BondedParticleSimulation::update_bonds_impl(std::size_t k0,
                                                                std::size_t k1,
                                                                std::vector<BondBreak>& broken) {
   double e = 0.0;
-  std::size_t k = k0;
-  // Blocks of simd::lanes intact bonds in vector registers (ParallelBondBlock); a block with a
-  // broken bond, or one in which a bond breaks, bond by bond. Without energy only: the vector path
-  // does not sum the strain energy.
-  if (!energy && !plugged && settings_.vector_bonds) {
-    constexpr std::size_t L = simd::lanes;
-    static_assert(sizeof(BondState) == 1 && L == 4, "the intact test reads the states as one word");
-    static_assert(sizeof(b_.type[0]) == 1, "the one-type test reads the types as one word");
-    for (; k + L <= k1; k += L) {
+  // Runs of simd::lanes bonds: one all held (refresh_held_bonds()) is skipped; a full run of
+  // intact bonds goes in vector registers (ParallelBondBlock); a run with a broken bond, one in
+  // which a bond breaks, and the block's short tail go bond by bond. Without energy only: the
+  // vector path does not sum the strain energy.
+  constexpr std::size_t L = simd::lanes;
+  static_assert(sizeof(BondState) == 1 && L == 4, "the intact test reads the states as one word");
+  static_assert(sizeof(b_.type[0]) == 1, "the one-type test reads the types as one word");
+  const bool lanes = !energy && !plugged && settings_.vector_bonds;
+  const bool any_held = !held_.empty();
+  for (std::size_t k = k0; k < k1; k += L) {
+    const std::size_t end = std::min(k + L, k1);
+    if (any_held && all_held(k, end))
+      continue;
+    if (lanes && end == k + L) {
       std::uint32_t states;
       std::memcpy(&states, &b_.state[k], sizeof states);
       if (states == 0 && update_bond_block<weighted>(k))
         continue;
-      for (std::size_t q = k; q < k + L; ++q)
-        if (b_.state[q] == BondState::intact)
-          update_bond<energy, weighted, plugged>(q, broken);
     }
+    for (std::size_t q = k; q < end; ++q)
+      if (b_.state[q] == BondState::intact)
+        e += update_bond<energy, weighted, plugged>(q, broken);
   }
-  for (; k < k1; ++k)
-    if (b_.state[k] == BondState::intact)
-      e += update_bond<energy, weighted, plugged>(k, broken);
   return e;
 }
 
@@ -874,7 +976,7 @@ Vec3 BondedParticleSimulation::bond_force_on_i(std::size_t k) const {
   const BondType& t = types_[b_.type[k]];
   const Vec3 d = Vec3::load(&p_.x[3 * b_.j[k]]) - Vec3::load(&p_.x[3 * b_.i[k]]);
   const double L = d.norm();
-  const Vec3 f = d * (t.kn_area * (L - b_.length0[k]) / L) + Vec3::load(&b_.fs[3 * k]);
+  const Vec3 f = d * (t.kn_area * (L - bond_length0(k)) / L) + Vec3::load(&b_.fs[3 * k]);
   return b_.weight.empty() ? f : f * b_.weight[k];
 }
 
@@ -961,7 +1063,8 @@ std::size_t BondedParticleSimulation::memory_bytes() const {
     n += bytes_of(*v);
   n += bytes_of(contact_entries_) + bytes_of(contact_touching_);
   n += bytes_of(b_.state) + bytes_of(b_.kind_of_type) + bytes_of(group_of_) + bytes_of(undamped_) +
-       bytes_of(colour_offsets_) + bytes_of(colour_first_block_);
+       bytes_of(colour_offsets_) + bytes_of(colour_first_block_) + bytes_of(held_) +
+       bytes_of(rigid_groups_) + bytes_of(type_length0_);
   return n;
 }
 
@@ -983,7 +1086,7 @@ double BondedParticleSimulation::bond_strain_energy() const {
     const std::uint32_t i = b_.i[k], j = b_.j[k];
     const double L = (Vec3::load(&p_.x[3 * j]) - Vec3::load(&p_.x[3 * i])).norm();
     e += (b_.weight.empty() ? 1.0 : b_.weight[k]) *
-         bond_energy(t, t.kn_area * (L - b_.length0[k]), Vec3::load(&b_.fs[3 * k]), b_.mt[k],
+         bond_energy(t, t.kn_area * (L - bond_length0(k)), Vec3::load(&b_.fs[3 * k]), b_.mt[k],
                      Vec3::load(&b_.mb[3 * k]), b_.damage.empty() ? 0.0 : b_.damage[k]);
   }
   return e;

@@ -52,6 +52,11 @@ struct SimulationSettings {
   /// (ParallelBondBlock); false: bond by bond (ParallelBondModel::update), the reference the
   /// vector path is tested against. The same forces either way but for round-off.
   bool vector_bonds = true;
+  /// Skip the bonds held at rest inside a clamped boundary group (see
+  /// BondedParticleSimulation::refresh_held_bonds()); false: every intact bond is updated every
+  /// step. Every ball's motion is the same either way; a clamped group's reaction differs by
+  /// round-off.
+  bool skip_held_bonds = true;
   /// For a model split into parts each simulated on its own (a hybrid run's particle patches on
   /// several processes): takes each of the n values' maximum over all the parts, in place, and
   /// is called by every part at the same points (collective). The contacts' rebuild then comes
@@ -126,7 +131,13 @@ public:
 
   const Particles& particles() const { return p_; }
   Particles& particles() { return p_; }
+  /// The bonds in the simulation's order (by colour). Their `length0` is empty where every bond
+  /// of a type has one reference length (a regular lattice): read bond_length0().
   const Bonds& bonds() const { return b_; }
+  /// Bond k's reference centre distance (m).
+  double bond_length0(std::size_t k) const {
+    return b_.length0.empty() ? type_length0_[b_.type[k]] : b_.length0[k];
+  }
   const std::vector<BondType>& bond_types() const { return types_; }
   const SimulationSettings& settings() const { return settings_; }
   std::uint64_t steps_done() const { return step_; }
@@ -153,8 +164,12 @@ public:
   /// Bonds past their strength that soften and still hold (0 < damage < 1); 0 for brittle bonds.
   std::size_t softening_bond_count() const;
   std::size_t contact_count() const { return contacts_i_.size(); }
-  /// Bond updates (intact bonds visited) and ball-ball contact-pair updates over all steps so far.
+  /// Bond updates (intact bonds visited, the held ones not: held_bond_count()) and ball-ball
+  /// contact-pair updates over all steps so far.
   std::uint64_t bond_updates() const { return bond_updates_; }
+  /// Intact bonds the last step did not visit: held at rest in a rigid group (see
+  /// refresh_held_bonds()).
+  std::size_t held_bond_count() const { return n_held_skipped_; }
   std::uint64_t contact_updates() const { return contact_updates_; }
   std::size_t touching_contact_count() const { return n_touching_; }
 
@@ -201,6 +216,24 @@ private:
   template <bool energy>
   double update_bonds_dispatch(std::size_t k0, std::size_t k1, std::vector<BondBreak>& broken);
   void colour_bonds();
+  /// A bond whose two balls are in one boundary group that prescribes every dof and no angular
+  /// velocity (a clamped grip) has no relative motion: its springs stay as they are. Those of
+  /// them at rest (no shear, twist or bending, no damage, at their reference length
+  /// to 1e-9 relative) carry nothing and are held: the step skips every run of simd::lanes of
+  /// them (the bond loop's unit), in every path alike. What that changes: the held bonds'
+  /// round-off forces, equal and opposite on two balls of one group, leave the group's balls'
+  /// forces, so the group's reaction (internal_force_on) moves by round-off; every ball's motion
+  /// is the same to the last bit. The test is invariant while the group stays clamped (its
+  /// bonds' springs stay exactly zero; the lengths drift by the drift's round-off, orders below
+  /// the tolerance), so a run resumed from a checkpoint holds the same bonds as the
+  /// uninterrupted one. A bond is held only once its two balls move alike and do not turn (a
+  /// group clamped between two steps has not yet given its balls its velocities; its bonds are
+  /// looked at again at the next step). Recomputed when a group is added or changes its kind,
+  /// and after restore_state(). Only with the inlined parallel bond: a plugged-in law
+  /// (SimulationSettings::bond_law) may change a bond at rest.
+  void refresh_held_bonds();
+  /// Bonds [k, e) all held.
+  bool all_held(std::size_t k, std::size_t e) const;
   void compute_contact_forces();
   /// The kick (velocity) and drift (position) of the leapfrog over the particles [q0, q1); each
   /// returns false if a value became non-finite.
@@ -237,6 +270,15 @@ private:
   std::vector<std::uint16_t> group_of_;
   static constexpr std::uint16_t no_group = 0xffff;
   std::vector<std::uint8_t> undamped_; ///< per particle (or empty): set_undamped()
+  /// Per bond type, its bonds' one reference length, where each type has one (b_.length0 then
+  /// empty); empty otherwise.
+  std::vector<double> type_length0_;
+  /// Bit k: bond k is held (refresh_held_bonds()); empty: none is.
+  std::vector<std::uint64_t> held_;
+  /// Per group, at the last refresh: 1 if it was rigid (every dof, no angular velocity).
+  std::vector<std::uint8_t> rigid_groups_;
+  bool held_fresh_ = false;
+  std::size_t n_held_skipped_ = 0; ///< held bonds in the runs the step skips
 
   // Per-particle list of its bonds (CSR), each entry bond index * 2 + (0: is i, 1: is j).
   std::vector<std::uint32_t> bond_offsets_, bond_entries_;

@@ -22,10 +22,12 @@ struct Bonds {
   std::vector<std::uint32_t> i, j;
   std::vector<std::uint8_t> type; ///< index into the bond-type table
   std::vector<BondState> state;
-  std::vector<double> length0; ///< reference centre distance (m)
-  std::vector<double> fs;      ///< shear force on i (3M), in the contact plane
-  std::vector<double> mt;      ///< twisting moment on i about n (M)
-  std::vector<double> mb;      ///< bending moment on i (3M), normal to n
+  /// Reference centre distance (m). BondedParticleSimulation keeps it per type instead where
+  /// every bond of a type has one (a regular lattice; then empty: its bond_length0()).
+  std::vector<double> length0;
+  std::vector<double> fs; ///< shear force on i (3M), in the contact plane
+  std::vector<double> mt; ///< twisting moment on i about n (M)
+  std::vector<double> mb; ///< bending moment on i (3M), normal to n
   /// 0 sound, (0, 1) softening, 1 broken; empty in a simulation whose bonds cannot soften
   /// (BondedParticleSimulation drops it: every bond type brittle, no plugged-in law).
   std::vector<double> damage;

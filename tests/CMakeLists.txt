@@ -44,6 +44,8 @@ fdem_test_executable(fdem_verification_tests verification
   verification/test_checkpoint.cc
   verification/test_bond_law.cc
   verification/test_bond_block.cc
+  verification/test_held_bonds.cc
+  verification/test_bond_lengths.cc
 )
 target_link_libraries(fdem_verification_tests PRIVATE fdem_dem)
 

@@ -11,6 +11,10 @@
 //   plate_step_plugged_law/T   the same with the parallel bond plugged in as a BondLaw
 //                       (SimulationSettings::bond_law: a virtual call per bond update), the cost
 //                       of a research bond law against the inlined one
+//   plate_step_held/T   the engine as the scenes run it: the grips' bonds held at rest
+//                       (SimulationSettings::skip_held_bonds, off in the rows above so that they
+//                       time every bond as the reference kernel does); counters as plate_step's,
+//                       bond_updates_per_second counting the bonds visited, and held_bonds
 //   reference_bond_kernel   the same step written the plain way
 //   (apps/bench/reference_bond_kernel.h:
 //                       an array of bond structs in the lattice's order, one serial loop, the
@@ -105,11 +109,13 @@ BondedParticleSimulation make_plate_simulation(const Plate& pl,
                                                int threads,
                                                bool plugged,
                                                double damping = local_damping,
-                                               bool vector_bonds = true) {
+                                               bool vector_bonds = true,
+                                               bool skip_held = false) {
   SimulationSettings settings;
   if (plugged)
     settings.bond_law = std::make_shared<PluggedParallelBond>(settings.beta);
   settings.vector_bonds = vector_bonds;
+  settings.skip_held_bonds = skip_held;
   settings.time_step = plate_time_step(pl);
   settings.local_damping = damping;
   settings.threads = threads;
@@ -128,17 +134,25 @@ BondedParticleSimulation make_plate_simulation(const Plate& pl,
   return sim;
 }
 
-void run_plate_steps(benchmark::State& state, bool plugged, bool vector_bonds = true) {
+void run_plate_steps(benchmark::State& state,
+                     bool plugged,
+                     bool vector_bonds = true,
+                     bool skip_held = false) {
   const Plate& pl = plate();
-  BondedParticleSimulation sim = make_plate_simulation(pl, static_cast<int>(state.range(0)),
-                                                       plugged, local_damping, vector_bonds);
+  BondedParticleSimulation sim = make_plate_simulation(
+      pl, static_cast<int>(state.range(0)), plugged, local_damping, vector_bonds, skip_held);
 
+  sim.step(); // the held bonds found (SimulationSettings::skip_held_bonds)
+  const std::uint64_t updates0 = sim.bond_updates();
   for (auto _ : state)
     sim.step();
 
   const double M = static_cast<double>(sim.bonds().size());
-  state.counters["bond_updates_per_second"] =
-      benchmark::Counter(M * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  // the bonds visited (intact and not held), as the reference kernel visits every bond
+  state.counters["bond_updates_per_second"] = benchmark::Counter(
+      static_cast<double>(sim.bond_updates() - updates0), benchmark::Counter::kIsRate);
+  if (skip_held)
+    state.counters["held_bonds"] = static_cast<double>(sim.held_bond_count());
   state.counters["particles"] = static_cast<double>(sim.particles().size());
   state.counters["bonds"] = M;
   state.counters["bytes_per_particle"] = bytes_per_particle(sim);
@@ -154,6 +168,9 @@ void plate_step_scalar(benchmark::State& state) {
 }
 void plate_step_plugged_law(benchmark::State& state) {
   run_plate_steps(state, true);
+}
+void plate_step_held(benchmark::State& state) {
+  run_plate_steps(state, false, true, true);
 }
 // With --benchmark_repetitions=N the runs also report "min" and "max" over the repetitions: on a
 // shared machine the best run (min time, max bond_updates_per_second) is the one least disturbed.
@@ -178,6 +195,13 @@ BENCHMARK(plate_step_scalar)
     ->ComputeStatistics("min", min_of)
     ->ComputeStatistics("max", max_of);
 BENCHMARK(plate_step_plugged_law)
+    ->Arg(1)
+    ->Arg(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->ComputeStatistics("min", min_of)
+    ->ComputeStatistics("max", max_of);
+BENCHMARK(plate_step_held)
     ->Arg(1)
     ->Arg(2)
     ->UseRealTime()

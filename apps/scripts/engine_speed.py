@@ -6,9 +6,11 @@ Runs `dem_bench` with repetitions in random interleaving (the machine is shared:
 the best of the repetitions, the least disturbed) and writes a Markdown table to --output:
   - reference_bond_kernel: the plain serial kernel (apps/bench/reference_bond_kernel.h);
   - plate_step_scalar/1, /2: the engine bond by bond (SimulationSettings::vector_bonds = false);
-  - plate_step/1, /2: the engine as shipped (the vector path);
-with bond updates per second, each rate over the reference's, the two-thread speed-up and the
-bytes per particle. With --scenes it also runs `fdem run` on the two scenes (two threads, as
+  - plate_step/1, /2: the engine's vector path, every bond updated as in the reference;
+  - plate_step_held/1, /2: the engine as the scenes run it, the bonds held at rest inside the
+    bench plate's clamped grips skipped (SimulationSettings::skip_held_bonds);
+with bond updates per second (the bonds visited), each row's steps per second over the
+reference's, the two-thread speed-up and the bytes per particle. With --scenes it also runs `fdem run` on the two scenes (two threads, as
 shipped, plots off) and reports their wall time, steps and capacity.
 
 Usage: engine_speed.py --bench build/apps/bench/dem_bench [--fdem build/apps/fdem --scenes]
@@ -27,7 +29,7 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 
 def bench_rows(bench, repetitions):
     out = subprocess.run(
-        [bench, "--benchmark_filter=reference_bond_kernel|plate_step/|plate_step_scalar/",
+        [bench, "--benchmark_filter=reference_bond_kernel|plate_step/|plate_step_scalar/|plate_step_held/",
          "--benchmark_repetitions=%d" % repetitions, "--benchmark_min_time=1",
          "--benchmark_enable_random_interleaving=true", "--benchmark_format=json"],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
@@ -44,7 +46,8 @@ def bench_rows(bench, repetitions):
         rate = b["bond_updates_per_second"]
         if name not in best or rate > best[name]["rate"]:
             best[name] = {"rate": rate, "bytes": b.get("bytes_per_particle"),
-                          "ms": b["real_time"]}
+                          "ms": b["real_time"], "held": b.get("held_bonds"),
+                          "bonds": b.get("bonds")}
     return best
 
 
@@ -75,15 +78,22 @@ def main():
         ap.error("--repetitions must be at least 1, not %d" % args.repetitions)
 
     best = bench_rows(args.bench, args.repetitions)
-    ref = best["reference_bond_kernel"]["rate"]
-    lines = ["| dem_bench | bond updates / s | over the reference | ms per step | "
+    ref_ms = best["reference_bond_kernel"]["ms"]
+    lines = ["| dem_bench | bond updates / s | steps / s over the reference | ms per step | "
              "bytes per particle |", "|---|---|---|---|---|"]
     for name in ["reference_bond_kernel", "plate_step_scalar/1", "plate_step_scalar/2",
-                 "plate_step/1", "plate_step/2"]:
+                 "plate_step/1", "plate_step/2", "plate_step_held/1", "plate_step_held/2"]:
         b = best[name]
         lines.append("| `%s` | %.1f M | %.2f | %.2f | %s |" % (
-            name, b["rate"] / 1e6, b["rate"] / ref, b["ms"],
+            name, b["rate"] / 1e6, ref_ms / b["ms"], b["ms"],
             "%.0f" % b["bytes"] if b["bytes"] else "-"))
+    lines.append("")
+    held = best["plate_step_held/1"]
+    lines.append("`plate_step_held` skips %d of the plate's %d bonds (inside its two 50 mm "
+                 "clamped grips); the held steps over the others: %.2f on one thread, %.2f on "
+                 "two." % (held["held"], held["bonds"],
+                           best["plate_step/1"]["ms"] / held["ms"],
+                           best["plate_step/2"]["ms"] / best["plate_step_held/2"]["ms"]))
     lines.append("")
     lines.append("Two threads over one: %.2f (vector path), %.2f (bond by bond); the vector path "
                  "over bond by bond: %.2f on one thread, %.2f on two." % (

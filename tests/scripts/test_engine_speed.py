@@ -20,7 +20,8 @@ SCRIPT = os.path.join(HERE, "..", "..", "apps", "scripts", "engine_speed.py")
 
 # Fast repetitions' rates (M bond updates per second); the slow ones are half of these.
 RATES = {"reference_bond_kernel": 20.0, "plate_step_scalar/1": 25.0, "plate_step_scalar/2": 45.0,
-         "plate_step/1": 50.0, "plate_step/2": 95.0}
+         "plate_step/1": 50.0, "plate_step/2": 95.0, "plate_step_held/1": 40.0,
+         "plate_step_held/2": 76.0}
 
 FAKE_BENCH = r'''#!%s
 import json, os, sys
@@ -36,6 +37,10 @@ for name, rate in rates.items():
                "bond_updates_per_second": r * 1e6, "real_time": 100.0 / r}
         if name != "reference_bond_kernel":
             row["bytes_per_particle"] = 517.4
+        if name.startswith("plate_step_held"):  # 2000 of 4000 bonds held: half the updates
+            row["held_bonds"] = 2000.0
+            row["bonds"] = 4000.0
+            row["real_time"] = 50.0 / r
         if mode == "error" and name == "plate_step/2":
             row["error_occurred"] = True
             row["error_message"] = "made-up error"
@@ -86,6 +91,11 @@ class EngineSpeed(unittest.TestCase):
         self.assertIn("| `reference_bond_kernel` | 20.0 M | 1.00 | 5.00 | - |", text)
         self.assertIn("| `plate_step/1` | 50.0 M | 2.50 | 2.00 | 517 |", text)
         self.assertIn("| `plate_step/2` | 95.0 M | 4.75 | 1.05 | 517 |", text)
+        # a held step visits half the bonds: its steps per second from its time, not its rate
+        self.assertIn("| `plate_step_held/1` | 40.0 M | 4.00 | 1.25 | 517 |", text)
+        self.assertIn("`plate_step_held` skips 2000 of the plate's 4000 bonds (inside its two 50 "
+                      "mm clamped grips); the held steps over the others: 1.60 on one thread, "
+                      "1.60 on two.", text)
         self.assertIn("Two threads over one: 1.90 (vector path), 1.80 (bond by bond); the vector "
                       "path over bond by bond: 2.00 on one thread, 2.11 on two.", text)
         self.assertIn("| `plate_longitudinal` | 61 s | 47374 | 75.22 kN |", text)

@@ -202,7 +202,7 @@ double strain_energy_at(const BondedParticleSimulation& sim, const std::vector<d
       continue;
     const BondType& t = sim.bond_types()[b.type[k]];
     const double stretch =
-        (Vec3::load(&x[3 * b.j[k]]) - Vec3::load(&x[3 * b.i[k]])).norm() - b.length0[k];
+        (Vec3::load(&x[3 * b.j[k]]) - Vec3::load(&x[3 * b.i[k]])).norm() - sim.bond_length0(k);
     e += 0.5 * t.kn_area * stretch * stretch;
     e += 0.5 * Vec3::load(&b.fs[3 * k]).norm2() / t.ks_area;
     if (t.ks_polar > 0.0)
