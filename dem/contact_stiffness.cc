@@ -96,7 +96,7 @@ SpringConstants solve_paper(const Voigt6& C, double delta, std::vector<DerivedSp
   k.ks[idx(BondClass::xx)] = k.ks[idx(BondClass::yy)] = k.ks[idx(BondClass::xy)] = ks;
   k.kn[idx(BondClass::zz)] = delta * c.c33;
   k.ks[idx(BondClass::zz)] = 2.0 * delta * (c.c12 + 2.0 * c.c44 - c.c66);
-  derived = {
+  derived = std::vector<DerivedSpring>{
       {"kn_xx", "delta/3 (3 c11 + c12 - 4 c66)", k.kn[idx(BondClass::xx)]},
       {"kn_yy", "delta/3 (c12 + 3 c22 - 4 c66)", k.kn[idx(BondClass::yy)]},
       {"kn_xy", "delta/3 (c12 + 2 c66)", k.kn[idx(BondClass::xy)]},
@@ -127,7 +127,7 @@ SpringConstants solve_full(const Voigt6& C, double delta, std::vector<DerivedSpr
                            ks[idx(BondClass::xy)] - ks[idx(BondClass::yz)];
   kn[idx(BondClass::zz)] = delta * c.c33 - kn[idx(BondClass::xz)] - kn[idx(BondClass::yz)] -
                            ks[idx(BondClass::xz)] - ks[idx(BondClass::yz)];
-  derived = {
+  derived = std::vector<DerivedSpring>{
       {"ks_xx = ks_yy = ks_xy", "0.4 delta (c66 - c12)", s},
       {"ks_xz", "ks_xy - delta ((c44 - c23) - (c55 - c13))", ks[idx(BondClass::xz)]},
       {"ks_yz", "ks_xy + delta ((c44 - c23) - (c55 - c13))", ks[idx(BondClass::yz)]},

@@ -262,8 +262,9 @@ TEST(DistributedMesh, PinnedCellsKeepTheirPartAndEachPartCarriesTheMeanOfCellsAn
   std::vector<double> work(load);
   for (unsigned c = 0; c < n_cells; ++c) {
     work[owner[c]] += 1.0;
-    if (pinned[c] >= 0)
+    if (pinned[c] >= 0) {
       EXPECT_EQ(owner[c], 2u) << "pinned cell " << c;
+    }
   }
   const double mean = (n_cells + 30.0) / n;
   for (unsigned p = 0; p < n; ++p) {
