@@ -10,8 +10,10 @@ the best of the repetitions, the least disturbed) and writes a Markdown table to
   - plate_step_held/1, /2: the engine as the scenes run it, the bonds held at rest inside the
     bench plate's clamped grips skipped (SimulationSettings::skip_held_bonds);
 with bond updates per second (the bonds visited), each row's steps per second over the
-reference's, the two-thread speed-up and the bytes per particle. With --scenes it also runs `fdem run` on the two scenes (two threads, as
-shipped, plots off) and reports their wall time, steps and capacity.
+reference's, the two-thread speed-up and the bytes per particle. With --scenes it also runs `fdem run` on the two scenes (two threads, plots
+off) as shipped, and plate_longitudinal with the faster grip its scene offers
+(`Loading/grip velocity=1`: docs/validation/quasi_static.md), and reports their wall time, steps
+and capacity.
 
 Usage: engine_speed.py --bench build/apps/bench/dem_bench [--fdem build/apps/fdem --scenes]
                        [--repetitions 5] [--output apps/validation/engine_speed.md]
@@ -51,10 +53,18 @@ def bench_rows(bench, repetitions):
     return best
 
 
-def scene_row(fdem, scene, work):
-    out = os.path.join(work, scene)
+# (scene, its --set entries beyond plots off)
+SCENES = [("plate_longitudinal", []), ("plate_longitudinal", ["Loading/grip velocity=1"]),
+          ("joint_e25", [])]
+
+
+def scene_row(fdem, scene, sets, work):
+    out = os.path.join(work, scene + "_%d" % len(os.listdir(work)))
+    extra = []
+    for entry in sets:
+        extra += ["--set", entry]
     r = subprocess.run([fdem, "run", os.path.join(ROOT, "apps", "scenes", scene + ".prm"),
-                        "--output", out, "--quiet", "--set", "Output/plots=false"],
+                        "--output", out, "--quiet", "--set", "Output/plots=false"] + extra,
                        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     if r.returncode != 0:
         sys.exit("engine_speed.py: %s failed (%d): %s" % (scene, r.returncode, r.stderr[-2000:]))
@@ -102,15 +112,15 @@ def main():
                      best["plate_step/1"]["rate"] / best["plate_step_scalar/1"]["rate"],
                      best["plate_step/2"]["rate"] / best["plate_step_scalar/2"]["rate"]))
     if args.scenes:
-        lines += ["", "| scene (as shipped, 2 threads) | wall time | steps | capacity (equilibrium reading) |",
+        lines += ["", "| scene (2 threads) | wall time | steps | capacity (equilibrium reading) |",
                   "|---|---|---|---|"]
         with tempfile.TemporaryDirectory() as work:
-            for scene in ["plate_longitudinal", "joint_e25"]:
-                s = scene_row(args.fdem, scene, work)
+            for scene, sets in SCENES:
+                s = scene_row(args.fdem, scene, sets, work)
                 cap = s.get("equilibrium_peak_load_N")
-                lines.append("| `%s` | %.0f s | %d | %s |" % (
-                    scene, s["wall_time_s"], s["steps"],
-                    "%.2f kN" % (cap / 1e3) if cap else "-"))
+                lines.append("| `%s`%s | %.0f s | %d | %s |" % (
+                    scene, ", `%s`" % "`, `".join(sets) if sets else " as shipped",
+                    s["wall_time_s"], s["steps"], "%.2f kN" % (cap / 1e3) if cap else "-"))
     text = "\n".join(lines) + "\n"
     tmp = args.output + ".tmp"
     with open(tmp, "w") as f:

@@ -59,6 +59,8 @@ scene = os.path.basename(args[1])
 os.makedirs(out)
 s = {"plate_longitudinal.prm": (61.4, 47374, 75220.0), "joint_e25.prm": (149.6, 105463, 16080.0)}
 wall, steps, cap = s[scene]
+if "Loading/grip velocity=1" in args:  # the faster grip: half the steps
+    wall, steps, cap = 0.5 * wall, steps // 2, cap + 10.0
 with open(os.path.join(out, "summary.json"), "w") as f:
     json.dump({"wall_time_s": wall, "steps": steps, "equilibrium_peak_load_N": cap}, f)
 '''
@@ -98,8 +100,10 @@ class EngineSpeed(unittest.TestCase):
                       "1.60 on two.", text)
         self.assertIn("Two threads over one: 1.90 (vector path), 1.80 (bond by bond); the vector "
                       "path over bond by bond: 2.00 on one thread, 2.11 on two.", text)
-        self.assertIn("| `plate_longitudinal` | 61 s | 47374 | 75.22 kN |", text)
-        self.assertIn("| `joint_e25` | 150 s | 105463 | 16.08 kN |", text)
+        self.assertIn("| `plate_longitudinal` as shipped | 61 s | 47374 | 75.22 kN |", text)
+        self.assertIn("| `plate_longitudinal`, `Loading/grip velocity=1` | 31 s | 23687 | "
+                      "75.23 kN |", text)
+        self.assertIn("| `joint_e25` as shipped | 150 s | 105463 | 16.08 kN |", text)
 
     def test_without_scenes_no_scene_rows(self):
         r = self.run_script()
