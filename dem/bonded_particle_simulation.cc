@@ -190,15 +190,16 @@ void BondedParticleSimulation::refresh_held_bonds() {
     return g.dofs == prescribe_all && g.angular_velocity.x == 0.0 && g.angular_velocity.y == 0.0 &&
            g.angular_velocity.z == 0.0;
   };
-  bool fresh = held_fresh_ && rigid_groups_.size() == groups_.size();
-  for (std::size_t g = 0; fresh && g < groups_.size(); ++g)
-    fresh = rigid_groups_[g] == (rigid(groups_[g]) ? 1 : 0);
-  if (fresh)
+  bool changed = !held_fresh_, any_rigid = false;
+  rigid_groups_.resize(groups_.size(), 2); // a new group: neither, so changed
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    const std::uint8_t r = rigid(groups_[g]) ? 1 : 0;
+    changed |= r != rigid_groups_[g];
+    rigid_groups_[g] = r;
+    any_rigid |= r != 0;
+  }
+  if (!changed)
     return;
-  rigid_groups_.resize(groups_.size());
-  bool any_rigid = false;
-  for (std::size_t g = 0; g < groups_.size(); ++g)
-    any_rigid |= (rigid_groups_[g] = rigid(groups_[g]) ? 1 : 0) != 0;
   std::vector<std::uint64_t>().swap(held_);
   n_held_skipped_ = 0;
   held_fresh_ = true;
@@ -208,21 +209,21 @@ void BondedParticleSimulation::refresh_held_bonds() {
   std::vector<std::uint64_t> held((M + 63) / 64, 0);
   bool any_held = false, moving = false;
   for (std::size_t k = 0; k < M; ++k) {
-    const std::uint16_t g = group_of_[b_.i[k]];
-    if (g == no_group || g != group_of_[b_.j[k]] || !rigid_groups_[g] ||
+    const std::uint32_t i = b_.i[k], j = b_.j[k];
+    const std::uint16_t g = group_of_[i];
+    if (g == no_group || g != group_of_[j] || !rigid_groups_[g] ||
         b_.state[k] != BondState::intact || b_.mt[k] != 0.0 ||
         (!b_.damage.empty() && b_.damage[k] != 0.0))
       continue;
     bool at_rest = true;
     for (int d = 0; d < 3; ++d)
       at_rest = at_rest && b_.fs[3 * k + d] == 0.0 && b_.mb[3 * k + d] == 0.0;
-    const double L = (Vec3::load(&p_.x[3 * b_.j[k]]) - Vec3::load(&p_.x[3 * b_.i[k]])).norm();
+    const double L = (Vec3::load(&p_.x[3 * j]) - Vec3::load(&p_.x[3 * i])).norm();
     const double L0 = bond_length0(k);
     if (!at_rest || !(std::abs(L - L0) <= 1e-9 * L0))
       continue;
     // this step's update moves the springs by the balls' relative motion over the last step:
     // none only if the group's kick has already made the two balls' velocities its own
-    const std::size_t i = b_.i[k], j = b_.j[k];
     bool still = true;
     for (int d = 0; d < 3; ++d)
       still = still && p_.v[3 * i + d] == p_.v[3 * j + d] && p_.w[3 * i + d] == 0.0 &&
@@ -510,19 +511,17 @@ FDEM_INLINE bool BondedParticleSimulation::update_bond_block(std::size_t k) {
   ParallelBondBlock::Result u;
   const ParallelBondBlock block(settings_.beta);
   ParallelBondBlock::Types types;
-  DoubleN length0;
   if (one_type) {
     types = ParallelBondBlock::Types::broadcast(types_[b_.type[k]]);
-    length0 = b_.length0.empty() ? simd::broadcast(type_length0_[b_.type[k]])
-                                 : simd::load(&b_.length0[k]);
   } else {
     const BondType* t[L];
     for (int l = 0; l < L; ++l)
       t[l] = &types_[b_.type[k + l]];
     types = ParallelBondBlock::Types::gather(t);
-    length0 = b_.length0.empty() ? simd::gather(type_length0_.data(), &b_.type[k])
-                                 : simd::load(&b_.length0[k]);
   }
+  const DoubleN length0 = !b_.length0.empty() ? simd::load(&b_.length0[k])
+                          : one_type          ? simd::broadcast(type_length0_[b_.type[k]])
+                                              : simd::gather(type_length0_.data(), &b_.type[k]);
   if (!block.update(types, length0, pair, settings_.time_step, fs, mt, mb, damage, u))
     return false;
   fs.store(&b_.fs[3 * k]);

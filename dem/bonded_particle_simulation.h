@@ -275,7 +275,7 @@ private:
   std::vector<double> type_length0_;
   /// Bit k: bond k is held (refresh_held_bonds()); empty: none is.
   std::vector<std::uint64_t> held_;
-  /// Per group, at the last refresh: 1 if it was rigid (every dof, no angular velocity).
+  /// Per group, at the last step: 1 if it was rigid (every dof, no angular velocity).
   std::vector<std::uint8_t> rigid_groups_;
   bool held_fresh_ = false;
   std::size_t n_held_skipped_ = 0; ///< held bonds in the runs the step skips

@@ -180,34 +180,19 @@ double min_of(const std::vector<double>& v) {
 double max_of(const std::vector<double>& v) {
   return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
 }
-BENCHMARK(plate_step)
-    ->Arg(1)
-    ->Arg(2)
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond)
-    ->ComputeStatistics("min", min_of)
-    ->ComputeStatistics("max", max_of);
-BENCHMARK(plate_step_scalar)
-    ->Arg(1)
-    ->Arg(2)
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond)
-    ->ComputeStatistics("min", min_of)
-    ->ComputeStatistics("max", max_of);
-BENCHMARK(plate_step_plugged_law)
-    ->Arg(1)
-    ->Arg(2)
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond)
-    ->ComputeStatistics("min", min_of)
-    ->ComputeStatistics("max", max_of);
-BENCHMARK(plate_step_held)
-    ->Arg(1)
-    ->Arg(2)
-    ->UseRealTime()
-    ->Unit(benchmark::kMillisecond)
-    ->ComputeStatistics("min", min_of)
-    ->ComputeStatistics("max", max_of);
+// Every plate_step variant: 1 and 2 threads, wall time, the min and max over repetitions.
+void plate_step_runs(benchmark::internal::Benchmark* b) {
+  b->Arg(1)
+      ->Arg(2)
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond)
+      ->ComputeStatistics("min", min_of)
+      ->ComputeStatistics("max", max_of);
+}
+BENCHMARK(plate_step)->Apply(plate_step_runs);
+BENCHMARK(plate_step_scalar)->Apply(plate_step_runs);
+BENCHMARK(plate_step_plugged_law)->Apply(plate_step_runs);
+BENCHMARK(plate_step_held)->Apply(plate_step_runs);
 
 ReferenceBondKernel make_reference_kernel(const Plate& pl, double damping = local_damping) {
   const auto& x = pl.lattice.particles.x;

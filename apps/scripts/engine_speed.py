@@ -58,8 +58,7 @@ SCENES = [("plate_longitudinal", []), ("plate_longitudinal", ["Loading/grip velo
           ("joint_e25", [])]
 
 
-def scene_row(fdem, scene, sets, work):
-    out = os.path.join(work, scene + "_%d" % len(os.listdir(work)))
+def scene_row(fdem, scene, sets, out):
     extra = []
     for entry in sets:
         extra += ["--set", entry]
@@ -115,8 +114,8 @@ def main():
         lines += ["", "| scene (2 threads) | wall time | steps | capacity (equilibrium reading) |",
                   "|---|---|---|---|"]
         with tempfile.TemporaryDirectory() as work:
-            for scene, sets in SCENES:
-                s = scene_row(args.fdem, scene, sets, work)
+            for n, (scene, sets) in enumerate(SCENES):
+                s = scene_row(args.fdem, scene, sets, os.path.join(work, "%s_%d" % (scene, n)))
                 cap = s.get("equilibrium_peak_load_N")
                 lines.append("| `%s`%s | %.0f s | %d | %s |" % (
                     scene, ", `%s`" % "`, `".join(sets) if sets else " as shipped",
